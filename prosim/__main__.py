@@ -1,0 +1,3 @@
+from prosim.cli import main
+
+main()

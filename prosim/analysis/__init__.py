@@ -1,0 +1,1 @@
+"""prosim.analysis layer."""

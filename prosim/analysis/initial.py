@@ -1,0 +1,69 @@
+"""Initial guesses for the fixed-point search (spec section 9, with prosim's choice of surface point).
+
+The spec suggests the state at tau = 0 on the zero-dynamics surface. For S1 that state is a 0.23 m step, and
+forward iteration from it settles on a second, shuffling orbit (0.39 m steps of 0.34 s, the swing foot
+striking behind the hip), not the human-like gait of the spec's reference (0.71 m, 0.61 s). prosim instead
+starts where a human step ends: the configuration on the zero-dynamics surface at the human's foot strike
+(the instant the swing-slope function is most forward), with the hip at v_hip, carried through the impact
+and the relabeling. From there forward iteration reaches the reference orbit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.optimize import fsolve
+
+from prosim.control.forms import evaluate
+from prosim.control.law import V_HIP, Y_NSK, Y_NSL, Y_STK
+from prosim.model._generated import hip_x_jacobian, slope, slope_jacobian, swing_foot_height, swing_foot_x
+from prosim.model.impact import impact_map
+from prosim.simulate.system import Domain
+
+STRIKE_SEARCH = (0.05, 1.5, 2901)
+"""Where the human's foot strike is looked for: (first, last, samples) in tau (s)."""
+
+_SEEDS = ((0.3, -3.5), (0.2, -3.3), (0.4, -3.8), (0.1, -3.1), (0.5, -4.0))
+
+
+def human_strike_time(domain: Domain) -> float:
+    """The first instant in ``STRIKE_SEARCH`` at which the swing-slope function is most forward (minimal)."""
+    ts = np.linspace(*STRIKE_SEARCH)
+    values = [evaluate(domain.codes[Y_NSL], domain.coeffs[Y_NSL], t)[0] for t in ts]
+    return float(ts[int(np.argmin(values))])
+
+
+def zero_dynamics_strike_state(domain: Domain, tau: float) -> np.ndarray:
+    """The state (8,) on the zero-dynamics surface at phase ``tau`` with the swing foot on the ground ahead.
+
+    Knees from their human functions at ``tau``; the stance angle and the hip from h(q) = 0 and the
+    swing-slope function; velocities from the functions' derivatives with the hip at v_hip (dtau/dt = 1).
+    """
+    p, codes, coeffs = domain.p, domain.codes, domain.coeffs
+    stk, dstk, _ = evaluate(codes[Y_STK], coeffs[Y_STK], tau)
+    nsl, dnsl, _ = evaluate(codes[Y_NSL], coeffs[Y_NSL], tau)
+    nsk, dnsk, _ = evaluate(codes[Y_NSK], coeffs[Y_NSK], tau)
+
+    def residual(u):
+        q = np.array([u[0], stk, u[1], nsk])
+        return [swing_foot_height(q, p), slope(q, p) - nsl]
+
+    for seed in _SEEDS:
+        sol, _, ok, _ = fsolve(residual, seed, full_output=True, xtol=1e-13)
+        q = np.array([sol[0], stk, sol[1], nsk])
+        if ok == 1 and abs(sol[0]) < math.pi / 2 and swing_foot_x(q, p) > 0.0:
+            break
+    else:
+        raise ValueError(f"no configuration on the zero-dynamics surface at tau = {tau:.3f} s puts the swing "
+                         "foot on the ground ahead of the stance foot")
+    rows = np.array([hip_x_jacobian(q, p), [0.0, 1.0, 0.0, 0.0], slope_jacobian(q, p), [0.0, 0.0, 0.0, 1.0]])
+    dq = np.linalg.solve(rows, [domain.ctrl[V_HIP], dstk, dnsl, dnsk])
+    return np.concatenate((q, dq))
+
+
+def human_strike_guess(domain: Domain) -> np.ndarray:
+    """A post-impact state (8,): the zero-dynamics state at the human's foot strike, through the impact."""
+    x_minus = zero_dynamics_strike_state(domain, human_strike_time(domain))
+    q_plus, dq_plus = impact_map(x_minus[:4], x_minus[4:], domain.p)
+    return np.concatenate((q_plus, dq_plus))

@@ -1,0 +1,231 @@
+"""The Poincare map on the post-impact section, its fixed point, its eigenvalues and the verdict (spec 9).
+
+The section is the set of post-impact states at the start of the first domain (HU for a prosthetic walker).
+On it q0 follows from h(q) = 0, so the map acts on the reduced coordinates
+z = (q1, q2, q3, dq0, dq1, dq2, dq3) (7,). Its Jacobian is taken by central differences; its eigenvalues are
+the 7 eigenvalues of that reduced map (no spurious full-state eigenvalue). With feedback linearization six of
+them are ~exp(-T/eps), below the finite-difference noise; the dominant one decides.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from prosim.model.impact import section_stance_angle
+from prosim.simulate.results import DomainSegment, Fall, HybridTrajectory
+from prosim.simulate.system import HybridSystem, SolverSettings
+
+FORWARD_MAPS = 50
+FORWARD_TOL = 1e-6
+NEWTON_TOL = 1e-9
+NEWTON_ITERATIONS = 20
+FD_STEP = 1e-6
+"""Central-difference step on z (rad, rad/s): truncation ~ step^2 * z''' ~ 1e-12, noise ~ rtol / step."""
+
+StepFunction = Callable[..., DomainSegment]
+
+
+def reduce_state(x: np.ndarray) -> np.ndarray:
+    """z (7,) from a post-impact state x (8,): drop q0."""
+    return np.concatenate((x[1:4], x[4:8]))
+
+
+def expand_state(z: np.ndarray, system: HybridSystem) -> np.ndarray:
+    """The post-impact state x (8,) on the section from z (7,): q0 solves h(q) = 0 in (-pi/2, pi/2)."""
+    q0 = section_stance_angle(z[:3], system.domains[0].p)
+    return np.concatenate(([q0], z[:3], z[3:]))
+
+
+@dataclass(frozen=True)
+class MapResult:
+    """One application of the Poincare map: the next section point, or the fall that stopped it."""
+
+    z_next: np.ndarray | None
+    trajectory: HybridTrajectory
+
+    @property
+    def fall(self) -> Fall | None:
+        return self.trajectory.fall
+
+
+def run_cycle(system: HybridSystem, x0: np.ndarray, settings: SolverSettings, step: StepFunction,
+              start: int = 0) -> HybridTrajectory:
+    """Integrate once around the domain cycle from ``x0`` at the start of domain ``start``."""
+    segments = []
+    x, d = x0, start
+    for _ in system.domains:
+        seg = step(system.domains[d], x, settings)
+        segments.append(seg)
+        if not seg.struck:
+            break
+        x, d = seg.x_plus, system.next_domain(d)
+    return HybridTrajectory(tuple(segments))
+
+
+def poincare_map(system: HybridSystem, z: np.ndarray, settings: SolverSettings, step: StepFunction) -> MapResult:
+    """P(z): from the section around the whole cycle back to the section."""
+    traj = run_cycle(system, expand_state(z, system), settings, step)
+    last = traj.segments[-1]
+    if not last.struck:
+        return MapResult(None, traj)
+    return MapResult(reduce_state(last.x_plus), traj)
+
+
+@dataclass(frozen=True)
+class NewtonReport:
+    """How the search went: forward maps, Newton iterations and the last residual max|P(z) - z|."""
+
+    forward_maps: int
+    iterations: int
+    residual: float
+    converged: bool
+    message: str = ""
+
+
+@dataclass(frozen=True)
+class PeriodicOrbit:
+    """The result of a fixed-point search on one design.
+
+    ``verdict`` is ``stable`` | ``unstable`` | ``no_orbit`` | ``falls``; ``reason`` None, a fall code or
+    ``newton_failed``; ``x_star`` (8,) the post-impact fixed point at the start of the first domain;
+    ``eigenvalues`` (7,) of dP/dz at it, by modulus descending; ``trajectory`` one period of the orbit, or
+    the run up to the fall.
+    """
+
+    verdict: str
+    reason: str | None
+    x_star: np.ndarray | None
+    eigenvalues: np.ndarray
+    jacobian: np.ndarray | None
+    newton: NewtonReport
+    trajectory: HybridTrajectory | None
+    fall: Fall | None = None
+    explanation: str = ""
+    last_state: np.ndarray | None = field(default=None)
+
+    @property
+    def spectral_radius(self) -> float | None:
+        return float(np.max(np.abs(self.eigenvalues))) if self.eigenvalues.size else None
+
+    @property
+    def period(self) -> float | None:
+        if self.trajectory is None or self.verdict not in ("stable", "unstable"):
+            return None
+        return float(sum(s.duration for s in self.trajectory.segments))
+
+
+class _Fell(Exception):
+    def __init__(self, result: MapResult):
+        super().__init__(result.fall)
+        self.result = result
+
+
+def map_jacobian(system, z, settings, step, h=FD_STEP) -> np.ndarray:
+    """dP/dz (7, 7) by central differences with step ``h`` (raises _Fell if a perturbed map falls)."""
+    n = z.size
+    Jac = np.empty((n, n))
+    for j in range(n):
+        e = np.zeros(n)
+        e[j] = h
+        plus, minus = poincare_map(system, z + e, settings, step), poincare_map(system, z - e, settings, step)
+        for r in (plus, minus):
+            if r.z_next is None:
+                raise _Fell(r)
+        Jac[:, j] = (plus.z_next - minus.z_next) / (2 * h)
+    return Jac
+
+
+def _sorted_eigenvalues(Jac: np.ndarray) -> np.ndarray:
+    ev = np.linalg.eigvals(Jac)
+    order = np.lexsort((-ev.imag, -ev.real, -np.abs(ev)))
+    return ev[order]
+
+
+def find_periodic_orbit(system: HybridSystem, z0: np.ndarray, settings: SolverSettings, step: StepFunction,
+                        progress: Callable[[str], None] | None = None) -> PeriodicOrbit:
+    """Fixed point of P by forward iteration then Newton with backtracking, its eigenvalues and verdict.
+
+    Every run is bounded: at most ``FORWARD_MAPS`` forward maps and ``NEWTON_ITERATIONS`` Newton steps, each
+    domain integration at most ``settings.max_step_time`` of simulated time.
+    """
+    say = progress or (lambda _msg: None)
+    z = np.asarray(z0, dtype=float)
+    empty = np.zeros(0, dtype=complex)
+
+    def fell(result: MapResult, maps: int, its: int, res: float) -> PeriodicOrbit:
+        f = result.fall
+        return PeriodicOrbit("falls", f.reason, None, empty, None,
+                             NewtonReport(maps, its, res, False, "the walker fell"), result.trajectory, f,
+                             f.explanation)
+
+    # 1. forward iteration: the walker's own convergence, and where it falls if it does
+    res = float("inf")
+    maps = 0
+    current = poincare_map(system, z, settings, step)
+    while True:
+        maps += 1
+        if current.z_next is None:
+            return fell(current, maps, 0, res)
+        res = float(np.max(np.abs(current.z_next - z)))
+        say(f"forward map {maps}: |P(z) - z| = {res:.2e}")
+        if res < FORWARD_TOL or maps >= FORWARD_MAPS:
+            break
+        z = current.z_next
+        current = poincare_map(system, z, settings, step)
+    # 2. Newton on F(z) = P(z) - z with a central-difference Jacobian and backtracking
+    F = current.z_next - z
+    its = 0
+    message = ""
+    while res >= NEWTON_TOL and its < NEWTON_ITERATIONS:
+        its += 1
+        try:
+            Jac = map_jacobian(system, z, settings, step)
+        except _Fell as exc:
+            message = f"a perturbed map fell ({exc.result.fall.reason}) near z; Newton stopped"
+            break
+        try:
+            dz = np.linalg.solve(Jac - np.eye(z.size), -F)
+        except np.linalg.LinAlgError:
+            message = "dP/dz - I is singular; Newton stopped"
+            break
+        lam = 1.0
+        accepted = False
+        while lam >= 1.0 / 64:
+            trial = poincare_map(system, z + lam * dz, settings, step)
+            if trial.z_next is not None:
+                F_trial = trial.z_next - (z + lam * dz)
+                r_trial = float(np.max(np.abs(F_trial)))
+                if r_trial < res:
+                    z, F, res, current, accepted = z + lam * dz, F_trial, r_trial, trial, True
+                    break
+            lam /= 2
+        say(f"Newton {its}: |P(z) - z| = {res:.2e}")
+        if not accepted:
+            message = "no Newton step reduced the residual (backtracked to 1/64)"
+            break
+    converged = res < NEWTON_TOL
+    report = NewtonReport(maps, its, res, converged, message)
+    x_last = expand_state(z, system)
+    if not converged:
+        text = (f"no periodic orbit found: after {maps} forward maps and {its} Newton iterations the residual "
+                f"max|P(z) - z| is {res:.3g} (needs < {NEWTON_TOL:g})" + (f"; {message}" if message else ""))
+        return PeriodicOrbit("no_orbit", "newton_failed", None, empty, None, report, current.trajectory,
+                             None, text, x_last)
+    # 3. stability: eigenvalues of dP/dz at the fixed point
+    try:
+        Jac = map_jacobian(system, z, settings, step)
+    except _Fell as exc:
+        f = exc.result.fall
+        text = (f"an orbit exists but a perturbation of {FD_STEP:g} makes the walker fall ({f.reason}): "
+                "treated as unstable")
+        return PeriodicOrbit("unstable", f.reason, x_last, empty, None, report, current.trajectory, f, text)
+    ev = _sorted_eigenvalues(Jac)
+    radius = float(np.max(np.abs(ev)))
+    verdict = "stable" if radius < 1.0 else "unstable"
+    text = (f"a periodic walking gait with spectral radius {radius:.4f} "
+            + ("< 1: perturbations die out step by step" if verdict == "stable" else
+               ">= 1: perturbations grow, the gait is not self-correcting"))
+    return PeriodicOrbit(verdict, None, x_last, ev, Jac, report, current.trajectory, None, text, x_last)

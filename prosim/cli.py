@@ -1,0 +1,103 @@
+"""The ``prosim`` command: parse, load, call, render, exit code. Only this module prints or exits."""
+
+from __future__ import annotations
+
+import json
+import sys
+import traceback
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+
+import prosim
+from prosim.errors import DesignError, ProsimError
+
+app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+                  help="Try a powered transfemoral prosthesis on a human-inspired hybrid biped in simulation.")
+out_console = Console()
+err_console = Console(stderr=True)
+
+DesignArg = Annotated[Path, typer.Argument(help="A design YAML file (see `prosim schema`).")]
+
+
+def _fail(exc: BaseException) -> None:
+    if isinstance(exc, DesignError):
+        err_console.print(f"[bold red]error:[/] {exc}", markup=True, highlight=False, soft_wrap=True)
+        raise typer.Exit(2)
+    if isinstance(exc, ProsimError):
+        err_console.print(f"[bold red]error:[/] {exc}", highlight=False, soft_wrap=True)
+        raise typer.Exit(exc.exit_code)
+    where = traceback.extract_tb(exc.__traceback__)[-1]
+    err_console.print(f"[bold red]internal error (a bug in prosim {prosim.__version__}):[/] "
+                      f"{type(exc).__name__}: {exc} at {where.filename}:{where.lineno}. Please report it with "
+                      "the design file and this message.", highlight=False, soft_wrap=True)
+    raise typer.Exit(3)
+
+
+@app.command()
+def simulate(
+    design: DesignArg,
+    out: Annotated[Path | None, typer.Option(help="Run folder (default runs/<path under designs/>).")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print result.json to stdout instead of tables.")] = False,
+    engine: Annotated[str, typer.Option(help="Integration engine: reference (scipy).")] = "reference",
+) -> None:
+    """Find the design's periodic walking orbit, judge its stability, write the run folder."""
+    from prosim.analysis.run import ENGINES, simulate_design
+    from prosim.config import resolve_design
+    from prosim.render.run_folder import default_run_dir, write_run
+    from prosim.render.tables import result_tables
+
+    try:
+        if engine not in ENGINES:
+            raise DesignError(f"--engine {engine}: unknown engine; choose one of {', '.join(ENGINES)}")
+        resolved = resolve_design(design)
+        with err_console.status("finding the periodic orbit") as status:
+            run = simulate_design(resolved, engine, lambda msg: status.update(msg))
+        folder = out if out is not None else default_run_dir(design)
+        doc = write_run(run, folder)
+    except Exception as exc:  # noqa: BLE001 - every failure becomes a message and an exit code
+        _fail(exc)
+    if as_json:
+        sys.stdout.write(json.dumps(doc, indent=2) + "\n")
+    else:
+        for table in result_tables(run, doc):
+            out_console.print(table)
+        out_console.print(f"run folder: {folder}")
+    raise typer.Exit(0 if doc["verdict"] == "stable" else 1)
+
+
+@app.command()
+def validate(design: DesignArg) -> None:
+    """Check a design file (and its subject) without simulating."""
+    from prosim.config import resolve_design
+
+    try:
+        resolved = resolve_design(design)
+        from prosim.simulate.system import build_system
+
+        build_system(resolved)
+    except Exception as exc:  # noqa: BLE001
+        _fail(exc)
+    out_console.print(f"{design}: valid ({resolved.design.model}, subject {resolved.subject.id} "
+                      f"from {resolved.subject_path})", highlight=False)
+
+
+@app.command()
+def schema() -> None:
+    """Print the design file's JSON Schema (with units and bounds), for editors."""
+    from prosim.config import design_json_schema
+
+    sys.stdout.write(json.dumps(design_json_schema(), indent=2) + "\n")
+
+
+@app.callback(invoke_without_command=True)
+def _root(version: Annotated[bool, typer.Option("--version", help="Print the version and exit.")] = False):
+    if version:
+        out_console.print(f"prosim {prosim.__version__}")
+        raise typer.Exit(0)
+
+
+def main() -> None:
+    app()

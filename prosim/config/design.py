@@ -1,0 +1,202 @@
+"""The design: which subject, which model, the prosthesis, the controller and the solver settings.
+
+A design file names every setting of a run once, with its units and bounds (``prosim schema`` prints them).
+Settings that do not apply (a prosthesis on a healthy design, for example) are errors, not ignored.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any, Literal
+
+from pydantic import Field, model_validator
+
+from prosim.config.subject import FrozenModel, Real, Segment, rule_error
+
+__all__ = [
+    "Ankle",
+    "Controller",
+    "Design",
+    "InitialGuess",
+    "KneePD",
+    "PassiveAnkle",
+    "PoweredAnkle",
+    "Prosthesis",
+    "Solver",
+    "design_json_schema",
+]
+
+
+class PassiveAnkle(FrozenModel):
+    """A passive prosthetic ankle: no torque (spec 8.3)."""
+
+    mode: Literal["passive"] = Field(description="A passive ankle (torque 0)")
+
+
+class PoweredAnkle(FrozenModel):
+    """A powered prosthetic ankle: a fraction of the healthy feedback-linearizing ankle torque (spec 8.3)."""
+
+    mode: Literal["powered"] = Field(description="A powered ankle")
+    alpha: Real = Field(
+        ge=0,
+        le=2,
+        description="Fraction of the healthy model's ankle torque applied in PR; 0 is the passive ankle, "
+        "1 the healthy ankle",
+        json_schema_extra={"units": "fraction of the healthy ankle torque"},
+    )
+
+
+#: A prosthetic ankle, told apart by its ``mode``.
+Ankle = Annotated[PassiveAnkle | PoweredAnkle, Field(discriminator="mode")]
+
+
+class KneePD(FrozenModel):
+    """PD control of the prosthetic knee toward the human knee function of its role (spec 8.3)."""
+
+    kp: Real = Field(
+        default=1000.0, gt=0, le=1e5, description="Proportional gain", json_schema_extra={"units": "N m/rad"}
+    )
+    kd: Real = Field(
+        default=50.0, ge=0, le=1e4, description="Derivative gain", json_schema_extra={"units": "N m s/rad"}
+    )
+
+
+class Prosthesis(FrozenModel):
+    """The prosthetic leg: segments (the subject's own leg where omitted), ankle and knee control."""
+
+    thigh: Segment | None = Field(
+        default=None,
+        description="Thigh of the prosthetic leg (socket and residual limb); null: the subject's own thigh",
+    )
+    shank: Segment | None = Field(
+        default=None, description="Shank and foot of the prosthesis; null: the subject's own shank"
+    )
+    ankle: Ankle = Field(default_factory=lambda: PassiveAnkle(mode="passive"), description="Prosthetic ankle")
+    knee: KneePD = Field(default_factory=KneePD, description="PD gains of the prosthetic knee")
+
+
+class Controller(FrozenModel):
+    """Settings of the human-inspired controller (spec 8)."""
+
+    eps: Real = Field(
+        default=0.02,
+        gt=0,
+        le=0.5,
+        description="Feedback-linearization time constant: the output errors decay like exp(-t/eps)",
+        json_schema_extra={"units": "s"},
+    )
+    construction: Literal["override", "literal"] = Field(
+        default="override",
+        description="How the HU domain's control is built (spec 8.3): 'override' (the healthy torque with "
+        "the prosthetic knee's replaced by its PD torque) or 'literal' (the paper's wording; diverges); "
+        "prosthetic designs only",
+    )
+    hip_velocity_scale: Real = Field(
+        default=1.0,
+        gt=0,
+        le=10,
+        description="Factor c on the hip-velocity target in HU (y1 = p_hip' - c v_hip; spec 8.3); 1.0 is the "
+        "paper as printed; prosthetic designs only",
+        json_schema_extra={"units": "dimensionless"},
+    )
+
+
+class Solver(FrozenModel):
+    """Settings of the integrator."""
+
+    method: Literal["DOP853", "RK45"] = Field(
+        default="DOP853", description="Runge-Kutta method (scipy's names)"
+    )
+    rtol: Real = Field(
+        default=1.0e-8,
+        gt=1e-14,
+        le=1e-2,
+        description="Relative tolerance",
+        json_schema_extra={"units": "dimensionless"},
+    )
+    atol: Real = Field(
+        default=1.0e-10,
+        gt=1e-16,
+        le=1e-2,
+        description="Absolute tolerance",
+        json_schema_extra={"units": "rad, rad/s (the state's units)"},
+    )
+    max_step_time: Real = Field(
+        default=2.0,
+        gt=0,
+        le=20,
+        description="Longest a step may last before it is reported as a fall (no_strike)",
+        json_schema_extra={"units": "s"},
+    )
+
+
+class InitialGuess(FrozenModel):
+    """A post-impact state to start the periodic-orbit search from (spec 9), in the spec's coordinates."""
+
+    q: tuple[Real, ...] = Field(
+        min_length=4,
+        max_length=4,
+        description="Shape coordinates (q_sf, q_stk, q_hip, q_swk)",
+        json_schema_extra={"units": "rad"},
+    )
+    dq: tuple[Real, ...] = Field(
+        min_length=4, max_length=4, description="Their velocities", json_schema_extra={"units": "rad/s"}
+    )
+
+
+class Design(FrozenModel):
+    """One design: a subject, a model, a prosthesis, controller and solver settings.
+
+    A prosthetic design without ``prosthesis`` uses ``Prosthesis()``: the subject's own leg segments, a
+    passive ankle and the default knee gains; see :meth:`effective_prosthesis`.
+    """
+
+    subject: str = Field(
+        min_length=1,
+        description="A subject id (looked up in a subjects/ folder beside the design or above it, then "
+        "among the subjects installed with prosim) or a path to a subject file, relative to the design file",
+    )
+    model: Literal["healthy", "prosthetic"] = Field(
+        description="'healthy' (one domain) or 'prosthetic' (HU and PR domains, spec 8.3)"
+    )
+    prosthesis: Prosthesis | None = Field(
+        default=None, description="The prosthesis; prosthetic designs only; omitted: all defaults"
+    )
+    controller: Controller = Field(default_factory=Controller, description="Controller settings")
+    solver: Solver = Field(default_factory=Solver, description="Integrator settings")
+    initial_guess: InitialGuess | None = Field(
+        default=None, description="Post-impact state to start the orbit search from; null: spec 9's rule"
+    )
+
+    @model_validator(mode="after")
+    def _check_fields_apply(self) -> Design:
+        """Reject settings that have no meaning for a healthy design."""
+        if self.model != "healthy":
+            return self
+        why = "applies only to model: prosthetic"
+        problems: list[tuple[str, str]] = []
+        if self.prosthesis is not None:
+            problems.append(("prosthesis", f"{why}; remove it, or set model: prosthetic"))
+        if self.controller.construction != "override":
+            problems.append(("controller.construction", f"{why}; remove it, or set model: prosthetic"))
+        if self.controller.hip_velocity_scale != 1.0:
+            problems.append(("controller.hip_velocity_scale", f"{why}; remove it (or set 1.0)"))
+        if problems:
+            raise rule_error(problems)
+        return self
+
+    def effective_prosthesis(self) -> Prosthesis | None:
+        """The prosthesis in effect: ``None`` for a healthy design, ``Prosthesis()`` where it is omitted."""
+        if self.model == "healthy":
+            return None
+        return self.prosthesis if self.prosthesis is not None else Prosthesis()
+
+
+def design_json_schema() -> dict[str, Any]:
+    """JSON Schema of a design file, with each field's description, bounds and ``units``.
+
+    Returns
+    -------
+    dict
+        The schema, as ``Design.model_json_schema()`` gives it (for editors and ``prosim schema``).
+    """
+    return Design.model_json_schema()

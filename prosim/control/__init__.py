@@ -1,0 +1,1 @@
+"""prosim.control layer."""

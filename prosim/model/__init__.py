@@ -1,0 +1,1 @@
+"""prosim.model layer."""

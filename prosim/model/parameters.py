@@ -1,0 +1,73 @@
+"""Physical parameters of the biped as the SI arrays the generated model terms take.
+
+The parameter vector ``p`` (shape (18,)) is the single layout shared by the reference path and the compiled
+engine: ``p[0]`` hip mass (kg), then for the stance calf, stance thigh, swing thigh and swing calf, in that
+order, (mass kg, length m, centre of mass as a fraction of the length from the link's proximal joint, inertia
+about the centre of mass kg m^2), and ``p[17]`` gravity (m/s^2).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+GRAVITY = 9.81
+"""Gravitational acceleration (m/s^2), spec section 1."""
+
+N_PARAMS = 18
+LINK_OFFSETS = {"stance_calf": 1, "stance_thigh": 5, "swing_thigh": 9, "swing_calf": 13}
+
+
+@dataclass(frozen=True)
+class SegmentParameters:
+    """One rigid link: mass (kg), length (m), centre of mass (fraction from the proximal joint), inertia (kg m^2)."""
+
+    mass: float
+    length: float
+    com: float = 0.5
+    inertia: float = 0.0
+
+
+@dataclass(frozen=True)
+class LegParameters:
+    """A leg: thigh (hip to knee) and shank (knee to the point foot, foot mass included)."""
+
+    thigh: SegmentParameters
+    shank: SegmentParameters
+
+    @property
+    def length(self) -> float:
+        """Hip-to-foot length with the knee straight (m)."""
+        return self.thigh.length + self.shank.length
+
+
+def pack_parameters(
+    stance: LegParameters, swing: LegParameters, hip_mass: float, gravity: float = GRAVITY
+) -> np.ndarray:
+    """Parameter vector ``p`` (18,) for a domain with the given stance and swing legs."""
+    p = np.empty(N_PARAMS)
+    p[0] = hip_mass
+    for link, seg in (
+        ("stance_calf", stance.shank),
+        ("stance_thigh", stance.thigh),
+        ("swing_thigh", swing.thigh),
+        ("swing_calf", swing.shank),
+    ):
+        i = LINK_OFFSETS[link]
+        p[i : i + 4] = (seg.mass, seg.length, seg.com, seg.inertia)
+    p[17] = gravity
+    return p
+
+
+def swap_legs(p: np.ndarray) -> np.ndarray:
+    """The same biped with the stance and swing legs exchanged (what the relabeling does to the parameters)."""
+    out = p.copy()
+    out[1:5], out[13:17] = p[13:17], p[1:5]
+    out[5:9], out[9:13] = p[9:13], p[5:9]
+    return out
+
+
+def stance_leg_length(p: np.ndarray) -> float:
+    """Straight-knee length of the stance leg (m)."""
+    return float(p[2] + p[6])

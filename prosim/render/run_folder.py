@@ -1,0 +1,33 @@
+"""Write a run folder (architecture.md): result.json, the resolved design and subject, the trajectory."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from prosim.analysis.run import RunResult, result_document, trajectory_arrays
+from prosim.config import dump_yaml
+
+
+def default_run_dir(design_path: Path) -> Path:
+    """``runs/<path under designs/>/<stem>`` for a design under a ``designs/`` folder, else ``runs/<stem>``."""
+    parts = design_path.with_suffix("").parts
+    if "designs" in parts:
+        i = len(parts) - 1 - parts[::-1].index("designs")
+        return Path("runs", *parts[i + 1 :])
+    return Path("runs", design_path.stem)
+
+
+def write_run(run: RunResult, out: Path) -> dict:
+    """Write the run folder ``out`` and return the result document."""
+    out.mkdir(parents=True, exist_ok=True)
+    doc = result_document(run)
+    (out / "result.json").write_text(json.dumps(doc, indent=2) + "\n")
+    (out / "design.yaml").write_text(dump_yaml(run.resolved.design))
+    (out / "subject.yaml").write_text(dump_yaml(run.resolved.subject))
+    traj = run.orbit.trajectory
+    if traj is not None:
+        np.savez_compressed(out / "trajectory.npz", **trajectory_arrays(run.system, traj))
+    return doc

@@ -1,0 +1,139 @@
+"""The reference path: scipy's explicit Runge-Kutta solvers (the ones ``solve_ivp`` drives) on the generated
+model evaluated with numpy, with the guard and the fall checks located on each step's dense output.
+
+This is the oracle the compiled engine is tested against. It steps scipy's ``DOP853``/``RK45`` classes
+itself, as ``solve_ivp`` does internally, because the guard is conditional (a downward zero of the swing-foot
+height is a strike only with the foot ahead; behind, it is scuffing and ignored, spec section 5), which
+``solve_ivp``'s event contract cannot express without restarting the solver.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import DOP853, RK45
+from scipy.optimize import brentq
+
+from prosim.control.law import control_law
+from prosim.model._generated import hip_x, hip_x_jacobian, hip_z, swing_foot_height, swing_foot_x
+from prosim.model.impact import impact_map
+from prosim.model.parameters import stance_leg_length
+from prosim.simulate.results import STRIKE, DomainSegment, Fall
+from prosim.simulate.system import FOOT_AHEAD, Domain, SolverSettings
+
+MAX_JOINT_SPEED = 100.0
+"""A joint faster than this (rad/s) means the closed loop ran away (fall reason ``diverged``)."""
+SINGULAR_CONDITION = 1e12
+"""A decoupling matrix with a larger condition number is singular (fall reason ``singular_control``)."""
+
+SOLVERS = {"DOP853": DOP853, "RK45": RK45}
+
+
+class _SingularControl(Exception):
+    def __init__(self, t, x, cond):
+        super().__init__(t, x, cond)
+        self.t, self.x, self.cond = t, x, cond
+
+
+def _closed_loop(domain: Domain, p0: float):
+    p, mode, codes, coeffs, ctrl = domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl
+    counter = [0]
+
+    def rhs(t, x):
+        counter[0] += 1
+        q, dq = x[:4], x[4:]
+        _, ddq, cond = control_law(q, dq, p, mode, codes, coeffs, ctrl, p0)
+        if not cond < SINGULAR_CONDITION:
+            raise _SingularControl(t, x.copy(), cond)
+        return np.concatenate((dq, ddq))
+
+    return rhs, counter
+
+
+def _monitors(domain: Domain):
+    """Signed functions of the state whose downward zero ends the step, by outcome (spec section 5)."""
+    p = domain.p
+    half_leg = 0.5 * stance_leg_length(p)
+    return {
+        STRIKE: lambda x: swing_foot_height(x[:4], p),
+        "fell_back": lambda x: hip_x_jacobian(x[:4], p) @ x[4:],
+        "hip_too_low": lambda x: hip_z(x[:4], p) - half_leg,
+        "diverged": lambda x: MAX_JOINT_SPEED - np.max(np.abs(x[4:])),
+    }
+
+
+def _locate(f, sol, t0, t1):
+    """The zero of f(sol(t)) in [t0, t1], to about machine precision in time."""
+    return brentq(lambda t: f(sol(t)), t0, t1, xtol=1e-15, rtol=8.9e-16, maxiter=200)
+
+
+def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings) -> DomainSegment:
+    """Integrate one domain from its post-impact state ``x0`` (8,) to its guard, or to a fall.
+
+    At the strike the impact map and the relabeling are applied: ``x_plus`` is the next domain's initial
+    state in its own labels.
+    """
+    x0 = np.asarray(x0, dtype=float)
+    p = domain.p
+    p0 = float(hip_x(x0[:4], p))
+    rhs, counter = _closed_loop(domain, p0)
+    monitors = _monitors(domain)
+    ts, xs = [0.0], [x0.copy()]
+
+    def finish(status, t, x, detail=""):
+        ts.append(t)
+        xs.append(x)
+        t_arr, x_arr = np.array(ts), np.array(xs)
+        if status == STRIKE:
+            q_plus, dq_plus = impact_map(x[:4], x[4:], p)
+            x_plus = np.concatenate((q_plus, dq_plus))
+            return DomainSegment(domain.name, t_arr, x_arr, STRIKE, None, x.copy(), x_plus, p0,
+                                 float(swing_foot_x(x[:4], p)), counter[0])
+        fall = Fall(status, domain.name, float(t), x.copy(), detail)
+        return DomainSegment(domain.name, t_arr, x_arr, status, fall, None, None, p0, float("nan"), counter[0])
+
+    for reason in ("fell_back", "hip_too_low", "diverged"):
+        if monitors[reason](x0) < 0.0:
+            ts.pop()
+            xs.pop()
+            return finish(reason, 0.0, x0.copy(), "already at the step's start")
+
+    try:
+        solver = SOLVERS[settings.method](rhs, 0.0, x0, settings.max_step_time, rtol=settings.rtol,
+                                          atol=settings.atol, max_step=settings.max_step)
+    except _SingularControl as exc:
+        return finish("singular_control", exc.t, exc.x, f"condition number {exc.cond:.3g}")
+    values = {k: f(x0) for k, f in monitors.items()}
+    while True:
+        t_old = solver.t
+        try:
+            message = solver.step()
+        except _SingularControl as exc:
+            return finish("singular_control", exc.t, exc.x, f"condition number {exc.cond:.3g}")
+        except (FloatingPointError, np.linalg.LinAlgError) as exc:
+            return finish("diverged", solver.t, solver.y.copy(), f"{type(exc).__name__}: {exc}")
+        if solver.status == "failed":
+            return finish("diverged", solver.t, solver.y.copy(), f"the integrator failed: {message}")
+        x_new = solver.y
+        if not np.all(np.isfinite(x_new)):
+            return finish("diverged", solver.t, solver.y.copy(), "the state is no longer finite")
+        new_values = {k: f(x_new) for k, f in monitors.items()}
+        sol = None
+        events = []
+        for k in monitors:
+            if values[k] > 0.0 and new_values[k] <= 0.0:
+                sol = sol or solver.dense_output()
+                t_event = _locate(monitors[k], sol, t_old, solver.t)
+                x_event = sol(t_event)
+                if k == STRIKE and swing_foot_x(x_event[:4], p) <= FOOT_AHEAD:
+                    continue  # scuffing: the foot dips while still behind, ignored (spec section 5)
+                events.append((t_event, k, x_event))
+        values = new_values
+        if events:
+            t_event, k, x_event = min(events, key=lambda e: e[0])
+            return finish(k, t_event, x_event)
+        ts.append(solver.t)
+        xs.append(x_new.copy())
+        if solver.status == "finished":
+            ts.pop()
+            xs.pop()
+            return finish("no_strike", solver.t, x_new.copy(), f"no strike within {settings.max_step_time:g} s")

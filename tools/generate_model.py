@@ -1,0 +1,241 @@
+"""Derive the biped's terms with sympy and write them into ``prosim/model/_generated.py``.
+
+Run from the project root (sympy is a development dependency, not a runtime one)::
+
+    python tools/generate_model.py            # rewrite the module
+    python tools/generate_model.py --check    # exit 1 if the committed module differs from a fresh derivation
+
+The model is spec sections 3, 4 and 6: a planar chain pinned at the stance foot, shape coordinates
+q = (q_sf, q_stk, q_hip, q_swk), absolute segment angles from the vertical (positive leaning forward),
+u(a) = (sin a, cos a), x forward, z up. Four links (stance calf, stance thigh, swing thigh, swing calf), each
+with a mass, a length, a centre of mass (fraction of the length from the link's proximal joint: the knee for a
+calf, the hip for a thigh) and an inertia about its centre of mass, and a point mass at the hip.
+
+The generated functions are plain Python on ``math`` and numpy arrays, so the reference path evaluates them
+with numpy and the compiled engine compiles the very same functions with numba.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import sympy as sp
+from sympy.printing.pycode import PythonCodePrinter
+
+ROOT = Path(__file__).resolve().parents[1]
+TARGET = ROOT / "prosim" / "model" / "_generated.py"
+
+# Layout of the parameter vector ``p`` (see prosim.model.parameters, which must agree).
+LINKS = ("sc", "st", "wt", "wc")  # stance calf, stance thigh, swing thigh, swing calf
+N_PARAMS = 18
+
+q = sp.symbols("q0:4", real=True)
+dq = sp.symbols("dq0:4", real=True)
+pe = sp.symbols("px pz", real=True)  # stance-foot position (extended coordinates)
+dpe = sp.symbols("dpx dpz", real=True)
+P = sp.symbols("p0:18", real=True)
+
+m_hip = P[0]
+link = {name: dict(m=P[1 + 4 * i], L=P[2 + 4 * i], c=P[3 + 4 * i], I=P[4 + 4 * i]) for i, name in enumerate(LINKS)}
+g = P[17]
+
+
+def u(a):
+    return sp.Matrix([sp.sin(a), sp.cos(a)])
+
+
+def chain(base):
+    """Joint points, link COMs and link angles of the chain with its stance foot at ``base``."""
+    a = {
+        "sc": q[0],
+        "st": q[0] + q[1],
+        "wt": q[0] + q[1] + q[2] + sp.pi,
+        "wc": q[0] + q[1] + q[2] + sp.pi - q[3],
+    }
+    sc, st, wt, wc = (link[k] for k in LINKS)
+    knee = base + sc["L"] * u(a["sc"])
+    hip = knee + st["L"] * u(a["st"])
+    # a swing link's upper end is its proximal joint, so the chain runs down it: u(a - pi) = -u(a)
+    nknee = hip - wt["L"] * u(a["wt"])
+    nfoot = nknee - wc["L"] * u(a["wc"])
+    com = {
+        "sc": base + (1 - sc["c"]) * sc["L"] * u(a["sc"]),
+        "st": knee + (1 - st["c"]) * st["L"] * u(a["st"]),
+        "wt": hip - wt["c"] * wt["L"] * u(a["wt"]),
+        "wc": nknee - wc["c"] * wc["L"] * u(a["wc"]),
+    }
+    return dict(knee=knee, hip=hip, nknee=nknee, nfoot=nfoot, com=com, angle=a)
+
+
+def energies(ch, coords, speeds):
+    """Kinetic and potential energy of a chain in the given coordinates."""
+    def vel(r):
+        return r.jacobian(coords) * sp.Matrix(speeds)
+
+    T = sp.Rational(1, 2) * m_hip * (vel(ch["hip"]).T * vel(ch["hip"]))[0]
+    V = m_hip * g * ch["hip"][1]
+    for k in LINKS:
+        v = vel(ch["com"][k])
+        w = (sp.Matrix([ch["angle"][k]]).jacobian(coords) * sp.Matrix(speeds))[0]
+        T += sp.Rational(1, 2) * link[k]["m"] * (v.T * v)[0] + sp.Rational(1, 2) * link[k]["I"] * w**2
+        V += link[k]["m"] * g * ch["com"][k][1]
+    return T, V
+
+
+def inertia_matrix(T, speeds):
+    n = len(speeds)
+    return sp.Matrix(n, n, lambda i, j: sp.diff(T, speeds[i], speeds[j]))
+
+
+def curvature(f, coords, speeds):
+    """dq^T Hess(f) dq: the velocity-quadratic part of f''."""
+    grad = [sp.diff(f, c) for c in coords]
+    return sum(sp.diff(grad[i], coords[j]) * speeds[i] * speeds[j] for i in range(len(coords)) for j in range(len(coords)))
+
+
+def derive():
+    """All expressions, by generated function name: (arguments, expression or matrix, docstring)."""
+    origin = sp.Matrix([0, 0])
+    ch = chain(origin)
+    T, V = energies(ch, q, dq)
+    M = inertia_matrix(T, dq)
+    # bias = C(q, dq) dq + G(q) = d/dt(dT/d dq) - M ddq - dT/dq + dV/dq (Christoffel form of eq. 4)
+    dTddq = sp.Matrix([sp.diff(T, v) for v in dq])
+    Mdot_dq = dTddq.jacobian(q) * sp.Matrix(dq)
+    bias = sp.Matrix([Mdot_dq[k] - sp.diff(T, q[k]) + sp.diff(V, q[k]) for k in range(4)])
+    G = sp.Matrix([sp.diff(V, c) for c in q])
+
+    hip_x, hip_z = ch["hip"][0], ch["hip"][1]
+    foot_x, foot_z = ch["nfoot"][0], ch["nfoot"][1]
+    slope = (hip_x - foot_x) / (hip_z - foot_z)
+
+    che = chain(sp.Matrix(pe))
+    qe, dqe = (*pe, *q), (*dpe, *dq)
+    Te, _ = energies(che, qe, dqe)
+    Me = inertia_matrix(Te, dqe)
+    Je = che["nfoot"].jacobian(qe)
+
+    # Angular momentum about the swing foot (the next stance foot), extended coordinates, base at the origin.
+    che0 = {k: (v.subs({pe[0]: 0, pe[1]: 0}) if hasattr(v, "subs") else v) for k, v in che.items() if k != "com"}
+    r0 = che0["nfoot"]
+
+    def vel_e(r):
+        return r.jacobian(qe) * sp.Matrix(dqe)
+
+    def cross(r, v):
+        return (r[0] - r0[0]) * v[1] - (r[1] - r0[1]) * v[0]
+
+    hip0 = che["hip"].subs({pe[0]: 0, pe[1]: 0})
+    H = m_hip * cross(hip0, vel_e(che["hip"]))
+    for k in LINKS:
+        rk = che["com"][k].subs({pe[0]: 0, pe[1]: 0})
+        H += link[k]["m"] * cross(rk, vel_e(che["com"][k]))
+        w = (sp.Matrix([che["angle"][k]]).jacobian(qe) * sp.Matrix(dqe))[0]
+        H += -link[k]["I"] * w  # angles grow clockwise in the x-z plane, angular momentum counter-clockwise
+    points = sp.Matrix([[ch[k][0], ch[k][1]] for k in ("knee", "hip", "nknee", "nfoot")])
+
+    return {
+        "mass_matrix": (("q", "p"), M, "Inertia matrix M(q) (the paper's D(q)), shape (4, 4)."),
+        "bias": (("q", "dq", "p"), bias, "Bias vector C(q, dq) dq + G(q) (the paper's H), shape (4,)."),
+        "gravity": (("q", "p"), G, "Gravity vector G(q) = dV/dq, shape (4,)."),
+        "kinetic_energy": (("q", "dq", "p"), T, "Kinetic energy (J)."),
+        "potential_energy": (("q", "p"), V, "Potential energy (J), zero at the ground."),
+        "joint_points": (("q", "p"), points, "Stance knee, hip, swing knee, swing foot (x, z), shape (4, 2), m."),
+        "swing_foot_height": (("q", "p"), foot_z, "Swing-foot height h(q) (m): the guard."),
+        "swing_foot_height_jacobian": (("q", "p"), sp.Matrix([foot_z]).jacobian(q).T, "dh/dq, shape (4,)."),
+        "swing_foot_x": (("q", "p"), foot_x, "Swing-foot forward position (m)."),
+        "hip_x": (("q", "p"), hip_x, "Hip forward position p_hip(q) (m)."),
+        "hip_z": (("q", "p"), hip_z, "Hip height (m)."),
+        "hip_x_jacobian": (("q", "p"), sp.Matrix([hip_x]).jacobian(q).T, "dp_hip/dq, shape (4,)."),
+        "hip_x_curvature": (("q", "dq", "p"), curvature(hip_x, q, dq), "dq^T Hess(p_hip) dq (m/s^2)."),
+        "slope": (("q", "p"), slope, "Non-stance slope m_nsl(q) = (x_hip - x_nfoot) / (z_hip - z_nfoot)."),
+        "slope_jacobian": (("q", "p"), sp.Matrix([slope]).jacobian(q).T, "dm_nsl/dq, shape (4,)."),
+        "slope_curvature": (("q", "dq", "p"), curvature(slope, q, dq), "dq^T Hess(m_nsl) dq (1/s^2)."),
+        "extended_mass_matrix": (("q", "p"), Me, "Inertia matrix of the unpinned model M_e(q), shape (6, 6)."),
+        "swing_foot_jacobian_ext": (("q", "p"), Je, "J(q) = d nfoot / d q_e, shape (2, 6)."),
+        "angular_momentum_about_swing_foot": (
+            ("q", "dqe", "p"),
+            H,
+            "Angular momentum about the swing foot (kg m^2/s, counter-clockwise in the x-z plane), extended velocities.",
+        ),
+    }
+
+
+class _Printer(PythonCodePrinter):
+    def __init__(self):
+        super().__init__({"fully_qualified_modules": True, "standard": "python3"})
+
+    def _print_Pi(self, expr):
+        return "math.pi"
+
+
+def emit(name, args, expr, doc):
+    printer = _Printer()
+    subs = {}
+    for i, s in enumerate(q):
+        subs[s] = sp.Symbol(f"q_{i}")
+    argmap = {"q": q, "dq": dq, "dqe": (*dpe, *dq), "p": P}
+    lines = [f"def {name}({', '.join(args)}):", f'    """{doc}"""']
+    for a in args:
+        syms = argmap[a]
+        lines.append(f"    {', '.join(str(s) for s in syms)} = {', '.join(f'{a}[{i}]' for i in range(len(syms)))}")
+    is_matrix = isinstance(expr, sp.MatrixBase)
+    exprs = list(expr) if is_matrix else [expr]
+    reps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("t"), optimizations="basic")
+    for s, e in reps:
+        lines.append(f"    {s} = {printer.doprint(e)}")
+    if is_matrix:
+        rows, cols = expr.shape
+        shape = f"({rows},)" if cols == 1 else f"({rows}, {cols})"
+        lines.append(f"    out = np.empty({shape})")
+        for idx, e in enumerate(reduced):
+            r, c = divmod(idx, cols)
+            target = f"out[{r}]" if cols == 1 else f"out[{r}, {c}]"
+            lines.append(f"    {target} = {printer.doprint(e)}")
+        lines.append("    return out")
+    else:
+        lines.append(f"    return {printer.doprint(reduced[0])}")
+    return "\n".join(lines)
+
+
+HEADER = '''"""Generated by tools/generate_model.py from the spec's model (sections 3, 4, 6). Do not edit by hand.
+
+Arguments: ``q`` shape coordinates (4,), rad; ``dq`` their rates (4,), rad/s; ``dqe`` extended velocities
+(dp_x, dp_z, dq0..dq3); ``p`` the parameter vector (18,) laid out in prosim.model.parameters:
+p[0] hip mass, then (mass, length, com fraction, inertia) of the stance calf, stance thigh, swing thigh and
+swing calf, and p[17] gravity.
+"""
+
+import math
+
+import numpy as np
+'''
+
+
+def render():
+    parts = [HEADER]
+    for name, (args, expr, doc) in derive().items():
+        parts.append("\n\n" + emit(name, args, expr, doc) + "\n")
+    names = ", ".join(f'"{n}"' for n in derive())
+    parts.append(f"\n\nGENERATED = ({names},)\n")
+    return "".join(parts)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--check", action="store_true", help="compare with the committed module instead of writing")
+    args = ap.parse_args(argv)
+    text = render()
+    if args.check:
+        same = TARGET.exists() and TARGET.read_text() == text
+        print("generated model is up to date" if same else f"{TARGET} differs from a fresh derivation")
+        return 0 if same else 1
+    TARGET.write_text(text)
+    print(f"wrote {TARGET} ({len(text.splitlines())} lines)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
