@@ -1,0 +1,147 @@
+"""Human-function forms, outputs and the controllers (spec sections 7-8)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import assume, given
+from hypothesis import strategies as st
+from numpy.testing import assert_allclose
+
+from prosim.control import forms
+from prosim.control.law import (
+    HEALTHY,
+    HU_LITERAL,
+    HU_OVERRIDE,
+    PR,
+    V_TARGET,
+    control_law,
+    knee_pd,
+    output_rows,
+    outputs,
+)
+from prosim.model import _generated as gen
+from tests import tolerances as tol
+from tests.physics import ASYMMETRIC, SYMMETRIC, angles, params, rates
+
+S1_CODES = np.array([0, 1, 1, 2])
+S1_COEFFS = np.array([
+    [0.705, 1.177, 0.0, 0.0],
+    [0.083, 13.326, math.pi / 2, -0.257],
+    [-0.405, 7.461, -2.453, -0.119],
+    [-1.015, 0.243, 0.119, -0.149],
+])
+CTRL = np.array([1.177, 1.177 * 2.5, 0.02, 1000.0, 50.0, 0.0])
+
+
+@pytest.mark.parametrize("form, coefficients", [
+    ("linear", {"c0": 0.7, "c1": 1.2}),
+    ("sinusoid", {"A": -0.405, "w": 7.461, "phi": -2.453, "c": -0.119}),
+    ("gaussian", {"A": -1.015, "mu": 0.243, "sigma": 0.119, "c": -0.149}),
+])
+@given(t=st.floats(-0.5, 1.5))
+def test_form_derivatives_match_finite_differences(form, coefficients, t):
+    code, c = forms.pack(form, coefficients)
+    h = 1e-5
+    y, d1, d2 = forms.evaluate(code, c, t)
+    yp, d1p, _ = forms.evaluate(code, c, t + h)
+    ym, d1m, _ = forms.evaluate(code, c, t - h)
+    assert_allclose(d1, (yp - ym) / (2 * h), rtol=tol.FD_FIRST, atol=tol.FD_FIRST)
+    assert_allclose(d2, (d1p - d1m) / (2 * h), rtol=tol.FD_FIRST, atol=tol.FD_FIRST * 100)
+
+
+def test_forms_evaluate_as_the_spec_writes_them():
+    code, c = forms.pack("sinusoid", {"A": 0.083, "w": 13.326, "phi": math.pi / 2, "c": -0.257})
+    assert_allclose(forms.evaluate(code, c, 0.1)[0], 0.083 * math.cos(1.3326) - 0.257, rtol=0, atol=tol.ALGEBRA)
+    code, c = forms.pack("gaussian", {"A": -1.015, "mu": 0.243, "sigma": 0.119, "c": -0.149})
+    assert_allclose(forms.evaluate(code, c, 0.3)[0], -1.015 * math.exp(-((0.3 - 0.243) / 0.119) ** 2) - 0.149,
+                    rtol=0, atol=tol.ALGEBRA)
+
+
+def test_pack_rejects_unknown_forms_and_coefficients():
+    with pytest.raises(KeyError, match="known forms: linear, sinusoid, gaussian"):
+        forms.pack("cubic", {})
+    with pytest.raises(ValueError, match="takes coefficients A, w, phi, c"):
+        forms.pack("sinusoid", {"A": 1.0})
+
+
+def _psi(q, p, i, p0):
+    """Output i's error h_a(q) - y_d(tau(q)) (the stance knee, slope or swing knee)."""
+    tau = (gen.hip_x(q, p) - p0) / CTRL[0]
+    actual = {1: q[1], 2: gen.slope(q, p), 3: q[3]}[i]
+    return actual - forms.evaluate(S1_CODES[i], S1_COEFFS[i], tau)[0]
+
+
+@given(q=angles, dq=rates, ddq=rates, p=params)
+def test_output_rows_give_the_outputs_second_derivatives(q, dq, ddq, p):
+    """psi'' = J ddq + extra (spec 7.4), checked along q(s) = q + s dq + s^2/2 ddq by finite differences."""
+    assume(gen.hip_z(q, p) - gen.joint_points(q, p)[3, 1] > 0.4)
+    p0 = gen.hip_x(q, p) - 0.2
+    J, extra, _, y, dy = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0)
+    h = 1e-4 / max(1.0, np.abs(dq).max(), np.abs(ddq).max() ** 0.5)
+
+    def path(s):
+        return q + s * dq + 0.5 * s * s * ddq
+
+    for i in (1, 2, 3):
+        f = [_psi(path(s), p, i, p0) for s in (-h, 0.0, h)]
+        assert_allclose(y[i], f[1], rtol=0, atol=tol.ALGEBRA)
+        assert_allclose(dy[i], (f[2] - f[0]) / (2 * h), rtol=tol.FD_FIRST, atol=tol.FD_FIRST)
+        scale = 1 + abs(J[i] @ ddq + extra[i])
+        assert_allclose(J[i] @ ddq + extra[i], (f[2] - 2 * f[1] + f[0]) / h**2, rtol=0, atol=1e-3 * scale)
+    # the hip output: d/dt (dp_hip/dt) = J[0] ddq + extra[0]
+    v = [gen.hip_x_jacobian(path(s), p) @ (dq + s * ddq) for s in (-h, h)]
+    assert_allclose(J[0] @ ddq + extra[0], (v[1] - v[0]) / (2 * h), rtol=tol.FD_FIRST, atol=1e-4)
+
+
+@given(q=angles, dq=rates, p=params)
+def test_feedback_linearization_imposes_the_error_dynamics(q, dq, p):
+    """With the healthy FL torque, y1' = -y1/eps and psi'' = -2/eps psi' - psi/eps^2 (paper eq. 11)."""
+    assume(gen.hip_z(q, p) - gen.joint_points(q, p)[3, 1] > 0.4)
+    p0 = gen.hip_x(q, p) - 0.1
+    u, ddq, cond = control_law(q, dq, p, HEALTHY, S1_CODES, S1_COEFFS, CTRL, p0)
+    assume(cond < 1e8)
+    J, extra, v, _, _ = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0)
+    assert_allclose(J @ ddq + extra, v, rtol=1e-8, atol=1e-8 * (1 + np.abs(v).max()))
+    # and the torques are what produces those accelerations
+    assert_allclose(gen.mass_matrix(q, p) @ ddq + gen.bias(q, dq, p), u, rtol=1e-9, atol=1e-9)
+
+
+@given(q=angles, dq=rates)
+def test_prosthetic_constructions_put_the_pd_torque_on_the_prosthetic_knee(q, dq):
+    p = ASYMMETRIC
+    assume(gen.hip_z(q, p) - gen.joint_points(q, p)[3, 1] > 0.4)
+    p0 = gen.hip_x(q, p) - 0.1
+    for mode, joint, function in ((HU_OVERRIDE, 3, 3), (HU_LITERAL, 3, 3), (PR, 1, 1)):
+        u, ddq, cond = control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, CTRL, p0)
+        assume(cond < 1e8)
+        u_p = knee_pd(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0, joint, function)
+        assert_allclose(u[joint], u_p, rtol=tol.ALGEBRA, atol=tol.ALGEBRA)
+        J, extra, v, _, _ = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0)
+        held = {HU_OVERRIDE: [0, 1, 2], HU_LITERAL: [0, 1, 2], PR: [2, 3]}[mode]
+        if mode == HU_OVERRIDE:
+            held = []  # the override replaces one FL torque: no output is held exactly
+        for i in held:
+            assert_allclose(J[i] @ ddq + extra[i], v[i], rtol=1e-7, atol=1e-7 * (1 + abs(v[i])))
+    # PR with a passive ankle applies no ankle torque
+    u, _, _ = control_law(q, dq, p, PR, S1_CODES, S1_COEFFS, CTRL, p0)
+    assert u[0] == 0.0
+
+
+def test_knee_pd_rate_includes_the_phase_rate():
+    q = np.array([-0.37, -0.15, -2.33, -0.27])
+    dq = np.array([6.2, -11.4, 3.9, -4.4])
+    p, p0 = SYMMETRIC, gen.hip_x(q, SYMMETRIC) - 0.05
+    tau = (gen.hip_x(q, p) - p0) / CTRL[0]
+    dtau = gen.hip_x_jacobian(q, p) @ dq / CTRL[0]
+    yd, yd1, _ = forms.evaluate(S1_CODES[3], S1_COEFFS[3], tau)
+    expected = -1000.0 * (q[3] - yd) - 50.0 * (dq[3] - yd1 * dtau)
+    assert_allclose(knee_pd(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0, 3, 3), expected, rtol=1e-13, atol=1e-10)
+
+
+def test_outputs_report_the_hip_target_of_the_domain():
+    q = np.array([-0.37, -0.15, -2.33, -0.27])
+    ya, yd, tau = outputs(q, np.zeros(4), SYMMETRIC, S1_CODES, S1_COEFFS, CTRL, gen.hip_x(q, SYMMETRIC))
+    assert yd[0] == CTRL[V_TARGET] and tau == 0.0 and ya[1] == q[1]

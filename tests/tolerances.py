@@ -1,0 +1,21 @@
+"""Every numerical tolerance of the test suite, in one table (style.md rule 6)."""
+
+ALGEBRA = 1e-12
+"""Identities evaluated in floating point (symmetry, involutions, conservation through an impact)."""
+FD_FIRST = 1e-6
+"""Central differences (step 1e-5) against analytic first derivatives: truncation ~1e-10, rounding ~1e-11."""
+FD_SECOND = 1e-5
+"""Second derivatives by central differences (step 1e-4): truncation ~1e-8 times the third derivative."""
+ENERGY_DRIFT = 1e-8
+"""Relative drift of the total energy over one second of unforced motion at rtol 1e-12 (DOP853)."""
+SPEC_FIXED_POINT = 1e-4
+"""Fixed points against the spec's published 6-digit references (section 10.2)."""
+SPEC_EIGENVALUE = 1e-3
+"""The dominant eigenvalue's modulus against the spec's 4-digit references (1e-3 is the issue's bound)."""
+SPEC_STEP = 1e-4
+"""Step durations and lengths against the spec's 4-digit references (s, m)."""
+EPS_SENSITIVITY = 1e-3
+"""How far the fixed point may move for eps in [0.01, 0.05] (spec 10.2)."""
+GUARD_AT_FIG5A = 3.2e-3
+"""|h| at the paper's Fig. 5a configurations, m: the table's 3-decimal rounding (spec 11.1 says 3.1 mm;
+P1 gives 3.105 mm)."""
