@@ -140,10 +140,10 @@ def test_analytic_jacobians_and_curvatures_match_finite_differences(q, dq, p):
         (gen.slope, gen.slope_jacobian, gen.slope_curvature),
         (gen.swing_foot_height, gen.swing_foot_height_jacobian, None),
     ):
-        J = central_difference(lambda s: np.array(f(s, p)), q, 1e-6)
+        J = central_difference(lambda s, f=f: np.array(f(s, p)), q, 1e-6)
         assert_allclose(jac(q, p), J, rtol=tol.FD_FIRST, atol=tol.FD_FIRST, err_msg=f.__name__)
         if curv is not None:  # d^2/ds^2 f(q + s dq) at s = 0
-            def second(h):
+            def second(h, f=f):
                 return (f(q + h * dq, p) - 2 * f(q, p) + f(q - h * dq, p)) / h**2
 
             h = 2e-4 / max(1.0, np.abs(dq).max())

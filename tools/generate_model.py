@@ -92,7 +92,8 @@ def inertia_matrix(T, speeds):
 def curvature(f, coords, speeds):
     """dq^T Hess(f) dq: the velocity-quadratic part of f''."""
     grad = [sp.diff(f, c) for c in coords]
-    return sum(sp.diff(grad[i], coords[j]) * speeds[i] * speeds[j] for i in range(len(coords)) for j in range(len(coords)))
+    n = len(coords)
+    return sum(sp.diff(grad[i], coords[j]) * speeds[i] * speeds[j] for i in range(n) for j in range(n))
 
 
 def derive():
@@ -158,7 +159,7 @@ def derive():
         "angular_momentum_about_swing_foot": (
             ("q", "dqe", "p"),
             H,
-            "Angular momentum about the swing foot (kg m^2/s, counter-clockwise in the x-z plane), extended velocities.",
+            "Angular momentum about the swing foot (kg m^2/s, counter-clockwise in x-z), extended velocities.",
         ),
     }
 

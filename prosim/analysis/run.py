@@ -13,7 +13,7 @@ from prosim.analysis.initial import human_strike_guess
 from prosim.analysis.orbit import PeriodicOrbit, expand_state, find_periodic_orbit, reduce_state
 from prosim.config import ResolvedDesign, design_hash
 from prosim.control.law import ALPHA, HU_LITERAL, PR, control_law, outputs
-from prosim.model._generated import hip_x, hip_x_jacobian
+from prosim.model._generated import hip_x, hip_x_jacobian, joint_points
 from prosim.simulate.reference import integrate_domain
 from prosim.simulate.results import HybridTrajectory
 from prosim.simulate.system import HybridSystem, SolverSettings, build_system, solver_settings
@@ -107,29 +107,45 @@ def simulate_design(resolved: ResolvedDesign, engine: str = "reference",
 
 
 def trajectory_arrays(system: HybridSystem, traj: HybridTrajectory) -> dict[str, np.ndarray]:
-    """One period (or the run to the fall) as arrays: time from the period's start (s), domain index, state,
-    torques (N m), actual and desired outputs, tau (s)."""
+    """One period (or the run up to the fall) as arrays, N samples at the integrator's steps.
+
+    ``time`` (N,) s from the period's start (an impact repeats its instant: the last sample of a segment is
+    pre-impact, the next segment's first is post-impact); ``segment`` (N,) and ``domain`` (N,) indices
+    (``domain_names`` (D,)); ``state`` (N, 8) rad, rad/s; ``torque`` (N, 4) N m (ankle, stance knee, hip,
+    swing knee); ``prosthetic_knee_torque`` (N,) N m (NaN for a healthy walker); ``y_actual``, ``y_desired``
+    (N, 4) (hip speed m/s, stance knee rad, swing slope, swing knee rad) and ``tau`` (N,) s; ``points``
+    (N, 5, 2) the stance foot, stance knee, hip, swing knee and swing foot in the world (m), each step's stance
+    foot where the previous step put it; ``stance_is_prosthesis`` (N,) bool.
+    """
     names = [d.name for d in system.domains]
-    t_all, d_all, x_all, u_all, ya_all, yd_all, tau_all = [], [], [], [], [], [], []
-    t_offset = 0.0
-    for seg in traj.segments:
-        dom = system.domains[names.index(seg.domain)]
+    cols: dict[str, list] = {k: [] for k in ("time", "segment", "domain", "state", "torque", "pk", "ya", "yd",
+                                               "tau", "points", "pros")}
+    t_offset, foot_x = 0.0, 0.0
+    for k, seg in enumerate(traj.segments):
+        d = names.index(seg.domain)
+        dom = system.domains[d]
+        pros_knee = {"human": 3, "prosthesis": 1}.get(dom.stance_leg) if system.kind == "prosthetic" else None
         for t, x in zip(seg.t, seg.x, strict=True):
             q, dq = x[:4], x[4:]
             u, _, _ = control_law(q, dq, dom.p, dom.mode, dom.codes, dom.coeffs, dom.ctrl, seg.p0)
             ya, yd, tau = outputs(q, dq, dom.p, dom.codes, dom.coeffs, dom.ctrl, seg.p0)
-            t_all.append(t_offset + t)
-            d_all.append(names.index(seg.domain))
-            x_all.append(x)
-            u_all.append(u)
-            ya_all.append(ya)
-            yd_all.append(yd)
-            tau_all.append(tau)
+            pts = np.vstack(([0.0, 0.0], joint_points(q, dom.p)))
+            pts[:, 0] += foot_x
+            for key, value in (("time", t_offset + t), ("segment", k), ("domain", d), ("state", x),
+                               ("torque", u), ("pk", u[pros_knee] if pros_knee is not None else np.nan),
+                               ("ya", ya), ("yd", yd), ("tau", tau), ("points", pts),
+                               ("pros", dom.stance_leg == "prosthesis")):
+                cols[key].append(value)
         t_offset += seg.duration
+        if seg.struck:
+            foot_x += seg.length
     return {
-        "time": np.array(t_all), "domain": np.array(d_all, dtype=np.int64), "state": np.array(x_all),
-        "torque": np.array(u_all), "y_actual": np.array(ya_all), "y_desired": np.array(yd_all),
-        "tau": np.array(tau_all), "domain_names": np.array(names),
+        "time": np.array(cols["time"]), "segment": np.array(cols["segment"], dtype=np.int64),
+        "domain": np.array(cols["domain"], dtype=np.int64), "domain_names": np.array(names),
+        "state": np.array(cols["state"]), "torque": np.array(cols["torque"]),
+        "prosthetic_knee_torque": np.array(cols["pk"], dtype=float), "y_actual": np.array(cols["ya"]),
+        "y_desired": np.array(cols["yd"]), "tau": np.array(cols["tau"]), "points": np.array(cols["points"]),
+        "stance_is_prosthesis": np.array(cols["pros"], dtype=bool), "kind": np.array(system.kind),
     }
 
 

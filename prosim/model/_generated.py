@@ -539,7 +539,7 @@ def swing_foot_jacobian_ext(q, p):
 
 
 def angular_momentum_about_swing_foot(q, dqe, p):
-    """Angular momentum about the swing foot (kg m^2/s, counter-clockwise in the x-z plane), extended velocities."""
+    """Angular momentum about the swing foot (kg m^2/s, counter-clockwise in x-z), extended velocities."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
     dpx, dpz, dq0, dq1, dq2, dq3 = dqe[0], dqe[1], dqe[2], dqe[3], dqe[4], dqe[5]
     p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11, p12, p13, p14, p15, p16, p17 = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17]

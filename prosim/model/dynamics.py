@@ -27,7 +27,6 @@ from prosim.model._generated import (
 )
 
 
-
 def input_matrix():
     """Torque distribution B = I_4: a torque per shape coordinate, u0 between ground and stance calf (spec 4)."""
     return np.eye(4)

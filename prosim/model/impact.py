@@ -6,8 +6,12 @@ import math
 
 import numpy as np
 
-from prosim.model._generated import extended_mass_matrix, swing_foot_height, swing_foot_height_jacobian
-from prosim.model._generated import swing_foot_jacobian_ext
+from prosim.model._generated import (
+    extended_mass_matrix,
+    swing_foot_height,
+    swing_foot_height_jacobian,
+    swing_foot_jacobian_ext,
+)
 
 RELABEL = np.array(
     [

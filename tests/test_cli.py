@@ -1,0 +1,102 @@
+"""The command line: exit codes, messages without tracebacks, the run folder and --json (architecture.md)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from prosim import cli
+
+ROOT = Path(__file__).resolve().parents[1]
+SHIPPED = sorted((ROOT / "designs").glob("**/*.yaml"))
+BROKEN = {
+    "unknown_key.yaml": "controler",
+    "negative_mass.yaml": "prosthesis.thigh.mass",
+    "missing_subject.yaml": "subject",
+    "bad_yaml.yaml": "line",
+    "wrong_type.yaml": "prosthesis.knee.kp",
+    "prosthesis_on_healthy.yaml": "prosthesis",
+    "powered_without_alpha.yaml": "prosthesis.ankle.alpha",
+}
+runner = CliRunner()
+
+
+def invoke(*args):
+    return runner.invoke(cli.app, [str(a) for a in args], catch_exceptions=False)
+
+
+@pytest.mark.parametrize("design", SHIPPED, ids=[str(p.relative_to(ROOT / "designs")) for p in SHIPPED])
+def test_every_shipped_design_validates(design):
+    result = invoke("validate", design)
+    assert result.exit_code == 0, result.output
+    assert "valid" in result.output
+
+
+@pytest.mark.parametrize("name, field", sorted(BROKEN.items()))
+@pytest.mark.parametrize("command", ["validate", "simulate"])
+def test_broken_designs_exit_2_naming_the_file_and_field(command, name, field, tmp_path):
+    path = ROOT / "tests" / "data" / "broken_designs" / name
+    result = invoke(command, path, "--out", tmp_path) if command == "simulate" else invoke(command, path)
+    assert result.exit_code == 2, result.output
+    assert name in result.output and field in result.output, result.output
+    assert "Traceback" not in result.output
+    assert not (tmp_path / "result.json").exists()
+
+
+def test_a_missing_design_file_exits_2(tmp_path):
+    result = invoke("simulate", tmp_path / "nothere.yaml")
+    assert result.exit_code == 2 and "no such design file" in result.output
+
+
+def test_an_unknown_engine_exits_2(tmp_path):
+    result = invoke("simulate", ROOT / "designs" / "paper" / "H1.yaml", "--engine", "warp", "--out", tmp_path)
+    assert result.exit_code == 2 and "unknown engine" in result.output
+
+
+def test_an_internal_error_exits_3_with_a_report_hint(monkeypatch, tmp_path):
+    import prosim.analysis.run as run
+
+    def boom(*_args, **_kwargs):
+        raise RuntimeError("kaboom")
+
+    monkeypatch.setattr(run, "simulate_design", boom)
+    result = invoke("simulate", ROOT / "designs" / "paper" / "H1.yaml", "--out", tmp_path)
+    assert result.exit_code == 3
+    assert "internal error" in result.output and "kaboom" in result.output and "Traceback" not in result.output
+
+
+def test_schema_prints_the_design_json_schema_with_units():
+    result = invoke("schema")
+    assert result.exit_code == 0
+    schema = json.loads(result.output)
+    assert "N m/rad" in json.dumps(schema)
+
+
+def test_simulate_a_falling_design_exits_1_and_writes_the_run_folder(tmp_path):
+    result = invoke("simulate", ROOT / "designs" / "paper-as-printed" / "P1.yaml", "--out", tmp_path, "--json")
+    assert result.exit_code == 1, result.output
+    doc = json.loads(result.output)
+    on_disk = json.loads((tmp_path / "result.json").read_text())
+    assert doc["verdict"] == on_disk["verdict"] == "falls" and doc["reason"] == "fell_back"
+    assert doc["fall"]["domain"] == "PR" and doc["fixed_point"] is None and doc["eigenvalues"] == []
+    for name in ("design.yaml", "subject.yaml", "trajectory.npz"):
+        assert (tmp_path / name).exists(), name
+    expected = {"schema", "verdict", "reason", "fall", "spectral_radius", "eigenvalues", "fixed_point", "newton",
+                "steps", "metrics", "design_hash", "prosim_version", "engine", "solver", "created"}
+    assert expected <= set(doc)
+
+
+def test_simulate_h1_prints_the_tables_and_exits_0(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    design = tmp_path / "designs" / "paper" / "H1.yaml"
+    design.parent.mkdir(parents=True)
+    design.write_text((ROOT / "designs" / "paper" / "H1.yaml").read_text())
+    result = invoke("simulate", Path("designs/paper/H1.yaml"))
+    assert result.exit_code == 0, result.output
+    for text in ("stable", "spectral radius", "q2 hip", "duration (s)", "0.6109"):
+        assert text in result.output, text
+    doc = json.loads((tmp_path / "runs" / "paper" / "H1" / "result.json").read_text())  # the default folder
+    assert doc["verdict"] == "stable" and len(doc["eigenvalues"]) == 7
