@@ -41,10 +41,10 @@ def simulate(
     design: DesignArg,
     out: Annotated[Path | None, typer.Option(help="Run folder (default runs/<path under designs/>).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print result.json to stdout instead of tables.")] = False,
-    engine: Annotated[str, typer.Option(help="Integration engine: reference (scipy).")] = "reference",
+    engine: Annotated[str, typer.Option(help="compiled (numba) or reference (scipy, the oracle).")] = "compiled",
 ) -> None:
     """Find the design's periodic walking orbit, judge its stability, write the run folder."""
-    from prosim.analysis.run import ENGINES, simulate_design
+    from prosim.analysis.run import ENGINES, engine_is_compiled, simulate_design
     from prosim.config import resolve_design
     from prosim.render.run_folder import default_run_dir, write_run
     from prosim.render.tables import result_tables
@@ -53,6 +53,8 @@ def simulate(
         if engine not in ENGINES:
             raise DesignError(f"--engine {engine}: unknown engine; choose one of {', '.join(ENGINES)}")
         resolved = resolve_design(design)
+        if engine == "compiled" and not engine_is_compiled():
+            err_console.print("compiling the engine, first run only (about 20 s)")
         with err_console.status("finding the periodic orbit") as status:
             run = simulate_design(resolved, engine, lambda msg: status.update(msg))
         folder = out if out is not None else default_run_dir(design)

@@ -136,6 +136,13 @@ def derive():
         w = (sp.Matrix([che["angle"][k]]).jacobian(qe) * sp.Matrix(dqe))[0]
         H += -link[k]["I"] * w  # angles grow clockwise in the x-z plane, angular momentum counter-clockwise
     points = sp.Matrix([[ch[k][0], ch[k][1]] for k in ("knee", "hip", "nknee", "nfoot")])
+    hip_jac = sp.Matrix([hip_x]).jacobian(q)
+    slope_jac = sp.Matrix([slope]).jacobian(q)
+    # everything the closed loop needs at one state, in one function so that its subexpressions (the links'
+    # sines and cosines above all) are computed once: see CLOSED_LOOP_LAYOUT
+    closed_loop = sp.Matrix(
+        [*M, *bias, hip_x, *hip_jac, curvature(hip_x, q, dq), slope, *slope_jac, curvature(slope, q, dq)]
+    )
 
     return {
         "mass_matrix": (("q", "p"), M, "Inertia matrix M(q) (the paper's D(q)), shape (4, 4)."),
@@ -144,6 +151,11 @@ def derive():
         "kinetic_energy": (("q", "dq", "p"), T, "Kinetic energy (J)."),
         "potential_energy": (("q", "p"), V, "Potential energy (J), zero at the ground."),
         "joint_points": (("q", "p"), points, "Stance knee, hip, swing knee, swing foot (x, z), shape (4, 2), m."),
+        "closed_loop_terms": (
+            ("q", "dq", "p"),
+            closed_loop,
+            "M (16, row-major), bias (4), p_hip, dp_hip/dq (4), its curvature, m_nsl, dm_nsl/dq (4), its curvature.",
+        ),
         "swing_foot_height": (("q", "p"), foot_z, "Swing-foot height h(q) (m): the guard."),
         "swing_foot_height_jacobian": (("q", "p"), sp.Matrix([foot_z]).jacobian(q).T, "dh/dq, shape (4,)."),
         "swing_foot_x": (("q", "p"), foot_x, "Swing-foot forward position (m)."),
@@ -171,6 +183,15 @@ class _Printer(PythonCodePrinter):
     def _print_Pi(self, expr):
         return "math.pi"
 
+    def _print_Pow(self, expr, rational=False):
+        """Small integer powers as products: cheaper than pow() in Python and in compiled code."""
+        base, exp = expr.as_base_exp()
+        if exp.is_Integer and 2 <= abs(int(exp)) <= 4:
+            b = self._print(base) if base.is_Atom else f"({self._print(base)})"
+            prod = "*".join([b] * abs(int(exp)))
+            return f"({prod})" if exp > 0 else f"(1/({prod}))"
+        return super()._print_Pow(expr, rational=rational)
+
 
 def emit(name, args, expr, doc):
     printer = _Printer()
@@ -178,7 +199,7 @@ def emit(name, args, expr, doc):
     for i, s in enumerate(q):
         subs[s] = sp.Symbol(f"q_{i}")
     argmap = {"q": q, "dq": dq, "dqe": (*dpe, *dq), "p": P}
-    lines = [f"def {name}({', '.join(args)}):", f'    """{doc}"""']
+    lines = ["@jitable", f"def {name}({', '.join(args)}):", f'    """{doc}"""']
     for a in args:
         syms = argmap[a]
         lines.append(f"    {', '.join(str(s) for s in syms)} = {', '.join(f'{a}[{i}]' for i in range(len(syms)))}")
@@ -212,7 +233,17 @@ swing calf, and p[17] gravity.
 import math
 
 import numpy as np
+
+from prosim._jit import jitable
 '''
+
+
+LAYOUT = """
+
+CLOSED_LOOP_LAYOUT = {"M": (0, 16), "bias": (16, 20), "hip_x": 20, "hip_x_jacobian": (21, 25), "hip_x_curvature": 25,
+                      "slope": 26, "slope_jacobian": (27, 31), "slope_curvature": 31}
+\"\"\"Where each term sits in ``closed_loop_terms``' output (32,): slices as (start, stop), scalars as an index.\"\"\"
+"""
 
 
 def render():
@@ -220,6 +251,7 @@ def render():
     for name, (args, expr, doc) in derive().items():
         parts.append("\n\n" + emit(name, args, expr, doc) + "\n")
     names = ", ".join(f'"{n}"' for n in derive())
+    parts.append(LAYOUT)
     parts.append(f"\n\nGENERATED = ({names},)\n")
     return "".join(parts)
 

@@ -14,11 +14,27 @@ from prosim.analysis.orbit import PeriodicOrbit, expand_state, find_periodic_orb
 from prosim.config import ResolvedDesign, design_hash
 from prosim.control.law import ALPHA, HU_LITERAL, PR, control_law, outputs
 from prosim.model._generated import hip_x, hip_x_jacobian, joint_points
-from prosim.simulate.reference import integrate_domain
+from prosim.simulate import reference
 from prosim.simulate.results import HybridTrajectory
 from prosim.simulate.system import HybridSystem, SolverSettings, build_system, solver_settings
 
-ENGINES = {"reference": integrate_domain}
+
+def _compiled_step(domain, x0, settings):
+    from prosim.simulate import compiled  # imported on first use: numba loads or compiles the engine
+
+    return compiled.integrate_domain(domain, x0, settings)
+
+
+def engine_is_compiled() -> bool:
+    """Whether numba's cache already holds the compiled engine for these sources."""
+    from prosim._jit import engine_cache_dir
+
+    folder = engine_cache_dir()
+    return folder.is_dir() and any(folder.rglob("*.nbi"))
+
+
+ENGINES = {"compiled": _compiled_step, "reference": reference.integrate_domain}
+"""Step functions by engine name: the compiled engine (default) and the scipy reference path (the oracle)."""
 RESULT_SCHEMA = 1
 
 GUESS_SOURCES = ("design", "healthy fixed point", "human strike")
@@ -93,7 +109,7 @@ def explain(system: HybridSystem, orbit: PeriodicOrbit) -> str:
     return text
 
 
-def simulate_design(resolved: ResolvedDesign, engine: str = "reference",
+def simulate_design(resolved: ResolvedDesign, engine: str = "compiled",
                     progress: Callable[[str], None] | None = None) -> RunResult:
     """Find and judge the periodic orbit of one resolved design."""
     say = progress or (lambda _m: None)

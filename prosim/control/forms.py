@@ -12,6 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from prosim._jit import jitable
+
 N_COEFFS = 4
 
 
@@ -35,6 +37,7 @@ FORMS: dict[str, Form] = {
 }
 
 
+@jitable
 def evaluate(code: int, c: np.ndarray, t: float) -> tuple[float, float, float]:
     """y(t), y'(t), y''(t) of the form ``code`` with packed coefficients ``c`` (N_COEFFS,)."""
     if code == 0:

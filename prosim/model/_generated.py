@@ -10,7 +10,10 @@ import math
 
 import numpy as np
 
+from prosim._jit import jitable
 
+
+@jitable
 def mass_matrix(q, p):
     """Inertia matrix M(q) (the paper's D(q)), shape (4, 4)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -57,30 +60,31 @@ def mass_matrix(q, p):
     t39 = p13*(t17*t18 + t22*t23) + t31 + t38*(t12*t28 + t19*t30)
     t40 = p13*t16
     t41 = -p16 - t40*(t15*t18 + t21*t23)
-    t42 = p6**2*(t3**2 + t8**2)
+    t42 = (p6*p6)*((t3*t3) + (t8*t8))
     t43 = p13*(t17*t33 + t22*t34) + t31 + t38*(t12*t35 + t19*t36)
     t44 = -p16 - t40*(t15*t33 + t21*t34)
     t45 = -p16 - t40*(t15*t17 + t21*t22)
     out = np.empty((4, 4))
-    out[0, 0] = p0*(t10**2 + t5**2) + p1*p2**2*(p3 - 1)**2*(t0**2 + t6**2) + p13*(t18**2 + t23**2) + p4 + p5*(t25**2 + t26**2) + p9*(t28**2 + t30**2) + t32
+    out[0, 0] = p0*((t10*t10) + (t5*t5)) + p1*(p2*p2)*((p3 - 1)*(p3 - 1))*((t0*t0) + (t6*t6)) + p13*((t18*t18) + (t23*t23)) + p4 + p5*((t25*t25) + (t26*t26)) + p9*((t28*t28) + (t30*t30)) + t32
     out[0, 1] = t37
     out[0, 2] = t39
     out[0, 3] = t41
     out[1, 0] = t37
-    out[1, 1] = p0*t42 + p13*(t33**2 + t34**2) + p5*t24**2*t42 + p9*(t35**2 + t36**2) + t32
+    out[1, 1] = p0*t42 + p13*((t33*t33) + (t34*t34)) + p5*(t24*t24)*t42 + p9*((t35*t35) + (t36*t36)) + t32
     out[1, 2] = t43
     out[1, 3] = t44
     out[2, 0] = t39
     out[2, 1] = t43
-    out[2, 2] = p10**2*p11**2*p9*(t12**2 + t19**2) + p13*(t17**2 + t22**2) + t31
+    out[2, 2] = (p10*p10)*(p11*p11)*p9*((t12*t12) + (t19*t19)) + p13*((t17*t17) + (t22*t22)) + t31
     out[2, 3] = t45
     out[3, 0] = t41
     out[3, 1] = t44
     out[3, 2] = t45
-    out[3, 3] = p13*p14**2*p15**2*(t15**2 + t21**2) + p16
+    out[3, 3] = p13*(p14*p14)*(p15*p15)*((t15*t15) + (t21*t21)) + p16
     return out
 
 
+@jitable
 def bias(q, dq, p):
     """Bias vector C(q, dq) dq + G(q) (the paper's H), shape (4,)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -185,6 +189,7 @@ def bias(q, dq, p):
     return out
 
 
+@jitable
 def gravity(q, p):
     """Gravity vector G(q) = dV/dq, shape (4,)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -209,12 +214,13 @@ def gravity(q, p):
     return out
 
 
+@jitable
 def kinetic_energy(q, dq, p):
     """Kinetic energy (J)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
     dq0, dq1, dq2, dq3 = dq[0], dq[1], dq[2], dq[3]
     p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11, p12, p13, p14, p15, p16, p17 = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17]
-    t0 = dq0**2
+    t0 = (dq0*dq0)
     t1 = dq0 + dq1
     t2 = dq2 + t1
     t3 = math.sin(q0)
@@ -240,9 +246,10 @@ def kinetic_energy(q, dq, p):
     t23 = t16 + t22
     t24 = t21*math.cos(t20)
     t25 = t18 + t24
-    return (1/2)*p0*((dq0*t13 + t11)**2 + (dq0*t9 + t7)**2) + (1/2)*p1*p2**2*t0*(p3 - 1)**2*(t3**2 + t4**2) + (1/2)*p12*t2**2 + (1/2)*p13*((dq0*(t13 + t25) + dq1*(t10 + t25) + dq2*t25 - dq3*t24)**2 + (dq0*(t23 + t9) + dq1*(t23 + t6) + dq2*t23 - dq3*t22)**2) + (1/2)*p16*(-dq3 + t2)**2 + (1/2)*p4*t0 + (1/2)*p5*((dq0*(-t10*t14 + t12) - t11*t14)**2 + (dq0*(-t14*t6 + t8) - t14*t7)**2) + (1/2)*p8*t1**2 + (1/2)*p9*((dq0*(t13 + t19) + dq1*(t10 + t19) + dq2*t19)**2 + (dq0*(t17 + t9) + dq1*(t17 + t6) + dq2*t17)**2)
+    return (1/2)*p0*(((dq0*t13 + t11)*(dq0*t13 + t11)) + ((dq0*t9 + t7)*(dq0*t9 + t7))) + (1/2)*p1*(p2*p2)*t0*((p3 - 1)*(p3 - 1))*((t3*t3) + (t4*t4)) + (1/2)*p12*(t2*t2) + (1/2)*p13*(((dq0*(t13 + t25) + dq1*(t10 + t25) + dq2*t25 - dq3*t24)*(dq0*(t13 + t25) + dq1*(t10 + t25) + dq2*t25 - dq3*t24)) + ((dq0*(t23 + t9) + dq1*(t23 + t6) + dq2*t23 - dq3*t22)*(dq0*(t23 + t9) + dq1*(t23 + t6) + dq2*t23 - dq3*t22))) + (1/2)*p16*((-dq3 + t2)*(-dq3 + t2)) + (1/2)*p4*t0 + (1/2)*p5*(((dq0*(-t10*t14 + t12) - t11*t14)*(dq0*(-t10*t14 + t12) - t11*t14)) + ((dq0*(-t14*t6 + t8) - t14*t7)*(dq0*(-t14*t6 + t8) - t14*t7))) + (1/2)*p8*(t1*t1) + (1/2)*p9*(((dq0*(t13 + t19) + dq1*(t10 + t19) + dq2*t19)*(dq0*(t13 + t19) + dq1*(t10 + t19) + dq2*t19)) + ((dq0*(t17 + t9) + dq1*(t17 + t6) + dq2*t17)*(dq0*(t17 + t9) + dq1*(t17 + t6) + dq2*t17)))
 
 
+@jitable
 def potential_energy(q, p):
     """Potential energy (J), zero at the ground."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -256,6 +263,7 @@ def potential_energy(q, p):
     return p17*(p0*t3 - p1*t0*(p3 - 1) + p13*(p14*p15*math.cos(q3 - t4) + t3 + t5) + p5*(t0 - t2*(p7 - 1)) + p9*(p11*t5 + t3))
 
 
+@jitable
 def joint_points(q, p):
     """Stance knee, hip, swing knee, swing foot (x, z), shape (4, 2), m."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -281,6 +289,172 @@ def joint_points(q, p):
     return out
 
 
+@jitable
+def closed_loop_terms(q, dq, p):
+    """M (16, row-major), bias (4), p_hip, dp_hip/dq (4), its curvature, m_nsl, dm_nsl/dq (4), its curvature."""
+    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
+    dq0, dq1, dq2, dq3 = dq[0], dq[1], dq[2], dq[3]
+    p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11, p12, p13, p14, p15, p16, p17 = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17]
+    t0 = math.sin(q0)
+    t1 = p2*t0
+    t2 = q0 + q1
+    t3 = math.sin(t2)
+    t4 = p6*t3
+    t5 = t1 + t4
+    t6 = math.cos(q0)
+    t7 = p2*t6
+    t8 = math.cos(t2)
+    t9 = p6*t8
+    t10 = t7 + t9
+    t11 = q2 + t2
+    t12 = math.sin(t11)
+    t13 = p10*t12
+    t14 = -q3 + t11
+    t15 = math.sin(t14)
+    t16 = p14*t15
+    t17 = p15*t16 + t13
+    t18 = t17 + t5
+    t19 = math.cos(t11)
+    t20 = p10*t19
+    t21 = math.cos(t14)
+    t22 = p14*t21
+    t23 = p15*t22
+    t24 = t20 + t23
+    t25 = t10 + t24
+    t26 = p7 - 1
+    t27 = t1 - t26*t4
+    t28 = t26*t9
+    t29 = -t28 + t7
+    t30 = p11*t13
+    t31 = t30 + t5
+    t32 = p11*t20
+    t33 = t10 + t32
+    t34 = p3 - 1
+    t35 = p12 + p16
+    t36 = p8 + t35
+    t37 = t17 + t4
+    t38 = t24 + t9
+    t39 = t30 + t4
+    t40 = t32 + t9
+    t41 = p0*p6
+    t42 = p5*p6
+    t43 = p13*(t18*t37 + t25*t38) + p9*(t31*t39 + t33*t40) - t26*t42*(t27*t3 + t29*t8) + t36 + t41*(t10*t8 + t3*t5)
+    t44 = p10*p11*p9
+    t45 = p13*(t17*t18 + t24*t25) + t35 + t44*(t12*t31 + t19*t33)
+    t46 = p13*p14*p15
+    t47 = -p16 - t46*(t15*t18 + t21*t25)
+    t48 = (p6*p6)*((t3*t3) + (t8*t8))
+    t49 = p13*(t17*t37 + t24*t38) + t35 + t44*(t12*t39 + t19*t40)
+    t50 = -p16 - t46*(t15*t37 + t21*t38)
+    t51 = -p16 - t46*(t15*t17 + t21*t24)
+    t52 = (t15*t15)
+    t53 = p0*p17
+    t54 = -t26
+    t55 = t1 + t4*t54
+    t56 = p17*p9
+    t57 = p13*p17
+    t58 = dq0*t55
+    t59 = dq1*p6*t26*t3 - t58
+    t60 = t54*t9 + t7
+    t61 = dq0*t60
+    t62 = -dq1*t28
+    t63 = dq0*t29 + t62
+    t64 = dq0 + dq1
+    t65 = dq2 + t64
+    t66 = -dq3 + t65
+    t67 = t15*t66
+    t68 = t21*t66
+    t69 = dq2*t24 - dq3*t23
+    t70 = dq1*t38 + t69
+    t71 = dq0*t25 + t70
+    t72 = t15*t71
+    t73 = dq2*t17 - dq3*p14*p15*t15
+    t74 = dq1*t37 + t73
+    t75 = dq0*t18 + t74
+    t76 = -t75
+    t77 = t21*t76 + t72
+    t78 = t19*t65
+    t79 = dq1*t39 + dq2*t30
+    t80 = dq0*t31 + t79
+    t81 = t19*t80
+    t82 = dq1*t40 + dq2*t32
+    t83 = dq0*t33 + t82
+    t84 = -t12*t83 + t81
+    t85 = dq0*t24 + dq1*t24 + t69
+    t86 = -t85
+    t87 = dq0*t17 + dq1*t17 + t73
+    t88 = -t87
+    t89 = t17*t71 + t24*t76
+    t90 = t64*t8
+    t91 = dq1*t4
+    t92 = dq1*t9
+    t93 = -t3*(dq0*t10 + t92) + t8*(dq0*t5 + t91)
+    t94 = -t3*(t54*t92 + t61) + t8*(t54*t91 + t58)
+    t95 = t42*t54
+    t96 = t39*t83
+    t97 = dq0*t39 + t79
+    t98 = dq0*t40 + t82
+    t99 = dq0*t38 + t70
+    t100 = -t99
+    t101 = dq0*t37 + t74
+    t102 = -t101
+    t103 = t37*t71 + t38*t76
+    t104 = -t84
+    t105 = t21*t75
+    t106 = t105 - t15*t71
+    t107 = -t105 + t72
+    t108 = (dq1*dq1)
+    t109 = (dq0*dq0)
+    t110 = t13 + t16
+    t111 = t20 + t22
+    t112 = 1/t111
+    t113 = t110*t112
+    t114 = (1/(t111*t111))
+    t115 = (t110*t110)*t114 + 1
+    t116 = p14*(t113*t15 + t21)
+    t117 = 4*dq0
+    t118 = t110*t115*t117
+    t119 = 4*dq1
+    t120 = 2*t110
+    t121 = t115*t120
+    t122 = dq3*t113*t116
+    out = np.empty((32,))
+    out[0] = p0*((t10*t10) + (t5*t5)) + p1*(p2*p2)*(t34*t34)*((t0*t0) + (t6*t6)) + p13*((t18*t18) + (t25*t25)) + p4 + p5*((t27*t27) + (t29*t29)) + p9*((t31*t31) + (t33*t33)) + t36
+    out[1] = t43
+    out[2] = t45
+    out[3] = t47
+    out[4] = t43
+    out[5] = p0*t48 + p13*((t37*t37) + (t38*t38)) + p5*(t26*t26)*t48 + p9*((t39*t39) + (t40*t40)) + t36
+    out[6] = t49
+    out[7] = t50
+    out[8] = t45
+    out[9] = t49
+    out[10] = (p10*p10)*(p11*p11)*p9*((t12*t12) + (t19*t19)) + p13*((t17*t17) + (t24*t24)) + t35
+    out[11] = t51
+    out[12] = t47
+    out[13] = t50
+    out[14] = t51
+    out[15] = p13*(p14*p14)*(p15*p15)*((t21*t21) + t52) + p16
+    out[16] = dq0*p5*(t29*t59 - t55*t63 - t55*(-t61 - t62) - t59*t60) + dq1*(p13*(-t100*t18 + t102*t25 - t103) + p9*(t31*t98 - t33*t97 + t40*t80 - t96) - t41*(t10*t3*t64 - t5*t90 - t93) - t95*(t3*t60*t64 - t55*t90 - t94)) + dq2*(p13*(-t18*t86 + t25*t88 - t89) - t44*(t12*t33*t65 - t31*t78 - t84)) + dq3*t46*(-t18*t68 + t25*t67 + t77) + p1*p17*t1*t34 - p17*p5*t55 - p5*t59*(dq0*t29 - t61) - t18*t57 - t31*t56 - t5*t53
+    out[17] = dq1*(p13*(-t100*t37 + t102*t38 - t103) + p9*(t39*t98 + t40*t80 - t40*t97 - t96) + t41*t93 + t94*t95) + dq2*(p13*(-t37*t86 + t38*t88 - t89) - t44*(t12*t40*t65 - t39*t78 - t84)) + dq3*p13*p14*p15*(-t37*t68 + t38*t67 + t77) - p13*(t100*t76 + t102*t71) + p17*p5*p6*t26*t3 + p5*p6*t54*t64*(t3*t63 + t59*t8) - p9*(t80*t98 - t83*t97) - t37*t57 - t39*t56 - t4*t53 - t41*t64*t93
+    out[18] = -dq1*(p13*(t100*t17 - t102*t24 + t89) + t44*(t12*t83 - t12*t98 + t19*t97 - t81)) - dq2*(p13*(t17*t86 - t24*t88 + t89) + t104*t44) + dq3*p13*p14*p15*(-t106 + t15*t24*t66 - t17*t68) + p10*p11*p9*t104*t65 - p13*(-t71*t87 + t75*t85) - t17*t57 - t30*t56
+    out[19] = t46*(dq1*(t101*t21 + t107 - t15*t99) + dq2*(t107 - t15*t85 + t21*t87) - dq3*t77 + p17*t15 + t106*t66)
+    out[20] = t5
+    out[21] = t10
+    out[22] = t9
+    out[23] = 0
+    out[24] = 0
+    out[25] = -2*dq0*t91 - t108*t4 - t109*t5
+    out[26] = t113
+    out[27] = t115
+    out[28] = t115
+    out[29] = t115
+    out[30] = -t112*t116
+    out[31] = t112*(dq1*t118 + (dq2*dq2)*t121 + dq2*t110*t115*t119 + dq2*t118 - 4*dq2*t122 + (dq3*dq3)*p14*(p14*t114*t120*t52 + 2*t112*t15*t22 + t113*t21 - t15) + t108*t121 + t109*t121 - t117*t122 - t119*t122)
+    return out
+
+
+@jitable
 def swing_foot_height(q, p):
     """Swing-foot height h(q) (m): the guard."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -290,6 +464,7 @@ def swing_foot_height(q, p):
     return p10*math.cos(t1) + p14*math.cos(q3 - t1) + p2*math.cos(q0) + p6*math.cos(t0)
 
 
+@jitable
 def swing_foot_height_jacobian(q, p):
     """dh/dq, shape (4,)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -307,6 +482,7 @@ def swing_foot_height_jacobian(q, p):
     return out
 
 
+@jitable
 def swing_foot_x(q, p):
     """Swing-foot forward position (m)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -316,6 +492,7 @@ def swing_foot_x(q, p):
     return p10*math.sin(t1) - p14*math.sin(q3 - t1) + p2*math.sin(q0) + p6*math.sin(t0)
 
 
+@jitable
 def hip_x(q, p):
     """Hip forward position p_hip(q) (m)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -323,6 +500,7 @@ def hip_x(q, p):
     return p2*math.sin(q0) + p6*math.sin(q0 + q1)
 
 
+@jitable
 def hip_z(q, p):
     """Hip height (m)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -330,6 +508,7 @@ def hip_z(q, p):
     return p2*math.cos(q0) + p6*math.cos(q0 + q1)
 
 
+@jitable
 def hip_x_jacobian(q, p):
     """dp_hip/dq, shape (4,)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -343,15 +522,17 @@ def hip_x_jacobian(q, p):
     return out
 
 
+@jitable
 def hip_x_curvature(q, dq, p):
     """dq^T Hess(p_hip) dq (m/s^2)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
     dq0, dq1, dq2, dq3 = dq[0], dq[1], dq[2], dq[3]
     p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11, p12, p13, p14, p15, p16, p17 = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17]
     t0 = p6*math.sin(q0 + q1)
-    return -dq0**2*(p2*math.sin(q0) + t0) - 2*dq0*dq1*t0 - dq1**2*t0
+    return -(dq0*dq0)*(p2*math.sin(q0) + t0) - 2*dq0*dq1*t0 - (dq1*dq1)*t0
 
 
+@jitable
 def slope(q, p):
     """Non-stance slope m_nsl(q) = (x_hip - x_nfoot) / (z_hip - z_nfoot)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -361,6 +542,7 @@ def slope(q, p):
     return (p10*math.sin(t0) + p14*math.sin(t1))/(p10*math.cos(t0) + p14*math.cos(t1))
 
 
+@jitable
 def slope_jacobian(q, p):
     """dm_nsl/dq, shape (4,)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -371,7 +553,7 @@ def slope_jacobian(q, p):
     t3 = p10*math.sin(t0) + p14*t2
     t4 = math.cos(t1)
     t5 = p10*math.cos(t0) + p14*t4
-    t6 = t3**2/t5**2 + 1
+    t6 = (t3*t3)/(t5*t5) + 1
     t7 = 1/t5
     out = np.empty((4,))
     out[0] = t6
@@ -381,6 +563,7 @@ def slope_jacobian(q, p):
     return out
 
 
+@jitable
 def slope_curvature(q, dq, p):
     """dq^T Hess(m_nsl) dq (1/s^2)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -394,8 +577,8 @@ def slope_curvature(q, dq, p):
     t5 = 1/t4
     t6 = math.sin(t1)
     t7 = p10*math.sin(t0) + p14*t6
-    t8 = t4**(-2)
-    t9 = t7**2*t8 + 1
+    t8 = (1/(t4*t4))
+    t9 = (t7*t7)*t8 + 1
     t10 = 4*dq0
     t11 = t10*t7*t9
     t12 = 4*dq1
@@ -403,9 +586,10 @@ def slope_curvature(q, dq, p):
     t14 = t13*t9
     t15 = t5*t7
     t16 = dq3*p14*t15*(t15*t6 + t2)
-    return t5*(dq0**2*t14 + dq1**2*t14 + dq1*t11 + dq2**2*t14 + dq2*t11 + dq2*t12*t7*t9 - 4*dq2*t16 + dq3**2*p14*(p14*t13*t6**2*t8 + t15*t2 + 2*t3*t5*t6 - t6) - t10*t16 - t12*t16)
+    return t5*((dq0*dq0)*t14 + (dq1*dq1)*t14 + dq1*t11 + (dq2*dq2)*t14 + dq2*t11 + dq2*t12*t7*t9 - 4*dq2*t16 + (dq3*dq3)*p14*(p14*t13*(t6*t6)*t8 + t15*t2 + 2*t3*t5*t6 - t6) - t10*t16 - t12*t16)
 
 
+@jitable
 def extended_mass_matrix(q, p):
     """Inertia matrix of the unpinned model M_e(q), shape (6, 6)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -465,7 +649,7 @@ def extended_mass_matrix(q, p):
     t52 = p13*(t20*t21 + t40*t41) + t48 + t51*(t12*t15 + t34*t37)
     t53 = p13*t18
     t54 = -p16 - t53*(t17*t21 + t38*t41)
-    t55 = p6**2*(t30**2 + t5**2)
+    t55 = (p6*p6)*((t30*t30) + (t5*t5))
     t56 = p13*(t20*t24 + t40*t44) + t48 + t51*(t12*t23 + t34*t43)
     t57 = -p16 - t53*(t17*t24 + t38*t44)
     t58 = -p16 - t53*(t17*t20 + t38*t40)
@@ -484,31 +668,32 @@ def extended_mass_matrix(q, p):
     out[1, 5] = t47
     out[2, 0] = t22
     out[2, 1] = t42
-    out[2, 2] = p0*(t32**2 + t7**2) + p1*p2**2*t3**2*(t1**2 + t28**2) + p13*(t21**2 + t41**2) + p4 + p5*(t10**2 + t33**2) + p9*(t15**2 + t37**2) + t49
+    out[2, 2] = p0*((t32*t32) + (t7*t7)) + p1*(p2*p2)*(t3*t3)*((t1*t1) + (t28*t28)) + p13*((t21*t21) + (t41*t41)) + p4 + p5*((t10*t10) + (t33*t33)) + p9*((t15*t15) + (t37*t37)) + t49
     out[2, 3] = t50
     out[2, 4] = t52
     out[2, 5] = t54
     out[3, 0] = t25
     out[3, 1] = t45
     out[3, 2] = t50
-    out[3, 3] = p0*t55 + p13*(t24**2 + t44**2) + p5*t55*t8**2 + p9*(t23**2 + t43**2) + t49
+    out[3, 3] = p0*t55 + p13*((t24*t24) + (t44*t44)) + p5*t55*(t8*t8) + p9*((t23*t23) + (t43*t43)) + t49
     out[3, 4] = t56
     out[3, 5] = t57
     out[4, 0] = t26
     out[4, 1] = t46
     out[4, 2] = t52
     out[4, 3] = t56
-    out[4, 4] = p10**2*p11**2*p9*(t12**2 + t34**2) + p13*(t20**2 + t40**2) + t48
+    out[4, 4] = (p10*p10)*(p11*p11)*p9*((t12*t12) + (t34*t34)) + p13*((t20*t20) + (t40*t40)) + t48
     out[4, 5] = t58
     out[5, 0] = t27
     out[5, 1] = t47
     out[5, 2] = t54
     out[5, 3] = t57
     out[5, 4] = t58
-    out[5, 5] = p13*p14**2*p15**2*(t17**2 + t38**2) + p16
+    out[5, 5] = p13*(p14*p14)*(p15*p15)*((t17*t17) + (t38*t38)) + p16
     return out
 
 
+@jitable
 def swing_foot_jacobian_ext(q, p):
     """J(q) = d nfoot / d q_e, shape (2, 6)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -538,6 +723,7 @@ def swing_foot_jacobian_ext(q, p):
     return out
 
 
+@jitable
 def angular_momentum_about_swing_foot(q, dqe, p):
     """Angular momentum about the swing foot (kg m^2/s, counter-clockwise in x-z), extended velocities."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -579,4 +765,9 @@ def angular_momentum_about_swing_foot(q, dqe, p):
     return -dq0*p4 + p0*(-t18*(-dq0*t25 - t19 - t22) + t8*(dpx + dq0*t14 + t11)) - p1*((dpx + dq0*t13*t26)*(p2*t12*t26 - t14 - t8) - (dpz - dq0*t24*t26)*(p2*t23*t26 - t18 - t25)) - p12*t1 + p13*p14*(p15 - 1)*(t16*(-dq0*(t25 + t32) - dq1*(t21 + t32) - dq2*t32 + dq3*p14*p15*t16 - t19) - t6*(dpx + dq0*(t14 + t31) + dq1*(t10 + t31) + dq2*t31 - dq3*t30)) - p16*(-dq3 + t1) - p5*((dpx + dq0*(t10*t27 + t13) + t11*t27)*(p6*t27*t9 - t10 - t8) - (-dq0*(t21*t27 + t24) - t19 - t22*t27)*(p6*t20*t27 - t18 - t21)) - p8*t0 + p9*(-(t18 - t29)*(-dq0*(t25 + t29) - dq1*(t21 + t29) - dq2*t29 - t19) + (-t28 + t8)*(dpx + dq0*(t14 + t28) + dq1*(t10 + t28) + dq2*t28))
 
 
-GENERATED = ("mass_matrix", "bias", "gravity", "kinetic_energy", "potential_energy", "joint_points", "swing_foot_height", "swing_foot_height_jacobian", "swing_foot_x", "hip_x", "hip_z", "hip_x_jacobian", "hip_x_curvature", "slope", "slope_jacobian", "slope_curvature", "extended_mass_matrix", "swing_foot_jacobian_ext", "angular_momentum_about_swing_foot",)
+CLOSED_LOOP_LAYOUT = {"M": (0, 16), "bias": (16, 20), "hip_x": 20, "hip_x_jacobian": (21, 25), "hip_x_curvature": 25,
+                      "slope": 26, "slope_jacobian": (27, 31), "slope_curvature": 31}
+"""Where each term sits in ``closed_loop_terms``' output (32,): slices as (start, stop), scalars as an index."""
+
+
+GENERATED = ("mass_matrix", "bias", "gravity", "kinetic_energy", "potential_energy", "joint_points", "closed_loop_terms", "swing_foot_height", "swing_foot_height_jacobian", "swing_foot_x", "hip_x", "hip_z", "hip_x_jacobian", "hip_x_curvature", "slope", "slope_jacobian", "slope_curvature", "extended_mass_matrix", "swing_foot_jacobian_ext", "angular_momentum_about_swing_foot",)

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from prosim._jit import jitable
 from prosim.model._generated import (
     extended_mass_matrix,
     swing_foot_height,
@@ -27,6 +28,7 @@ RELABEL_OFFSET = np.array([math.pi, 0.0, -2.0 * math.pi, 0.0])
 """c: q^+ = R q^- + c."""
 
 
+@jitable
 def impact_velocity(q: np.ndarray, dq_minus: np.ndarray, p: np.ndarray) -> np.ndarray:
     """Extended post-impact velocities (6,) from the pre-impact shape velocities (paper eq. 6).
 
@@ -34,32 +36,37 @@ def impact_velocity(q: np.ndarray, dq_minus: np.ndarray, p: np.ndarray) -> np.nd
     ``dqe- = (0, 0, dq-)``; positions do not change.
     """
     Me, J = extended_mass_matrix(q, p), swing_foot_jacobian_ext(q, p)  # shorthand: D_e, J
-    dqe_minus = np.concatenate(([0.0, 0.0], dq_minus))
+    dqe_minus = np.zeros(6)
+    dqe_minus[2:] = dq_minus
     MeinvJT = np.linalg.solve(Me, J.T)
     impulse_gain = np.linalg.solve(J @ MeinvJT, J @ dqe_minus)
     return dqe_minus - MeinvJT @ impulse_gain
 
 
+@jitable
 def relabel(q: np.ndarray, dq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Swap the legs' roles: the old swing foot becomes the stance foot (paper eq. 7)."""
     return RELABEL @ q + RELABEL_OFFSET, RELABEL @ dq
 
 
+@jitable
 def impact_map(q_minus: np.ndarray, dq_minus: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Delta: the plastic impact then the relabeling; returns the post-impact (q+, dq+) in the new labels."""
     dqe_plus = impact_velocity(q_minus, dq_minus, p)
     return relabel(q_minus, dqe_plus[2:])
 
 
+@jitable
 def section_stance_angle(q_rest: np.ndarray, p: np.ndarray) -> float:
     """The stance-foot angle q0 that puts the swing foot on the ground (h(q) = 0), root in (-pi/2, pi/2).
 
     Every term of h is a length times cos(q0 + constant), so h(q0) = a cos q0 - b sin q0 exactly, with
     a = h(0) and b = -dh/dq0(0); the root is q0 = atan(a / b) (spec section 9).
     """
-    q = np.array([0.0, q_rest[0], q_rest[1], q_rest[2]])
+    q = np.zeros(4)
+    q[1:] = q_rest[:3]
     a = swing_foot_height(q, p)
     b = -swing_foot_height_jacobian(q, p)[0]
-    if b == 0.0:
-        raise ValueError("the swing foot cannot reach the ground for any stance angle in (-pi/2, pi/2)")
+    if b == 0.0:  # the swing foot cannot reach the ground for any stance angle in (-pi/2, pi/2)
+        return math.nan
     return math.atan(a / b)

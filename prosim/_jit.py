@@ -1,0 +1,51 @@
+"""One decorator for code shared by the reference path and the compiled engine.
+
+``jitable`` leaves a function an ordinary Python function (the reference path calls it with numpy) and lets
+numba compile it into any ``@njit`` caller (numba's ``register_jitable``). It is the only place below the
+engine that knows numba exists.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+
+import numba
+from numba.extending import register_jitable as jitable
+
+ENGINE_SOURCES = (
+    "_jit.py",
+    "_linalg.py",
+    "model/_generated.py",
+    "model/impact.py",
+    "control/forms.py",
+    "control/law.py",
+    "simulate/compiled.py",
+)
+"""Every file whose code the compiled engine contains."""
+
+
+def engine_cache_dir() -> Path:
+    """Where numba caches the compiled engine: one folder per content hash of the engine's sources.
+
+    numba invalidates a cached function only when its own file changes, not when a ``jitable`` function it
+    inlines from another module does; keying the folder on all the sources makes a stale engine impossible.
+    """
+    root = Path(__file__).resolve().parent
+    digest = hashlib.sha256()
+    for name in ENGINE_SOURCES:
+        digest.update((root / name).read_bytes())
+    base = Path(os.environ.get("PROSIM_CACHE_DIR") or Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+                / "prosim")
+    return base / f"engine-{numba.__version__}-{digest.hexdigest()[:16]}"
+
+
+def use_engine_cache() -> Path:
+    """Point numba's cache at ``engine_cache_dir()`` (call before the engine's functions are decorated)."""
+    folder = engine_cache_dir()
+    numba.config.CACHE_DIR = str(folder)
+    return folder
+
+
+__all__ = ["engine_cache_dir", "jitable", "use_engine_cache"]

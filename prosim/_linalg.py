@@ -1,0 +1,134 @@
+"""Small dense linear algebra shared by the reference path and the compiled engine.
+
+Each function is plain numpy when called from Python (the reference path: what a careful user writes) and has
+a numba implementation for compiled callers: explicit loops for the 2x2 to 6x6 systems of this model, where
+LAPACK's call overhead would dominate. A singular matrix gives a NaN inverse (so its condition number is NaN
+and the caller reports ``singular_control``) instead of raising.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba.extending import overload
+
+
+def dot(a, b):
+    """a . b for 1-D arrays."""
+    return float(a @ b)
+
+
+def matvec(A, x):
+    """A x."""
+    return A @ x
+
+
+def rows_times(R, rows, A):
+    """R[rows, :k] A for a square A of size k: selected rows of a (packed) matrix times A."""
+    k = A.shape[0]
+    return R[rows, :k] @ A
+
+
+def inv(A):
+    """A^-1, NaN where A is singular."""
+    try:
+        return np.linalg.inv(A)
+    except np.linalg.LinAlgError:
+        return np.full(A.shape, np.nan)
+
+
+def norm1(A):
+    """The matrix 1-norm (largest absolute column sum)."""
+    return float(np.abs(A).sum(axis=0).max())
+
+
+@overload(dot, jit_options={"cache": True})
+def _dot(a, b):
+    def impl(a, b):
+        acc = 0.0
+        for i in range(a.shape[0]):
+            acc += a[i] * b[i]
+        return acc
+
+    return impl
+
+
+@overload(matvec, jit_options={"cache": True})
+def _matvec(A, x):
+    def impl(A, x):
+        n, m = A.shape
+        out = np.empty(n)
+        for i in range(n):
+            acc = 0.0
+            for j in range(m):
+                acc += A[i, j] * x[j]
+            out[i] = acc
+        return out
+
+    return impl
+
+
+@overload(rows_times, jit_options={"cache": True})
+def _rows_times(R, rows, A):
+    def impl(R, rows, A):
+        k = A.shape[0]
+        n = rows.shape[0]
+        out = np.zeros((n, k))
+        for r in range(n):
+            i = rows[r]
+            for m in range(k):
+                a = R[i, m]
+                for j in range(k):
+                    out[r, j] += a * A[m, j]
+        return out
+
+    return impl
+
+
+@overload(inv, jit_options={"cache": True})
+def _inv(A):
+    def impl(A):
+        n = A.shape[0]
+        a = A.copy()
+        out = np.eye(n)
+        for c in range(n):  # Gauss-Jordan with partial pivoting
+            piv = c
+            big = abs(a[c, c])
+            for r in range(c + 1, n):
+                if abs(a[r, c]) > big:
+                    big, piv = abs(a[r, c]), r
+            if big == 0.0:
+                return np.full((n, n), np.nan)
+            if piv != c:
+                for j in range(n):
+                    a[c, j], a[piv, j] = a[piv, j], a[c, j]
+                    out[c, j], out[piv, j] = out[piv, j], out[c, j]
+            d = 1.0 / a[c, c]
+            for j in range(n):
+                a[c, j] *= d
+                out[c, j] *= d
+            for r in range(n):
+                if r != c:
+                    m = a[r, c]
+                    if m != 0.0:
+                        for j in range(n):
+                            a[r, j] -= m * a[c, j]
+                            out[r, j] -= m * out[c, j]
+        return out
+
+    return impl
+
+
+@overload(norm1, jit_options={"cache": True})
+def _norm1(A):
+    def impl(A):
+        n, m = A.shape
+        best = 0.0
+        for j in range(m):
+            s = 0.0
+            for i in range(n):
+                s += abs(A[i, j])
+            if not s <= best:  # NaN propagates
+                best = s
+        return best
+
+    return impl

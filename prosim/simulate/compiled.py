@@ -1,0 +1,427 @@
+"""The compiled engine: a whole step in one numba call.
+
+The same generated model terms and the same control law as the reference path (they are ``jitable``), an
+explicit adaptive Runge-Kutta integrator that mirrors scipy's ``DOP853`` and ``RK45`` (the same tableaux, the
+same error norms, the same step-size control and initial step), the guard with the scuffing rule and the fall
+checks located on the step's dense output by Brent's method (scipy's ``brentq`` algorithm, to about machine
+precision in time), then the impact and the relabeling. Nothing raises inside compiled code: one call per
+domain returns a status code (``STATUS``).
+
+Every function is a module-level ``@njit(cache=True)``: the first process compiles (about 20 s) and writes
+numba's cache into ``prosim._jit.engine_cache_dir()`` (a folder keyed on the engine's sources); later
+processes load it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from scipy.integrate._ivp import dop853_coefficients as _dop
+from scipy.integrate._ivp.rk import RK45 as _RK45
+
+from prosim._jit import use_engine_cache
+from prosim.control.law import control_law
+from prosim.model._generated import hip_x, hip_x_jacobian, hip_z, swing_foot_height, swing_foot_x
+from prosim.model.impact import impact_map
+
+CACHE_DIR = use_engine_cache()  # before any @njit(cache=True) below
+
+STRIKE, FELL_BACK, HIP_TOO_LOW, DIVERGED, NO_STRIKE, SINGULAR = 0, 1, 2, 3, 4, 5
+STATUS = ("strike", "fell_back", "hip_too_low", "diverged", "no_strike", "singular_control")
+"""Status codes of ``integrate``, by index; the monitors' order is the first four."""
+
+DOP853, RK45 = 0, 1
+METHODS = {"DOP853": DOP853, "RK45": RK45}
+
+MAX_JOINT_SPEED = 100.0
+SINGULAR_CONDITION = 1e12
+FOOT_AHEAD = 0.05
+SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
+
+# DOP853 (scipy's dop853_coefficients): 12 stages + 1 (FSAL), 3 extra stages for the dense output
+_DOP_NS = _dop.N_STAGES
+_DOP_A = np.ascontiguousarray(_dop.A)
+_DOP_B = np.ascontiguousarray(_dop.B)
+_DOP_C = np.ascontiguousarray(_dop.C)
+_DOP_E3 = np.ascontiguousarray(_dop.E3)
+_DOP_E5 = np.ascontiguousarray(_dop.E5)
+_DOP_D = np.ascontiguousarray(_dop.D)
+_DOP_NEXT = _dop.N_STAGES_EXTENDED
+# Dormand-Prince 5(4) (scipy's RK45)
+_RK_NS = _RK45.n_stages
+_RK_A = np.ascontiguousarray(_RK45.A)
+_RK_B = np.ascontiguousarray(_RK45.B)
+_RK_C = np.ascontiguousarray(_RK45.C)
+_RK_E = np.ascontiguousarray(_RK45.E)
+_RK_P = np.ascontiguousarray(_RK45.P)
+
+
+@njit(cache=True)
+def _rhs(x, p, mode, codes, coeffs, ctrl, p0, out):
+    """dx/dt into ``out``; returns the decoupling matrix's condition number."""
+    _, ddq, cond = control_law(x[:4], x[4:], p, mode, codes, coeffs, ctrl, p0)
+    out[:4] = x[4:]
+    out[4:] = ddq
+    return cond
+
+
+@njit(cache=True)
+def _rms(v):
+    return math.sqrt(np.sum(v * v) / v.size)
+
+
+@njit(cache=True)
+def _monitor(k, x, p, half_leg):
+    """The k-th signed monitor: its downward zero ends the step (spec section 5)."""
+    if k == STRIKE:
+        return swing_foot_height(x[:4], p)
+    if k == FELL_BACK:
+        return np.dot(hip_x_jacobian(x[:4], p), x[4:])
+    if k == HIP_TOO_LOW:
+        return hip_z(x[:4], p) - half_leg
+    return MAX_JOINT_SPEED - np.max(np.abs(x[4:]))
+
+
+@njit(cache=True)
+def _dense_eval(method, t, t_old, h, y_old, F, out):
+    """The step's interpolant at t (scipy's Dop853DenseOutput / RkDenseOutput)."""
+    x = (t - t_old) / h
+    n = y_old.size
+    if method == DOP853:
+        for j in range(n):
+            out[j] = 0.0
+        m = F.shape[0]
+        for i in range(m):
+            f = F[m - 1 - i]
+            for j in range(n):
+                out[j] += f[j]
+                out[j] *= x if i % 2 == 0 else 1.0 - x
+        for j in range(n):
+            out[j] += y_old[j]
+    else:
+        order = F.shape[1] - 1
+        for j in range(n):
+            acc = 0.0
+            pw = 1.0
+            for i in range(order + 1):
+                pw *= x
+                acc += F[j, i] * pw
+            out[j] = h * acc + y_old[j]
+
+
+@njit(cache=True)
+def _brent(k, t_a, t_b, method, t_old, h, y_old, F, p, half_leg, buf):
+    """Zero of the k-th monitor on the interpolant in [t_a, t_b] (scipy's brentq, xtol 1e-15, rtol 8.9e-16)."""
+    xtol, rtol = 1e-15, 8.9e-16
+    xpre, xcur = t_a, t_b
+    _dense_eval(method, xpre, t_old, h, y_old, F, buf)
+    fpre = _monitor(k, buf, p, half_leg)
+    _dense_eval(method, xcur, t_old, h, y_old, F, buf)
+    fcur = _monitor(k, buf, p, half_leg)
+    xblk, fblk, spre, scur = 0.0, 0.0, 0.0, 0.0
+    if fpre == 0.0:
+        return xpre
+    if fcur == 0.0:
+        return xcur
+    for _ in range(200):
+        if fpre != 0.0 and fcur != 0.0 and (fpre < 0.0) != (fcur < 0.0):
+            xblk, fblk = xpre, fpre
+            spre = scur = xcur - xpre
+        if abs(fblk) < abs(fcur):
+            xpre, xcur, xblk = xcur, xblk, xcur
+            fpre, fcur, fblk = fcur, fblk, fcur
+        delta = (xtol + rtol * abs(xcur)) / 2.0
+        sbis = (xblk - xcur) / 2.0
+        if fcur == 0.0 or abs(sbis) < delta:
+            return xcur
+        if abs(spre) > delta and abs(fcur) < abs(fpre):
+            if xpre == xblk:
+                stry = -fcur * (xcur - xpre) / (fcur - fpre)
+            else:
+                dpre = (fpre - fcur) / (xpre - xcur)
+                dblk = (fblk - fcur) / (xblk - xcur)
+                stry = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
+            if 2.0 * abs(stry) < min(abs(spre), 3.0 * abs(sbis) - delta):
+                spre, scur = scur, stry
+            else:
+                spre, scur = sbis, sbis
+        else:
+            spre, scur = sbis, sbis
+        xpre, fpre = xcur, fcur
+        if abs(scur) > delta:
+            xcur += scur
+        else:
+            xcur += delta if sbis > 0.0 else -delta
+        _dense_eval(method, xcur, t_old, h, y_old, F, buf)
+        fcur = _monitor(k, buf, p, half_leg)
+    return xcur
+
+
+@njit(cache=True)
+def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record):
+    """Integrate one domain from its post-impact state to its guard or a fall, and apply the impact.
+
+    Parameters
+    ----------
+    x0 : (8,) post-impact state; p, mode, codes, coeffs, ctrl : the domain's arrays (prosim.control.law)
+    method : DOP853 or RK45; rtol, atol : tolerances; t_bound : the step's time limit (s)
+    max_step : the largest integrator step (s); record : keep the accepted steps (else only the ends)
+
+    Returns
+    -------
+    status : int (STATUS); t_end : float; x_end : (8,) state at the event; x_plus : (8,) post-impact,
+    relabeled state (strike only); nfev : int; ts : (N,), xs : (N, 8) the accepted steps, event included;
+    p0 : float; info : float (the condition number for ``singular_control``, else 0)
+    """
+    n = 8
+    half_leg = 0.5 * (p[2] + p[6])
+    p0 = hip_x(x0[:4], p)
+    cap = 256 if record else 2
+    ts = np.empty(cap)
+    xs = np.empty((cap, n))
+    ts[0] = 0.0
+    xs[0] = x0
+    count = 1
+    x_plus = np.full(n, np.nan)
+    nfev = 0
+
+    for k in range(1, 4):
+        if _monitor(k, x0, p, half_leg) < 0.0:
+            return k, 0.0, x0.copy(), x_plus, nfev, ts[:1], xs[:1], p0, 0.0
+
+    if method == DOP853:
+        ns, A, B, C = _DOP_NS, _DOP_A, _DOP_B, _DOP_C
+        err_exp = -1.0 / 8.0
+        order = 7
+        K = np.empty((_DOP_NEXT, n))
+        F = np.empty((_dop.INTERPOLATOR_POWER, n))
+    else:
+        ns, A, B, C = _RK_NS, _RK_A, _RK_B, _RK_C
+        err_exp = -1.0 / 5.0
+        order = 4
+        K = np.empty((ns + 1, n))
+        F = np.empty((n, _RK_P.shape[1]))
+
+    y = x0.copy()
+    f = np.empty(n)
+    cond = _rhs(y, p, mode, codes, coeffs, ctrl, p0, f)
+    nfev += 1
+    if not cond < SINGULAR_CONDITION:
+        return SINGULAR, 0.0, y, x_plus, nfev, ts[:1], xs[:1], p0, cond
+
+    # scipy's select_initial_step
+    t = 0.0
+    scale = atol + np.abs(y) * rtol
+    d0 = _rms(y / scale)
+    d1 = _rms(f / scale)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    h0 = min(h0, t_bound)
+    f1 = np.empty(n)
+    cond = _rhs(y + h0 * f, p, mode, codes, coeffs, ctrl, p0, f1)
+    nfev += 1
+    if not cond < SINGULAR_CONDITION:
+        return SINGULAR, 0.0, y, x_plus, nfev, ts[:1], xs[:1], p0, cond
+    d2 = _rms((f1 - f) / scale) / h0
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** (1.0 / (order + 1))
+    h_abs = min(100.0 * h0, h1, t_bound, max_step)
+
+    values = np.empty(4)
+    new_values = np.empty(4)
+    for k in range(4):
+        values[k] = _monitor(k, y, p, half_leg)
+    y_new = np.empty(n)
+    f_new = np.empty(n)
+    stage = np.empty(n)
+    buf = np.empty(n)
+
+    while True:
+        # one accepted step of scipy's RungeKutta._step_impl
+        min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
+        if h_abs > max_step:
+            h_abs = max_step
+        elif h_abs < min_step:
+            h_abs = min_step
+        accepted = False
+        rejected = False
+        h = 0.0
+        t_new = t
+        while not accepted:
+            if h_abs < min_step:
+                return DIVERGED, t, y, x_plus, nfev, ts[:count], xs[:count], p0, 0.0
+            t_new = t + h_abs
+            if t_new - t_bound > 0.0:
+                t_new = t_bound
+            h = t_new - t
+            h_abs = abs(h)
+            K[0] = f
+            for s in range(1, ns):
+                for j in range(n):
+                    acc = 0.0
+                    for r in range(s):
+                        acc += K[r, j] * A[s, r]
+                    stage[j] = y[j] + acc * h
+                cond = _rhs(stage, p, mode, codes, coeffs, ctrl, p0, K[s])
+                nfev += 1
+                if not cond < SINGULAR_CONDITION:
+                    return SINGULAR, t + C[s] * h, stage.copy(), x_plus, nfev, ts[:count], xs[:count], p0, cond
+            for j in range(n):
+                acc = 0.0
+                for r in range(ns):
+                    acc += K[r, j] * B[r]
+                y_new[j] = y[j] + h * acc
+            cond = _rhs(y_new, p, mode, codes, coeffs, ctrl, p0, f_new)
+            nfev += 1
+            if not cond < SINGULAR_CONDITION:
+                return SINGULAR, t_new, y_new.copy(), x_plus, nfev, ts[:count], xs[:count], p0, cond
+            K[ns] = f_new
+            # scipy's error norms
+            if method == DOP853:
+                e5 = 0.0
+                e3 = 0.0
+                for j in range(n):
+                    sc = atol + max(abs(y[j]), abs(y_new[j])) * rtol
+                    a5 = 0.0
+                    a3 = 0.0
+                    for r in range(ns + 1):
+                        a5 += K[r, j] * _DOP_E5[r]
+                        a3 += K[r, j] * _DOP_E3[r]
+                    e5 += (a5 / sc) ** 2
+                    e3 += (a3 / sc) ** 2
+                if e5 == 0.0 and e3 == 0.0:
+                    error_norm = 0.0
+                else:
+                    error_norm = h_abs * e5 / math.sqrt((e5 + 0.01 * e3) * n)
+            else:
+                acc2 = 0.0
+                for j in range(n):
+                    sc = atol + max(abs(y[j]), abs(y_new[j])) * rtol
+                    a = 0.0
+                    for r in range(ns + 1):
+                        a += K[r, j] * _RK_E[r]
+                    acc2 += (a * h / sc) ** 2
+                error_norm = math.sqrt(acc2 / n)
+            if not np.isfinite(error_norm):
+                return DIVERGED, t, y, x_plus, nfev, ts[:count], xs[:count], p0, 0.0
+            if error_norm < 1.0:
+                if error_norm == 0.0:
+                    factor = MAX_FACTOR
+                else:
+                    factor = min(MAX_FACTOR, SAFETY * error_norm**err_exp)
+                if rejected:
+                    factor = min(1.0, factor)
+                h_abs *= factor
+                accepted = True
+            else:
+                h_abs *= max(MIN_FACTOR, SAFETY * error_norm**err_exp)
+                rejected = True
+
+        t_old = t
+        y_old = y.copy()
+        f_old = f.copy()
+        t = t_new
+        y[:] = y_new
+        f[:] = f_new
+        if not np.all(np.isfinite(y)):
+            return DIVERGED, t, y.copy(), x_plus, nfev, ts[:count], xs[:count], p0, 0.0
+
+        for k in range(4):
+            new_values[k] = _monitor(k, y, p, half_leg)
+        have_dense = False
+        best_k = -1
+        best_t = np.inf
+        for k in range(4):
+            if values[k] > 0.0 and new_values[k] <= 0.0:
+                if not have_dense:
+                    if method == DOP853:
+                        for s in range(ns + 1, _DOP_NEXT):
+                            for j in range(n):
+                                acc = 0.0
+                                for r in range(s):
+                                    acc += K[r, j] * A[s, r]
+                                stage[j] = y_old[j] + acc * h
+                            _rhs(stage, p, mode, codes, coeffs, ctrl, p0, K[s])
+                            nfev += 1
+                        for j in range(n):
+                            dy = y[j] - y_old[j]
+                            F[0, j] = dy
+                            F[1, j] = h * f_old[j] - dy
+                            F[2, j] = 2.0 * dy - h * (f[j] + f_old[j])
+                        for i in range(F.shape[0] - 3):
+                            for j in range(n):
+                                acc = 0.0
+                                for r in range(_DOP_NEXT):
+                                    acc += _DOP_D[i, r] * K[r, j]
+                                F[3 + i, j] = h * acc
+                    else:
+                        for j in range(n):
+                            for i in range(F.shape[1]):
+                                acc = 0.0
+                                for r in range(ns + 1):
+                                    acc += K[r, j] * _RK_P[r, i]
+                                F[j, i] = acc
+                    have_dense = True
+                t_ev = _brent(k, t_old, t, method, t_old, h, y_old, F, p, half_leg, buf)
+                if k == STRIKE:
+                    _dense_eval(method, t_ev, t_old, h, y_old, F, buf)
+                    if swing_foot_x(buf[:4], p) <= FOOT_AHEAD:
+                        continue  # scuffing: the foot dips while still behind (spec section 5)
+                if t_ev < best_t:
+                    best_t, best_k = t_ev, k
+        for k in range(4):
+            values[k] = new_values[k]
+        if best_k >= 0:
+            x_end = np.empty(n)
+            _dense_eval(method, best_t, t_old, h, y_old, F, x_end)
+            if count >= ts.size:
+                ts = np.concatenate((ts, np.empty(ts.size)))
+                xs = np.concatenate((xs, np.empty((xs.shape[0], n))))
+            if not record:
+                count = 1
+            ts[count] = best_t
+            xs[count] = x_end
+            count += 1
+            if best_k == STRIKE:
+                q_plus, dq_plus = impact_map(x_end[:4], x_end[4:], p)
+                x_plus[:4] = q_plus
+                x_plus[4:] = dq_plus
+            return best_k, best_t, x_end, x_plus, nfev, ts[:count], xs[:count], p0, 0.0
+        if t == t_bound:
+            if not record:
+                count = 1
+            ts[count] = t
+            xs[count] = y
+            count += 1
+            return NO_STRIKE, t, y.copy(), x_plus, nfev, ts[:count], xs[:count], p0, 0.0
+        if record:
+            if count >= ts.size:
+                ts = np.concatenate((ts, np.empty(ts.size)))
+                xs = np.concatenate((xs, np.empty((xs.shape[0], n))))
+            ts[count] = t
+            xs[count] = y
+            count += 1
+
+
+def integrate_domain(domain, x0, settings, record: bool = True):
+    """The compiled engine behind the reference path's interface: a ``DomainSegment`` for one domain."""
+    from prosim.simulate.results import STRIKE as STRIKE_NAME
+    from prosim.simulate.results import DomainSegment, Fall
+
+    x0 = np.ascontiguousarray(x0, dtype=np.float64)
+    status, t_end, x_end, x_plus, nfev, ts, xs, p0, info = integrate(
+        x0, domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl, METHODS[settings.method],
+        settings.rtol, settings.atol, settings.max_step_time, settings.max_step, record)
+    name = STATUS[status]
+    if status == STRIKE:
+        length = float(swing_foot_x(x_end[:4], domain.p))
+        return DomainSegment(domain.name, ts, xs, STRIKE_NAME, None, x_end, x_plus, float(p0), length, int(nfev))
+    detail = {
+        SINGULAR: f"condition number {info:.3g}",
+        NO_STRIKE: f"no strike within {settings.max_step_time:g} s",
+    }.get(status, "already at the step's start" if t_end == 0.0 and status in (1, 2, 3) else "")
+    fall = Fall(name, domain.name, float(t_end), x_end.copy(), detail)
+    return DomainSegment(domain.name, ts, xs, name, fall, None, None, float(p0), float("nan"), int(nfev))
