@@ -42,6 +42,8 @@ def simulate(
     out: Annotated[Path | None, typer.Option(help="Run folder (default runs/<path under designs/>).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print result.json to stdout instead of tables.")] = False,
     engine: Annotated[str, typer.Option(help="compiled (numba) or reference (scipy, the oracle).")] = "compiled",
+    figures: Annotated[bool, typer.Option("--figures/--no-figures", help="Write figures/*.png.")] = True,
+    gif: Annotated[bool, typer.Option("--gif", help="Also write an animated figures/walking.gif.")] = False,
 ) -> None:
     """Find the design's periodic walking orbit, judge its stability, write the run folder."""
     from prosim.analysis.run import ENGINES, engine_is_compiled, simulate_design
@@ -59,6 +61,11 @@ def simulate(
             run = simulate_design(resolved, engine, lambda msg: status.update(msg))
         folder = out if out is not None else default_run_dir(design)
         doc = write_run(run, folder)
+        if figures:
+            from prosim.render.figures import write_figures
+
+            with err_console.status("drawing the figures"):
+                write_figures(folder, gif=gif)
     except Exception as exc:  # noqa: BLE001 - every failure becomes a message and an exit code
         _fail(exc)
     if as_json:
@@ -68,6 +75,21 @@ def simulate(
             out_console.print(table)
         out_console.print(f"run folder: {folder}")
     raise typer.Exit(0 if doc["verdict"] == "stable" else 1)
+
+
+@app.command()
+def report(
+    run_dirs: Annotated[list[Path], typer.Argument(help="Run folders written by `prosim simulate`.")],
+    out: Annotated[Path, typer.Option(help="The HTML file to write.")] = Path("report.html"),
+) -> None:
+    """A self-contained HTML report of one or more run folders (it never simulates)."""
+    try:
+        from prosim.render.report import write_report
+
+        path = write_report(run_dirs, out)
+    except Exception as exc:  # noqa: BLE001
+        _fail(exc)
+    out_console.print(f"report: {path}", highlight=False)
 
 
 @app.command()

@@ -19,3 +19,9 @@ EPS_SENSITIVITY = 1e-3
 GUARD_AT_FIG5A = 3.2e-3
 """|h| at the paper's Fig. 5a configurations, m: the table's 3-decimal rounding (spec 11.1 says 3.1 mm;
 P1 gives 3.105 mm)."""
+ENGINE_STATE = 1e-9
+"""Post-impact states between the compiled engine and the reference path (same method and tolerance)."""
+ENGINE_TIME = 1e-10
+"""Event times between the two engines (s)."""
+ENGINE_EIGENVALUE = 1e-6
+"""Dominant eigenvalue between the two engines' Poincare Jacobians (central differences, step 1e-6)."""

@@ -51,31 +51,34 @@ DOMAIN_COLORS = MappingProxyType({"H": "#0072B2", "HU": "#0072B2", "PR": "#009E7
 #: Colours for domains of other names, in order.
 _SPARE_COLORS = ("#E69F00", "#CC79A7", "#56B4E9", "#F0E442")
 
-#: rc settings of every figure: small serif-free fonts legible at column width, thin lines, no top/right spines.
-RC = MappingProxyType({
-    "font.size": 7.5,
-    "axes.labelsize": 7.5,
-    "axes.titlesize": 8.0,
-    "xtick.labelsize": 6.5,
-    "ytick.labelsize": 6.5,
-    "legend.fontsize": 6.5,
-    "legend.frameon": False,
-    "axes.linewidth": 0.6,
-    "axes.spines.top": False,
-    "axes.spines.right": False,
-    "xtick.major.width": 0.6,
-    "ytick.major.width": 0.6,
-    "xtick.major.size": 2.5,
-    "ytick.major.size": 2.5,
-    "lines.linewidth": 1.0,
-    "lines.markersize": 3.0,
-    "grid.linewidth": 0.4,
-    "grid.alpha": 0.4,
-    "savefig.dpi": DPI,
-    "savefig.facecolor": "white",
-    "figure.facecolor": "white",
-    "mathtext.default": "regular",
-})
+#: rc settings of every figure: small sans-serif fonts legible at column width, thin lines, no top/right
+#: spines.
+RC = MappingProxyType(
+    {
+        "font.size": 7.5,
+        "axes.labelsize": 7.5,
+        "axes.titlesize": 8.0,
+        "xtick.labelsize": 6.5,
+        "ytick.labelsize": 6.5,
+        "legend.fontsize": 6.5,
+        "legend.frameon": False,
+        "axes.linewidth": 0.6,
+        "axes.spines.top": False,
+        "axes.spines.right": False,
+        "xtick.major.width": 0.6,
+        "ytick.major.width": 0.6,
+        "xtick.major.size": 2.5,
+        "ytick.major.size": 2.5,
+        "lines.linewidth": 1.0,
+        "lines.markersize": 3.0,
+        "grid.linewidth": 0.4,
+        "grid.alpha": 0.4,
+        "savefig.dpi": DPI,
+        "savefig.facecolor": "white",
+        "figure.facecolor": "white",
+        "mathtext.default": "regular",
+    }
+)
 
 
 def domain_color(name: str, names: tuple[str, ...] | list[str] = ()) -> str:

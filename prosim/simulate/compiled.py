@@ -425,3 +425,14 @@ def integrate_domain(domain, x0, settings, record: bool = True):
     }.get(status, "already at the step's start" if t_end == 0.0 and status in (1, 2, 3) else "")
     fall = Fall(name, domain.name, float(t_end), x_end.copy(), detail)
     return DomainSegment(domain.name, ts, xs, name, fall, None, None, float(p0), float("nan"), int(nfev))
+
+
+def warm_up() -> None:
+    """Compile (or load from the cache) the engine by integrating a short stretch of a toy domain."""
+    p = np.array([60.0, 5.0, 0.4, 0.5, 0.0, 9.0, 0.4, 0.5, 0.0, 9.0, 0.4, 0.5, 0.0, 5.0, 0.4, 0.5, 0.0, 9.81])
+    codes = np.array([0, 1, 1, 2], dtype=np.int64)
+    coeffs = np.array([[0.0, 1.0, 0.0, 0.0], [0.1, 13.0, 1.57, -0.25], [-0.4, 7.5, -2.45, -0.12],
+                       [-1.0, 0.24, 0.12, -0.15]])
+    ctrl = np.array([1.0, 1.0, 0.02, 1000.0, 50.0, 0.0])
+    x0 = np.array([-0.37, -0.15, -2.33, -0.27, 6.0, -11.0, 3.9, -4.4])
+    integrate(x0, p, 0, codes, coeffs, ctrl, DOP853, 1e-6, 1e-8, 0.01, 0.02, True)

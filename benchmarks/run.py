@@ -1,0 +1,151 @@
+"""prosim's benchmark: the compiled engine against the reference path, measured in one run.
+
+    python benchmarks/run.py [--repeats 5] [--out benchmarks/results.json]
+
+Prints, for H1 and P1 (designs/paper/): ms per step of the reference path and of the compiled engine (same
+design, method and tolerances) and their ratio; RHS evaluations per step; ms per design (initial guess, fixed
+point, Jacobian, eigenvalues); steps per second over 1000 steps; then the wall time of a warm
+``prosim simulate designs/paper/H1.yaml --no-figures`` in a fresh process and the engine's first compile in a
+fresh process with an empty cache. Times are medians over the repeats, after a warm-up run. Writes the same as
+JSON. Single process, single thread (NUMBA_NUM_THREADS=1).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+
+from prosim.analysis.run import simulate_design  # noqa: E402
+from prosim.config import resolve_design  # noqa: E402
+from prosim.simulate import compiled, reference  # noqa: E402
+from prosim.simulate.system import build_system, solver_settings  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+TARGETS = {"ratio": 150.0, "H1 ms/step": 0.5, "H1 ms/design": 20.0, "P1 ms/design": 40.0, "warm simulate s": 2.0,
+           "first compile s": 20.0}
+
+
+def median_time(fn, repeats):
+    fn()  # warm-up
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def cycle(step, system, x, settings):
+    """One period from the fixed point: every domain once; returns the RHS evaluations."""
+    nfev, d = 0, 0
+    for _ in system.domains:
+        seg = step(system.domains[d], x, settings)
+        nfev += seg.rhs_evaluations
+        x, d = seg.x_plus, system.next_domain(d)
+    return nfev
+
+
+def bench_design(name, repeats):
+    resolved = resolve_design(ROOT / "designs" / "paper" / f"{name}.yaml")
+    system, settings = build_system(resolved), solver_settings(resolved)
+    run = simulate_design(resolved, "compiled")
+    x = run.orbit.x_star
+    steps = len(system.domains)
+    t_ref = median_time(lambda: cycle(reference.integrate_domain, system, x, settings), max(3, repeats // 2))
+    t_cmp = median_time(lambda: cycle(compiled.integrate_domain, system, x, settings), repeats * 20)
+    nfev = cycle(compiled.integrate_domain, system, x, settings)
+    t_design = median_time(lambda: simulate_design(resolved, "compiled"), repeats)
+
+    def thousand():
+        xs, d = x, 0
+        for _ in range(1000):
+            seg = compiled.integrate_domain(system.domains[d], xs, settings, record=False)
+            xs, d = seg.x_plus, system.next_domain(d)
+
+    t_1000 = median_time(thousand, max(1, repeats // 2))
+    return {
+        "design": f"designs/paper/{name}.yaml",
+        "method": settings.method, "rtol": settings.rtol, "atol": settings.atol,
+        "reference_ms_per_step": 1e3 * t_ref / steps,
+        "compiled_ms_per_step": 1e3 * t_cmp / steps,
+        "ratio": t_ref / t_cmp,
+        "rhs_evaluations_per_step": nfev / steps,
+        "compiled_us_per_rhs_evaluation": 1e6 * t_cmp / nfev,
+        "ms_per_design": 1e3 * t_design,
+        "steps_per_second": 1000 / t_1000,
+        "verdict": run.orbit.verdict, "spectral_radius": run.orbit.spectral_radius,
+    }
+
+
+def warm_cli(repeats):
+    cmd = [sys.executable, "-m", "prosim", "simulate", "designs/paper/H1.yaml", "--no-figures",
+           "--out", tempfile.mkdtemp()]
+    subprocess.run(cmd, cwd=ROOT, check=False, capture_output=True)  # make sure the cache is warm
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        done = subprocess.run(cmd, cwd=ROOT, capture_output=True)
+        times.append(time.perf_counter() - t0)
+        if done.returncode != 0:
+            raise SystemExit(f"prosim simulate failed: {done.stderr.decode()[-500:]}")
+    return statistics.median(times)
+
+
+def first_compile():
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, PROSIM_CACHE_DIR=cache)
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-c", "from prosim.simulate import compiled; compiled.warm_up()"],
+                       env=env, check=True)
+        return time.perf_counter() - t0
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=5)
+    ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results.json")
+    args = ap.parse_args(argv)
+    compiled.warm_up()
+    rows = {name: bench_design(name, args.repeats) for name in ("H1", "P1")}
+    cli_s = warm_cli(args.repeats)
+    compile_s = first_compile()
+    print(f"prosim benchmark on {platform.node()} ({os.cpu_count()} cores), {platform.python_version()}, "
+          f"numpy {np.__version__}; medians of {args.repeats} runs after warm-up")
+    header = f"{'':22s}" + "".join(f"{n:>14s}" for n in rows)
+    print(header)
+    for key, fmt in (("reference_ms_per_step", "{:14.2f}"), ("compiled_ms_per_step", "{:14.3f}"),
+                     ("ratio", "{:13.0f}x"), ("rhs_evaluations_per_step", "{:14.0f}"),
+                     ("compiled_us_per_rhs_evaluation", "{:14.3f}"), ("ms_per_design", "{:14.1f}"),
+                     ("steps_per_second", "{:14.0f}")):
+        print(f"{key:22.22s}" + "".join(fmt.format(r[key]) for r in rows.values()))
+    print(f"warm `prosim simulate designs/paper/H1.yaml --no-figures`: {cli_s:.2f} s wall")
+    print(f"first compile (fresh process, empty cache): {compile_s:.1f} s")
+    measured = {"ratio": min(r["ratio"] for r in rows.values()), "H1 ms/step": rows["H1"]["compiled_ms_per_step"],
+                "H1 ms/design": rows["H1"]["ms_per_design"], "P1 ms/design": rows["P1"]["ms_per_design"],
+                "warm simulate s": cli_s, "first compile s": compile_s}
+    print("targets:")
+    for key, target in TARGETS.items():
+        ok = measured[key] >= target if key == "ratio" else measured[key] <= target
+        print(f"  {key:18s} {measured[key]:10.3f}  target {'>=' if key == 'ratio' else '<='} {target:g}  "
+              f"{'met' if ok else 'MISSED by ' + format(target / measured[key] if key == 'ratio' else measured[key] / target, '.2f') + 'x'}")
+    doc = {"machine": {"node": platform.node(), "cores": os.cpu_count(), "python": platform.python_version()},
+           "repeats": args.repeats, "designs": rows, "warm_simulate_s": cli_s, "first_compile_s": compile_s,
+           "targets": TARGETS, "measured": measured}
+    args.out.write_text(json.dumps(doc, indent=2) + "\n")
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,89 @@
+"""The compiled engine against the reference path (the oracle): same method, same tolerances, same answers."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from functools import cache
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from numpy.testing import assert_allclose
+
+from prosim.analysis.orbit import map_jacobian, reduce_state
+from prosim.analysis.run import simulate_design
+from prosim.config import resolve_design
+from prosim.simulate import compiled, reference
+from prosim.simulate.system import build_system, solver_settings
+from tests import tolerances as tol
+
+DESIGNS = Path(__file__).resolve().parents[1] / "designs"
+PAPER = [f"{k}{i}" for k in "HP" for i in range(1, 5)]
+
+
+@cache
+def _orbit(name):
+    """The design's system, settings and its fixed point (found with the compiled engine)."""
+    resolved = resolve_design(DESIGNS / "paper" / f"{name}.yaml")
+    run = simulate_design(resolved, "compiled")
+    assert run.orbit.verdict == "stable", name
+    return run.system, run.settings, run.orbit.x_star
+
+
+def _compare(domain, x, settings):
+    a = compiled.integrate_domain(domain, x, settings)
+    b = reference.integrate_domain(domain, x, settings)
+    assert a.status == b.status, (a.status, b.status)
+    assert_allclose(a.t[-1], b.t[-1], rtol=0, atol=tol.ENGINE_TIME, err_msg="event time")
+    assert a.rhs_evaluations == b.rhs_evaluations, "the engines took different steps"
+    if a.struck:
+        assert_allclose(a.x_plus, b.x_plus, rtol=0, atol=tol.ENGINE_STATE, err_msg="post-impact state")
+    else:
+        assert_allclose(a.fall.state, b.fall.state, rtol=0, atol=tol.ENGINE_STATE, err_msg="state at the fall")
+    return a
+
+
+@pytest.mark.parametrize("method", ["DOP853", "RK45"])
+@pytest.mark.parametrize("name", PAPER)
+def test_engines_agree_around_each_paper_orbit(name, method):
+    system, settings, x = _orbit(name)
+    settings = replace(settings, method=method)
+    d = 0
+    for _ in system.domains:  # one period: every domain once
+        seg = _compare(system.domains[d], x, settings)
+        x, d = seg.x_plus, system.next_domain(d)
+
+
+perturbation = st.lists(st.floats(-0.03, 0.03), min_size=8, max_size=8).map(np.array)
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(name=st.sampled_from(["H1", "P1"]), delta=perturbation, domain=st.integers(0, 1))
+def test_engines_agree_near_the_orbits(name, delta, domain):
+    """Perturbed states, falls included: same outcome, same time, same state."""
+    system, settings, x = _orbit(name)
+    d = domain % len(system.domains)
+    if d == 1:  # the state entering PR on the orbit
+        x = compiled.integrate_domain(system.domains[0], x, settings).x_plus
+    x = x + delta * np.array([0.2, 0.2, 0.2, 0.2, 10, 10, 10, 10])
+    _compare(system.domains[d], x, settings)
+
+
+@pytest.mark.parametrize("name", ["H1", "P1"])
+def test_engines_give_the_same_eigenvalues(name):
+    system, settings, x = _orbit(name)
+    z = reduce_state(x)
+    ev_c = np.linalg.eigvals(map_jacobian(system, z, settings, compiled.integrate_domain))
+    ev_r = np.linalg.eigvals(map_jacobian(system, z, settings, reference.integrate_domain))
+    dominant = lambda ev: ev[np.argmax(np.abs(ev))]  # noqa: E731
+    assert_allclose(dominant(ev_c), dominant(ev_r), rtol=0, atol=tol.ENGINE_EIGENVALUE)
+
+
+def test_engines_agree_on_the_literal_constructions_runaway():
+    resolved = resolve_design(DESIGNS / "examples" / "literal_S1.yaml")
+    system, settings = build_system(resolved), solver_settings(resolved)
+    _, _, x = _orbit("P1")
+    seg = _compare(system.domains[0], x, settings)
+    assert seg.status == "diverged"

@@ -1,0 +1,327 @@
+"""The figures of a run folder: every file written, PNGs of a sane size, and the content of each Figure.
+
+Checked for content (axes, labels with units, the prosthesis red, the fall marked), never pixel by pixel
+(style.md rule 9).
+"""
+
+from __future__ import annotations
+
+import json
+import struct
+import subprocess
+import sys
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pytest
+from matplotlib.colors import to_hex
+from matplotlib.figure import Figure
+
+from prosim.errors import DesignError
+from prosim.render import figures
+from prosim.render.figures import (
+    FIGURE_NAMES,
+    eigenvalues_figure,
+    load_run,
+    outputs_figure,
+    phase_figure,
+    tiles_figure,
+    torques_figure,
+    write_figures,
+)
+from prosim.render.style import FALL_COLOR, PROSTHESIS_COLOR
+
+pytestmark = pytest.mark.images
+
+RUNS = ("healthy_run", "prosthetic_run", "failed_run")
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def png_size(path: Path) -> tuple[int, int]:
+    """Width and height (px) from a PNG's IHDR chunk."""
+    head = path.read_bytes()[:24]
+    assert head[:8] == PNG_SIGNATURE, f"{path} is not a PNG"
+    assert head[12:16] == b"IHDR", f"{path}: no IHDR chunk first"
+    return struct.unpack(">II", head[16:24])
+
+
+def red_lines(fig: Figure) -> list:
+    return [line for ax in fig.axes for line in ax.lines if to_hex(line.get_color()) == PROSTHESIS_COLOR]
+
+
+def all_labels(fig: Figure) -> list[str]:
+    return [ax.get_xlabel() for ax in fig.axes] + [ax.get_ylabel() for ax in fig.axes]
+
+
+def all_texts(fig: Figure) -> list[str]:
+    texts = [t.get_text() for ax in fig.axes for t in ax.texts]
+    for legend in fig.legends:
+        texts += [t.get_text() for t in legend.get_texts()]
+    return texts
+
+
+@pytest.fixture(params=RUNS)
+def any_run(request) -> Path:
+    return request.getfixturevalue(request.param)
+
+
+# ----------------------------------------------------------------------------------------------------
+# Files
+
+
+def test_write_figures_writes_every_png_at_a_printable_size(any_run, run_copy):
+    run_dir = run_copy(any_run)
+    written = write_figures(run_dir)
+    assert [p.name for p in written] == [f"{n}.png" for n in FIGURE_NAMES]
+    for path in written:
+        assert path.parent == run_dir / "figures" and path.is_file()
+        width, height = png_size(path)
+        assert 600 <= width <= 3000, f"{path.name}: width {width} px"
+        assert 200 <= height <= 3000, f"{path.name}: height {height} px"
+        assert path.stat().st_size > 5_000, f"{path.name}: suspiciously small ({path.stat().st_size} bytes)"
+
+
+def test_write_figures_with_gif_adds_an_animation(prosthetic_run, run_copy):
+    from PIL import Image  # pillow ships with matplotlib
+
+    run_dir = run_copy(prosthetic_run)
+    written = write_figures(run_dir, gif=True)
+    gif = run_dir / "figures" / "walking.gif"
+    assert written[-1] == gif
+    assert gif.read_bytes()[:6] in (b"GIF87a", b"GIF89a")
+    with Image.open(gif) as image:
+        assert image.n_frames > 30, "three periods at 25 frames per second"
+        assert 400 <= image.size[0] <= 1200
+
+
+def test_write_figures_without_a_trajectory_draws_only_the_eigenvalues(prosthetic_run, run_copy):
+    run_dir = run_copy(prosthetic_run)
+    (run_dir / "trajectory.npz").unlink()
+    assert [p.name for p in write_figures(run_dir)] == ["eigenvalues.png"]
+
+
+def test_write_figures_into_another_folder(healthy_run, run_copy, tmp_path):
+    run_dir = run_copy(healthy_run)
+    written = write_figures(run_dir, out=tmp_path / "elsewhere")
+    assert all(p.parent == tmp_path / "elsewhere" for p in written)
+    assert not (run_dir / "figures").exists()
+
+
+def test_a_folder_without_result_json_is_a_design_error(tmp_path):
+    (tmp_path / "not-a-run").mkdir()
+    with pytest.raises(DesignError, match=r"not-a-run.*result\.json"):
+        write_figures(tmp_path / "not-a-run")
+    with pytest.raises(DesignError, match="no-such-folder"):
+        load_run(tmp_path / "no-such-folder")
+
+
+def test_a_broken_result_json_is_a_design_error(tmp_path):
+    (tmp_path / "result.json").write_text("{not json")
+    with pytest.raises(DesignError, match="result.json"):
+        load_run(tmp_path)
+
+
+# ----------------------------------------------------------------------------------------------------
+# Content of each figure
+
+
+def test_tiles_one_row_per_domain_prosthesis_red_only_with_a_prosthesis(healthy_run, prosthetic_run):
+    healthy, prosthetic = load_run(healthy_run), load_run(prosthetic_run)
+    fig_h, fig_p = tiles_figure(healthy), tiles_figure(prosthetic)
+    assert len(fig_h.axes) == 1 and len(fig_p.axes) == 2
+    assert not red_lines(fig_h), "a healthy walker has no prosthesis"
+    assert red_lines(fig_p), "the prosthesis is drawn red"
+    for fig in (fig_h, fig_p):
+        for ax in fig.axes:
+            feet = [line for line in ax.lines if line.get_marker() == "^"]
+            assert len(feet) == figures.TILES_PER_ROW, "each tile marks its stance foot"
+            ground = [
+                line
+                for line in ax.lines
+                if np.allclose(line.get_ydata(), 0.0) and line.get_marker() in ("None", "", None)
+            ]
+            assert ground, "the ground is drawn"
+
+
+def test_tiles_red_leg_is_the_swing_leg_in_hu_and_the_stance_leg_in_pr(prosthetic_run):
+    fig = tiles_figure(load_run(prosthetic_run))
+    hu, pr = fig.axes
+
+    # each stick: the swing leg (3 points: hip, knee, foot), then the stance leg (foot, knee, hip)
+    def red_legs(ax):
+        return [
+            ln for ln in ax.lines if to_hex(ln.get_color()) == PROSTHESIS_COLOR and len(ln.get_xdata()) == 3
+        ]
+
+    hu_red, pr_red = red_legs(hu), red_legs(pr)
+    assert len(hu_red) == len(pr_red) == figures.TILES_PER_ROW
+    assert all(abs(line.get_ydata()[0]) < 1e-9 for line in pr_red), "PR: the red leg stands on the ground"
+    assert all(line.get_ydata()[0] > 0.6 for line in hu_red), "HU: the red leg hangs from the hip"
+
+
+def test_tiles_of_a_fall_mark_the_fall(failed_run):
+    fig = tiles_figure(load_run(failed_run))
+    last = fig.axes[-1]
+    crosses = [
+        line for line in last.lines if line.get_marker() == "x" and to_hex(line.get_color()) == FALL_COLOR
+    ]
+    assert len(crosses) == 1
+    assert "falls: fell_back" in all_texts(fig)
+
+
+def test_phase_portraits_four_joints_with_units_impacts_and_fixed_point(any_run, request):
+    run = load_run(any_run)
+    fig = phase_figure(run)
+    assert len(fig.axes) == 4
+    for i, ax in enumerate(fig.axes):
+        assert ax.get_xlabel().endswith("(rad)") and f"q_{i}" in ax.get_xlabel()
+        assert ax.get_ylabel().endswith("(rad/s)")
+    n_segments = len(np.unique(run.trajectory["segment"]))
+    periodic = run.result["fixed_point"] is not None
+    impacts = n_segments - 1 + (1 if periodic else 0)
+    for ax in fig.axes:
+        dashed = [
+            line
+            for line in ax.lines
+            if line.get_linestyle() not in ("-", "None") and len(line.get_xdata()) == 2
+        ]
+        assert len(dashed) == impacts, "each impact a dashed jump"
+        fixed = [line for line in ax.lines if line.get_marker() == "o"]
+        assert len(fixed) == (1 if periodic else 0)
+        crosses = [line for line in ax.lines if line.get_marker() == "x"]
+        assert len(crosses) == (1 if run.fell else 0)
+
+
+def test_phase_fixed_point_is_the_result_fixed_point(prosthetic_run):
+    run = load_run(prosthetic_run)
+    fig = phase_figure(run)
+    q, dq = run.result["fixed_point"]["q"], run.result["fixed_point"]["dq"]
+    for i, ax in enumerate(fig.axes):
+        (marker,) = [line for line in ax.lines if line.get_marker() == "o"]
+        np.testing.assert_allclose(
+            [marker.get_xdata()[0], marker.get_ydata()[0]],
+            [q[i], dq[i]],
+            rtol=0,
+            atol=1e-12,
+            err_msg="the marked fixed point",
+        )
+
+
+def test_outputs_rows_domains_columns_outputs_with_units(healthy_run, prosthetic_run):
+    for run_dir, domains in ((healthy_run, 1), (prosthetic_run, 2)):
+        fig = outputs_figure(load_run(run_dir))
+        assert len(fig.axes) == 4 * domains
+        units = ["(m/s)", "(rad)", "(-)", "(rad)"] * domains
+        for ax, unit in zip(fig.axes, units, strict=True):
+            assert ax.get_ylabel().endswith(unit), ax.get_ylabel()
+            assert ax.get_xlabel().endswith("(s)")
+            styles = {line.get_linestyle() for line in ax.lines}
+            assert {"-", "--"} <= styles, "actual solid, desired dashed"
+
+
+def test_outputs_prosthetic_knee_red_in_its_column(prosthetic_run, healthy_run):
+    fig = outputs_figure(load_run(prosthetic_run))
+    red = [
+        k
+        for k, ax in enumerate(fig.axes)
+        if any(to_hex(line.get_color()) == PROSTHESIS_COLOR for line in ax.lines)
+    ]
+    assert red == [3, 5], "HU: the swing knee is the prosthesis; PR: the stance knee"
+    assert not red_lines(outputs_figure(load_run(healthy_run)))
+
+
+def test_torques_four_panels_in_n_m_prosthetic_knee_red_and_thick(healthy_run, prosthetic_run):
+    fig_h, fig_p = torques_figure(load_run(healthy_run)), torques_figure(load_run(prosthetic_run))
+    for fig in (fig_h, fig_p):
+        assert len(fig.axes) == 4
+        assert all("(N m)" in ax.get_ylabel() for ax in fig.axes)
+        assert fig.axes[-1].get_xlabel() == "time (s)"
+    assert not red_lines(fig_h)
+    thick = [line for line in red_lines(fig_p) if line.get_linewidth() >= 1.5]
+    assert len(thick) == 2, "the prosthetic knee: swing knee in HU, stance knee in PR"
+
+
+def test_torques_prosthetic_knee_line_is_the_prosthetic_knee_torque(prosthetic_run):
+    run = load_run(prosthetic_run)
+    fig = torques_figure(run)
+    pk = run.trajectory["prosthetic_knee_torque"]
+    thick = [line for line in red_lines(fig) if line.get_linewidth() >= 1.5]
+    drawn = np.concatenate([line.get_ydata() for line in sorted(thick, key=lambda ln: ln.get_xdata()[0])])
+    np.testing.assert_allclose(
+        drawn, pk, rtol=0, atol=1e-9, err_msg="the red curve is prosthetic_knee_torque"
+    )
+
+
+def test_eigenvalues_on_the_unit_circle_dominant_annotated(prosthetic_run):
+    run = load_run(prosthetic_run)
+    fig = eigenvalues_figure(run)
+    plane = fig.axes[0]
+    assert plane.get_aspect() == 1.0, "equal aspect"
+    circle = max(plane.lines, key=lambda line: len(line.get_xdata()))
+    np.testing.assert_allclose(
+        np.hypot(circle.get_xdata(), circle.get_ydata()), 1.0, rtol=0, atol=1e-12, err_msg="the unit circle"
+    )
+    assert any(f"{run.result['spectral_radius']:.3f}" in t for t in all_texts(fig))
+    assert "Re" in plane.get_xlabel() and "Im" in plane.get_ylabel()
+
+
+def test_eigenvalues_of_a_fall_say_no_orbit(failed_run):
+    fig = eigenvalues_figure(load_run(failed_run))
+    assert len(fig.axes) == 1
+    assert any("no orbit" in t for t in all_texts(fig))
+
+
+def test_figures_of_a_fall_draw_the_run_until_the_fall(failed_run):
+    run = load_run(failed_run)
+    for build in (outputs_figure, torques_figure):
+        fig = build(run)
+        crosses = [line for ax in fig.axes for line in ax.lines if line.get_marker() == "x"]
+        assert crosses, f"{build.__name__}: the fall is marked"
+        assert "falls: fell_back" in all_texts(fig)
+
+
+def test_result_is_read_from_the_files_only(prosthetic_run, run_copy):
+    """Editing result.json changes the figure: nothing is recomputed."""
+    run_dir = run_copy(prosthetic_run)
+    doc = json.loads((run_dir / "result.json").read_text())
+    doc["eigenvalues"] = [[0.5, 0.5], [0.1, 0.0]]
+    (run_dir / "result.json").write_text(json.dumps(doc))
+    fig = eigenvalues_figure(load_run(run_dir))
+    assert any(f"{abs(complex(0.5, 0.5)):.3f}" in t for t in all_texts(fig))
+
+
+def test_building_figures_leaves_matplotlib_settings_alone(prosthetic_run):
+    before = dict(matplotlib.rcParams)
+    figures.phase_figure(load_run(prosthetic_run))
+    assert dict(matplotlib.rcParams) == before
+
+
+def test_the_render_layer_never_imports_pyplot(healthy_run):
+    code = (
+        "import sys; from pathlib import Path; import prosim.render.report; "
+        "import prosim.render.figures as f; "
+        f"f.eigenvalues_figure(f.load_run(Path({str(healthy_run)!r}))); "
+        "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot imported'"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
+
+
+def test_a_run_without_an_orbit_draws_without_a_fixed_point(prosthetic_run, run_copy):
+    """verdict no_orbit (Newton failed): the last trajectory is drawn, no fixed point, no eigenvalues."""
+    run_dir = run_copy(prosthetic_run)
+    doc = json.loads((run_dir / "result.json").read_text())
+    doc.update(
+        verdict="no_orbit",
+        reason="newton_failed",
+        fixed_point=None,
+        eigenvalues=[],
+        steps=[],
+        spectral_radius=None,
+    )
+    (run_dir / "result.json").write_text(json.dumps(doc))
+    written = write_figures(run_dir)
+    assert [p.stem for p in written] == list(FIGURE_NAMES)
+    run = load_run(run_dir)
+    assert not [ln for ax in phase_figure(run).axes for ln in ax.lines if ln.get_marker() == "o"]
+    assert any("no orbit" in t for t in all_texts(eigenvalues_figure(run)))

@@ -1,0 +1,239 @@
+"""The HTML report: valid structure, every section and figure embedded, no external address, inputs only."""
+
+from __future__ import annotations
+
+import base64
+import html
+import re
+import shutil
+from html.parser import HTMLParser
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import prosim
+from prosim.errors import DesignError
+from prosim.render import report as report_module
+from prosim.render.figures import FIGURE_NAMES, load_run
+from prosim.render.report import SECTIONS, build_report, write_report
+
+VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta", "source", "track", "wbr"}
+DATA_URI = re.compile(r"data:image/(?:png|gif);base64,[A-Za-z0-9+/=]+")
+
+
+class _Structure(HTMLParser):
+    """Collects start/end tags, ids, src/href attributes, and the first tag-nesting error."""
+
+    def __init__(self):
+        super().__init__(convert_charrefs=True)
+        self.stack: list[str] = []
+        self.errors: list[str] = []
+        self.ids: list[str] = []
+        self.links: list[str] = []
+        self.tags: list[str] = []
+
+    def handle_starttag(self, tag, attrs):
+        self.tags.append(tag)
+        attrs = dict(attrs)
+        if "id" in attrs:
+            self.ids.append(attrs["id"])
+        self.links += [attrs[k] for k in ("src", "href", "action", "poster") if k in attrs]
+        if tag not in VOID:
+            self.stack.append(tag)
+
+    def handle_startendtag(self, tag, attrs):
+        self.handle_starttag(tag, attrs)
+        if tag not in VOID:
+            self.stack.pop()
+
+    def handle_endtag(self, tag):
+        if tag in VOID:
+            return
+        if not self.stack or self.stack[-1] != tag:
+            self.errors.append(f"</{tag}> closes <{self.stack[-1] if self.stack else 'nothing'}>")
+            return
+        self.stack.pop()
+
+
+def parse(text: str) -> _Structure:
+    parser = _Structure()
+    parser.feed(text)
+    parser.close()
+    return parser
+
+
+@pytest.fixture(scope="module")
+def three_runs(healthy_run, prosthetic_run, failed_run, tmp_path_factory) -> list[Path]:
+    """Copies of the session's three run folders (the report draws their figures into them)."""
+    base = tmp_path_factory.mktemp("report-runs")
+    return [
+        Path(shutil.copytree(r, base / name))
+        for r, name in ((healthy_run, "H1"), (prosthetic_run, "P1"), (failed_run, "P1-as-printed"))
+    ]
+
+
+@pytest.fixture(scope="module")
+def report_html(three_runs) -> str:
+    return build_report(three_runs)
+
+
+def test_report_is_one_balanced_html_document(report_html):
+    assert report_html.startswith("<!DOCTYPE html>")
+    doc = parse(report_html)
+    assert not doc.errors, doc.errors[:5]
+    assert not doc.stack, f"unclosed: {doc.stack}"
+    for tag in (
+        "html",
+        "head",
+        "meta",
+        "title",
+        "style",
+        "body",
+        "header",
+        "main",
+        "section",
+        "table",
+        "figure",
+    ):
+        assert tag in doc.tags, f"no <{tag}>"
+    assert doc.tags.count("html") == doc.tags.count("body") == doc.tags.count("head") == 1
+    assert 'name="viewport"' in report_html, "readable on a phone"
+    assert len(doc.ids) == len(set(doc.ids)), "ids are unique"
+
+
+def test_report_has_every_section_of_every_run_and_the_comparison(report_html, three_runs):
+    ids = set(parse(report_html).ids)
+    assert "comparison" in ids
+    for k in range(1, len(three_runs) + 1):
+        assert f"run-{k}" in ids
+        for key, _ in SECTIONS:
+            assert f"run-{k}-{key}" in ids
+    assert report_html.index('id="comparison"') < report_html.index('id="run-1"'), "comparison first"
+
+
+def test_report_embeds_every_figure(report_html, three_runs):
+    pngs = [p for r in three_runs for p in sorted((r / "figures").glob("*.png"))]
+    assert len(pngs) == len(FIGURE_NAMES) * len(three_runs), "the report drew the missing figures"
+    assert report_html.count("data:image/png;base64,") == len(pngs)
+    embedded = {base64.b64decode(m.group(0).split(",", 1)[1]) for m in DATA_URI.finditer(report_html)}
+    assert all(p.read_bytes() in embedded for p in pngs), "each figure embedded byte for byte"
+
+
+def test_report_figures_in_a_fixed_order(report_html):
+    run_1 = report_html[report_html.index('id="run-1"') : report_html.index('id="run-2"')]
+    positions = [run_1.index(f'id="run-1-fig-{name}"') for name in FIGURE_NAMES]
+    assert positions == sorted(positions)
+
+
+def test_report_names_no_external_address(report_html):
+    doc = parse(report_html)
+    assert all(link.startswith(("data:", "#")) for link in doc.links), [
+        link[:40] for link in doc.links if not link.startswith(("data:", "#"))
+    ]
+    without_data = DATA_URI.sub("DATA", report_html)
+    for needle in ("http://", "https://", "//", "url(", "@import", "<script", "<link", "<iframe"):
+        assert needle not in without_data.lower(), needle
+
+
+def test_report_contents_match_the_run_files(report_html, three_runs):
+    text = html.unescape(report_html)
+    for run_dir in three_runs:
+        run = load_run(run_dir)
+        res = run.result
+        assert res["explanation"] in text, "the verdict in plain words"
+        assert res["design_hash"] in text and res["created"] in text
+        assert f"method {res['solver']['method']}" in text
+        for line in run.design_text.splitlines():
+            assert line in text, f"design.yaml line {line!r}"
+        state = res["fixed_point"] or res["fall"]["state"]
+        for value in state["q"] + state["dq"]:
+            assert f"{value:+.6f}" in text
+        for step in res["steps"]:
+            assert f"{step['duration']:.4f}" in text and f"{step['length']:.4f}" in text
+        for re_, im in res["eigenvalues"]:
+            assert f"{abs(complex(re_, im)):.6g}" in text
+    assert f"prosim {prosim.__version__}" in text
+    for unit in ("angle (rad)", "rate (rad/s)", "duration (s)", "length (m)", "(N m)"):
+        assert unit in text
+
+
+def test_comparison_table_has_the_peak_prosthetic_knee_torque(report_html, three_runs):
+    comparison = report_html[report_html.index('id="comparison"') : report_html.index('id="run-1"')]
+    pk = load_run(three_runs[1]).trajectory["prosthetic_knee_torque"]
+    assert f"{np.nanmax(np.abs(pk)):.1f}" in comparison
+    for row in (
+        "verdict",
+        "spectral radius",
+        "step on the human leg: duration (s)",
+        "step on the prosthesis: length (m)",
+    ):
+        assert row in comparison
+    assert "falls (fell_back)" in comparison
+
+
+def test_single_run_report_has_no_comparison(healthy_run, tmp_path):
+    run_dir = Path(shutil.copytree(healthy_run, tmp_path / "H1"))
+    text = build_report([run_dir])
+    assert 'id="comparison"' not in text
+    assert 'id="run-1-figures"' in text
+
+
+def test_report_never_simulates(healthy_run, tmp_path, monkeypatch):
+    import prosim.analysis.run as run_module
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the report simulated")
+
+    monkeypatch.setattr(run_module, "simulate_design", refuse)
+    run_dir = Path(shutil.copytree(healthy_run, tmp_path / "H1"))
+    assert "data:image/png;base64," in build_report([run_dir])
+
+
+def test_report_draws_figures_elsewhere_for_a_read_only_folder(healthy_run, tmp_path, monkeypatch):
+    run_dir = Path(shutil.copytree(healthy_run, tmp_path / "H1"))
+    original = report_module.write_figures
+
+    def read_only(run_dir, gif=False, out=None):
+        if out is None:
+            raise PermissionError(f"{run_dir}/figures: read-only file system")
+        return original(run_dir, gif=gif, out=out)
+
+    monkeypatch.setattr(report_module, "write_figures", read_only)
+    text = build_report([run_dir])
+    assert text.count("data:image/png;base64,") == len(FIGURE_NAMES)
+    assert not (run_dir / "figures").exists()
+
+
+def test_report_uses_existing_figures_and_the_gif(healthy_run, tmp_path):
+    from prosim.render.figures import write_figures
+
+    run_dir = Path(shutil.copytree(healthy_run, tmp_path / "H1"))
+    write_figures(run_dir, gif=True)
+    (run_dir / "figures" / "tiles.png").unlink()
+    text = build_report([run_dir])
+    assert text.count("data:image/png;base64,") == len(FIGURE_NAMES) - 1, "a figures folder is used as it is"
+    assert text.count("data:image/gif;base64,") == 1
+
+
+def test_addresses_in_the_inputs_do_not_reach_the_report(healthy_run, tmp_path):
+    run_dir = Path(shutil.copytree(healthy_run, tmp_path / "H1"))
+    design = run_dir / "design.yaml"
+    design.write_text(design.read_text() + "# see https://example.org/gait and http://example.com\n")
+    text = DATA_URI.sub("DATA", build_report([run_dir]))
+    assert "://" not in text and "example.org/gait" in text
+
+
+def test_a_folder_that_is_not_a_run_is_a_design_error(healthy_run, tmp_path):
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(DesignError, match=r"empty.*result\.json"):
+        build_report([healthy_run, tmp_path / "empty"])
+    with pytest.raises(DesignError, match="no run folders"):
+        build_report([])
+
+
+def test_write_report_writes_the_document(healthy_run, tmp_path):
+    run_dir = Path(shutil.copytree(healthy_run, tmp_path / "H1"))
+    out = write_report([run_dir], tmp_path / "out" / "report.html")
+    assert out == tmp_path / "out" / "report.html"
+    assert out.read_text(encoding="utf-8").startswith("<!DOCTYPE html>")
