@@ -25,6 +25,11 @@ NEWTON_ITERATIONS = 20
 FD_STEP = 1e-6
 """Central-difference step on z (rad, rad/s): truncation ~ step^2 * z''' ~ 1e-12, noise ~ rtol / step."""
 
+JACOBIAN_REUSE = 1e-5
+"""If Newton's last accepted step is shorter than this (max-norm), the Jacobian it used, taken that close to
+the fixed point, gives the eigenvalues (their error is of the order of the step, far below what a verdict
+needs); otherwise a fresh Jacobian is taken at the fixed point."""
+
 StepFunction = Callable[..., DomainSegment]
 
 
@@ -145,11 +150,12 @@ def _sorted_eigenvalues(Jac: np.ndarray) -> np.ndarray:
 
 
 def find_periodic_orbit(system: HybridSystem, z0: np.ndarray, settings: SolverSettings, step: StepFunction,
-                        progress: Callable[[str], None] | None = None) -> PeriodicOrbit:
+                        progress: Callable[[str], None] | None = None, stability: bool = True) -> PeriodicOrbit:
     """Fixed point of P by forward iteration then Newton with backtracking, its eigenvalues and verdict.
 
     Every run is bounded: at most ``FORWARD_MAPS`` forward maps and ``NEWTON_ITERATIONS`` Newton steps, each
-    domain integration at most ``settings.max_step_time`` of simulated time.
+    domain integration at most ``settings.max_step_time`` of simulated time. ``stability=False`` stops at the
+    fixed point (verdict ``unknown``, no eigenvalues): enough for an initial guess.
     """
     say = progress or (lambda _msg: None)
     z = np.asarray(z0, dtype=float)
@@ -179,6 +185,8 @@ def find_periodic_orbit(system: HybridSystem, z0: np.ndarray, settings: SolverSe
     F = current.z_next - z
     its = 0
     message = ""
+    Jac = None
+    last_step = np.inf
     while res >= NEWTON_TOL and its < NEWTON_ITERATIONS:
         its += 1
         try:
@@ -200,6 +208,7 @@ def find_periodic_orbit(system: HybridSystem, z0: np.ndarray, settings: SolverSe
                 r_trial = float(np.max(np.abs(F_trial)))
                 if r_trial < res:
                     z, F, res, current, accepted = z + lam * dz, F_trial, r_trial, trial, True
+                    last_step = float(np.max(np.abs(lam * dz)))
                     break
             lam /= 2
         say(f"Newton {its}: |P(z) - z| = {res:.2e}")
@@ -214,9 +223,13 @@ def find_periodic_orbit(system: HybridSystem, z0: np.ndarray, settings: SolverSe
                 f"max|P(z) - z| is {res:.3g} (needs < {NEWTON_TOL:g})" + (f"; {message}" if message else ""))
         return PeriodicOrbit("no_orbit", "newton_failed", None, empty, None, report, current.trajectory,
                              None, text, x_last)
-    # 3. stability: eigenvalues of dP/dz at the fixed point
+    if not stability:
+        return PeriodicOrbit("unknown", None, x_last, empty, None, report, current.trajectory, None,
+                             "fixed point found; stability not computed", x_last)
+    # 3. stability: eigenvalues of dP/dz at (or within JACOBIAN_REUSE of) the fixed point
     try:
-        Jac = map_jacobian(system, z, settings, step)
+        if Jac is None or last_step >= JACOBIAN_REUSE:
+            Jac = map_jacobian(system, z, settings, step)
     except _Fell as exc:
         f = exc.result.fall
         text = (f"an orbit exists but a perturbation of {FD_STEP:g} makes the walker fall ({f.reason}): "

@@ -73,7 +73,7 @@ def initial_guess(resolved: ResolvedDesign, system: HybridSystem, settings: Solv
         healthy = build_system(_healthy_counterpart(resolved))
         say("initial guess: the healthy fixed point of the same subject")
         z_h = reduce_state(human_strike_guess(healthy.domains[0]))
-        orbit = find_periodic_orbit(healthy, z_h, settings, step)
+        orbit = find_periodic_orbit(healthy, z_h, settings, step, stability=False)
         if orbit.x_star is not None:
             return reduce_state(orbit.x_star), "healthy fixed point"
     return reduce_state(human_strike_guess(system.domains[0])), "human strike"

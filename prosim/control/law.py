@@ -54,17 +54,21 @@ def _rows(T, q, dq, codes, coeffs, ctrl, p0):
     R = np.zeros((4, 8))
 
     # y1 = dp_hip/dt - v_target (relative degree 1)
-    R[0, :4] = Jp
+    for j in range(4):
+        R[0, j] = Jp[j]
     R[0, 4] = cp
     R[0, 6] = dp - v_target
     R[0, 5] = -R[0, 6] / eps
 
     for i in range(1, 4):
         yd, yd1, yd2 = evaluate(codes[i], coeffs[i], tau)
-        R[i, :4] = -(yd1 / v_hip) * Jp  # spec 7.4: J_psi = dh_a/dq - y_d'(tau) dp_hip/dq / v_hip
+        g = yd1 / v_hip
+        for j in range(4):  # spec 7.4: J_psi = dh_a/dq - y_d'(tau) dp_hip/dq / v_hip
+            R[i, j] = -g * Jp[j]
         if i == Y_NSL:
             h = T[26]
-            R[i, :4] += T[27:31]
+            for j in range(4):
+                R[i, j] += T[27 + j]
             ch = T[31]
         else:
             k = 1 if i == Y_STK else 3
@@ -72,7 +76,9 @@ def _rows(T, q, dq, codes, coeffs, ctrl, p0):
             R[i, k] += 1.0
             ch = 0.0
         psi = h - yd
-        dpsi = dot(R[i, :4], dq)
+        dpsi = 0.0
+        for j in range(4):
+            dpsi += R[i, j] * dq[j]
         R[i, 4] = ch - yd2 * dtau * dtau - yd1 * cp / v_hip
         R[i, 5] = -2.0 / eps * dpsi - psi / (eps * eps)
         R[i, 6] = psi
