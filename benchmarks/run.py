@@ -137,9 +137,11 @@ def main(argv=None):
                 "warm simulate s": cli_s, "first compile s": compile_s}
     print("targets:")
     for key, target in TARGETS.items():
-        ok = measured[key] >= target if key == "ratio" else measured[key] <= target
-        print(f"  {key:18s} {measured[key]:10.3f}  target {'>=' if key == 'ratio' else '<='} {target:g}  "
-              f"{'met' if ok else 'MISSED by ' + format(target / measured[key] if key == 'ratio' else measured[key] / target, '.2f') + 'x'}")
+        value = measured[key]
+        ok = value >= target if key == "ratio" else value <= target
+        factor = target / value if key == "ratio" else value / target
+        verdict = "met" if ok else f"MISSED by {factor:.2f}x"
+        print(f"  {key:18s} {value:10.3f}  target {'>=' if key == 'ratio' else '<='} {target:g}  {verdict}")
     doc = {"machine": {"node": platform.node(), "cores": os.cpu_count(), "python": platform.python_version()},
            "repeats": args.repeats, "designs": rows, "warm_simulate_s": cli_s, "first_compile_s": compile_s,
            "targets": TARGETS, "measured": measured}

@@ -88,31 +88,31 @@ def _rows_times(R, rows, A):
 def _inv(A):
     def impl(A):
         n = A.shape[0]
-        a = A.copy()
-        out = np.eye(n)
+        w = np.zeros((n, 2 * n))  # one allocation: [A | I] reduced to [I | A^-1]
+        for i in range(n):
+            for j in range(n):
+                w[i, j] = A[i, j]
+            w[i, n + i] = 1.0
         for c in range(n):  # Gauss-Jordan with partial pivoting
             piv = c
-            big = abs(a[c, c])
+            big = abs(w[c, c])
             for r in range(c + 1, n):
-                if abs(a[r, c]) > big:
-                    big, piv = abs(a[r, c]), r
+                if abs(w[r, c]) > big:
+                    big, piv = abs(w[r, c]), r
             if big == 0.0:
                 return np.full((n, n), np.nan)
             if piv != c:
-                for j in range(n):
-                    a[c, j], a[piv, j] = a[piv, j], a[c, j]
-                    out[c, j], out[piv, j] = out[piv, j], out[c, j]
-            d = 1.0 / a[c, c]
-            for j in range(n):
-                a[c, j] *= d
-                out[c, j] *= d
+                for j in range(2 * n):
+                    w[c, j], w[piv, j] = w[piv, j], w[c, j]
+            d = 1.0 / w[c, c]
+            for j in range(c, 2 * n):
+                w[c, j] *= d
             for r in range(n):
                 if r != c:
-                    m = a[r, c]
-                    if m != 0.0:
-                        for j in range(n):
-                            a[r, j] -= m * a[c, j]
-                            out[r, j] -= m * out[c, j]
+                    m = w[r, c]
+                    for j in range(c, 2 * n):
+                        w[r, j] -= m * w[c, j]
+        out = w[:, n:]
         return out
 
     return impl

@@ -148,7 +148,8 @@ def control_law(q, dq, p, mode, codes, coeffs, ctrl, p0):
     """
     T = closed_loop_terms(q, dq, p)
     M = T[0:16].reshape((4, 4))
-    F = -T[16:20]  # -bias
+    F = T[16:20]
+    F *= -1.0  # in place: F = -bias
     Minv = inv(M)
     u = np.zeros(4)
     cond = 0.0
@@ -180,7 +181,8 @@ def control_law(q, dq, p, mode, codes, coeffs, ctrl, p0):
         if ctrl[ALPHA] != 0.0:
             cond = max(cond, cond_h)
         u[2:4] = us
-    ddq = matvec(Minv, F + u)
+    F += u  # in place: the generalized forces -bias + u
+    ddq = matvec(Minv, F)
     return u, ddq, cond
 
 
