@@ -156,3 +156,22 @@ def test_a_singular_decoupling_matrix_is_a_fall_not_a_crash(monkeypatch):
     monkeypatch.setattr(reference, "SINGULAR_CONDITION", 1.0)  # every matrix now counts as singular
     seg = integrate_domain(_h1_domain(), H1_REF.copy(), SolverSettings())
     assert seg.status == "singular_control" and "condition number" in seg.fall.detail
+
+
+@pytest.mark.parametrize("fixture", ["h1", "p1"])
+def test_joint_work_over_a_period_equals_the_energy_lost_at_impacts(fixture, request):
+    """On a periodic orbit the total energy returns: what the joints put in, the plastic impacts take out."""
+    from prosim.analysis.run import result_document
+    from prosim.model.dynamics import kinetic_energy
+    from prosim.model.parameters import swap_legs
+
+    run = request.getfixturevalue(fixture)
+    metrics = result_document(run)["metrics"]
+    lost = 0.0
+    for seg in run.orbit.trajectory.segments:
+        p = next(d for d in run.system.domains if d.name == seg.domain).p
+        x_m, x_p = seg.x_minus, seg.x_plus
+        lost += kinetic_energy(x_m[:4], x_m[4:], p) - kinetic_energy(x_p[:4], x_p[4:], swap_legs(p))
+    assert lost > 1.0
+    assert_allclose(metrics["net_work"], lost, rtol=tol.WORK_BALANCE, atol=0, err_msg="work-energy balance")
+    assert_allclose(metrics["speed"], metrics["distance"] / metrics["period"], rtol=tol.ALGEBRA, atol=0)

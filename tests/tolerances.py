@@ -25,3 +25,6 @@ ENGINE_TIME = 1e-10
 """Event times between the two engines (s)."""
 ENGINE_EIGENVALUE = 1e-6
 """Dominant eigenvalue between the two engines' Poincare Jacobians (central differences, step 1e-6)."""
+WORK_BALANCE = 2e-3
+"""Net joint work over a period against the kinetic energy the impacts remove: the metrics' quadrature
+(Hermite-interpolated sub-steps, trapezoid) is accurate to about 1e-3 on H1 and 1e-4 on P1."""

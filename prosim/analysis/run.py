@@ -10,6 +10,7 @@ import numpy as np
 
 import prosim
 from prosim.analysis.initial import human_strike_guess
+from prosim.analysis.metrics import UNITS, gait_metrics
 from prosim.analysis.orbit import PeriodicOrbit, expand_state, find_periodic_orbit, reduce_state
 from prosim.config import ResolvedDesign, design_hash
 from prosim.control.law import ALPHA, HU_LITERAL, PR, control_law, outputs
@@ -179,6 +180,9 @@ def result_document(run: RunResult) -> dict:
                   run.system.domains[[d.name for d in run.system.domains].index(s.domain)].stance_leg}
                  for s in orbit.trajectory.segments]
     s = run.settings
+    metrics = None
+    if steps and orbit.trajectory is not None:
+        metrics = gait_metrics(run.system, orbit.trajectory, steps, run.resolved.subject.total_mass)
     return {
         "schema": RESULT_SCHEMA,
         "verdict": orbit.verdict,
@@ -193,7 +197,8 @@ def result_document(run: RunResult) -> dict:
                    "residual": orbit.newton.residual, "message": orbit.newton.message},
         "initial_guess": run.guess_source,
         "steps": steps,
-        "metrics": None,
+        "metrics": metrics,
+        "metric_units": UNITS if metrics is not None else None,
         "design_hash": design_hash(run.resolved),
         "prosim_version": prosim.__version__,
         "engine": run.engine,

@@ -23,11 +23,12 @@ def default_run_dir(design_path: Path) -> Path:
 def write_run(run: RunResult, out: Path) -> dict:
     """Write the run folder ``out`` and return the result document."""
     out.mkdir(parents=True, exist_ok=True)
+    traj = run.orbit.trajectory
+    arrays = trajectory_arrays(run.system, traj) if traj is not None else None
     doc = result_document(run)
     (out / "result.json").write_text(json.dumps(doc, indent=2) + "\n")
     (out / "design.yaml").write_text(dump_yaml(run.resolved.design))
     (out / "subject.yaml").write_text(dump_yaml(run.resolved.subject))
-    traj = run.orbit.trajectory
-    if traj is not None:
-        np.savez_compressed(out / "trajectory.npz", **trajectory_arrays(run.system, traj))
+    if arrays is not None:
+        np.savez_compressed(out / "trajectory.npz", **arrays)
     return doc

@@ -61,4 +61,22 @@ def result_tables(run: RunResult, doc: dict) -> list[Table]:
         for s in doc["steps"]:
             t.add_row(s["domain"], s["stance_leg"], f"{s['duration']:.4f}", f"{s['length']:.4f}")
         tables.append(t)
+
+    m = doc.get("metrics")
+    if m:
+        t = Table(title="gait and device metrics (one period)", title_justify="left", show_header=False)
+        t.add_column("metric")
+        t.add_column("value", justify="right")
+        t.add_row("walking speed", f"{m['speed']:.3f} m/s")
+        t.add_row("period", f"{m['period']:.4f} s")
+        if "step_time_asymmetry" in m:
+            t.add_row("step-time asymmetry (HU - PR)", f"{100 * m['step_time_asymmetry']:+.1f} %")
+            t.add_row("step-length asymmetry (HU - PR)", f"{100 * m['step_length_asymmetry']:+.1f} %")
+        t.add_row("mechanical cost of transport", f"{m['mechanical_cost_of_transport']:.3f}")
+        if "prosthetic_knee" in m:
+            k = m["prosthetic_knee"]
+            t.add_row("prosthetic knee: peak torque", f"{k['peak_torque']:.1f} N m")
+            t.add_row("prosthetic knee: work (+ / -)", f"{k['positive_work']:.2f} / {k['negative_work']:.2f} J")
+            t.add_row("prosthetic knee: peak power", f"{k['peak_power']:.0f} W")
+        tables.append(t)
     return tables
