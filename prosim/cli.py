@@ -44,6 +44,7 @@ def simulate(
     engine: Annotated[str, typer.Option(help="compiled (numba) or reference (scipy, the oracle).")] = "compiled",
     figures: Annotated[bool, typer.Option("--figures/--no-figures", help="Write figures/*.png.")] = True,
     gif: Annotated[bool, typer.Option("--gif", help="Also write an animated figures/walking.gif.")] = False,
+    robustness: Annotated[bool, typer.Option("--robustness", help="Also bisect robustness margins (slower).")] = False,
 ) -> None:
     """Find the design's periodic walking orbit, judge its stability, write the run folder."""
     from prosim.analysis.run import ENGINES, engine_is_compiled, simulate_design
@@ -58,7 +59,7 @@ def simulate(
         if engine == "compiled" and not engine_is_compiled():
             err_console.print("compiling the engine, first run only (about 20 s)")
         with err_console.status("finding the periodic orbit") as status:
-            run = simulate_design(resolved, engine, lambda msg: status.update(msg))
+            run = simulate_design(resolved, engine, lambda msg: status.update(msg), robustness=robustness)
         folder = out if out is not None else default_run_dir(design)
         doc = write_run(run, folder)
         if figures:

@@ -162,16 +162,13 @@ def test_a_singular_decoupling_matrix_is_a_fall_not_a_crash(monkeypatch):
 def test_joint_work_over_a_period_equals_the_energy_lost_at_impacts(fixture, request):
     """On a periodic orbit the total energy returns: what the joints put in, the plastic impacts take out."""
     from prosim.analysis.run import result_document
-    from prosim.model.dynamics import kinetic_energy
-    from prosim.model.parameters import swap_legs
 
     run = request.getfixturevalue(fixture)
-    metrics = result_document(run)["metrics"]
-    lost = 0.0
-    for seg in run.orbit.trajectory.segments:
-        p = next(d for d in run.system.domains if d.name == seg.domain).p
-        x_m, x_p = seg.x_minus, seg.x_plus
-        lost += kinetic_energy(x_m[:4], x_m[4:], p) - kinetic_energy(x_p[:4], x_p[4:], swap_legs(p))
-    assert lost > 1.0
-    assert_allclose(metrics["net_work"], lost, rtol=tol.WORK_BALANCE, atol=0, err_msg="work-energy balance")
-    assert_allclose(metrics["speed"], metrics["distance"] / metrics["period"], rtol=tol.ALGEBRA, atol=0)
+    m = result_document(run)["metrics"]
+    effort = m["effort"]
+    assert effort["impact_energy_loss_J"] > 1.0
+    assert_allclose(effort["net_joint_work_J"], effort["impact_energy_loss_J"], rtol=tol.WORK_BALANCE, atol=0,
+                    err_msg="work-energy balance")
+    assert_allclose(m["speed_m_per_s"], m["distance_m"] / m["period_s"], rtol=tol.ALGEBRA, atol=0)
+    assert_allclose(effort["total_absolute_work_J"],
+                    effort["human_absolute_work_J"] + effort["prosthesis_absolute_work_J"], rtol=tol.ALGEBRA, atol=0)

@@ -1,100 +1,190 @@
-"""Gait and device metrics of one period of a periodic orbit.
+"""What a designer sizes a prosthesis by: device requirements, effort and symmetry over one period.
 
-Joint work and power need the torques between the integrator's steps (the feedback-linearizing torques
-change within a step far faster than the state does), so each step is subdivided: the state is interpolated
-by a cubic Hermite spline through the steps' states and rates (fourth-order accurate), the control law is
+Definitions, units and sign conventions: ``docs/metrics.md``. Every key ends in its unit (``_Nm``, ``_W``,
+``_J``, ``_s``, ``_m``, ``_rad``, ``_pct``); dimensionless ratios have none.
+
+Joint work and power need the torques between the integrator's steps (the feedback-linearizing torques change
+within a step far faster than the state does), so each step is subdivided: the state is interpolated by a
+cubic Hermite spline through the steps' states and rates (fourth-order accurate), the control law is
 evaluated there, and the powers are integrated by the trapezoidal rule, segment by segment (never across an
 impact, where the velocities jump).
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-from prosim.control.law import control_law
-from prosim.model.parameters import GRAVITY
-from prosim.simulate.results import HybridTrajectory
-from prosim.simulate.system import HybridSystem
+from prosim.control.law import ALPHA, control_law
+from prosim.model.dynamics import kinetic_energy
+from prosim.model.parameters import GRAVITY, swap_legs
+from prosim.simulate.results import DomainSegment, HybridTrajectory
+from prosim.simulate.system import Domain, HybridSystem
 
 JOINTS = ("ankle", "stance_knee", "hip", "swing_knee")
 SUBDIVISIONS = 8
 """Interpolated sub-steps per integrator step for the work integrals."""
 
-UNITS = {"period": "s", "distance": "m", "speed": "m/s", "peak_torque": "N m", "joint_work": "J", "net_work": "J",
-         "absolute_work": "J", "mechanical_cost_of_transport": "-", "step_time_asymmetry": "-",
-         "step_length_asymmetry": "-", "prosthetic_knee": {"peak_torque": "N m", "work": "J", "positive_work": "J",
-                                                            "negative_work": "J", "peak_power": "W"}}
-"""Units of each metric (SI)."""
+
+@dataclass(frozen=True)
+class _Dense:
+    """One segment on a fine grid: time (M,) s, torques (M, 4) N m, joint rates (M, 4) rad/s, angles (M, 4)."""
+
+    t: np.ndarray
+    u: np.ndarray
+    dq: np.ndarray
+    q: np.ndarray
 
 
-def _segment_powers(domain, seg):
-    """Fine time (M,), joint torques (M, 4) and joint powers (M, 4) over one domain segment."""
+def _dense(domain: Domain, seg: DomainSegment) -> _Dense:
     def evaluate(x):
         u, ddq, _ = control_law(x[:4], x[4:], domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl,
                                 seg.p0)
         return u, np.concatenate((x[4:], ddq))
 
-    ts, us, ps = [], [], []
-    ends = [evaluate(x) for x in seg.x]
+    ends = [evaluate(x)[1] for x in seg.x]
     s = np.linspace(0.0, 1.0, SUBDIVISIONS + 1)
     h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
+    ts, us, xs = [], [], []
     for i in range(len(seg.t) - 1):
-        t0, t1 = seg.t[i], seg.t[i + 1]
-        h = t1 - t0
+        t0, h = seg.t[i], seg.t[i + 1] - seg.t[i]
         if h <= 0.0:
             continue
-        (_, f0), (_, f1) = ends[i], ends[i + 1]
-        for k in range(0 if i == 0 else 1, SUBDIVISIONS + 1):
-            x = h00[k] * seg.x[i] + h10[k] * h * f0 + h01[k] * seg.x[i + 1] + h11[k] * h * f1
-            u, _ = evaluate(x)
+        for k in range(0 if not ts else 1, SUBDIVISIONS + 1):
+            x = h00[k] * seg.x[i] + h10[k] * h * ends[i] + h01[k] * seg.x[i + 1] + h11[k] * h * ends[i + 1]
             ts.append(t0 + s[k] * h)
-            us.append(u)
-            ps.append(u * x[4:])
-    return np.array(ts), np.array(us), np.array(ps)
+            us.append(evaluate(x)[0])
+            xs.append(x)
+    x = np.array(xs)
+    return _Dense(np.array(ts), np.array(us), x[:, 4:], x[:, :4])
 
 
-def gait_metrics(system: HybridSystem, traj: HybridTrajectory, steps: list[dict], total_mass: float) -> dict:
-    """Walking speed, asymmetry, peak torques, joint work and mechanical cost of transport of one period.
-
-    ``steps`` are the result document's steps (domain, duration, length); ``total_mass`` the body's mass (kg).
-    For a prosthetic walker also the prosthetic knee's peak torque, work (net, positive, negative) and peak
-    power.
-    """
-    names = [d.name for d in system.domains]
-    work = np.zeros(4)
-    absolute = 0.0
-    peak = np.zeros(4)
-    knee = {"peak_torque": 0.0, "work": 0.0, "positive_work": 0.0, "negative_work": 0.0, "peak_power": 0.0}
-    for seg in traj.segments:
-        domain = system.domains[names.index(seg.domain)]
-        t, u, p = _segment_powers(domain, seg)
-        work += np.trapezoid(p, t, axis=0)
-        absolute += float(np.trapezoid(np.abs(p).sum(axis=1), t))
-        peak = np.maximum(peak, np.abs(u).max(axis=0))
-        if system.kind == "prosthetic":
-            j = 1 if domain.stance_leg == "prosthesis" else 3
-            pk = p[:, j]
-            knee["peak_torque"] = max(knee["peak_torque"], float(np.abs(u[:, j]).max()))
-            knee["work"] += float(np.trapezoid(pk, t))
-            knee["positive_work"] += float(np.trapezoid(np.maximum(pk, 0.0), t))
-            knee["negative_work"] += float(np.trapezoid(np.minimum(pk, 0.0), t))
-            knee["peak_power"] = max(knee["peak_power"], float(np.abs(pk).max()))
-    period = sum(s["duration"] for s in steps)
-    distance = sum(s["length"] for s in steps)
-    out = {
-        "period": period,
-        "distance": distance,
-        "speed": distance / period,
-        "peak_torque": {name: float(peak[i]) for i, name in enumerate(JOINTS)},
-        "joint_work": {name: float(work[i]) for i, name in enumerate(JOINTS)},
-        "net_work": float(work.sum()),
-        "absolute_work": absolute,
-        "mechanical_cost_of_transport": absolute / (total_mass * GRAVITY * distance),
+def _actuator(torque: np.ndarray, rate: np.ndarray, t: np.ndarray) -> dict:
+    """Requirements of one actuated joint over a period (pieces of (torque, rate, time) per segment)."""
+    power = [u * w for u, w in zip(torque, rate, strict=True)]
+    integral = lambda f: float(sum(np.trapezoid(f(p), tt) for p, tt in zip(power, t, strict=True)))  # noqa: E731
+    u_all, w_all, p_all = np.concatenate(torque), np.concatenate(rate), np.concatenate(power)
+    duration = sum(tt[-1] - tt[0] for tt in t)
+    mean_square = sum(np.trapezoid(u * u, tt) for u, tt in zip(torque, t, strict=True)) / duration
+    positive, negative = integral(lambda p: np.maximum(p, 0.0)), integral(lambda p: np.minimum(p, 0.0))
+    return {
+        "peak_torque_Nm": float(np.abs(u_all).max()),
+        "rms_torque_Nm": float(np.sqrt(mean_square)),
+        "peak_speed_rad_per_s": float(np.abs(w_all).max()),
+        "peak_positive_power_W": float(max(p_all.max(), 0.0)),
+        "peak_negative_power_W": float(min(p_all.min(), 0.0)),
+        "positive_work_J": positive,
+        "negative_work_J": negative,
+        "net_work_J": positive + negative,
+        "energy_without_regeneration_J": positive,
+        "energy_with_ideal_regeneration_J": max(positive + negative, 0.0),
     }
-    if len(steps) == 2:
-        a, b = steps
-        out["step_time_asymmetry"] = (a["duration"] - b["duration"]) / (0.5 * (a["duration"] + b["duration"]))
-        out["step_length_asymmetry"] = (a["length"] - b["length"]) / (0.5 * (a["length"] + b["length"]))
+
+
+def _index(a: float, b: float) -> float:
+    """The symmetry index (a - b) / mean(a, b), in percent."""
+    return 100.0 * (a - b) / (0.5 * (a + b))
+
+
+def impact_energy_loss(system: HybridSystem, traj: HybridTrajectory) -> float:
+    """Kinetic energy the period's plastic impacts remove (J): before minus after each impact."""
+    lost = 0.0
+    for seg in traj.segments:
+        p = next(d for d in system.domains if d.name == seg.domain).p
+        x_m, x_p = seg.x_minus, seg.x_plus
+        lost += kinetic_energy(x_m[:4], x_m[4:], p) - kinetic_energy(x_p[:4], x_p[4:], swap_legs(p))
+    return float(lost)
+
+
+def gait_metrics(system: HybridSystem, traj: HybridTrajectory, total_mass: float) -> dict:
+    """The metrics of one period of a periodic orbit (``docs/metrics.md``)."""
+    names = [d.name for d in system.domains]
+    segments = [(system.domains[names.index(s.domain)], s) for s in traj.segments]
+    dense = [(dom, seg, _dense(dom, seg)) for dom, seg in segments]
+    period = sum(seg.duration for _, seg in segments)
+    distance = sum(seg.length for _, seg in segments)
+    weight_distance = total_mass * GRAVITY * distance
+
+    # who owns each joint in each domain: the prosthesis or the human
+    human_abs = prosthesis_abs = 0.0
+    net = 0.0
+    knee = {"torque": [], "rate": [], "t": []}
+    ankle = {"torque": [], "rate": [], "t": []}
+    for dom, _, d in dense:
+        power = d.u * d.dq
+        net += float(np.trapezoid(power.sum(axis=1), d.t))
+        for j in range(4):
+            owner = _owner(system, dom, j)
+            a = float(np.trapezoid(np.abs(power[:, j]), d.t))
+            if owner == "prosthesis":
+                prosthesis_abs += a
+            else:
+                human_abs += a
+            if owner == "prosthesis" and j in (1, 3):
+                knee["torque"].append(d.u[:, j])
+                knee["rate"].append(d.dq[:, j])
+                knee["t"].append(d.t)
+            if owner == "prosthesis" and j == 0:
+                ankle["torque"].append(d.u[:, j])
+                ankle["rate"].append(d.dq[:, j])
+                ankle["t"].append(d.t)
+
+    out: dict = {
+        "period_s": period,
+        "distance_m": distance,
+        "speed_m_per_s": distance / period,
+        "peak_torque_Nm": {
+            name: float(max(np.abs(d.u[:, i]).max() for _, _, d in dense)) for i, name in enumerate(JOINTS)
+        },
+        "effort": {
+            "net_joint_work_J": net,
+            "impact_energy_loss_J": impact_energy_loss(system, traj),
+            "human_absolute_work_J": human_abs,
+            "prosthesis_absolute_work_J": prosthesis_abs,
+            "total_absolute_work_J": human_abs + prosthesis_abs,
+            "human_cost_of_transport": human_abs / weight_distance,
+            "prosthesis_cost_of_transport": prosthesis_abs / weight_distance,
+            "total_cost_of_transport": (human_abs + prosthesis_abs) / weight_distance,
+        },
+    }
     if system.kind == "prosthetic":
-        out["prosthetic_knee"] = knee
+        out["prosthetic_knee"] = _actuator(knee["torque"], knee["rate"], knee["t"])
+        if any(dom.ctrl[ALPHA] != 0.0 for dom in system.domains):
+            out["prosthetic_ankle"] = _actuator(ankle["torque"], ankle["rate"], ankle["t"])
+    out["symmetry"] = _symmetry(system, dense)
     return out
+
+
+def _owner(system: HybridSystem, dom: Domain, joint: int) -> str:
+    """``prosthesis`` for a joint of the prosthetic leg in this domain (its ankle when standing on it, its
+    knee always), else ``human`` (the hip torque acts between the thighs: it counts as human)."""
+    if system.kind != "prosthetic" or joint == 2:
+        return "human"
+    on_prosthesis = dom.stance_leg == "prosthesis"
+    if joint in (0, 1):
+        return "prosthesis" if on_prosthesis else "human"
+    return "human" if on_prosthesis else "prosthesis"
+
+
+def _symmetry(system: HybridSystem, dense) -> dict:
+    """Per side (human, prosthesis): the step standing on it (duration, length), its knee's peak flexion in
+    swing, and the symmetry indices (human - prosthesis) / mean in percent. Healthy walkers have one domain:
+    both legs take the same step, so every index is zero."""
+    by_stance = {}
+    for dom, seg, d in dense:
+        side = dom.stance_leg if system.kind == "prosthetic" else "human"
+        swing_flexion = float(-d.q[:, 3].min())  # the swing knee, positive when flexed
+        by_stance[side] = (seg.duration, seg.length, swing_flexion)
+    a = by_stance["human"]
+    b = by_stance.get("prosthesis", a)
+    # the swing knee's flexion is measured while the other leg stands: the prosthetic knee swings in HU
+    return {
+        "sides": ["human", "prosthesis"] if system.kind == "prosthetic" else ["left", "right"],
+        "step_duration_s": [a[0], b[0]],
+        "step_length_m": [a[1], b[1]],
+        "peak_swing_knee_flexion_rad": [b[2], a[2]],
+        "step_duration_pct": _index(a[0], b[0]),
+        "step_length_pct": _index(a[1], b[1]),
+        "swing_knee_flexion_pct": _index(b[2], a[2]),
+    }

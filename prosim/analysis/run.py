@@ -10,8 +10,9 @@ import numpy as np
 
 import prosim
 from prosim.analysis.initial import human_strike_guess
-from prosim.analysis.metrics import UNITS, gait_metrics
+from prosim.analysis.metrics import gait_metrics
 from prosim.analysis.orbit import PeriodicOrbit, expand_state, find_periodic_orbit, reduce_state
+from prosim.analysis.robustness import robustness_margins
 from prosim.config import ResolvedDesign, design_hash
 from prosim.control.law import ALPHA, HU_LITERAL, PR, control_law, outputs
 from prosim.model._generated import hip_x, hip_x_jacobian, joint_points
@@ -20,10 +21,10 @@ from prosim.simulate.results import HybridTrajectory
 from prosim.simulate.system import HybridSystem, SolverSettings, build_system, solver_settings
 
 
-def _compiled_step(domain, x0, settings):
+def _compiled_step(domain, x0, settings, drop=0.0):
     from prosim.simulate import compiled  # imported on first use: numba loads or compiles the engine
 
-    return compiled.integrate_domain(domain, x0, settings)
+    return compiled.integrate_domain(domain, x0, settings, drop=drop)
 
 
 def engine_is_compiled() -> bool:
@@ -52,6 +53,7 @@ class RunResult:
     settings: SolverSettings
     guess_source: str
     created: str
+    robustness: dict | None = None
 
 
 def _healthy_counterpart(resolved: ResolvedDesign) -> ResolvedDesign:
@@ -111,16 +113,20 @@ def explain(system: HybridSystem, orbit: PeriodicOrbit) -> str:
 
 
 def simulate_design(resolved: ResolvedDesign, engine: str = "compiled",
-                    progress: Callable[[str], None] | None = None) -> RunResult:
-    """Find and judge the periodic orbit of one resolved design."""
+                    progress: Callable[[str], None] | None = None, robustness: bool = False) -> RunResult:
+    """Find and judge the periodic orbit of one resolved design (with its robustness margins if asked)."""
     say = progress or (lambda _m: None)
     step = ENGINES[engine]
     system = build_system(resolved)
     settings = solver_settings(resolved)
     z0, source = initial_guess(resolved, system, settings, step, say)
     orbit = find_periodic_orbit(system, z0, settings, step, say)
+    margins = None
+    if robustness and orbit.jacobian is not None:
+        say("robustness margins (bisecting perturbations and a step down)")
+        margins = robustness_margins(system, orbit, settings, step)
     created = datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
-    return RunResult(resolved, system, orbit, engine, settings, source, created)
+    return RunResult(resolved, system, orbit, engine, settings, source, created, margins)
 
 
 def trajectory_arrays(system: HybridSystem, traj: HybridTrajectory) -> dict[str, np.ndarray]:
@@ -182,7 +188,9 @@ def result_document(run: RunResult) -> dict:
     s = run.settings
     metrics = None
     if steps and orbit.trajectory is not None:
-        metrics = gait_metrics(run.system, orbit.trajectory, steps, run.resolved.subject.total_mass)
+        metrics = gait_metrics(run.system, orbit.trajectory, run.resolved.subject.total_mass)
+        if run.robustness is not None:
+            metrics["robustness"] = run.robustness
     return {
         "schema": RESULT_SCHEMA,
         "verdict": orbit.verdict,
@@ -198,7 +206,6 @@ def result_document(run: RunResult) -> dict:
         "initial_guess": run.guess_source,
         "steps": steps,
         "metrics": metrics,
-        "metric_units": UNITS if metrics is not None else None,
         "design_hash": design_hash(run.resolved),
         "prosim_version": prosim.__version__,
         "engine": run.engine,

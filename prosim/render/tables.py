@@ -64,19 +64,38 @@ def result_tables(run: RunResult, doc: dict) -> list[Table]:
 
     m = doc.get("metrics")
     if m:
-        t = Table(title="gait and device metrics (one period)", title_justify="left", show_header=False)
+        t = Table(title="gait and device metrics (one period; docs/metrics.md)", title_justify="left",
+                  show_header=False)
         t.add_column("metric")
         t.add_column("value", justify="right")
-        t.add_row("walking speed", f"{m['speed']:.3f} m/s")
-        t.add_row("period", f"{m['period']:.4f} s")
-        if "step_time_asymmetry" in m:
-            t.add_row("step-time asymmetry (HU - PR)", f"{100 * m['step_time_asymmetry']:+.1f} %")
-            t.add_row("step-length asymmetry (HU - PR)", f"{100 * m['step_length_asymmetry']:+.1f} %")
-        t.add_row("mechanical cost of transport", f"{m['mechanical_cost_of_transport']:.3f}")
-        if "prosthetic_knee" in m:
-            k = m["prosthetic_knee"]
-            t.add_row("prosthetic knee: peak torque", f"{k['peak_torque']:.1f} N m")
-            t.add_row("prosthetic knee: work (+ / -)", f"{k['positive_work']:.2f} / {k['negative_work']:.2f} J")
-            t.add_row("prosthetic knee: peak power", f"{k['peak_power']:.0f} W")
+        t.add_row("walking speed", f"{m['speed_m_per_s']:.3f} m/s")
+        t.add_row("period", f"{m['period_s']:.4f} s")
+        sym = m["symmetry"]
+        a, b = sym["sides"]
+        if a != "left":
+            t.add_row(f"step duration on the {a} / {b} leg",
+                      f"{sym['step_duration_s'][0]:.3f} / {sym['step_duration_s'][1]:.3f} s "
+                      f"({sym['step_duration_pct']:+.1f} %)")
+            t.add_row(f"step length on the {a} / {b} leg",
+                      f"{sym['step_length_m'][0]:.3f} / {sym['step_length_m'][1]:.3f} m "
+                      f"({sym['step_length_pct']:+.1f} %)")
+            t.add_row(f"peak swing knee flexion, {a} / {b}",
+                      f"{sym['peak_swing_knee_flexion_rad'][0]:.3f} / {sym['peak_swing_knee_flexion_rad'][1]:.3f}"
+                      f" rad ({sym['swing_knee_flexion_pct']:+.1f} %)")
+        e = m["effort"]
+        t.add_row("absolute joint work, human / prosthesis",
+                  f"{e['human_absolute_work_J']:.1f} / {e['prosthesis_absolute_work_J']:.1f} J")
+        t.add_row("mechanical cost of transport", f"{e['total_cost_of_transport']:.3f}")
+        for key, label in (("prosthetic_knee", "prosthetic knee"), ("prosthetic_ankle", "prosthetic ankle")):
+            if key in m:
+                k = m[key]
+                t.add_row(f"{label}: peak / rms torque", f"{k['peak_torque_Nm']:.1f} / {k['rms_torque_Nm']:.1f} N m")
+                t.add_row(f"{label}: peak speed", f"{k['peak_speed_rad_per_s']:.2f} rad/s")
+                t.add_row(f"{label}: peak power + / -",
+                          f"{k['peak_positive_power_W']:.0f} / {k['peak_negative_power_W']:.0f} W")
+                t.add_row(f"{label}: work + / - per stride",
+                          f"{k['positive_work_J']:.2f} / {k['negative_work_J']:.2f} J")
+                t.add_row(f"{label}: energy per stride (no regen / ideal regen)",
+                          f"{k['energy_without_regeneration_J']:.2f} / {k['energy_with_ideal_regeneration_J']:.2f} J")
         tables.append(t)
     return tables

@@ -73,10 +73,11 @@ def _rms(v):
 
 
 @njit(cache=True)
-def _monitor(k, x, p, half_leg):
-    """The k-th signed monitor: its downward zero ends the step (spec section 5)."""
+def _monitor(k, x, p, half_leg, drop):
+    """The k-th signed monitor: its downward zero ends the step (spec section 5); the ground is ``drop``
+    below the stance foot."""
     if k == STRIKE:
-        return swing_foot_height(x[:4], p)
+        return swing_foot_height(x[:4], p) + drop
     if k == FELL_BACK:
         return np.dot(hip_x_jacobian(x[:4], p), x[4:])
     if k == HIP_TOO_LOW:
@@ -112,14 +113,14 @@ def _dense_eval(method, t, t_old, h, y_old, F, out):
 
 
 @njit(cache=True)
-def _brent(k, t_a, t_b, method, t_old, h, y_old, F, p, half_leg, buf):
+def _brent(k, t_a, t_b, method, t_old, h, y_old, F, p, half_leg, drop, buf):
     """Zero of the k-th monitor on the interpolant in [t_a, t_b] (scipy's brentq, xtol 1e-15, rtol 8.9e-16)."""
     xtol, rtol = 1e-15, 8.9e-16
     xpre, xcur = t_a, t_b
     _dense_eval(method, xpre, t_old, h, y_old, F, buf)
-    fpre = _monitor(k, buf, p, half_leg)
+    fpre = _monitor(k, buf, p, half_leg, drop)
     _dense_eval(method, xcur, t_old, h, y_old, F, buf)
-    fcur = _monitor(k, buf, p, half_leg)
+    fcur = _monitor(k, buf, p, half_leg, drop)
     xblk, fblk, spre, scur = 0.0, 0.0, 0.0, 0.0
     if fpre == 0.0:
         return xpre
@@ -155,12 +156,12 @@ def _brent(k, t_a, t_b, method, t_old, h, y_old, F, p, half_leg, buf):
         else:
             xcur += delta if sbis > 0.0 else -delta
         _dense_eval(method, xcur, t_old, h, y_old, F, buf)
-        fcur = _monitor(k, buf, p, half_leg)
+        fcur = _monitor(k, buf, p, half_leg, drop)
     return xcur
 
 
 @njit(cache=True)
-def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record):
+def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop):
     """Integrate one domain from its post-impact state to its guard or a fall, and apply the impact.
 
     Parameters
@@ -168,6 +169,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
     x0 : (8,) post-impact state; p, mode, codes, coeffs, ctrl : the domain's arrays (prosim.control.law)
     method : DOP853 or RK45; rtol, atol : tolerances; t_bound : the step's time limit (s)
     max_step : the largest integrator step (s); record : keep the accepted steps (else only the ends)
+    drop : how far below the stance foot the ground is for this step (m; 0 on level ground)
 
     Returns
     -------
@@ -188,7 +190,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
     nfev = 0
 
     for k in range(1, 4):
-        if _monitor(k, x0, p, half_leg) < 0.0:
+        if _monitor(k, x0, p, half_leg, drop) < 0.0:
             return k, 0.0, x0.copy(), x_plus, nfev, ts[:1], xs[:1], p0, 0.0
 
     if method == DOP853:
@@ -233,7 +235,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
     values = np.empty(4)
     new_values = np.empty(4)
     for k in range(4):
-        values[k] = _monitor(k, y, p, half_leg)
+        values[k] = _monitor(k, y, p, half_leg, drop)
     y_new = np.empty(n)
     f_new = np.empty(n)
     stage = np.empty(n)
@@ -330,7 +332,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
             return DIVERGED, t, y.copy(), x_plus, nfev, ts[:count], xs[:count], p0, 0.0
 
         for k in range(4):
-            new_values[k] = _monitor(k, y, p, half_leg)
+            new_values[k] = _monitor(k, y, p, half_leg, drop)
         have_dense = False
         best_k = -1
         best_t = np.inf
@@ -365,7 +367,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
                                     acc += K[r, j] * _RK_P[r, i]
                                 F[j, i] = acc
                     have_dense = True
-                t_ev = _brent(k, t_old, t, method, t_old, h, y_old, F, p, half_leg, buf)
+                t_ev = _brent(k, t_old, t, method, t_old, h, y_old, F, p, half_leg, drop, buf)
                 if k == STRIKE:
                     _dense_eval(method, t_ev, t_old, h, y_old, F, buf)
                     if swing_foot_x(buf[:4], p) <= FOOT_AHEAD:
@@ -406,7 +408,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
             count += 1
 
 
-def integrate_domain(domain, x0, settings, record: bool = True):
+def integrate_domain(domain, x0, settings, record: bool = True, drop: float = 0.0):
     """The compiled engine behind the reference path's interface: a ``DomainSegment`` for one domain."""
     from prosim.simulate.results import STRIKE as STRIKE_NAME
     from prosim.simulate.results import DomainSegment, Fall
@@ -414,7 +416,7 @@ def integrate_domain(domain, x0, settings, record: bool = True):
     x0 = np.ascontiguousarray(x0, dtype=np.float64)
     status, t_end, x_end, x_plus, nfev, ts, xs, p0, info = integrate(
         x0, domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl, METHODS[settings.method],
-        settings.rtol, settings.atol, settings.max_step_time, settings.max_step, record)
+        settings.rtol, settings.atol, settings.max_step_time, settings.max_step, record, drop)
     name = STATUS[status]
     if status == STRIKE:
         length = float(swing_foot_x(x_end[:4], domain.p))
@@ -435,4 +437,4 @@ def warm_up() -> None:
                        [-1.0, 0.24, 0.12, -0.15]])
     ctrl = np.array([1.0, 1.0, 0.02, 1000.0, 50.0, 0.0])
     x0 = np.array([-0.37, -0.15, -2.33, -0.27, 6.0, -11.0, 3.9, -4.4])
-    integrate(x0, p, 0, codes, coeffs, ctrl, DOP853, 1e-6, 1e-8, 0.01, 0.02, True)
+    integrate(x0, p, 0, codes, coeffs, ctrl, DOP853, 1e-6, 1e-8, 0.01, 0.02, True, 0.0)

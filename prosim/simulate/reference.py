@@ -49,12 +49,13 @@ def _closed_loop(domain: Domain, p0: float):
     return rhs, counter
 
 
-def _monitors(domain: Domain):
-    """Signed functions of the state whose downward zero ends the step, by outcome (spec section 5)."""
+def _monitors(domain: Domain, drop: float):
+    """Signed functions of the state whose downward zero ends the step, by outcome (spec section 5); the
+    ground is ``drop`` below the stance foot."""
     p = domain.p
     half_leg = 0.5 * stance_leg_length(p)
     return {
-        STRIKE: lambda x: swing_foot_height(x[:4], p),
+        STRIKE: lambda x: swing_foot_height(x[:4], p) + drop,
         "fell_back": lambda x: hip_x_jacobian(x[:4], p) @ x[4:],
         "hip_too_low": lambda x: hip_z(x[:4], p) - half_leg,
         "diverged": lambda x: MAX_JOINT_SPEED - np.max(np.abs(x[4:])),
@@ -66,8 +67,10 @@ def _locate(f, sol, t0, t1):
     return brentq(lambda t: f(sol(t)), t0, t1, xtol=1e-15, rtol=8.9e-16, maxiter=200)
 
 
-def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings) -> DomainSegment:
+def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, drop: float = 0.0) -> DomainSegment:
     """Integrate one domain from its post-impact state ``x0`` (8,) to its guard, or to a fall.
+
+    ``drop`` puts the ground that far below the stance foot for this step (a step down; 0 on level ground).
 
     At the strike the impact map and the relabeling are applied: ``x_plus`` is the next domain's initial
     state in its own labels.
@@ -76,7 +79,7 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings) -
     p = domain.p
     p0 = float(hip_x(x0[:4], p))
     rhs, counter = _closed_loop(domain, p0)
-    monitors = _monitors(domain)
+    monitors = _monitors(domain, drop)
     ts, xs = [0.0], [x0.copy()]
 
     def finish(status, t, x, detail=""):

@@ -1,0 +1,100 @@
+"""Robustness margins of a periodic orbit (opt-in: each margin costs a bisection of many steps).
+
+A perturbation is survived when, starting from it, the walker does not fall and returns to the orbit:
+after ``steps`` applications of the Poincare map it is within ``return_tol`` (max-norm on z) of the fixed
+point. Each margin is the largest magnitude survived, found by bisection on [0, limit] assuming that the
+survived set along a direction is an interval from zero; it is known to within ``limit / 2**bisections``.
+
+- along the least stable eigenvector of dP/dz (unit max-norm, both signs, in the section's coordinates);
+- along each velocity coordinate dq0..dq3 of z (both signs, rad/s), with q0 kept on the guard;
+- a step down: the ground at the next strike lies ``drop`` below the stance foot (m), then level again.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from prosim.analysis.orbit import PeriodicOrbit, expand_state, reduce_state
+from prosim.simulate.system import HybridSystem, SolverSettings
+
+STEPS = 15
+"""Map applications allowed for the return (for a prosthetic walker each is two steps)."""
+RETURN_TOL = 1e-3
+BISECTIONS = 7
+LIMITS = {"eigenvector": 0.5, "velocity": 5.0, "step_down": 0.2}
+"""Upper ends of the bisections: max-norm on z for the eigenvector (rad, rad/s), rad/s, m."""
+
+
+@dataclass(frozen=True)
+class Margin:
+    """A bisected margin: survived up to ``value``, known to ``resolution``; ``at_least`` when the whole range
+    up to the bisection's limit was survived."""
+
+    value: float
+    resolution: float
+    at_least: bool
+
+    def as_dict(self) -> dict:
+        return {"value": self.value, "resolution": self.resolution, "at_least": self.at_least}
+
+
+def _returns(system, z_star, x0, settings, step, first_drop=0.0) -> bool:
+    """Whether the walker started at the post-impact state x0 returns to z* within STEPS maps."""
+    x, d = x0, 0
+    n_domains = len(system.domains)
+    for k in range(STEPS * n_domains):
+        seg = step(system.domains[d], x, settings, drop=first_drop if k == 0 else 0.0)
+        if not seg.struck:
+            return False
+        x, d = seg.x_plus, system.next_domain(d)
+        if d == 0 and np.max(np.abs(reduce_state(x) - z_star)) < RETURN_TOL:
+            return True
+    return False
+
+
+def _bisect(survives: Callable[[float], bool], limit: float) -> Margin:
+    lo, hi = 0.0, limit
+    if survives(hi):
+        return Margin(hi, 0.0, True)
+    for _ in range(BISECTIONS):
+        mid = 0.5 * (lo + hi)
+        if survives(mid):
+            lo = mid
+        else:
+            hi = mid
+    return Margin(lo, hi - lo, False)
+
+
+def robustness_margins(system: HybridSystem, orbit: PeriodicOrbit, settings: SolverSettings, step) -> dict:
+    """The margins of ``orbit`` (stable or not) as a JSON-ready dict; see the module's docstring."""
+    z_star = reduce_state(orbit.x_star)
+
+    def perturbed(delta):
+        return expand_state(z_star + delta, system)
+
+    out: dict = {"steps": STEPS, "return_tol": RETURN_TOL, "bisections": BISECTIONS}
+    ev, vecs = np.linalg.eig(orbit.jacobian)
+    v = np.real(vecs[:, np.argmax(np.abs(ev))])
+    v = v / np.max(np.abs(v))
+    for sign, name in ((1.0, "plus"), (-1.0, "minus")):
+        m = _bisect(lambda a, s=sign: _returns(system, z_star, perturbed(s * a * v), settings, step),
+                    LIMITS["eigenvector"])
+        out[f"eigenvector_{name}"] = m.as_dict()  # max-norm on z (rad and rad/s)
+    for j in range(4):
+        for sign, name in ((1.0, "plus"), (-1.0, "minus")):
+            e = np.zeros(7)
+            e[3 + j] = sign
+
+            def survives(a, e=e):
+                return _returns(system, z_star, perturbed(a * e), settings, step)
+
+            m = _bisect(survives, LIMITS["velocity"])
+            out[f"dq{j}_{name}_rad_per_s"] = m.as_dict()
+    m = _bisect(lambda d: _returns(system, z_star, orbit.x_star, settings, step, first_drop=d), LIMITS["step_down"])
+    out["step_down_m"] = m.as_dict()
+    out["smallest_velocity_margin_rad_per_s"] = float(min(out[f"dq{j}_{s}_rad_per_s"]["value"] for j in range(4)
+                                                          for s in ("plus", "minus")))
+    return out
