@@ -35,7 +35,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--engine", default="compiled")
     args = ap.parse_args(argv)
-    print(f"{'design':24s} {'verdict':22s} {'radius':>8s} {'q0 vs 5a':>9s} {'max|dq|':>8s} {'max|ddq|':>9s}")
+    print(f"{'design':24s} {'verdict':22s} {'radius':>8s} {'dq0 (rad)':>9s} {'max|dq| rad':>11s} {'max|ddq| rad/s':>15s}")
     for name in DESIGNS:
         run = simulate_design(resolve_design(ROOT / "designs" / f"{name}.yaml"), args.engine)
         o = run.orbit
@@ -44,9 +44,9 @@ def main(argv=None):
         if o.x_star is not None:
             ref = np.array(FIG5A[Path(name).name])
             d = o.x_star - ref
-            cols = f"{d[0]:+9.3f} {np.abs(d[:4]).max():8.3f} {np.abs(d[4:]).max():9.3f}"
+            cols = f"{d[0]:+9.3f} {np.abs(d[:4]).max():11.3f} {np.abs(d[4:]).max():15.3f}"
         else:
-            cols = f"{'-':>9s} {'-':>8s} {'-':>9s}"
+            cols = f"{'-':>9s} {'-':>11s} {'-':>15s}"
         print(f"{name:24s} {verdict:22s} {radius} {cols}")
 
 

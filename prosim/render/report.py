@@ -30,6 +30,7 @@ __all__ = ["FIGURE_CAPTIONS", "SECTIONS", "build_report", "write_report"]
 SECTIONS = (
     ("verdict", "Verdict"),
     ("results", "Results"),
+    ("metrics", "Metrics"),
     ("eigenvalues", "Eigenvalues"),
     ("figures", "Figures"),
     ("design", "Design"),
@@ -433,10 +434,59 @@ def _provenance_section(run: _Run) -> str:
     return _table(("", ""), rows)
 
 
+def _metric_rows(metrics: Mapping) -> list[list[str]]:
+    """Rows (name, value with unit) of a result's metrics object (docs/metrics.md)."""
+    units = {"_Nm": "N m", "_W": "W", "_J": "J", "_s": "s", "_m": "m", "_rad_per_s": "rad/s", "_rad": "rad",
+             "_pct": "%", "_m_per_s": "m/s"}
+
+    def label(key: str) -> tuple[str, str]:
+        for suffix in sorted(units, key=len, reverse=True):
+            if key.endswith(suffix):
+                return key[: -len(suffix)].replace("_", " "), units[suffix]
+        return key.replace("_", " "), ""
+
+    rows = []
+    for group, value in metrics.items():
+        if isinstance(value, Mapping) and group != "robustness":
+            group_name, group_unit = label(group)
+            for key, v in value.items():
+                name, unit = label(key)
+                unit = unit or group_unit
+                if key.endswith("_pct"):
+                    name += " symmetry index"
+                if isinstance(v, list):
+                    cell = " / ".join(_text(x) if isinstance(x, str) else _num(x, ".4g") for x in v)
+                else:
+                    cell = _text(v) if isinstance(v, str) else _num(v, ".4g")
+                rows.append([f"{_text(group_name)}: {_text(name)}", f"{cell} {unit}".strip()])
+        elif not isinstance(value, Mapping):
+            name, unit = label(group)
+            rows.append([_text(name), f"{_num(value, '.4g')} {unit}".strip()])
+    robust = metrics.get("robustness")
+    if robust:
+        for key, v in robust.items():
+            if isinstance(v, Mapping):
+                name, unit = label(key)
+                bound = "&ge; " if v.get("at_least") else ""
+                rows.append([f"robustness: {_text(name)}",
+                             f"{bound}{_num(v['value'], '.4g')} &plusmn; {_num(v['resolution'], '.2g')} {unit}"])
+    return rows
+
+
+def _metrics_section(run: _Run) -> str:
+    metrics = run.result.get("metrics")
+    if not metrics:
+        return "<p>No metrics: they are computed on a periodic orbit.</p>"
+    caption = ("Over one period of the orbit; definitions, units and signs in prosim's docs/metrics.md. The peaks "
+               "occur in the controller's transient right after each impact.")
+    return _table(("metric", "value"), _metric_rows(metrics), caption, (False, True))
+
+
 _SECTION_BODIES = MappingProxyType(
     {
         "verdict": _verdict_section,
         "results": _results_section,
+        "metrics": _metrics_section,
         "eigenvalues": _eigen_section,
         "figures": _figures_section,
         "design": _design_section,
@@ -491,6 +541,23 @@ def _comparison_section(runs: Sequence[_Run]) -> str:
     rows.append(
         ["peak |prosthetic knee torque| (N m)", *(_num(_peak_prosthetic_knee(r), ".1f") for r in runs)]
     )
+
+    def metric(r, *path):
+        node = r.result.get("metrics") or {}
+        for key in path:
+            node = node.get(key) if isinstance(node, Mapping) else None
+        return node if isinstance(node, int | float) else None
+
+    for path, words, fmt in (
+        (("prosthetic_knee", "rms_torque_Nm"), "prosthetic knee rms torque (N m)", ".1f"),
+        (("prosthetic_knee", "energy_without_regeneration_J"), "prosthetic knee energy per stride (J)", ".2f"),
+        (("symmetry", "step_duration_pct"), "step-duration symmetry index (%)", "+.1f"),
+        (("symmetry", "step_length_pct"), "step-length symmetry index (%)", "+.1f"),
+        (("effort", "total_cost_of_transport"), "mechanical cost of transport", ".3f"),
+    ):
+        values = [metric(r, *path) for r in runs]
+        if any(v is not None for v in values):
+            rows.append([words, *(_num(v, fmt) for v in values)])
     numeric = (False, *(True,) * len(runs))
     table = _table(
         head,
