@@ -22,6 +22,7 @@ ENGINE_SOURCES = (
     "control/forms.py",
     "control/law.py",
     "simulate/compiled.py",
+    "simulate/system.py",
 )
 """Every file whose code the compiled engine contains."""
 

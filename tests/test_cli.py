@@ -71,14 +71,14 @@ def test_an_internal_error_exits_3_with_a_report_hint(monkeypatch, tmp_path):
 def test_schema_prints_the_design_json_schema_with_units():
     result = invoke("schema")
     assert result.exit_code == 0
-    schema = json.loads(result.output)
+    schema = json.loads(result.stdout)
     assert "N m/rad" in json.dumps(schema)
 
 
 def test_simulate_a_falling_design_exits_1_and_writes_the_run_folder(tmp_path):
     result = invoke("simulate", ROOT / "designs" / "paper-as-printed" / "P1.yaml", "--out", tmp_path, "--json")
     assert result.exit_code == 1, result.output
-    doc = json.loads(result.output)
+    doc = json.loads(result.stdout)  # stdout only: progress and the compile notice go to stderr
     on_disk = json.loads((tmp_path / "result.json").read_text())
     assert doc["verdict"] == on_disk["verdict"] == "falls" and doc["reason"] == "fell_back"
     assert doc["fall"]["domain"] == "PR" and doc["fixed_point"] is None and doc["eigenvalues"] == []

@@ -25,6 +25,7 @@ from prosim._jit import use_engine_cache
 from prosim.control.law import control_law
 from prosim.model._generated import hip_x, hip_x_jacobian, hip_z, swing_foot_height, swing_foot_x
 from prosim.model.impact import impact_map
+from prosim.simulate.system import FOOT_AHEAD, MAX_JOINT_SPEED, SINGULAR_CONDITION
 
 CACHE_DIR = use_engine_cache()  # before any @njit(cache=True) below
 
@@ -35,9 +36,6 @@ STATUS = ("strike", "fell_back", "hip_too_low", "diverged", "no_strike", "singul
 DOP853, RK45 = 0, 1
 METHODS = {"DOP853": DOP853, "RK45": RK45}
 
-MAX_JOINT_SPEED = 100.0
-SINGULAR_CONDITION = 1e12
-FOOT_AHEAD = 0.05
 SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
 
 # DOP853 (scipy's dop853_coefficients): 12 stages + 1 (FSAL), 3 extra stages for the dense output

@@ -18,12 +18,7 @@ from prosim.model._generated import hip_x, hip_x_jacobian, hip_z, swing_foot_hei
 from prosim.model.impact import impact_map
 from prosim.model.parameters import stance_leg_length
 from prosim.simulate.results import STRIKE, DomainSegment, Fall
-from prosim.simulate.system import FOOT_AHEAD, Domain, SolverSettings
-
-MAX_JOINT_SPEED = 100.0
-"""A joint faster than this (rad/s) means the closed loop ran away (fall reason ``diverged``)."""
-SINGULAR_CONDITION = 1e12
-"""A decoupling matrix with a larger condition number is singular (fall reason ``singular_control``)."""
+from prosim.simulate.system import FOOT_AHEAD, MAX_JOINT_SPEED, SINGULAR_CONDITION, Domain, SolverSettings
 
 SOLVERS = {"DOP853": DOP853, "RK45": RK45}
 

@@ -16,6 +16,7 @@ import numpy as np
 from prosim.control import forms
 from prosim.control.law import HEALTHY, HU_LITERAL, HU_OVERRIDE, N_CTRL, PR
 from prosim.errors import DesignError
+from prosim.model._generated import swing_foot_height, swing_foot_x
 from prosim.model.parameters import LegParameters, SegmentParameters, pack_parameters
 
 if TYPE_CHECKING:
@@ -23,6 +24,10 @@ if TYPE_CHECKING:
 
 FOOT_AHEAD = 0.05
 """The guard is armed once the swing foot is this far ahead of the stance foot (m, spec section 5)."""
+MAX_JOINT_SPEED = 100.0
+"""A joint faster than this (rad/s) means the closed loop ran away (fall reason ``diverged``, spec 5)."""
+SINGULAR_CONDITION = 1e12
+"""A decoupling matrix with a larger condition number is singular (fall reason ``singular_control``)."""
 
 FUNCTION_ORDER = ("hip_position", "stance_knee", "swing_slope", "swing_knee")
 """Human functions in output order (hip velocity, stance knee, swing slope, swing knee)."""
@@ -34,6 +39,14 @@ class Guard:
 
     armed_ahead: float = FOOT_AHEAD
     direction: int = -1
+
+    def value(self, x: np.ndarray, domain: Domain) -> float:
+        """The swing-foot height h(q) (m): the guard is its downward zero."""
+        return float(swing_foot_height(x[:4], domain.p))
+
+    def armed(self, x: np.ndarray, domain: Domain) -> bool:
+        """Whether a zero of ``value`` here is a strike (the swing foot ahead), not scuffing (spec section 5)."""
+        return float(swing_foot_x(x[:4], domain.p)) > self.armed_ahead
 
 
 @dataclass(frozen=True, eq=False)
