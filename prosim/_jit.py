@@ -12,7 +12,13 @@ import os
 from pathlib import Path
 
 import numba
-from numba.extending import register_jitable as jitable
+from numba.extending import register_jitable
+
+JIT_OPTIONS = {"error_model": "numpy"}
+"""Compiled code follows IEEE arithmetic (a division by zero gives inf or NaN, which the engine checks for)
+instead of raising: no branch per division. No fastmath: results stay reproducible bit for bit."""
+
+jitable = register_jitable(**JIT_OPTIONS)
 
 ENGINE_SOURCES = (
     "_jit.py",

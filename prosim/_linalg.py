@@ -11,6 +11,8 @@ from __future__ import annotations
 import numpy as np
 from numba.extending import overload
 
+from prosim._jit import JIT_OPTIONS
+
 
 def dot(a, b):
     """a . b for 1-D arrays."""
@@ -28,6 +30,16 @@ def rows_times(R, rows, A):
     return R[rows, :k] @ A
 
 
+def inv_into(A, out, work):
+    """A^-1 into ``out`` (NaN where A is singular); ``work`` (n, 2n) is scratch for the compiled version."""
+    out[:, :] = inv(A)
+
+
+def matvec_into(A, x, out):
+    """A x into ``out``."""
+    out[:] = A @ x
+
+
 def inv(A):
     """A^-1, NaN where A is singular."""
     try:
@@ -41,7 +53,7 @@ def norm1(A):
     return float(np.abs(A).sum(axis=0).max())
 
 
-@overload(dot, jit_options={"cache": True})
+@overload(dot, jit_options={"cache": True, **JIT_OPTIONS})
 def _dot(a, b):
     def impl(a, b):
         acc = 0.0
@@ -52,7 +64,7 @@ def _dot(a, b):
     return impl
 
 
-@overload(matvec, jit_options={"cache": True})
+@overload(matvec, jit_options={"cache": True, **JIT_OPTIONS})
 def _matvec(A, x):
     def impl(A, x):
         n, m = A.shape
@@ -67,7 +79,7 @@ def _matvec(A, x):
     return impl
 
 
-@overload(rows_times, jit_options={"cache": True})
+@overload(rows_times, jit_options={"cache": True, **JIT_OPTIONS})
 def _rows_times(R, rows, A):
     def impl(R, rows, A):
         k = A.shape[0]
@@ -84,7 +96,7 @@ def _rows_times(R, rows, A):
     return impl
 
 
-@overload(inv, jit_options={"cache": True})
+@overload(inv, jit_options={"cache": True, **JIT_OPTIONS})
 def _inv(A):
     def impl(A):
         n = A.shape[0]
@@ -118,7 +130,58 @@ def _inv(A):
     return impl
 
 
-@overload(norm1, jit_options={"cache": True})
+@overload(matvec_into, jit_options={"cache": True, **JIT_OPTIONS})
+def _matvec_into(A, x, out):
+    def impl(A, x, out):
+        n, m = A.shape
+        for i in range(n):
+            acc = 0.0
+            for j in range(m):
+                acc += A[i, j] * x[j]
+            out[i] = acc
+
+    return impl
+
+
+@overload(inv_into, jit_options={"cache": True, **JIT_OPTIONS})
+def _inv_into(A, out, work):
+    def impl(A, out, work):
+        n = A.shape[0]
+        w = work
+        for i in range(n):  # [A | I] reduced to [I | A^-1] by Gauss-Jordan with partial pivoting
+            for j in range(n):
+                w[i, j] = A[i, j]
+                w[i, n + j] = 1.0 if i == j else 0.0
+        for c in range(n):
+            piv = c
+            big = abs(w[c, c])
+            for r in range(c + 1, n):
+                if abs(w[r, c]) > big:
+                    big, piv = abs(w[r, c]), r
+            if big == 0.0:
+                for i in range(n):
+                    for j in range(n):
+                        out[i, j] = np.nan
+                return
+            if piv != c:
+                for j in range(2 * n):
+                    w[c, j], w[piv, j] = w[piv, j], w[c, j]
+            d = 1.0 / w[c, c]
+            for j in range(c, 2 * n):
+                w[c, j] *= d
+            for r in range(n):
+                if r != c:
+                    m = w[r, c]
+                    for j in range(c, 2 * n):
+                        w[r, j] -= m * w[c, j]
+        for i in range(n):
+            for j in range(n):
+                out[i, j] = w[i, n + j]
+
+    return impl
+
+
+@overload(norm1, jit_options={"cache": True, **JIT_OPTIONS})
 def _norm1(A):
     def impl(A):
         n, m = A.shape

@@ -35,7 +35,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--engine", default="compiled")
     args = ap.parse_args(argv)
-    print(f"{'design':24s} {'verdict':22s} {'radius':>8s} {'dq0 (rad)':>9s} {'max|dq| rad':>11s} {'max|ddq| rad/s':>15s}")
+    head = f"{'design':24s} {'verdict':22s} {'radius':>8s} "
+    print(head + f"{'dq0 (rad)':>9s} {'max|dq| rad':>11s} {'max|ddq| rad/s':>15s}")
     for name in DESIGNS:
         run = simulate_design(resolve_design(ROOT / "designs" / f"{name}.yaml"), args.engine)
         o = run.orbit

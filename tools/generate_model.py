@@ -246,10 +246,25 @@ CLOSED_LOOP_LAYOUT = {"M": (0, 16), "bias": (16, 20), "hip_x": 20, "hip_x_jacobi
 """
 
 
+INTO = {"closed_loop_terms": 32}
+"""Functions also emitted as ``<name>_into(..., out)``, writing into a caller's array (no allocation)."""
+
+
 def render():
     parts = [HEADER]
     for name, (args, expr, doc) in derive().items():
-        parts.append("\n\n" + emit(name, args, expr, doc) + "\n")
+        text = emit(name, args, expr, doc)
+        if name in INTO:
+            head, body = text.split("\n", 2)[1], text.split("\n", 2)[2]
+            into = head.replace(f"def {name}(", f"def {name}_into(").replace("):", ", out):")
+            body = body.replace(f"    out = np.empty(({INTO[name]},))\n", "")
+            body = body.replace("    return out", "    return None")
+            args_list = ", ".join(args)
+            parts.append(f"\n\n@jitable\n{into}\n{body}\n")
+            parts.append(f'\n\n@jitable\ndef {name}({args_list}):\n    """{doc}"""\n'
+                         f"    out = np.empty(({INTO[name]},))\n    {name}_into({args_list}, out)\n    return out\n")
+            continue
+        parts.append("\n\n" + text + "\n")
     names = ", ".join(f'"{n}"' for n in derive())
     parts.append(LAYOUT)
     parts.append(f"\n\nGENERATED = ({names},)\n")

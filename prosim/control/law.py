@@ -16,12 +16,14 @@ path calls these functions with numpy and the compiled engine compiles the same 
 
 from __future__ import annotations
 
+from collections import namedtuple
+
 import numpy as np
 
 from prosim._jit import jitable
-from prosim._linalg import dot, inv, matvec, norm1, rows_times
+from prosim._linalg import dot, inv_into, matvec_into, norm1
 from prosim.control.forms import evaluate
-from prosim.model._generated import closed_loop_terms, hip_x, hip_x_jacobian, slope
+from prosim.model._generated import closed_loop_terms, closed_loop_terms_into, hip_x, hip_x_jacobian, slope
 
 HEALTHY, HU_OVERRIDE, HU_LITERAL, PR, PASSIVE = 0, 1, 2, 3, 4
 MODE_NAMES = ("healthy", "HU override", "HU literal", "PR", "passive")
@@ -32,6 +34,18 @@ N_CTRL = 6
 
 # output order: hip velocity, stance knee, swing slope, swing knee
 Y_HIP, Y_STK, Y_NSL, Y_NSK = 0, 1, 2, 3
+
+Workspace = namedtuple("Workspace", ("T", "R", "R_h", "Minv", "A", "Ainv", "gj", "rhs", "u", "F", "F_h", "ddq"))
+"""Scratch arrays of one closed-loop evaluation, allocated once per integration (``new_workspace``): the
+compiled engine then evaluates the closed loop without touching the heap. ``u`` and ``ddq`` hold the result."""
+
+
+@jitable
+def new_workspace():
+    """A fresh ``Workspace``."""
+    return Workspace(np.empty(32), np.zeros((4, 8)), np.zeros((4, 8)), np.empty((4, 4)), np.empty((4, 4)),
+                     np.empty((4, 4)), np.empty((4, 8)), np.empty(4), np.zeros(4), np.empty(4), np.empty(4),
+                     np.empty(4))
 
 
 @jitable
@@ -45,13 +59,23 @@ def phase(q, dq, p, v_hip, p0):
 def _rows(T, q, dq, codes, coeffs, ctrl, p0):
     """The output rows from the closed-loop terms ``T`` (see ``output_rows``), packed as (4, 8):
     columns 0-3 J, then extra, v, y, dy."""
+    R = np.zeros((4, 8))
+    _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
+    return R
+
+
+@jitable
+def _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R):
+    """``_rows`` into the (4, 8) array ``R``."""
     v_hip, v_target, eps = ctrl[V_HIP], ctrl[V_TARGET], ctrl[EPS]
     Jp = T[21:25]
     cp = T[25]
     dp = dot(Jp, dq)
     tau = (T[20] - p0) / v_hip
     dtau = dp / v_hip
-    R = np.zeros((4, 8))
+    for i in range(4):
+        for j in range(8):
+            R[i, j] = 0.0
 
     # y1 = dp_hip/dt - v_target (relative degree 1)
     for j in range(4):
@@ -83,7 +107,6 @@ def _rows(T, q, dq, codes, coeffs, ctrl, p0):
         R[i, 5] = -2.0 / eps * dpsi - psi / (eps * eps)
         R[i, 6] = psi
         R[i, 7] = dpsi
-    return R
 
 
 @jitable
@@ -114,23 +137,29 @@ def knee_pd(q, dq, p, codes, coeffs, ctrl, p0, joint, function):
 
 
 @jitable
-def _linearize(R, Minv, F0, outputs, inputs):
-    """u on ``inputs`` making ``outputs`` follow their targets (paper eq. 11); returns (u_s, cond(A)).
+def _linearize(R, Minv, F0, outputs, inputs, ws, us):
+    """Torques ``us`` on ``inputs`` making ``outputs`` follow their targets (paper eq. 11); returns cond(A).
 
-    ``R`` are the packed output rows of ``_rows``. The condition number is the 1-norm one,
-    ||A||_1 ||A^-1||_1 (NaN for a singular A).
+    ``R`` are the packed output rows of ``_rows``; ``ws`` a ``Workspace`` for the scratch; ``us`` receives the
+    torques. The condition number is the 1-norm one, ||A||_1 ||A^-1||_1 (NaN for a singular A).
     """
     n = outputs.shape[0]
-    JM = rows_times(R, outputs, Minv)  # (n, 4): the held outputs' rows of J M^-1
-    A = np.empty((n, n))
-    rhs = np.empty(n)
+    A, Ainv, rhs = ws.A[:n, :n], ws.Ainv[:n, :n], ws.rhs[:n]
     for r in range(n):
         o = outputs[r]
-        for c in range(n):
-            A[r, c] = JM[r, inputs[c]]
-        rhs[r] = R[o, 5] - (dot(JM[r], F0) + R[o, 4])
-    Ainv = inv(A)
-    return matvec(Ainv, rhs), norm1(A) * norm1(Ainv)
+        acc_b = R[o, 4]
+        for c in range(4):  # (J M^-1)[o, c]
+            jm = 0.0
+            for k in range(4):
+                jm += R[o, k] * Minv[k, c]
+            acc_b += jm * F0[c]
+            for i in range(n):
+                if inputs[i] == c:
+                    A[r, i] = jm
+        rhs[r] = R[o, 5] - acc_b
+    inv_into(A, Ainv, ws.gj[:n, : 2 * n])
+    matvec_into(Ainv, rhs, us)
+    return norm1(A) * norm1(Ainv)
 
 
 ALL4 = np.array([0, 1, 2, 3])
@@ -146,44 +175,59 @@ def control_law(q, dq, p, mode, codes, coeffs, ctrl, p0):
     Returns ``(u, ddq, cond)``: torques (4,) in N m, accelerations (4,) in rad/s^2, and the condition number
     of the decoupling matrix (0 where none is inverted).
     """
-    T = closed_loop_terms(q, dq, p)
+    ws = new_workspace()
+    cond = control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws)
+    return ws.u.copy(), ws.ddq.copy(), cond
+
+
+@jitable
+def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws):
+    """``control_law`` into the workspace ``ws`` (``ws.u``, ``ws.ddq``); returns the condition number."""
+    T = ws.T
+    closed_loop_terms_into(q, dq, p, T)
     M = T[0:16].reshape((4, 4))
-    F = T[16:20]
-    F *= -1.0  # in place: F = -bias
-    Minv = inv(M)
-    u = np.zeros(4)
+    F, u, R = ws.F, ws.u, ws.R
+    for j in range(4):
+        F[j] = -T[16 + j]  # -bias
+        u[j] = 0.0
+    Minv = ws.Minv
+    inv_into(M, Minv, ws.gj)
     cond = 0.0
     if mode == PASSIVE:
         pass
     elif mode == HEALTHY or mode == HU_OVERRIDE:
-        R = _rows(T, q, dq, codes, coeffs, ctrl, p0)
-        us, cond = _linearize(R, Minv, F, ALL4, ALL4)
-        u[:] = us
+        _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
+        cond = _linearize(R, Minv, F, ALL4, ALL4, ws, u)
         if mode == HU_OVERRIDE:  # the prosthetic swing knee's FL torque is replaced by its PD
             u[3] = _knee_pd(T, q, dq, codes, coeffs, ctrl, p0, 3, Y_NSK)
     elif mode == HU_LITERAL:  # the paper's wording: u_p into the drift, FL of [y1, y_stk, y_nsl]
         u[3] = _knee_pd(T, q, dq, codes, coeffs, ctrl, p0, 3, Y_NSK)
-        R = _rows(T, q, dq, codes, coeffs, ctrl, p0)
-        us, cond = _linearize(R, Minv, F + u, HIP_STK_NSL, HIP_STK_NSL)
-        u[0:3] = us
+        _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
+        F[3] += u[3]
+        cond = _linearize(R, Minv, F, HIP_STK_NSL, HIP_STK_NSL, ws, u[0:3])
+        F[3] -= u[3]
     else:  # PR: prosthetic stance knee by PD; ankle passive or powered; FL of [y_nsl, y_nsk] by hip, swing knee
         u[1] = _knee_pd(T, q, dq, codes, coeffs, ctrl, p0, 1, Y_STK)
-        R = _rows(T, q, dq, codes, coeffs, ctrl, p0)
+        _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
         cond_h = 0.0
         if ctrl[ALPHA] != 0.0:
             # the healthy 4-output FL torque at this state, with the Table I hip speed (spec 8.3)
-            R_h = R.copy()
+            R_h = ws.R_h
+            R_h[:, :] = R
             R_h[0, 6] = dot(T[21:25], dq) - ctrl[V_HIP]
             R_h[0, 5] = -R_h[0, 6] / ctrl[EPS]
-            uh, cond_h = _linearize(R_h, Minv, F, ALL4, ALL4)
-            u[0] = ctrl[ALPHA] * uh[0]
-        us, cond = _linearize(R, Minv, F + u, NSL_NSK, HIP_SWK)
+            cond_h = _linearize(R_h, Minv, F, ALL4, ALL4, ws, ws.F_h)  # F_h receives u_H
+            u[0] = ctrl[ALPHA] * ws.F_h[0]
+        for j in range(2):
+            ws.F_h[j] = F[j] + u[j]  # the drift with the known ankle and knee torques
+        ws.F_h[2], ws.F_h[3] = F[2], F[3]
+        cond = _linearize(R, Minv, ws.F_h, NSL_NSK, HIP_SWK, ws, u[2:4])
         if ctrl[ALPHA] != 0.0:
             cond = max(cond, cond_h)
-        u[2:4] = us
-    F += u  # in place: the generalized forces -bias + u
-    ddq = matvec(Minv, F)
-    return u, ddq, cond
+    for j in range(4):
+        F[j] += u[j]  # the generalized forces -bias + u
+    matvec_into(Minv, F, ws.ddq)
+    return cond
 
 
 @jitable

@@ -290,7 +290,7 @@ def joint_points(q, p):
 
 
 @jitable
-def closed_loop_terms(q, dq, p):
+def closed_loop_terms_into(q, dq, p, out):
     """M (16, row-major), bias (4), p_hip, dp_hip/dq (4), its curvature, m_nsl, dm_nsl/dq (4), its curvature."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
     dq0, dq1, dq2, dq3 = dq[0], dq[1], dq[2], dq[3]
@@ -418,7 +418,6 @@ def closed_loop_terms(q, dq, p):
     t120 = 2*t110
     t121 = t115*t120
     t122 = dq3*t113*t116
-    out = np.empty((32,))
     out[0] = p0*((t10*t10) + (t5*t5)) + p1*(p2*p2)*(t34*t34)*((t0*t0) + (t6*t6)) + p13*((t18*t18) + (t25*t25)) + p4 + p5*((t27*t27) + (t29*t29)) + p9*((t31*t31) + (t33*t33)) + t36
     out[1] = t43
     out[2] = t45
@@ -451,6 +450,14 @@ def closed_loop_terms(q, dq, p):
     out[29] = t115
     out[30] = -t112*t116
     out[31] = t112*(dq1*t118 + (dq2*dq2)*t121 + dq2*t110*t115*t119 + dq2*t118 - 4*dq2*t122 + (dq3*dq3)*p14*(p14*t114*t120*t52 + 2*t112*t15*t22 + t113*t21 - t15) + t108*t121 + t109*t121 - t117*t122 - t119*t122)
+    return None
+
+
+@jitable
+def closed_loop_terms(q, dq, p):
+    """M (16, row-major), bias (4), p_hip, dp_hip/dq (4), its curvature, m_nsl, dm_nsl/dq (4), its curvature."""
+    out = np.empty((32,))
+    closed_loop_terms_into(q, dq, p, out)
     return out
 
 

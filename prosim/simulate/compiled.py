@@ -21,13 +21,13 @@ from numba import njit
 from scipy.integrate._ivp import dop853_coefficients as _dop
 from scipy.integrate._ivp.rk import RK45 as _RK45
 
-from prosim._jit import use_engine_cache
-from prosim.control.law import control_law
+from prosim._jit import JIT_OPTIONS, use_engine_cache
+from prosim.control.law import control_law_into, new_workspace
 from prosim.model._generated import hip_x, hip_x_jacobian, hip_z, swing_foot_height, swing_foot_x
 from prosim.model.impact import impact_map
 from prosim.simulate.system import FOOT_AHEAD, MAX_JOINT_SPEED, SINGULAR_CONDITION
 
-CACHE_DIR = use_engine_cache()  # before any @njit(cache=True) below
+CACHE_DIR = use_engine_cache()  # before any @njit(cache=True, **JIT_OPTIONS) below
 
 STRIKE, FELL_BACK, HIP_TOO_LOW, DIVERGED, NO_STRIKE, SINGULAR = 0, 1, 2, 3, 4, 5
 STATUS = ("strike", "fell_back", "hip_too_low", "diverged", "no_strike", "singular_control")
@@ -56,21 +56,22 @@ _RK_E = np.ascontiguousarray(_RK45.E)
 _RK_P = np.ascontiguousarray(_RK45.P)
 
 
-@njit(cache=True)
-def _rhs(x, p, mode, codes, coeffs, ctrl, p0, out):
-    """dx/dt into ``out``; returns the decoupling matrix's condition number."""
-    _, ddq, cond = control_law(x[:4], x[4:], p, mode, codes, coeffs, ctrl, p0)
-    out[:4] = x[4:]
-    out[4:] = ddq
+@njit(cache=True, **JIT_OPTIONS)
+def _rhs(x, p, mode, codes, coeffs, ctrl, p0, ws, out):
+    """dx/dt into ``out`` (``ws`` the closed loop's workspace); returns the decoupling matrix's condition number."""
+    cond = control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, p0, ws)
+    for j in range(4):
+        out[j] = x[4 + j]
+        out[4 + j] = ws.ddq[j]
     return cond
 
 
-@njit(cache=True)
+@njit(cache=True, **JIT_OPTIONS)
 def _rms(v):
     return math.sqrt(np.sum(v * v) / v.size)
 
 
-@njit(cache=True)
+@njit(cache=True, **JIT_OPTIONS)
 def _monitor(k, x, p, half_leg, drop):
     """The k-th signed monitor: its downward zero ends the step (spec section 5); the ground is ``drop``
     below the stance foot."""
@@ -83,7 +84,7 @@ def _monitor(k, x, p, half_leg, drop):
     return MAX_JOINT_SPEED - np.max(np.abs(x[4:]))
 
 
-@njit(cache=True)
+@njit(cache=True, **JIT_OPTIONS)
 def _dense_eval(method, t, t_old, h, y_old, F, out):
     """The step's interpolant at t (scipy's Dop853DenseOutput / RkDenseOutput)."""
     x = (t - t_old) / h
@@ -110,7 +111,7 @@ def _dense_eval(method, t, t_old, h, y_old, F, out):
             out[j] = h * acc + y_old[j]
 
 
-@njit(cache=True)
+@njit(cache=True, **JIT_OPTIONS)
 def _brent(k, t_a, t_b, method, t_old, h, y_old, F, p, half_leg, drop, buf):
     """Zero of the k-th monitor on the interpolant in [t_a, t_b] (scipy's brentq, xtol 1e-15, rtol 8.9e-16)."""
     xtol, rtol = 1e-15, 8.9e-16
@@ -158,7 +159,7 @@ def _brent(k, t_a, t_b, method, t_old, h, y_old, F, p, half_leg, drop, buf):
     return xcur
 
 
-@njit(cache=True)
+@njit(cache=True, **JIT_OPTIONS)
 def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop):
     """Integrate one domain from its post-impact state to its guard or a fall, and apply the impact.
 
@@ -204,9 +205,10 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
         K = np.empty((ns + 1, n))
         F = np.empty((n, _RK_P.shape[1]))
 
+    ws = new_workspace()
     y = x0.copy()
     f = np.empty(n)
-    cond = _rhs(y, p, mode, codes, coeffs, ctrl, p0, f)
+    cond = _rhs(y, p, mode, codes, coeffs, ctrl, p0, ws, f)
     nfev += 1
     if not cond < SINGULAR_CONDITION:
         return SINGULAR, 0.0, y, x_plus, nfev, ts[:1], xs[:1], p0, cond
@@ -219,7 +221,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, t_bound)
     f1 = np.empty(n)
-    cond = _rhs(y + h0 * f, p, mode, codes, coeffs, ctrl, p0, f1)
+    cond = _rhs(y + h0 * f, p, mode, codes, coeffs, ctrl, p0, ws, f1)
     nfev += 1
     if not cond < SINGULAR_CONDITION:
         return SINGULAR, 0.0, y, x_plus, nfev, ts[:1], xs[:1], p0, cond
@@ -265,7 +267,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
                     for r in range(s):
                         acc += K[r, j] * A[s, r]
                     stage[j] = y[j] + acc * h
-                cond = _rhs(stage, p, mode, codes, coeffs, ctrl, p0, K[s])
+                cond = _rhs(stage, p, mode, codes, coeffs, ctrl, p0, ws, K[s])
                 nfev += 1
                 if not cond < SINGULAR_CONDITION:
                     return SINGULAR, t + C[s] * h, stage.copy(), x_plus, nfev, ts[:count], xs[:count], p0, cond
@@ -274,7 +276,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
                 for r in range(ns):
                     acc += K[r, j] * B[r]
                 y_new[j] = y[j] + h * acc
-            cond = _rhs(y_new, p, mode, codes, coeffs, ctrl, p0, f_new)
+            cond = _rhs(y_new, p, mode, codes, coeffs, ctrl, p0, ws, f_new)
             nfev += 1
             if not cond < SINGULAR_CONDITION:
                 return SINGULAR, t_new, y_new.copy(), x_plus, nfev, ts[:count], xs[:count], p0, cond
@@ -344,7 +346,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
                                 for r in range(s):
                                     acc += K[r, j] * A[s, r]
                                 stage[j] = y_old[j] + acc * h
-                            _rhs(stage, p, mode, codes, coeffs, ctrl, p0, K[s])
+                            _rhs(stage, p, mode, codes, coeffs, ctrl, p0, ws, K[s])
                             nfev += 1
                         for j in range(n):
                             dy = y[j] - y_old[j]

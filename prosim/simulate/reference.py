@@ -13,7 +13,7 @@ import numpy as np
 from scipy.integrate import DOP853, RK45
 from scipy.optimize import brentq
 
-from prosim.control.law import control_law
+from prosim.control.law import control_law_into, new_workspace
 from prosim.model._generated import hip_x, hip_x_jacobian, hip_z, swing_foot_height, swing_foot_x
 from prosim.model.impact import impact_map
 from prosim.model.parameters import stance_leg_length
@@ -32,14 +32,15 @@ class _SingularControl(Exception):
 def _closed_loop(domain: Domain, p0: float):
     p, mode, codes, coeffs, ctrl = domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl
     counter = [0]
+    ws = new_workspace()
 
     def rhs(t, x):
         counter[0] += 1
         q, dq = x[:4], x[4:]
-        _, ddq, cond = control_law(q, dq, p, mode, codes, coeffs, ctrl, p0)
+        cond = control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws)
         if not cond < SINGULAR_CONDITION:
             raise _SingularControl(t, x.copy(), cond)
-        return np.concatenate((dq, ddq))
+        return np.concatenate((dq, ws.ddq))
 
     return rhs, counter
 
