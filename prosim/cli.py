@@ -94,6 +94,80 @@ def report(
 
 
 @app.command()
+def sweep(
+    spec: Annotated[Path, typer.Argument(help="A sweep spec YAML file (see docs/sweep.md).")],
+    out: Annotated[Path | None, typer.Option(help="Output folder (default runs/sweeps/<spec stem>).")] = None,
+    workers: Annotated[int, typer.Option(min=0, help="Worker processes; 0: all cores.")] = 0,
+    dask: Annotated[str | None, typer.Option(help="'local' (a LocalCluster) or a Dask scheduler address.")] = None,
+    best: Annotated[str, typer.Option(help="Rank stable designs by this column; COLUMN:desc for largest first.")]
+    = "spectral_radius",
+) -> None:
+    """Run a design sweep in parallel into a resumable store; write results.csv, a stability map, a summary."""
+    from prosim.analysis.sweep import export_csv, load_records, load_sweep, run_sweep, summarize
+    from prosim.render.sweep_figures import SweepProgress, summary_tables, write_sweep_figure
+
+    try:
+        plan = load_sweep(spec)
+        folder = out if out is not None else Path("runs") / "sweeps" / spec.stem
+        with SweepProgress(err_console) as bar:
+            run = run_sweep(plan, folder, workers or None, dask, bar.update)
+        records = load_records(run.plan, folder)
+        summary = summarize(run.plan, records, best)
+        paths = [export_csv(run.plan, records, folder / "results.csv"), write_sweep_figure(run.plan, records, folder)]
+    except Exception as exc:  # noqa: BLE001
+        _fail(exc)
+    for part in summary_tables(summary, run):
+        out_console.print(part, highlight=False)
+    out_console.print(f"sweep folder: {folder} ({', '.join(p.name for p in [run.store_path, *paths] if p)})")
+    if run.interrupted:
+        err_console.print("interrupted: every stored design stays; run the same command again to resume")
+    raise typer.Exit(1 if run.interrupted else 0)
+
+
+@app.command()
+def fit(
+    data: Annotated[Path, typer.Argument(help="Walking data: prosim's sagittal .csv, .c3d or OpenSim .trc.")],
+    out: Annotated[Path, typer.Option(help="Folder for subject.yaml, fit.json and fit.png.")],
+    mass: Annotated[float | None, typer.Option(help="Body mass (kg); segments by Winter's fractions.")] = None,
+    height: Annotated[float | None, typer.Option(help="Body height (m), recorded in the subject.")] = None,
+    markers: Annotated[str | None, typer.Option(help="Labels, e.g. hip={side}FEP,knee={side}FEO,...")] = None,
+    subject_id: Annotated[str | None, typer.Option(help="Subject id (default: the --out folder's name).")] = None,
+    source: Annotated[str | None, typer.Option(help="Citation of the data, for the subject file.")] = None,
+    segment_masses: Annotated[str | None, typer.Option(help="Explicit kg: hip=..,thigh=..,shank=.. .")] = None,
+    forward: Annotated[str | None, typer.Option(help="Forward axis of the file, e.g. x or -y.")] = None,
+    vertical: Annotated[str | None, typer.Option(help="Vertical axis of the file, e.g. z.")] = None,
+    units: Annotated[str | None, typer.Option(help="Length unit of the file: m, cm or mm.")] = None,
+    treadmill_speed: Annotated[float, typer.Option(help="Belt speed (m/s) added to treadmill data.")] = 0.0,
+    cutoff: Annotated[float, typer.Option(help="Low-pass cutoff (Hz); 0 = unfiltered.")] = 6.0,
+    events: Annotated[str, typer.Option(help="auto, file, zeni or heel-height.")] = "auto",
+    max_gap: Annotated[float, typer.Option(help="Longest gap (s) filled by interpolation.")] = 0.1,
+    forms: Annotated[str | None, typer.Option(help="Forms to try, e.g. stance_knee=cwf|fourier3.")] = None,
+    hip_point: Annotated[str, typer.Option(help="leg (each leg's own hip) or midpoint.")] = "leg",
+) -> None:
+    """Fit the human functions to walking data and write a subject (the paper's eq. 8, Table I, Fig. 3)."""
+    from prosim.analysis import fit as fitting
+    from prosim.render.fit_figure import fit_tables, write_fit_figure
+
+    try:
+        options = fitting.FitOptions(
+            mass=mass, height=height, segment_masses=fitting.parse_segment_masses(segment_masses),
+            markers=fitting.parse_marker_map(markers), subject_id=subject_id, source=source, forward=forward,
+            vertical=vertical, units=units, treadmill_speed=treadmill_speed, cutoff_hz=cutoff, events=events,
+            max_gap=max_gap, forms=fitting.parse_forms(forms), hip_point=hip_point)
+        with err_console.status("fitting the human functions"):
+            result = fitting.fit_data(data, options, out)
+            paths = fitting.write_fit(result, out)
+            paths["figure"] = write_fit_figure(result, out / "fit.png")
+    except Exception as exc:  # noqa: BLE001
+        _fail(exc)
+    for table in fit_tables(result):
+        out_console.print(table)
+    for note in result.notes:
+        out_console.print(f"note: {note}", highlight=False)
+    out_console.print("wrote " + ", ".join(str(p) for p in paths.values()), highlight=False)
+
+
+@app.command()
 def validate(design: DesignArg) -> None:
     """Check a design file (and its subject) without simulating."""
     from prosim.config import resolve_design

@@ -11,7 +11,8 @@ from typer.testing import CliRunner
 from prosim import cli
 
 ROOT = Path(__file__).resolve().parents[1]
-SHIPPED = sorted((ROOT / "designs").glob("**/*.yaml"))
+# every design file; designs/sweeps/ holds sweep specs (tests/test_sweep.py loads those)
+SHIPPED = sorted(p for p in (ROOT / "designs").glob("**/*.yaml") if "sweeps" not in p.parts)
 BROKEN = {
     "unknown_key.yaml": "controler",
     "negative_mass.yaml": "prosthesis.thigh.mass",

@@ -35,7 +35,8 @@ from prosim.config import (
 from prosim.errors import DesignError
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
-DESIGNS = sorted((REPO_ROOT / "designs").glob("**/*.yaml"))
+# every design file; designs/sweeps/ holds sweep specs (tests/test_sweep.py loads those)
+DESIGNS = sorted(p for p in (REPO_ROOT / "designs").glob("**/*.yaml") if "sweeps" not in p.parts)
 BROKEN = REPO_ROOT / "tests" / "data" / "broken_designs"
 SUBJECT_IDS = ("S1", "S2", "S3", "S4")
 

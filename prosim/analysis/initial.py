@@ -28,10 +28,13 @@ _SEEDS = ((0.3, -3.5), (0.2, -3.3), (0.4, -3.8), (0.1, -3.1), (0.5, -4.0))
 
 
 def human_strike_time(domain: Domain) -> float:
-    """The first instant in ``STRIKE_SEARCH`` at which the swing-slope function is most forward (minimal)."""
+    """The human's foot strike: the first instant in ``STRIKE_SEARCH`` at which the swing-slope function is
+    most forward, i.e. its first local minimum (a periodic fit has equal minima one period apart; the global
+    minimum on the grid would pick between them by rounding); the grid's minimum if it has no interior one."""
     ts = np.linspace(*STRIKE_SEARCH)
-    values = [evaluate(domain.codes[Y_NSL], domain.coeffs[Y_NSL], t)[0] for t in ts]
-    return float(ts[int(np.argmin(values))])
+    values = np.array([evaluate(domain.codes[Y_NSL], domain.coeffs[Y_NSL], t)[0] for t in ts])
+    interior = np.flatnonzero((values[1:-1] < values[:-2]) & (values[1:-1] <= values[2:])) + 1
+    return float(ts[interior[0]] if interior.size else ts[int(np.argmin(values))])
 
 
 def zero_dynamics_strike_state(domain: Domain, tau: float) -> np.ndarray:

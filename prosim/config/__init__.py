@@ -28,6 +28,7 @@ from prosim.config.loading import (
     resolve_subject_path,
 )
 from prosim.config.subject import Anthropometrics, HumanFunction, HumanFunctions, Segment, Subject
+from prosim.config.sweep import SweepSpec, load_sweep_spec, parse_sweep_spec
 
 __all__ = [
     "Ankle",
@@ -45,13 +46,16 @@ __all__ = [
     "Segment",
     "Solver",
     "Subject",
+    "SweepSpec",
     "design_hash",
     "design_json_schema",
     "dump_yaml",
     "load_design",
     "load_subject",
+    "load_sweep_spec",
     "parse_design",
     "parse_subject",
+    "parse_sweep_spec",
     "resolve",
     "resolve_design",
     "resolve_subject_path",

@@ -6,7 +6,7 @@ path calls these functions with numpy and the compiled engine compiles the same 
 - ``p`` (18,): the parameter vector of prosim.model.parameters;
 - ``mode``: which construction drives the joints (``HEALTHY``, ``HU_OVERRIDE``, ``HU_LITERAL``, ``PR``,
   ``PASSIVE``);
-- ``codes`` (4,), ``coeffs`` (4, 4): the human functions in output order (hip position, stance knee, swing
+- ``codes`` (4,), ``coeffs`` (4, N_COEFFS): the human functions in output order (hip position, stance knee, swing
   slope, swing knee), as packed by prosim.control.forms;
 - ``ctrl`` (6,): ``v_hip`` (Table I hip speed, m/s, for tau), ``v_target`` (the hip-velocity output's target,
   ``hip_velocity_scale * v_hip`` in HU), ``eps`` (s), ``kp`` (N m/rad), ``kd`` (N m s/rad), ``alpha`` (powered

@@ -54,7 +54,7 @@ class Domain:
     """One continuous phase as data.
 
     ``p`` (18,) leg parameters with this domain's stance and swing legs; ``mode`` the controller construction
-    (prosim.control.law); ``codes`` (4,) and ``coeffs`` (4, 4) the human functions in output order; ``ctrl``
+    (prosim.control.law); ``codes`` (4,) and ``coeffs`` (4, N_COEFFS) the human functions in output order; ``ctrl``
     (6,) the controller's scalars; ``stance_leg`` which physical leg stands (``human`` or ``prosthesis``).
     """
 
@@ -102,7 +102,7 @@ class SolverSettings:
 
 
 def human_functions(resolved: ResolvedDesign) -> tuple[np.ndarray, np.ndarray, float]:
-    """(codes (4,), coeffs (4, 4), v_hip) of the subject's human functions, in output order."""
+    """(codes (4,), coeffs (4, N_COEFFS), v_hip) of the subject's human functions, in output order."""
     subject = resolved.subject
     codes = np.zeros(4, dtype=np.int64)
     coeffs = np.zeros((4, forms.N_COEFFS))

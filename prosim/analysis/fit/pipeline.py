@@ -1,0 +1,223 @@
+"""``prosim fit`` start to end: read, find the landmarks, filter, find the steps, average, fit, measure.
+
+:func:`fit_data` returns a :class:`FitResult`; :mod:`prosim.analysis.fit.output` turns it into the subject file
+and ``fit.json``, :mod:`prosim.render.fit_figure` into the table and the figure.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field
+from datetime import UTC, datetime
+from pathlib import Path
+
+import prosim
+from prosim.analysis.fit.anthropometrics import WINTER_SOURCE, segment_masses
+from prosim.analysis.fit.events import EVENT_METHODS, Events, gait_events
+from prosim.analysis.fit.fitting import CANDIDATES, FunctionFit, fit_function
+from prosim.analysis.fit.kinematics import (
+    BEHAVIOURS,
+    CUTOFF_HZ,
+    HIP_POINTS,
+    AveragedSteps,
+    lowpass,
+    segment_lengths,
+    step_curves,
+)
+from prosim.analysis.fit.readers import read_recording
+from prosim.analysis.fit.trial import MAX_GAP, Trial, sagittal_trial
+from prosim.control.forms import FORMS
+from prosim.errors import DesignError
+
+__all__ = ["FitOptions", "FitResult", "SourceFile", "fit_data", "parse_forms"]
+
+_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+
+
+@dataclass(frozen=True)
+class FitOptions:
+    """Everything ``prosim fit`` can be told; None means detect, or take from the file."""
+
+    mass: float | None = None
+    height: float | None = None
+    segment_masses: Mapping[str, float] | None = None
+    markers: Mapping[str, str] = field(default_factory=dict)
+    subject_id: str | None = None
+    source: str | None = None
+    forward: str | None = None
+    vertical: str | None = None
+    units: str | None = None
+    treadmill_speed: float = 0.0
+    cutoff_hz: float | None = CUTOFF_HZ
+    events: str = "auto"
+    max_gap: float = MAX_GAP
+    forms: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
+    hip_point: str = "leg"
+
+    def as_dict(self) -> dict:
+        """The options as plain data (for provenance)."""
+        out = asdict(self)
+        out["markers"], out["forms"] = dict(self.markers), {k: list(v) for k, v in self.forms.items()}
+        out["segment_masses"] = dict(self.segment_masses) if self.segment_masses else None
+        return out
+
+
+def parse_forms(text: str | None) -> dict[str, tuple[str, ...]]:
+    """``"stance_knee=cwf|fourier3,swing_knee=gaussian"`` -> candidate forms per function, checked."""
+    if not text:
+        return {}
+    out: dict[str, tuple[str, ...]] = {}
+    for entry in text.split(","):
+        name, sep, forms = (part.strip() for part in entry.partition("="))
+        choice = tuple(f.strip() for f in forms.split("|") if f.strip())
+        bad = [f for f in choice if f not in FORMS or f == "linear" and name != "hip_position"]
+        if not sep or name not in BEHAVIOURS or not choice or bad or (name == "hip_position" and choice != ("linear",)):
+            message = (f"--forms: {entry.strip()!r}: give function=form|form with a function among "
+                       f"{', '.join(BEHAVIOURS[1:])} and forms among "
+                       f"{', '.join(f for f in FORMS if f != 'linear')} (the hip position is always linear)")
+            raise DesignError(message, [("forms", message)])
+        out[name] = choice
+    return out
+
+
+@dataclass(frozen=True)
+class SourceFile:
+    """The data file as read: path as given, content hash, size, format."""
+
+    path: str
+    sha256: str
+    bytes: int
+    format: str
+
+
+@dataclass(frozen=True, eq=False)
+class FitResult:
+    """A finished fit: the data as used, the steps, the fitted functions and the anthropometrics.
+
+    ``masses`` (kg) has ``hip``, ``thigh`` and ``shank`` (each leg) and ``how`` (in words); ``lengths`` is
+    :func:`prosim.analysis.fit.kinematics.segment_lengths`.
+    """
+
+    subject_id: str
+    source: SourceFile
+    options: FitOptions
+    trial: Trial
+    events: Events
+    averaged: AveragedSteps
+    fits: Mapping[str, FunctionFit]
+    lengths: Mapping[str, Mapping[str, float]]
+    masses: Mapping[str, float | str]
+    height: float | None
+    notes: tuple[str, ...]
+    prosim_version: str
+    created: str
+
+    @property
+    def step_summary(self) -> str:
+        """How many steps were averaged, from how many strides, in words."""
+        steps, hs = self.averaged.steps, self.events.heel_strikes
+
+        def count(n: int, word: str) -> str:
+            return f"{n} {word}{'' if n == 1 else 's'}"
+
+        def strides(side: str) -> int:
+            own = [e.time for e in hs if e.side == side and steps[0].start <= e.time <= steps[-1].end]
+            return max(0, len(own) - 1)
+
+        on = {side: sum(1 for s in steps if s.stance == side) for side in ("L", "R")}
+        few = "; with so few steps the average, and so the fit, rests on these alone" if len(steps) < 6 else ""
+        return (f"{count(len(steps), 'step')} averaged ({on['R']} standing on the right leg, {on['L']} on the "
+                f"left), from {count(strides('L'), 'full stride')} of the left leg and {strides('R')} of the right; "
+                f"mean step {self.averaged.duration:.3f} s. The paper averaged about three steps in each of eight "
+                f"trials per subject{few}")
+
+
+def _sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with path.open("rb") as handle:
+        for block in iter(lambda: handle.read(1 << 16), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def _subject_id(options: FitOptions, path: Path, out_dir: Path | None) -> str:
+    if options.subject_id is not None:
+        if not _ID.match(options.subject_id):
+            message = (f"--subject-id {options.subject_id!r}: use letters, digits, '_', '.' and '-', starting with "
+                       "a letter or digit (it names the subject's folder)")
+            raise DesignError(message, [("subject_id", message)])
+        return options.subject_id
+    for candidate in ((out_dir.resolve().name if out_dir is not None else ""), path.stem):
+        if _ID.match(candidate):
+            return candidate
+    return "fitted"
+
+
+def _masses(options: FitOptions, trial: Trial) -> dict[str, float | str]:
+    if options.segment_masses:
+        m = dict(options.segment_masses)
+        return {**m, "how": "given explicitly (--segment-masses)"}
+    mass, where = (options.mass, "--mass") if options.mass is not None else (trial.mass, "the file")
+    if mass is None:
+        raise DesignError(f"{trial.path}: no body mass: the data do not record one; pass --mass KG (segment "
+                          "masses then follow Winter's fractions) or --segment-masses hip=..,thigh=..,shank=..",
+                          [("mass", "no body mass")])
+    return {**segment_masses(mass), "how": f"body mass {mass:g} kg from {where}, distributed by Winter's "
+            f"fractions (thigh 10.0 %, shank and foot 6.1 % of body mass per leg, the rest at the hip; "
+            f"{WINTER_SOURCE})"}
+
+
+def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str | Path | None = None) -> FitResult:
+    """Fit the four human functions of a subject to one walking trial (the paper's eq. 8 and Table I).
+
+    Parameters
+    ----------
+    path
+        The data file (prosim's sagittal CSV, C3D or OpenSim TRC).
+    options
+        See :class:`FitOptions`.
+    out_dir
+        The folder the subject will be written to; names the subject when ``options.subject_id`` is None.
+
+    Raises
+    ------
+    DesignError
+        For bad data or options, with the problem and the fix (``prosim fit`` exits 2).
+    """
+    options = options or FitOptions()
+    path = Path(path)
+    if options.hip_point not in HIP_POINTS:
+        message = f"--hip-point {options.hip_point!r}: choose one of {', '.join(HIP_POINTS)}"
+        raise DesignError(message, [("hip_point", message)])
+    if options.events not in EVENT_METHODS:
+        message = f"--events {options.events!r}: choose one of {', '.join(EVENT_METHODS)}"
+        raise DesignError(message, [("events", message)])
+    for name in options.forms:
+        if name not in CANDIDATES:
+            raise DesignError(f"--forms: unknown function {name!r}", [("forms", name)])
+    subject_id = _subject_id(options, path, Path(out_dir) if out_dir is not None else None)
+    if options.mass is not None:
+        segment_masses(options.mass)  # checks the range
+    if options.height is not None and not 0.5 <= options.height <= 2.5:
+        message = f"--height {options.height:g}: a body height must be between 0.5 and 2.5 m (metres, not cm)"
+        raise DesignError(message, [("height", message)])
+    recording = read_recording(path)
+    raw = sagittal_trial(recording, markers=options.markers, forward=options.forward, vertical=options.vertical,
+                         units=options.units, treadmill_speed=options.treadmill_speed, max_gap=options.max_gap)
+    masses = _masses(options, raw)
+    trial = lowpass(raw, options.cutoff_hz)
+    events = gait_events(trial, options.events)
+    averaged = step_curves(trial, events, options.hip_point)
+    fits = {name: fit_function(name, averaged.tau, averaged.mean[name], options.forms.get(name))
+            for name in BEHAVIOURS}
+    if fits["hip_position"].best.coefficients["c1"] <= 0:
+        raise DesignError(f"{path}: the hip does not move forward over the stance foot (fitted v_hip "
+                          f"{fits['hip_position'].best.coefficients['c1']:.3f} m/s)",
+                          [("data", "hip speed <= 0")])
+    height = options.height if options.height is not None else trial.height
+    source = SourceFile(str(path), _sha256(path), path.stat().st_size, recording.format)
+    notes = (*trial.notes, f"events: {events.method}" + (f" ({'; '.join(events.notes)})" if events.notes else ""))
+    return FitResult(subject_id, source, options, trial, events, averaged, fits, segment_lengths(trial), masses,
+                     height, notes, prosim.__version__, datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"))

@@ -1,0 +1,464 @@
+"""Running a sweep: the base's initial guess, chunks of designs on worker processes or Dask, the store.
+
+Workers are long-lived: a ``ProcessPoolExecutor`` on the ``spawn`` context (never ``fork``: the parent has
+numba and its LLVM loaded), each worker warming the compiled engine once (about 1 s from numba's cache), then
+computing chunks of designs. Workers only compute and return rows; the parent inserts each chunk's rows into
+the store and commits, so a killed sweep keeps every chunk that came back. With ``--dask`` the same chunks go
+to a Dask cluster through ``Client.map``. A design that fails (any exception) is stored with verdict
+``error`` and the exception as its reason; it never stops the sweep.
+
+Results do not depend on the worker count or the order of completion: each design's computation is
+deterministic and self-contained (its initial guess is part of the design), and rows are stored by key with
+the design's index.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import multiprocessing
+import multiprocessing.connection
+import os
+import signal
+import socket
+import threading
+import time
+from collections import Counter
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import prosim
+import prosim.analysis.run as single
+from prosim.analysis.sweep.plan import PlannedDesign, SweepPlan
+from prosim.analysis.sweep.store import STORE_FILE, SweepStore, utc_now
+from prosim.config import ResolvedDesign, design_hash
+from prosim.errors import DesignError
+
+__all__ = ["VERDICTS", "SweepRun", "compute_design", "run_chunk", "run_sweep", "solve_base_guess"]
+
+#: Verdicts a stored row can carry: the four of ``result.json`` and ``error`` (an exception in prosim).
+VERDICTS = ("stable", "unstable", "no_orbit", "falls", "error")
+#: Designs per chunk at most, and chunks per worker at least (where there are enough designs). Workers are
+#: long-lived, so a chunk costs only its pickling and one commit (milliseconds); small chunks keep the load
+#: balanced (designs cost 2 ms to 4 s) and lose little to a kill.
+MAX_CHUNK = 4
+CHUNKS_PER_WORKER = 32
+
+Progress = Callable[[int, int, dict[str, int]], None]
+"""``progress(done, total, counts)``: designs done (stored) of the total, and the counts by verdict."""
+
+#: Work item sent to a worker: (index, key, design hash, params, resolved design).
+Item = tuple[int, str, str, dict[str, Any], ResolvedDesign]
+
+
+@dataclass(frozen=True)
+class SweepRun:
+    """What one run of a sweep did.
+
+    Attributes
+    ----------
+    plan
+        The plan, with the initial guess written into its designs.
+    folder, store_path
+        The sweep's folder and its SQLite store.
+    computed
+        Designs computed (and stored) by this run.
+    skipped
+        Designs found in the store already.
+    interrupted
+        Whether the run was stopped (Ctrl-C) before every design was stored.
+    elapsed
+        Wall time of the run, s (the base's solve included).
+    backend, workers
+        ``serial``, ``processes`` or ``dask``, and the number of workers.
+    session
+        The run's id in the store's ``sessions`` table.
+    counts
+        Designs by verdict (each index of the plan counted).
+    """
+
+    plan: SweepPlan
+    folder: Path
+    store_path: Path
+    computed: int
+    skipped: int
+    interrupted: bool
+    elapsed: float
+    backend: str
+    workers: int
+    session: int
+    counts: dict[str, int] = field(default_factory=dict)
+
+
+# ----------------------------------------------------------------------------------------------------------
+# Interrupts
+
+
+class _Interrupt:
+    """Whether SIGINT or SIGTERM arrived during this process's sweep."""
+
+    requested = False
+
+
+@contextmanager
+def _interrupts_stop_the_sweep() -> Iterator[None]:
+    """While a sweep runs, SIGINT (Ctrl-C) and SIGTERM raise ``KeyboardInterrupt`` in the main thread, even
+    where SIGINT was ignored (a shell starts background jobs that way), and mark the interrupt so that a design
+    cut short is not stored as an error. The previous handlers are restored afterwards."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        _INTERRUPT.requested = True
+        raise KeyboardInterrupt(signal.Signals(signum).name)
+
+    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
+    _INTERRUPT.requested = False
+    for sig in previous:
+        signal.signal(sig, handler)
+    try:
+        yield
+    finally:
+        for sig, old in previous.items():
+            signal.signal(sig, old if old is not None else signal.SIG_DFL)
+
+
+_INTERRUPT = _Interrupt()
+
+# ----------------------------------------------------------------------------------------------------------
+# One design (in a worker)
+
+_WARM: set[str] = set()
+
+
+def _ensure_engine(engine: str) -> None:
+    """Load (or compile) the compiled engine once per process."""
+    if engine == "compiled" and engine not in _WARM:
+        from prosim.simulate import compiled
+
+        compiled.warm_up()
+        _WARM.add(engine)
+
+
+def _state(x) -> dict[str, list[float]]:
+    return {"q": [float(v) for v in x[:4]], "dq": [float(v) for v in x[4:]]}
+
+
+def _orbit_fields(run) -> dict[str, Any]:
+    """The result fields of a run without the metrics (the same values as ``result_document``)."""
+    orbit = run.orbit
+    names = [d.name for d in run.system.domains]
+    steps = []
+    if orbit.trajectory is not None and orbit.verdict in ("stable", "unstable"):
+        steps = [{"domain": s.domain, "duration": s.duration, "length": s.length,
+                  "stance_leg": run.system.domains[names.index(s.domain)].stance_leg}
+                 for s in orbit.trajectory.segments]
+    return {"verdict": orbit.verdict, "reason": orbit.reason, "explanation": single.explain(run.system, orbit),
+            "spectral_radius": orbit.spectral_radius,
+            "eigenvalues": [[float(e.real), float(e.imag)] for e in orbit.eigenvalues],
+            "fixed_point": None if orbit.x_star is None else _state(orbit.x_star), "steps": steps, "metrics": None}
+
+
+def compute_design(item: Item, engine: str, metrics: bool) -> dict[str, Any]:
+    """Find and judge one design's orbit; a row of the store (never raises for the design's own failure).
+
+    Parameters
+    ----------
+    item
+        ``(index, key, design_hash, params, resolved)``.
+    engine
+        ``compiled`` or ``reference``.
+    metrics
+        Whether to compute the gait and device metrics (``result_document``'s ``metrics``).
+
+    Returns
+    -------
+    dict
+        The row, with the :data:`~prosim.analysis.sweep.store.RESULT_COLUMNS` except ``session``.
+    """
+    index, key, digest, params, resolved = item
+    start = time.perf_counter()
+    guess = None
+    try:
+        run = single.simulate_design(resolved, engine)
+        guess = run.guess_source
+        if metrics:
+            doc = single.result_document(run)
+            fields = {name: doc[name] for name in ("verdict", "reason", "explanation", "spectral_radius",
+                                                   "eigenvalues", "fixed_point", "steps", "metrics")}
+        else:
+            fields = _orbit_fields(run)
+    except Exception as exc:  # noqa: BLE001 - one failing design never stops the sweep: it is stored as such
+        if _INTERRUPT.requested or isinstance(exc.__cause__ or exc.__context__, KeyboardInterrupt):
+            # Ctrl-C inside compiled code comes out as a SystemError: the design was cut short, not failed
+            raise KeyboardInterrupt from exc
+        fields = {"verdict": "error", "reason": f"{type(exc).__name__}: {exc}",
+                  "explanation": f"prosim raised {type(exc).__name__} on this design (a bug; please report it): "
+                                 f"{exc}", "spectral_radius": None, "eigenvalues": [], "fixed_point": None,
+                  "steps": [], "metrics": None}
+    return {"key": key, "idx": index, "design_hash": digest, "params": params, **fields, "initial_guess": guess,
+            "duration_s": time.perf_counter() - start, "computed_at": utc_now(),
+            "worker": f"{socket.gethostname()}:{os.getpid()}", "session": None,
+            "prosim_version": prosim.__version__, "engine": engine}
+
+
+def run_chunk(items: Sequence[Item], engine: str, metrics: bool) -> list[dict[str, Any]]:
+    """Compute a chunk of designs in this process (the engine warmed once per process); their rows."""
+    _ensure_engine(engine)
+    return [compute_design(item, engine, metrics) for item in items]
+
+
+def _follow_parent() -> None:
+    """In a worker: leave Ctrl-C to the parent, and exit as soon as the parent is gone (killed)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    parent = multiprocessing.parent_process()
+    if parent is not None:
+        sentinel = parent.sentinel
+
+        def watch() -> None:
+            multiprocessing.connection.wait([sentinel])
+            os._exit(0)  # the parent is gone (killed): nothing would take this worker's results
+
+        threading.Thread(target=watch, name="prosim-parent-watch", daemon=True).start()
+
+
+def _worker_init(engine: str) -> None:
+    _follow_parent()
+    _ensure_engine(engine)
+
+
+# ----------------------------------------------------------------------------------------------------------
+# The base's initial guess
+
+
+def solve_base_guess(plan: SweepPlan) -> tuple[dict[str, list[float]] | None, str]:
+    """The base design's fixed point ``{q, dq}`` (solved here, once), or ``None`` and why not.
+
+    With ``initial_guess: own`` in the spec nothing is solved: each design keeps its own rule.
+    """
+    if plan.spec.initial_guess == "own":
+        return None, "each design's own rule (initial_guess: own)"
+    base_name = plan.spec.base
+    _ensure_engine(plan.engine)
+    run = single.simulate_design(plan.base, plan.engine)
+    if run.orbit.x_star is None:
+        return None, (f"each design's own rule: the base {base_name} has no orbit ({run.orbit.verdict}, "
+                      f"{run.orbit.reason})")
+    return _state(run.orbit.x_star), f"the fixed point of the base {base_name} ({run.orbit.verdict})"
+
+
+def _guess_for(plan: SweepPlan, store: SweepStore) -> tuple[dict[str, list[float]] | None, str]:
+    """The stored guess if the base design is unchanged (so a resumed sweep has the same keys), else solved."""
+    base_hash = design_hash(plan.base)
+    meta = store.meta()
+    wanted = plan.spec.initial_guess
+    if meta.get("base_hash") == base_hash and meta.get("guess_mode") == wanted and "base_guess" in meta:
+        return json.loads(meta["base_guess"]), meta.get("guess_note", "")
+    guess, note = solve_base_guess(plan)
+    store.set_meta({"base_hash": base_hash, "guess_mode": wanted, "base_guess": json.dumps(guess),
+                    "guess_note": note})
+    return guess, note
+
+
+# ----------------------------------------------------------------------------------------------------------
+# The sweep
+
+
+def _chunks(todo: list[PlannedDesign], workers: int, size: int | None) -> list[list[Item]]:
+    if size is None:
+        size = max(1, min(MAX_CHUNK, math.ceil(len(todo) / (workers * CHUNKS_PER_WORKER))))
+    items = [(p.index, p.key, p.design_hash, p.params, p.resolved) for p in todo]
+    return [items[i:i + size] for i in range(0, len(items), size)]
+
+
+def default_workers() -> int:
+    """All the cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not on Linux
+        return os.cpu_count() or 1
+
+
+class _Tally:
+    """Counts by verdict over the plan's indices (duplicates of a key counted once per index)."""
+
+    def __init__(self, plan: SweepPlan, stored: dict[str, str], progress: Progress | None):
+        self.multiplicity = Counter(p.key for p in plan.designs)
+        self.total = len(plan.designs)
+        self.counts = Counter({v: 0 for v in VERDICTS})
+        self.done = 0
+        self.computed = 0
+        self.progress = progress
+        for key, verdict in stored.items():
+            self.add(key, verdict, report=False)
+        self.report()
+
+    def add(self, key: str, verdict: str, report: bool = True) -> None:
+        n = self.multiplicity[key]
+        self.counts[verdict] += n
+        self.done += n
+        if report:
+            self.report()
+
+    def report(self) -> None:
+        if self.progress is not None:
+            self.progress(self.done, self.total, dict(self.counts))
+
+
+def _store_rows(store: SweepStore, rows: list[dict[str, Any]], session: int, tally: _Tally) -> int:
+    for row in rows:
+        row["session"] = session
+    store.add(rows)
+    tally.computed += len(rows)
+    for row in rows:
+        tally.add(row["key"], row["verdict"])
+    return len(rows)
+
+
+def _run_serial(chunks, plan, store, session, tally) -> None:
+    for chunk in chunks:
+        for item in chunk:  # one commit per design: nothing is lost to a kill between designs
+            _store_rows(store, [compute_design(item, plan.engine, plan.spec.metrics)], session, tally)
+
+
+def _terminate(executor: ProcessPoolExecutor) -> None:
+    """Stop a pool now: cancel what has not started and end the workers (their chunks were not stored)."""
+    processes = list(getattr(executor, "_processes", {}).values())  # no public handle on the workers
+    executor.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    for process in processes:
+        process.join(timeout=5)
+
+
+def _run_processes(chunks, plan, store, session, tally, workers: int) -> None:
+    context = multiprocessing.get_context("spawn")
+    executor = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_worker_init,
+                                   initargs=(plan.engine,))
+    try:
+        pending: set[Future] = {executor.submit(run_chunk, chunk, plan.engine, plan.spec.metrics) for chunk in chunks}
+        while pending:
+            finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+            for future in finished:
+                _store_rows(store, future.result(), session, tally)
+    except BaseException:
+        _terminate(executor)
+        raise
+    executor.shutdown(wait=True)
+
+
+def _run_dask(chunks, plan, store, session, tally, address: str, workers: int) -> None:
+    try:
+        from dask.distributed import Client, LocalCluster, as_completed
+    except ImportError as exc:
+        raise DesignError("--dask needs dask.distributed: pip install 'prosim[dask]' (or 'dask[distributed]')",
+                          [("--dask", "dask.distributed is not installed")]) from exc
+    cluster = None
+    if address == "local":
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
+        client = Client(cluster)
+    else:
+        try:
+            client = Client(address, timeout=10)
+        except OSError as exc:
+            raise DesignError(f"--dask {address}: cannot reach a Dask scheduler there ({exc})",
+                              [("--dask", str(exc))]) from exc
+    try:
+        futures = client.map(run_chunk, chunks, engine=plan.engine, metrics=plan.spec.metrics, pure=False)
+        try:
+            for future in as_completed(futures):
+                _store_rows(store, future.result(), session, tally)
+        except BaseException:
+            client.cancel(futures)
+            raise
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def run_sweep(plan: SweepPlan, folder: str | Path, workers: int | None = None, dask: str | None = None,
+              progress: Progress | None = None, chunk_size: int | None = None) -> SweepRun:
+    """Run every design of ``plan`` not yet in ``folder``'s store, in parallel, committing each chunk's rows.
+
+    Parameters
+    ----------
+    plan
+        The expanded spec (:func:`~prosim.analysis.sweep.plan.load_sweep`).
+    folder
+        The sweep's output folder; its store is ``folder/results.sqlite`` (created or resumed).
+    workers
+        Worker processes (default: every core this process may use). With 1 (and no Dask) the designs run in
+        this process, one commit per design.
+    dask
+        ``None``; ``"local"`` to start a Dask ``LocalCluster`` of ``workers`` processes (2 by default), one
+        thread each; or a scheduler address (``tcp://host:8786``) of an existing cluster.
+    progress
+        Called as ``progress(done, total, counts)`` after each stored result (and once at the start).
+    chunk_size
+        Designs per chunk (default: at least 32 chunks per worker where there are enough designs, at most 4
+        designs a chunk).
+
+    Returns
+    -------
+    SweepRun
+        ``interrupted`` is true if Ctrl-C stopped the run; everything stored until then stays.
+
+    Raises
+    ------
+    DesignError
+        If the store is not a sweep store, or Dask is asked for but missing or unreachable.
+    """
+    started = time.perf_counter()
+    folder = Path(folder)
+    store = SweepStore(folder / STORE_FILE)
+    spec_json = plan.spec.model_dump(mode="json")
+    n_workers = workers or (2 if dask == "local" else default_workers())
+    backend = "dask" if dask is not None else ("serial" if n_workers == 1 else "processes")
+    session, tally, interrupted, skipped = 0, None, False, 0
+    try:
+        with _interrupts_stop_the_sweep():
+            try:
+                guess, note = _guess_for(plan, store)
+                plan = plan.with_guess(guess, note)
+                store.set_meta({"spec": _json(spec_json), "spec_path": plan.source,
+                                "base_path": str(plan.spec.base_path(plan.spec_path)),
+                                "prosim_version": prosim.__version__, "engine": plan.engine})
+                session = store.begin_session(backend, n_workers, spec_json)
+                unique = plan.unique()
+                stored = store.verdicts(p.key for p in unique)
+                skipped = len(stored)
+                todo = [p for p in unique if p.key not in stored]
+                tally = _Tally(plan, stored, progress)
+                if todo and backend == "serial":
+                    _run_serial(_chunks(todo, 1, chunk_size), plan, store, session, tally)
+                elif todo:
+                    chunks = _chunks(todo, n_workers, chunk_size)
+                    if backend == "dask":
+                        _run_dask(chunks, plan, store, session, tally, dask or "local", n_workers)
+                    else:
+                        _run_processes(chunks, plan, store, session, tally, min(n_workers, len(chunks)))
+            except KeyboardInterrupt:
+                interrupted = True
+            except Exception:
+                if not _INTERRUPT.requested:  # an interrupt inside compiled code surfaces as a SystemError
+                    raise
+                interrupted = True
+        computed = tally.computed if tally is not None else 0
+        if session:
+            store.end_session(session, computed, interrupted)
+    finally:
+        store.close()
+    return SweepRun(plan, folder, folder / STORE_FILE, computed, skipped, interrupted,
+                    time.perf_counter() - started, backend, n_workers, session,
+                    dict(tally.counts) if tally is not None else {})
+
+
+def _json(value: Any) -> str:
+    return json.dumps(value, sort_keys=True, separators=(",", ":"))

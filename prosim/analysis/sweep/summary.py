@@ -1,0 +1,216 @@
+"""A sweep's results as a table (one record per design), its summary, and the CSV export."""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections import Counter
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from prosim.analysis.sweep.execute import VERDICTS
+from prosim.analysis.sweep.plan import SweepPlan
+from prosim.analysis.sweep.store import STORE_FILE, SweepStore
+from prosim.errors import DesignError
+
+__all__ = ["SweepSummary", "StableRange", "export_csv", "load_records", "resolve_column", "summarize"]
+
+#: The CSV's first columns; then one per axis (its dotted path), the steps and the metrics.
+LEADING = ("index", "design_hash", "verdict", "reason", "spectral_radius")
+TRAILING = ("duration_s",)
+
+
+def _flatten(prefix: str, value: Any, out: dict[str, Any]) -> None:
+    if isinstance(value, dict):
+        for key, sub in value.items():
+            _flatten(f"{prefix}.{key}" if prefix else str(key), sub, out)
+    elif isinstance(value, list):
+        out[prefix] = ";".join(str(v) for v in value)
+    else:
+        out[prefix] = value
+
+
+def _step_columns(steps: list[dict[str, Any]]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for step in steps:
+        for name in ("duration", "length"):
+            out[f"steps.{step['domain']}.{name}"] = step[name]
+    return out
+
+
+def load_records(plan: SweepPlan, folder: str | Path) -> list[dict[str, Any]]:
+    """One flat record per design of ``plan`` that is in ``folder``'s store, in index order.
+
+    A record holds the leading columns (``index``, ``design_hash``, ``verdict``, ``reason``,
+    ``spectral_radius``), one column per axis named by its dotted path, ``steps.<domain>.duration`` and
+    ``.length``, the metrics flattened as ``metrics.<name>[.<sub>]``, ``duration_s``, and (not written to the
+    CSV) ``key``, ``eigenvalues``, ``fixed_point``.
+    """
+    path = Path(folder) / STORE_FILE
+    if not path.is_file():
+        raise DesignError(f"{folder}: no sweep store ({STORE_FILE}) here; run `prosim sweep SPEC --out {folder}`")
+    with SweepStore(path) as store:
+        rows = store.rows(p.key for p in plan.designs)
+    records = []
+    for planned in plan.designs:
+        row = rows.get(planned.key)
+        if row is None:
+            continue
+        record: dict[str, Any] = {"index": planned.index, "design_hash": planned.design_hash,
+                                  "verdict": row["verdict"], "reason": row["reason"],
+                                  "spectral_radius": row["spectral_radius"]}
+        record.update(planned.params)
+        record.update(_step_columns(row["steps"]))
+        if row["metrics"] is not None:
+            _flatten("metrics", row["metrics"], record)
+        record["duration_s"] = row["duration_s"]
+        record["key"] = row["key"]
+        record["eigenvalues"] = row["eigenvalues"]
+        record["fixed_point"] = row["fixed_point"]
+        records.append(record)
+    return records
+
+
+def _columns(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> list[str]:
+    columns = [*LEADING, *plan.spec.axes]
+    extra: dict[str, None] = {}
+    for record in records:
+        for name in record:
+            if name.startswith(("steps.", "metrics.")):
+                extra.setdefault(name)
+    steps = [c for c in extra if c.startswith("steps.")]
+    metrics = [c for c in extra if c.startswith("metrics.")]
+    return [*columns, *steps, *metrics, *TRAILING]
+
+
+def export_csv(plan: SweepPlan, records: Sequence[dict[str, Any]], path: str | Path) -> Path:
+    """Write ``records`` (:func:`load_records`) as CSV, one row per design, and return the path."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    columns = _columns(plan, records)
+    with path.open("w", newline="", encoding="utf-8") as handle:
+        writer = csv.DictWriter(handle, fieldnames=columns, extrasaction="ignore")
+        writer.writeheader()
+        for record in records:
+            writer.writerow({c: "" if record.get(c) is None else record.get(c) for c in columns})
+    return path
+
+
+@dataclass(frozen=True)
+class StableRange:
+    """Where along one axis designs were stable.
+
+    Attributes
+    ----------
+    path, units
+        The axis (dotted path) and its units.
+    low, high
+        The smallest and largest axis value with a ``stable`` design (numbers); ``None`` if none is stable.
+    values
+        For text or choice axes, the values with a stable design.
+    stable, tried
+        How many distinct axis values had a stable design, and how many were tried.
+    """
+
+    path: str
+    units: str | None
+    low: float | None
+    high: float | None
+    values: tuple[Any, ...]
+    stable: int
+    tried: int
+
+
+@dataclass(frozen=True)
+class SweepSummary:
+    """The summary a sweep prints.
+
+    Attributes
+    ----------
+    total, stored
+        Designs in the sweep, and how many of them are in the store.
+    counts
+        Stored designs by verdict.
+    ranges
+        The stable range of each axis.
+    best_column, descending, best
+        The ranking column, its order, and the best stable records (or, with none stable, the best of all).
+    guess_note
+        Where the designs' orbit searches started.
+    """
+
+    total: int
+    stored: int
+    counts: dict[str, int]
+    ranges: tuple[StableRange, ...]
+    best_column: str
+    descending: bool
+    best: tuple[dict[str, Any], ...]
+    guess_note: str
+
+
+def resolve_column(name: str, records: Sequence[dict[str, Any]], plan: SweepPlan) -> tuple[str, bool]:
+    """A ranking column from what a person types: ``spectral_radius``, a metric's name (``speed``, or its
+    full ``metrics.`` column), an axis; ``NAME:desc`` for largest first. Returns the column and ``descending``.
+
+    Raises
+    ------
+    DesignError
+        If no column matches (the message lists the numeric columns).
+    """
+    text, _, order = name.partition(":")
+    if order not in ("", "asc", "desc"):
+        raise DesignError(f"--best {name}: the order after ':' must be asc or desc")
+    descending = order == "desc"
+    available = _columns(plan, records)
+    numeric = [c for c in available if c not in ("design_hash", "verdict", "reason")
+               and any(isinstance(r.get(c), int | float) and not isinstance(r.get(c), bool) for r in records)]
+    for candidate in (text, f"metrics.{text}"):
+        if candidate in numeric:
+            return candidate, descending
+    ends = [c for c in numeric if c.endswith(f".{text}")]
+    if len(ends) == 1:
+        return ends[0], descending
+    if not records:
+        return text, descending
+    hint = f"; matches several: {', '.join(ends)}" if ends else ""
+    raise DesignError(f"--best {text}: no such numeric column{hint}; choose one of: {', '.join(numeric)}",
+                      [("--best", "unknown column")])
+
+
+def _range(plan: SweepPlan, position: int, records: Sequence[dict[str, Any]]) -> StableRange:
+    field = plan.axes[position]
+    tried = {r[field.path] for r in records}
+    stable = {r[field.path] for r in records if r["verdict"] == "stable"}
+    if field.kind == "number" and all(isinstance(v, int | float) for v in tried):
+        low = min(stable) if stable else None
+        high = max(stable) if stable else None
+        return StableRange(field.path, field.units, low, high, (), len(stable), len(tried))
+    order = [v for v in dict.fromkeys(r[field.path] for r in records) if v in stable]
+    return StableRange(field.path, field.units, None, None, tuple(order), len(stable), len(tried))
+
+
+def summarize(plan: SweepPlan, records: Sequence[dict[str, Any]], best: str = "spectral_radius",
+              n_best: int = 5) -> SweepSummary:
+    """Counts per verdict, the stable range per axis, and the ``n_best`` best designs by ``best``.
+
+    The best are the stable designs ranked by the column (ascending unless ``best`` ends in ``:desc``);
+    designs without a value in the column come last.
+    """
+    column, descending = resolve_column(best, records, plan)
+    counts = Counter({v: 0 for v in VERDICTS})
+    counts.update(r["verdict"] for r in records)
+    pool = [r for r in records if r["verdict"] == "stable"] or list(records)
+
+    def rank(record: dict[str, Any]) -> tuple[int, float, int]:
+        value = record.get(column)
+        if not isinstance(value, int | float) or isinstance(value, bool) or not math.isfinite(value):
+            return (1, 0.0, record["index"])
+        return (0, -value if descending else value, record["index"])
+
+    ranked = tuple(sorted(pool, key=rank)[:n_best])
+    ranges = tuple(_range(plan, i, records) for i in range(len(plan.axes)))
+    return SweepSummary(len(plan.designs), len(records), dict(counts), ranges, column, descending, ranked,
+                        plan.guess_note)

@@ -1,0 +1,422 @@
+"""A sweep on screen and on paper: the progress bar, the summary tables and the stability map.
+
+- :class:`SweepProgress`: a rich progress bar fed by the sweep's ``progress(done, total, counts)`` callback
+  (done / total, stable / unstable / failed counts, elapsed time and ETA);
+- :func:`summary_tables`: the summary as rich tables (counts per verdict, stable range per axis, best designs);
+- :func:`write_sweep_figure`: ``stability_map.png`` for a sweep over two axes (the spectral radius as a heat
+  map, falls and no-orbit marked distinctly, the stable boundary contoured) or ``spectral_radius.png`` for one
+  axis (the spectral radius against the parameter, with verdict markers).
+
+Figures use the object API on the Agg canvas (:mod:`prosim.render.style`), never pyplot.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib import colormaps
+from matplotlib.axes import Axes
+from matplotlib.collections import LineCollection
+from matplotlib.colors import ListedColormap, Normalize
+from matplotlib.figure import Figure
+from matplotlib.legend_handler import HandlerTuple
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
+from matplotlib.transforms import blended_transform_factory
+from matplotlib.tri import TriAnalyzer, Triangulation
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+from rich.table import Table
+
+from prosim.analysis.sweep import SweepPlan, SweepRun, SweepSummary
+from prosim.config.sweep import AxisField
+from prosim.render.style import COLUMN_WIDTH, figure_style, new_figure, save_figure
+
+__all__ = ["FAILED", "SweepProgress", "radius_figure", "stability_figure", "summary_tables", "write_sweep_figure"]
+
+#: Verdicts counted as "failed" on the progress bar.
+FAILED = ("falls", "no_orbit", "error")
+#: Colours and markers of the verdicts that have no spectral radius below 1 (Okabe-Ito).
+UNSTABLE_COLOR = "#D55E00"
+FALLS_COLOR = "#A0A0A0"
+NO_ORBIT_COLOR = "#F0F0F0"
+ERROR_COLOR = "#000000"
+BOUNDARY_COLOR = "#FFFFFF"
+STABLE_COLOR = "#0072B2"
+_CATEGORY = {"falls": 0, "no_orbit": 1, "error": 2, "unstable": 3}
+_CATEGORY_COLORS = ListedColormap([FALLS_COLOR, NO_ORBIT_COLOR, ERROR_COLOR, UNSTABLE_COLOR])
+
+
+# ----------------------------------------------------------------------------------------------------------
+# Terminal
+
+
+class SweepProgress:
+    """A rich progress bar for :func:`~prosim.analysis.sweep.run_sweep`; use as a context manager and pass
+    :meth:`update` as the ``progress`` callback."""
+
+    def __init__(self, console: Console):
+        self._progress = Progress(
+            TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[counts]}"),
+            TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(), console=console)
+        self._task = self._progress.add_task("sweep", total=None, counts="")
+        self._started = False
+
+    def __enter__(self) -> SweepProgress:
+        self._progress.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._progress.stop()
+
+    def update(self, done: int, total: int, counts: dict[str, int]) -> None:
+        """``progress(done, total, counts)``: redraw the bar (the first call sets the designs already stored,
+        so they do not count into the speed behind the ETA)."""
+        failed = sum(counts.get(v, 0) for v in FAILED)
+        text = (f"[green]{counts.get('stable', 0)} stable[/] [yellow]{counts.get('unstable', 0)} unstable[/] "
+                f"[red]{failed} failed[/]")
+        if not self._started:
+            self._progress.reset(self._task, total=total, completed=done, counts=text)
+            self._started = True
+        else:
+            self._progress.update(self._task, total=total, completed=done, counts=text)
+
+
+def _fmt(value: Any) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, float):
+        if value == 0.0 or 1e-3 <= abs(value) < 1e6:
+            return f"{value:.5g}" if abs(value) >= 1e4 else f"{value:.4g}"
+        return f"{value:.3e}"
+    return str(value)
+
+
+def summary_tables(summary: SweepSummary, run: SweepRun | None = None) -> list[Any]:
+    """The summary as rich renderables: a headline, counts per verdict, the stable range of each axis, the best
+    designs, and where the orbit searches started."""
+    head = f"sweep: {summary.total} designs, {summary.stored} stored"
+    if run is not None:
+        unit = "worker" if run.workers == 1 else "workers"
+        head += (f"; {run.computed} computed now in {run.elapsed:.1f} s on {run.workers} {unit} ({run.backend}), "
+                 f"{run.skipped} found in the store")
+    counts = Table(title="designs by verdict", title_justify="left")
+    counts.add_column("verdict", no_wrap=True)
+    counts.add_column("designs", justify="right")
+    counts.add_column("share", justify="right")
+    for verdict, n in summary.counts.items():
+        share = f"{100.0 * n / summary.stored:.1f} %" if summary.stored else "-"
+        counts.add_row(verdict, str(n), share)
+    if summary.stored < summary.total:
+        counts.add_row("not yet computed", str(summary.total - summary.stored), "")
+    lines = ["[bold]stable range per axis[/]"]
+    for r in summary.ranges:
+        units = f" {r.units}" if r.units and r.units != "dimensionless" else ""
+        if r.stable == 0:
+            where = "no stable design"
+        elif r.values:
+            where = f"stable at {', '.join(map(str, r.values))}"
+        else:
+            where = f"stable from {_fmt(r.low)} to {_fmt(r.high)}{units}"
+        lines.append(f"  {r.path}: {where} ({r.stable} of {r.tried} values)")
+    ranges = "\n".join(lines)
+    order = "largest first" if summary.descending else "smallest first"
+    pool = "stable designs" if summary.counts.get("stable", 0) else "designs (none is stable)"
+    best = Table(title=f"best {pool} by {summary.best_column}, {order}", title_justify="left")
+    best.add_column("#", justify="right")
+    axis_names = [r.path for r in summary.ranges]
+    for name in axis_names:
+        best.add_column(name, justify="right", overflow="fold")
+    best.add_column("verdict")
+    best.add_column("spectral radius", justify="right", overflow="fold")
+    extra = summary.best_column not in ("spectral_radius", *axis_names)
+    if extra:  # named in full in the title
+        best.add_column(summary.best_column.rsplit(".", 1)[-1], justify="right", overflow="fold")
+    for record in summary.best:
+        cells = [str(record["index"]), *(_fmt(record.get(n)) for n in axis_names), record["verdict"],
+                 _fmt(record.get("spectral_radius"))]
+        if extra:
+            cells.append(_fmt(record.get(summary.best_column)))
+        best.add_row(*cells)
+    return [head, counts, ranges, best, f"initial guess of every orbit search: {summary.guess_note}"]
+
+
+# ----------------------------------------------------------------------------------------------------------
+# Figures
+
+
+def _title(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> str:
+    name = Path(plan.spec_path).stem if plan.spec_path is not None else "sweep"
+    n_stable = sum(r["verdict"] == "stable" for r in records)
+    return f"{name} (base {Path(plan.spec.base).stem}): {n_stable} of {len(records)} designs stable"
+
+
+def _label(field: AxisField) -> str:
+    return f"{field.path} ({field.units})" if field.units else field.path
+
+
+def _is_numeric(values: Sequence[Any]) -> bool:
+    return all(isinstance(v, int | float) and not isinstance(v, bool) for v in values)
+
+
+def _log_axis(plan: SweepPlan, path: str, values: Sequence[Any]) -> bool:
+    axis = plan.spec.axes[path]
+    return axis.scale == "log" and _is_numeric(values) and all(v > 0 for v in values)
+
+
+def _edges(centres: np.ndarray, log: bool) -> np.ndarray:
+    """Cell edges around sorted cell centres: midpoints (geometric on a log axis), half a cell at the ends."""
+    c = np.log(centres) if log else centres.astype(float)
+    if c.size == 1:
+        e = np.array([c[0] - 0.5, c[0] + 0.5]) if not log else np.array([c[0] - 0.1, c[0] + 0.1])
+    else:
+        mid = 0.5 * (c[1:] + c[:-1])
+        e = np.concatenate(([c[0] - (mid[0] - c[0])], mid, [c[-1] + (c[-1] - mid[-1])]))
+    return np.exp(e) if log else e
+
+
+def _category(record: dict[str, Any]) -> str | None:
+    """None for a design drawn by its radius (< 1), else the category it is drawn as."""
+    radius = record.get("spectral_radius")
+    verdict = record["verdict"]
+    if verdict == "stable" and radius is not None:
+        return None
+    if verdict == "unstable":
+        return "unstable"
+    return verdict if verdict in _CATEGORY else "error"
+
+
+def _colormap():
+    return colormaps["viridis"].with_extremes(over=UNSTABLE_COLOR)
+
+
+def _legend_handles(present: set[str]) -> list[Any]:
+    handles: list[Any] = [Patch(facecolor=colormaps["viridis"](0.55), label="stable (colour: spectral radius)")]
+    if "unstable" in present:
+        handles.append(Patch(facecolor=UNSTABLE_COLOR, label="unstable (radius >= 1)"))
+    if "falls" in present:
+        handles.append((Patch(facecolor=FALLS_COLOR, label="falls"),
+                        Line2D([], [], color="#404040", marker="x", linestyle="none", markersize=4)))
+    if "no_orbit" in present:
+        handles.append((Patch(facecolor=NO_ORBIT_COLOR, edgecolor="#BBBBBB", label="no orbit"),
+                        Line2D([], [], color="#404040", marker="o", markerfacecolor="none", linestyle="none",
+                               markersize=4)))
+    if "error" in present:
+        handles.append(Patch(facecolor=ERROR_COLOR, label="error (prosim failed)"))
+    return handles
+
+
+def _positions(plan: SweepPlan, path: str, values: Sequence[Any]) -> tuple[np.ndarray, list[Any], bool, bool]:
+    """Sorted distinct values of an axis as plot positions: (positions, labels, is_numeric, log)."""
+    distinct = list(dict.fromkeys(values))
+    if _is_numeric(distinct):
+        ordered = sorted(distinct)
+        return np.array(ordered, dtype=float), ordered, True, _log_axis(plan, path, ordered)
+    return np.arange(len(distinct), dtype=float), distinct, False, False
+
+
+def _boundary(stable: np.ndarray, x_edges: np.ndarray, y_edges: np.ndarray) -> list[list[tuple[float, float]]]:
+    """The edges between stable and not-stable cells of a grid (stable (ny, nx) of 0/1), as line segments."""
+    segments = []
+    ny, nx = stable.shape
+    for j in range(ny):
+        for i in range(nx - 1):
+            if stable[j, i] != stable[j, i + 1]:
+                segments.append([(x_edges[i + 1], y_edges[j]), (x_edges[i + 1], y_edges[j + 1])])
+    for j in range(ny - 1):
+        for i in range(nx):
+            if stable[j, i] != stable[j + 1, i]:
+                segments.append([(x_edges[i], y_edges[j + 1]), (x_edges[i + 1], y_edges[j + 1])])
+    return segments
+
+
+def _grid_map(ax: Axes, plan: SweepPlan, records: Sequence[dict[str, Any]]) -> tuple[Any, set[str]]:
+    fx, fy = plan.axes[0], plan.axes[1]
+    xs, x_labels, x_num, x_log = _positions(plan, fx.path, plan.spec.axes[fx.path].grid())
+    ys, y_labels, y_num, y_log = _positions(plan, fy.path, plan.spec.axes[fy.path].grid())
+    radius = np.full((ys.size, xs.size), np.nan)
+    category = np.full((ys.size, xs.size), np.nan)
+    stable = np.zeros((ys.size, xs.size))
+    present: set[str] = set()
+    for record in records:
+        i = x_labels.index(record[fx.path])
+        j = y_labels.index(record[fy.path])
+        kind = _category(record)
+        if kind is None:
+            radius[j, i] = record["spectral_radius"]
+            stable[j, i] = 1.0
+        else:
+            category[j, i] = _CATEGORY[kind]
+            present.add(kind)
+    x_edges, y_edges = _edges(xs, x_log), _edges(ys, y_log)
+    mesh = ax.pcolormesh(x_edges, y_edges, np.ma.masked_invalid(radius), cmap=_colormap(),
+                         norm=Normalize(0.0, 1.0), shading="flat")
+    ax.pcolormesh(x_edges, y_edges, np.ma.masked_invalid(category), cmap=_CATEGORY_COLORS,
+                  norm=Normalize(-0.5, len(_CATEGORY) - 0.5), shading="flat")
+    gx, gy = np.meshgrid(xs, ys)
+    size = max(1.5, min(5.0, 60.0 / max(xs.size, ys.size)))
+    falls = category == _CATEGORY["falls"]
+    ax.plot(gx[falls], gy[falls], linestyle="none", marker="x", color="#404040", markersize=size, markeredgewidth=0.6)
+    no_orbit = category == _CATEGORY["no_orbit"]
+    ax.plot(gx[no_orbit], gy[no_orbit], linestyle="none", marker="o", markerfacecolor="none", color="#404040",
+            markersize=size, markeredgewidth=0.6)
+    if 0 < stable.sum() < stable.size:
+        segments = _boundary(stable, x_edges, y_edges)
+        ax.add_collection(LineCollection(segments, colors=BOUNDARY_COLOR, linewidths=1.8, capstyle="round"))
+        ax.add_collection(LineCollection(segments, colors="black", linewidths=0.8, capstyle="round"))
+    for num, log, labels, set_scale, set_ticks, set_labels in (
+            (x_num, x_log, x_labels, ax.set_xscale, ax.set_xticks, ax.set_xticklabels),
+            (y_num, y_log, y_labels, ax.set_yscale, ax.set_yticks, ax.set_yticklabels)):
+        if log:
+            set_scale("log")
+        if not num:
+            set_ticks(range(len(labels)))
+            set_labels([str(v) for v in labels])
+    ax.set_xlim(x_edges[0], x_edges[-1])
+    ax.set_ylim(y_edges[0], y_edges[-1])
+    return mesh, present
+
+
+def _scatter_map(ax: Axes, plan: SweepPlan, records: Sequence[dict[str, Any]]) -> tuple[Any, set[str]]:
+    fx, fy = plan.axes[0], plan.axes[1]
+    x_all = [r[fx.path] for r in records]
+    y_all = [r[fy.path] for r in records]
+    _, x_labels, x_num, x_log = _positions(plan, fx.path, x_all)
+    _, y_labels, y_num, y_log = _positions(plan, fy.path, y_all)
+
+    def pos(value, labels, numeric):
+        return float(value) if numeric else float(labels.index(value))
+
+    x = np.array([pos(v, x_labels, x_num) for v in x_all])
+    y = np.array([pos(v, y_labels, y_num) for v in y_all])
+    kinds = [_category(r) for r in records]
+    radius = np.array([r["spectral_radius"] if k is None else np.nan for r, k in zip(records, kinds, strict=True)])
+    good = np.array([k is None for k in kinds])
+    mesh = ax.scatter(x[good], y[good], c=radius[good], cmap=_colormap(), norm=Normalize(0.0, 1.0), s=10,
+                      edgecolors="none")
+    present = {k for k in kinds if k is not None}
+    styles = {"unstable": {"marker": "o", "color": UNSTABLE_COLOR},
+              "falls": {"marker": "x", "color": "#404040"},
+              "no_orbit": {"marker": "o", "markerfacecolor": "none", "color": "#404040"},
+              "error": {"marker": "s", "color": ERROR_COLOR}}
+    for kind, style in styles.items():
+        mask = np.array([k == kind for k in kinds])
+        if mask.any():
+            ax.plot(x[mask], y[mask], linestyle="none", markersize=3, markeredgewidth=0.6, **style)
+    if x_log:
+        ax.set_xscale("log")
+    if y_log:
+        ax.set_yscale("log")
+    if 0 < good.sum() < good.size and good.size >= 10:
+        try:  # triangulated in the axes' scale (log where log), without the flat slivers along the hull
+            scaled = Triangulation(np.log(x) if x_log else x, np.log(y) if y_log else y)
+            flat = TriAnalyzer(scaled).get_flat_tri_mask(min_circle_ratio=0.1)
+            tri = Triangulation(x, y, triangles=scaled.triangles, mask=flat)
+            ax.tricontour(tri, good.astype(float), levels=[0.5], colors="black", linewidths=0.8,
+                          linestyles="dashed")
+        except (ValueError, RuntimeError):  # degenerate point sets (collinear samples): no boundary
+            pass
+    if not x_num:
+        ax.set_xticks(range(len(x_labels)), [str(v) for v in x_labels])
+    if not y_num:
+        ax.set_yticks(range(len(y_labels)), [str(v) for v in y_labels])
+    return mesh, present
+
+
+def stability_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figure:
+    """The stability map of a two-axis sweep: spectral radius as a heat map (viridis, 0 to 1; unstable in
+    vermilion), falls (x) and no orbit (o) marked, the stable region's boundary contoured; axes labelled with
+    the dotted paths and units, log where the axis's scale is log. Grid sweeps are drawn as cells, sampled
+    sweeps as points."""
+    with figure_style():
+        fig = new_figure(COLUMN_WIDTH * 1.45, COLUMN_WIDTH * 1.35)
+        ax = fig.add_subplot()
+        draw = _grid_map if plan.grid_shape is not None else _scatter_map
+        mesh, present = draw(ax, plan, records)
+        ax.set_xlabel(_label(plan.axes[0]))
+        ax.set_ylabel(_label(plan.axes[1]))
+        n_stable = sum(r["verdict"] == "stable" for r in records)
+        ax.set_title(_title(plan, records))
+        bar = fig.colorbar(mesh, ax=ax, extend="max", shrink=0.9)
+        bar.set_label("spectral radius (stable < 1)")
+        handles = _legend_handles(present)
+        if 0 < n_stable < len(records):
+            style = {"linestyle": "solid", "linewidth": 0.8} if plan.grid_shape is not None else {
+                "linestyle": "dashed", "linewidth": 0.8}
+            handles.append(Line2D([], [], color="black", label="stable boundary", **style))
+        labels = [h[0].get_label() if isinstance(h, tuple) else h.get_label() for h in handles]
+        fig.legend(handles=handles, labels=labels, loc="outside lower center", ncols=3, frameon=False,
+                   handler_map={tuple: HandlerTuple(ndivide=1)})
+    return fig
+
+
+def radius_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figure:
+    """A one-axis sweep: the spectral radius against the parameter, stable and unstable designs marked, falls
+    and no-orbit designs marked along the bottom, the stability limit (radius 1) drawn."""
+    field = plan.axes[0]
+    values = [r[field.path] for r in records]
+    _, labels, numeric, log = _positions(plan, field.path, values)
+    order = sorted(records, key=lambda r: labels.index(r[field.path]))
+    with figure_style():
+        fig = new_figure(COLUMN_WIDTH * 1.45, COLUMN_WIDTH * 0.95)
+        ax = fig.add_subplot()
+
+        def x_of(record):
+            return float(record[field.path]) if numeric else float(labels.index(record[field.path]))
+
+        with_radius = [r for r in order if r.get("spectral_radius") is not None]
+        ax.plot([x_of(r) for r in with_radius], [r["spectral_radius"] for r in with_radius], color="#7f7f7f",
+                linewidth=0.6, zorder=1)
+        radii = [r["spectral_radius"] for r in with_radius]
+        top = max([1.1, *(1.05 * v for v in radii if math.isfinite(v))])
+        ax.axhline(1.0, color=UNSTABLE_COLOR, linewidth=0.8, linestyle="dashed", label="stability limit (radius 1)")
+        strip = blended_transform_factory(ax.transAxes, ax.transData)  # x along the axes, y in data
+        for verdict, style in (("stable", {"marker": "o", "color": STABLE_COLOR}),
+                               ("unstable", {"marker": "o", "color": UNSTABLE_COLOR})):
+            pts = [r for r in with_radius if r["verdict"] == verdict]
+            if pts:
+                ax.plot([x_of(r) for r in pts], [r["spectral_radius"] for r in pts], linestyle="none",
+                        markersize=3.5, label=verdict, **style)
+        for verdict, style in (("unstable", {"marker": "o", "color": UNSTABLE_COLOR, "markerfacecolor": "none"}),
+                               ("falls", {"marker": "x", "color": "#404040"}),
+                               ("no_orbit", {"marker": "o", "color": "#404040", "markerfacecolor": "none"}),
+                               ("error", {"marker": "s", "color": ERROR_COLOR})):
+            pts = [r for r in order if r["verdict"] == verdict and r.get("spectral_radius") is None]
+            if pts:
+                label = {"unstable": "unstable (no radius: a perturbation falls)", "falls": "falls",
+                         "no_orbit": "no orbit", "error": "error"}[verdict]
+                ax.plot([x_of(r) for r in pts], [-0.05 * top] * len(pts), linestyle="none", markersize=4,
+                        markeredgewidth=0.8, label=label, **style)
+        if len(with_radius) < len(records):  # a strip below zero for the designs without a spectral radius
+            ax.axhspan(-0.1 * top, 0.0, color="#EBEBEB", linewidth=0, zorder=0)
+            ax.text(0.995, -0.05 * top, "no radius", transform=strip, fontsize=5.5, ha="right", va="center",
+                    color="#404040")
+        ax.set_ylim(-0.1 * top if len(with_radius) < len(records) else 0.0, top)
+        ax.set_yticks([t for t in ax.get_yticks() if 0.0 <= t <= top])
+        if log:
+            ax.set_xscale("log")
+        if not numeric:
+            ax.set_xticks(range(len(labels)), [str(v) for v in labels])
+        ax.set_xlabel(_label(field))
+        ax.set_ylabel("spectral radius")
+        ax.set_title(_title(plan, records))
+        ax.grid(True, axis="y")
+        fig.legend(loc="outside lower center", ncols=3, frameon=False)
+    return fig
+
+
+def write_sweep_figure(plan: SweepPlan, records: Sequence[dict[str, Any]], folder: str | Path) -> Path | None:
+    """``folder/stability_map.png`` (two axes) or ``folder/spectral_radius.png`` (one axis); ``None`` for
+    more axes or no stored design."""
+    folder = Path(folder)
+    if not records:
+        return None
+    if len(plan.axes) == 2:
+        return save_figure(stability_figure(plan, records), folder / "stability_map.png")
+    if len(plan.axes) == 1:
+        return save_figure(radius_figure(plan, records), folder / "spectral_radius.png")
+    return None

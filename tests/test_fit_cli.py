@@ -1,0 +1,100 @@
+"""`prosim fit` on the command line (exit 0 with the table and three files; exit 2 on bad data), its figure,
+and (slow) the example designs on the fitted subject."""
+
+from __future__ import annotations
+
+import json
+import struct
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from prosim.analysis.fit import FitOptions, fit_data
+from prosim.cli import app
+from prosim.config import load_subject
+from prosim.render.fit_figure import fit_figure, write_fit_figure
+from tests.test_fit import CSV, read_csv_columns, write_csv
+
+ROOT = Path(__file__).resolve().parents[1]
+runner = CliRunner()
+
+
+def test_fit_prints_the_table_and_writes_subject_fit_json_and_figure(tmp_path):
+    out = tmp_path / "me"
+    result = runner.invoke(app, ["fit", str(CSV), "--mass", "70", "--out", str(out), "--height", "1.7"])
+    assert result.exit_code == 0, result.output
+    text = result.output
+    for word in ("hip_position", "swing_slope", "stance_knee", "swing_knee", "COR", "3 steps averaged",
+                 "forms tried", "thigh (hip to knee)"):
+        assert word in text, word
+    subject = load_subject(out / "subject.yaml")
+    assert subject.id == "me" and subject.height == 1.7
+    doc = json.loads((out / "fit.json").read_text())
+    assert {"functions", "steps", "source"} <= set(doc)
+    assert doc["steps"]["count"] == 3 and doc["source"]["path"] == str(CSV)
+    png = (out / "fit.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    width, height = struct.unpack(">II", png[16:24])
+    assert (width, height) == (1400, 1085)
+
+
+@pytest.mark.parametrize("case, match", [
+    ("short", "no steps"),
+    ("no_knee", "missing landmark"),
+    ("gap", "NaN gap"),
+    ("mm", "wrong unit"),
+    ("no_mass", "no body mass"),
+    ("missing", "no such file"),
+    ("bad_markers", "--markers"),
+])
+def test_bad_data_exits_2_with_a_message_and_no_traceback(case, match, tmp_path):
+    time, pts = read_csv_columns()
+    args = ["--mass", "70"]
+    if case == "short":
+        keep = time < 0.8
+        path = write_csv(tmp_path / "d.csv", time[keep], {k: p[keep] for k, p in pts.items()})
+    elif case == "no_knee":
+        path = write_csv(tmp_path / "d.csv", time, {k: p for k, p in pts.items() if k != "L_knee"})
+    elif case == "gap":
+        pts["R_ankle"][100:140] = np.nan
+        path = write_csv(tmp_path / "d.csv", time, pts)
+    elif case == "mm":
+        path = write_csv(tmp_path / "d.csv", time, pts, scale=1000.0)
+    else:
+        path = CSV if case != "missing" else tmp_path / "nothing.c3d"
+        args = {"no_mass": [], "missing": ["--mass", "70"], "bad_markers": ["--mass", "70", "--markers", "hip"]}[case]
+    result = runner.invoke(app, ["fit", str(path), *args, "--out", str(tmp_path / "out")])
+    assert result.exit_code == 2, result.output
+    assert "error:" in result.output and match in result.output.replace("\n", " ")
+    assert "Traceback" not in result.output
+    assert not (tmp_path / "out" / "subject.yaml").exists()
+
+
+def test_the_figure_has_the_four_behaviours_with_units():
+    result = fit_data(CSV, FitOptions(mass=70.0))
+    fig = fit_figure(result)
+    axes = fig.get_axes()
+    assert len(axes) == 4
+    labels = [ax.get_ylabel() for ax in axes]
+    assert labels == ["hip forward of stance ankle (m)", "slope dx/dz (-)", "stance knee (rad)", "swing knee (rad)"]
+    assert all("COR" in ax.get_title(loc="left") for ax in axes)
+    assert all(len(ax.get_lines()) == 3 + 1 + 2 + 1 for ax in axes), "3 steps, the average, the fit (2), T"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("design", ["fukuchi2018-healthy", "fukuchi2018-prosthetic"])
+def test_the_example_designs_on_the_fitted_subject_walk(design):
+    from prosim.analysis.run import simulate_design
+    from prosim.config import resolve_design
+
+    run = simulate_design(resolve_design(ROOT / "designs" / "examples" / f"{design}.yaml"))
+    assert run.orbit.verdict == "stable", run.orbit.explanation
+
+
+def test_write_fit_figure_writes_a_png(tmp_path):
+    result = fit_data(CSV, FitOptions(mass=70.0, forms={"swing_slope": ("sinusoid",), "stance_knee": ("cwf",),
+                                                         "swing_knee": ("cwf",)}))
+    path = write_fit_figure(result, tmp_path / "f" / "fit.png")
+    assert path.stat().st_size > 20_000

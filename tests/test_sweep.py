@@ -1,0 +1,490 @@
+"""Sweeps: specs and their expansion, the store (resume, kill -9, Ctrl-C), parallel = serial, Dask, CLI, figures.
+
+The designs are P1 variants over the knee damping kd: each costs 0.1-0.5 s with the compiled engine; a fresh
+process (a worker, or `python -m prosim sweep`) needs 1-3 s to start and load the engine from numba's cache.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import shutil
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+import prosim
+from prosim import cli
+from prosim.analysis.sweep import (
+    STORE_FILE,
+    SweepStore,
+    export_csv,
+    load_records,
+    load_sweep,
+    plan_sweep,
+    run_sweep,
+    store_key,
+    summarize,
+)
+from prosim.config import load_sweep_spec, parse_sweep_spec
+from prosim.config.sweep import axis_field
+from prosim.errors import DesignError
+
+ROOT = Path(__file__).resolve().parents[1]
+P1 = ROOT / "designs" / "paper" / "P1.yaml"
+SHIPPED = sorted((ROOT / "designs" / "sweeps").glob("*.yaml"))
+#: Columns of a stored row that describe the run, not the result (they differ between runs by design).
+RUN_COLUMNS = ("duration_s", "computed_at", "worker", "session")
+runner = CliRunner()
+
+
+def write_spec(folder: Path, axes: dict, name: str = "spec.yaml", **extra) -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / name
+    path.write_text(yaml.safe_dump({"base": str(P1), "axes": axes, **extra}, sort_keys=False))
+    return path
+
+
+def result_rows(folder: Path) -> dict[str, dict]:
+    with SweepStore(folder / STORE_FILE) as store:
+        rows = store.rows()
+    return {key: {k: v for k, v in row.items() if k not in RUN_COLUMNS} for key, row in rows.items()}
+
+
+# ------------------------------------------------------------------------------------------------------------
+# Specs: validation before anything runs
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
+def test_shipped_sweep_specs_expand(path):
+    plan = load_sweep(path)
+    assert len(plan.designs) == plan.spec.grid_size() >= 20
+    assert path.read_text().startswith("#"), "every spec starts with a comment header"
+
+
+def test_knee_gain_example_has_at_least_400_designs():
+    plan = load_sweep(ROOT / "designs" / "sweeps" / "P1_knee_gains.yaml")
+    assert len(plan.designs) >= 400 and plan.grid_shape == (20, 20)
+
+
+@pytest.mark.parametrize("axes, extra, field, words", [
+    ({"prosthesis.knee.kpp": {"values": [1.0]}}, {}, "axes.prosthesis.knee.kpp", "did you mean 'kp'"),
+    ({"prosthesis.knee": {"values": [1.0]}}, {}, "axes.prosthesis.knee", "group of fields"),
+    ({"controler.eps": {"values": [0.02]}}, {}, "axes.controler.eps", "names no field"),
+    ({"prosthesis.knee.kd": {"values": []}}, {}, "axes.prosthesis.knee.kd.values", "at least 1"),
+    ({}, {}, "axes", "at least 1"),
+    ({"prosthesis.knee.kd": {"start": 0, "stop": 10, "num": 3, "scale": "log"}}, {}, "start", "> 0 on a log scale"),
+    ({"prosthesis.knee.kd": {"start": 1, "stop": 10}}, {}, "num", "needs num"),
+    ({"prosthesis.knee.kd": {"values": [1.0], "start": 1}}, {}, "start", "not both"),
+    ({"controller.construction": {"values": ["overide"]}}, {}, "values", "not one of 'override', 'literal'"),
+    ({"controller.construction": {"start": 1, "stop": 2, "num": 2}}, {}, "controller.construction", "give values"),
+    ({"prosthesis.knee.kd": {"values": ["soft"]}}, {}, "values", "is a number"),
+    ({"prosthesis.knee.kd": {"values": [1.0]}}, {"sample": {"n": 3}}, "sample", "unknown key"),
+    ({"prosthesis.knee.kd": {"values": [1.0]}}, {"samples": {"n": 0}}, "samples.n", ">= 1"),
+])
+def test_bad_specs_are_rejected_naming_the_field(axes, extra, field, words):
+    with pytest.raises(DesignError) as info:
+        parse_sweep_spec({"base": "P1.yaml", "axes": axes, **extra}, "sweeps/bad.yaml")
+    message = str(info.value)
+    assert message.startswith("sweeps/bad.yaml: ") and field in message and words in message, message
+
+
+def test_a_range_that_makes_invalid_designs_is_rejected_before_running(tmp_path):
+    spec = write_spec(tmp_path, {"prosthesis.knee.kd": {"start": -20, "stop": 20, "num": 5}})
+    with pytest.raises(DesignError) as info:
+        load_sweep(spec)
+    message = str(info.value)
+    assert "2 of 5 generated designs are invalid" in message
+    assert f"{spec}: design #0 (prosthesis.knee.kd=-20): prosthesis.knee.kd = -20.0: must be >= 0" in message
+
+
+def test_an_axis_that_does_not_apply_to_the_base_is_rejected(tmp_path):
+    spec = write_spec(tmp_path, {"prosthesis.ankle.alpha": {"values": [0.1]}})  # P1's ankle is passive
+    with pytest.raises(DesignError, match=r"design #0 \(prosthesis.ankle.alpha=0.1\).*prosthesis.ankle.alpha"):
+        load_sweep(spec)
+
+
+def test_a_missing_base_is_rejected(tmp_path):
+    spec = tmp_path / "s.yaml"
+    spec.write_text("base: nowhere.yaml\naxes: {prosthesis.knee.kd: {values: [1]}}\n")
+    with pytest.raises(DesignError, match="base = 'nowhere.yaml': the base design does not load"):
+        load_sweep(spec)
+
+
+def test_cli_rejects_a_bad_spec_with_exit_2_and_runs_nothing(tmp_path):
+    spec = write_spec(tmp_path, {"prosthesis.knee.kd": {"start": -20, "stop": 20, "num": 5}})
+    result = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(tmp_path / "out")])
+    assert result.exit_code == 2, result.output
+    assert "must be >= 0" in result.output
+    assert not (tmp_path / "out").exists()
+
+
+# ------------------------------------------------------------------------------------------------------------
+# Expansion
+
+
+def test_grid_is_the_product_of_the_axes_first_axis_slowest(tmp_path):
+    spec = write_spec(tmp_path, {"prosthesis.knee.kp": {"start": 100, "stop": 10000, "num": 3, "scale": "log"},
+                                 "prosthesis.knee.kd": {"values": [5, 50]}})
+    plan = load_sweep(spec)
+    assert plan.grid_shape == (3, 2)
+    got = [(p.params["prosthesis.knee.kp"], p.params["prosthesis.knee.kd"]) for p in plan.designs]
+    assert got == [(100.0, 5.0), (100.0, 50.0), (1000.0, 5.0), (1000.0, 50.0), (10000.0, 5.0), (10000.0, 50.0)]
+    knee = plan.designs[3].resolved.design.prosthesis.knee
+    assert (knee.kp, knee.kd) == (1000.0, 50.0)
+    assert [p.index for p in plan.designs] == list(range(6))
+    assert len({p.key for p in plan.designs}) == 6
+
+
+def test_grid_values_are_rounded_to_12_digits():
+    spec = parse_sweep_spec({"base": "x", "axes": {"controller.hip_velocity_scale": {"start": 1, "stop": 3,
+                                                                                     "num": 21}}})
+    assert spec.axes["controller.hip_velocity_scale"].grid()[9] == 1.9
+
+
+def test_latin_hypercube_samples_each_stratum_once_and_repeat_with_the_seed(tmp_path):
+    axes = {"prosthesis.knee.kp": {"start": 100, "stop": 10000, "scale": "log"},
+            "prosthesis.knee.kd": {"start": 0, "stop": 100}}
+    n = 16
+    plans = [load_sweep(write_spec(tmp_path / str(seed), axes, samples={"n": n, "seed": seed})) for seed in (1, 1, 2)]
+    kp = np.array([p.params["prosthesis.knee.kp"] for p in plans[0].designs])
+    kd = np.array([p.params["prosthesis.knee.kd"] for p in plans[0].designs])
+    assert sorted(np.floor(np.log10(kp / 100) / 2 * n).astype(int)) == list(range(n)), "log strata"
+    assert sorted(np.floor(kd / 100 * n).astype(int)) == list(range(n)), "linear strata"
+    assert [p.params for p in plans[0].designs] == [p.params for p in plans[1].designs], "same seed"
+    assert [p.params for p in plans[0].designs] != [p.params for p in plans[2].designs], "another seed"
+    assert plans[0].grid_shape is None
+
+
+def test_an_omitted_segment_is_filled_from_the_subjects_own_leg(tmp_path):
+    plan = load_sweep(write_spec(tmp_path, {"prosthesis.thigh.mass": {"values": [4.0]}}))
+    resolved = plan.designs[0].resolved
+    own = resolved.subject.segments.thigh
+    thigh = resolved.design.prosthesis.thigh
+    assert thigh.mass == 4.0
+    assert (thigh.length, thigh.com, thigh.inertia) == (own.length, own.com, own.inertia)
+    assert resolved.design.prosthesis.shank is None, "only the swept segment is written out"
+
+
+def test_choice_axes_and_identical_designs(tmp_path):
+    plan = load_sweep(write_spec(tmp_path, {"controller.construction": {"values": ["override", "literal"]},
+                                            "prosthesis.knee.kd": {"values": [50, 50.0]}}))
+    assert [p.resolved.design.controller.construction for p in plan.designs] == ["override"] * 2 + ["literal"] * 2
+    assert len(plan.designs) == 4 and len(plan.unique()) == 2, "the same design twice is computed once"
+    assert axis_field("prosthesis.ankle.mode").choices == ("passive", "powered")
+
+
+def test_store_key_depends_on_the_design_version_engine_and_metrics(monkeypatch):
+    base = store_key("a" * 64, "compiled", True)
+    assert len(base) == 64
+    assert store_key("b" * 64, "compiled", True) != base
+    assert store_key("a" * 64, "reference", True) != base
+    assert store_key("a" * 64, "compiled", False) != base
+    monkeypatch.setattr(prosim, "__version__", "99.0")
+    assert store_key("a" * 64, "compiled", True) != base
+
+
+# ------------------------------------------------------------------------------------------------------------
+# Running: serial, parallel, Dask; the store
+
+
+KD4 = {"prosthesis.knee.kd": {"values": [5, 20, 80, 200]}}
+
+
+@pytest.fixture(scope="module")
+def serial_sweep(tmp_path_factory):
+    """Four P1 designs over kd, with metrics, computed in this process (one worker)."""
+    folder = tmp_path_factory.mktemp("sweep")
+    spec = write_spec(folder, KD4)
+    calls = []
+    run = run_sweep(load_sweep(spec), folder / "serial", workers=1, progress=lambda *a: calls.append(a))
+    return spec, run, calls
+
+
+def test_serial_sweep_stores_every_design_with_its_result(serial_sweep):
+    spec, run, calls = serial_sweep
+    assert (run.computed, run.skipped, run.interrupted, run.backend) == (4, 0, False, "serial")
+    rows = result_rows(run.folder)
+    assert sorted(r["idx"] for r in rows.values()) == [0, 1, 2, 3]
+    assert {r["verdict"] for r in rows.values()} == {"stable"}
+    for planned in run.plan.designs:
+        row = rows[planned.key]
+        assert row["design_hash"] == planned.design_hash and row["params"] == planned.params
+        assert 0 < row["spectral_radius"] < 1 and len(row["eigenvalues"]) == 7
+        assert set(row["fixed_point"]) == {"q", "dq"} and [s["domain"] for s in row["steps"]] == ["HU", "PR"]
+        assert row["metrics"] is not None and row["initial_guess"] == "design"
+        guess = planned.resolved.design.initial_guess
+        assert guess is not None and list(guess.q) == run.plan.base_guess["q"], "the base's fixed point"
+    assert calls[0] == (0, 4, {"stable": 0, "unstable": 0, "no_orbit": 0, "falls": 0, "error": 0})
+    assert calls[-1][:2] == (4, 4) and calls[-1][2]["stable"] == 4
+    with SweepStore(run.store_path) as store:
+        meta = store.meta()
+    assert json.loads(meta["spec"])["axes"]["prosthesis.knee.kd"]["values"] == [5.0, 20.0, 80.0, 200.0]
+    assert json.loads(meta["base_guess"]) == run.plan.base_guess
+
+
+def test_running_again_recomputes_nothing(serial_sweep):
+    spec, run, _ = serial_sweep
+    before = SweepStore(run.store_path).rows()
+    again = run_sweep(load_sweep(spec), run.folder, workers=1)
+    assert (again.computed, again.skipped) == (0, 4)
+    assert SweepStore(run.store_path).rows() == before
+
+
+def test_two_workers_give_the_same_rows_as_one(serial_sweep, tmp_path):
+    spec, run, _ = serial_sweep
+    parallel = run_sweep(load_sweep(spec), tmp_path / "parallel", workers=2, chunk_size=1)
+    assert (parallel.computed, parallel.backend, parallel.workers) == (4, "processes", 2)
+    with SweepStore(parallel.store_path) as store:
+        assert len({row["worker"] for row in store.rows().values()}) == 2, "both workers took part"
+    assert result_rows(parallel.folder) == result_rows(run.folder)
+
+
+def test_dask_local_cluster_gives_the_same_rows(serial_sweep, tmp_path):
+    pytest.importorskip("dask.distributed")
+    spec, run, _ = serial_sweep
+    plan = load_sweep(spec)
+    done = run_sweep(plan, tmp_path / "dask", workers=2, dask="local", chunk_size=2)
+    assert (done.computed, done.backend) == (4, "dask")
+    assert result_rows(done.folder) == result_rows(run.folder)
+
+
+def test_a_failing_design_is_stored_and_the_sweep_goes_on(tmp_path, monkeypatch):
+    import prosim.analysis.run as run_module
+
+    real = run_module.simulate_design
+
+    def flaky(resolved, engine="compiled", progress=None, **kwargs):
+        if resolved.design.prosthesis.knee.kd == 20.0:
+            raise ZeroDivisionError("a planted bug")
+        return real(resolved, engine, progress, **kwargs)
+
+    monkeypatch.setattr(run_module, "simulate_design", flaky)
+    spec = write_spec(tmp_path, {"prosthesis.knee.kd": {"values": [5, 20, 50]}}, metrics=False)
+    run = run_sweep(load_sweep(spec), tmp_path / "out", workers=1)
+    assert run.counts["error"] == 1 and run.counts["stable"] == 2
+    rows = {r["idx"]: r for r in result_rows(run.folder).values()}
+    assert rows[1]["verdict"] == "error" and rows[1]["reason"] == "ZeroDivisionError: a planted bug"
+    assert rows[0]["metrics"] is None and rows[0]["verdict"] == "stable"
+
+
+def test_metrics_off_stores_the_same_orbit_fields(serial_sweep, tmp_path):
+    spec, run, _ = serial_sweep
+    data = yaml.safe_load(spec.read_text())
+    lean = write_spec(tmp_path, data["axes"], metrics=False)
+    done = run_sweep(load_sweep(lean), tmp_path / "lean", workers=1)
+    with_metrics = {r["idx"]: r for r in result_rows(run.folder).values()}
+    for row in result_rows(done.folder).values():
+        other = with_metrics[row["idx"]]
+        assert row["key"] != other["key"], "the metrics flag is part of the key"
+        for column in ("verdict", "reason", "explanation", "spectral_radius", "eigenvalues", "fixed_point", "steps"):
+            assert row[column] == other[column], column
+
+
+# ------------------------------------------------------------------------------------------------------------
+# Kill -9 and Ctrl-C: nothing committed is lost, nothing finished is recomputed
+
+KD12 = {"prosthesis.knee.kd": {"values": [5, 8, 12, 18, 25, 35, 50, 70, 100, 140, 200, 280]}}
+
+
+def _start(spec: Path, out: Path, workers: int) -> subprocess.Popen:
+    command = [sys.executable, "-m", "prosim", "sweep", str(spec), "--out", str(out), "--workers", str(workers)]
+    return subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
+
+
+def _stored(out: Path) -> int:
+    path = out / STORE_FILE
+    if not path.exists():
+        return 0
+    try:
+        with sqlite3.connect(path, timeout=5) as db:
+            return db.execute("SELECT COUNT(*) FROM results").fetchone()[0]
+    except sqlite3.OperationalError:  # the table is not created yet
+        return 0
+
+
+def _wait_for_rows(process: subprocess.Popen, out: Path, n: int, timeout: float = 60.0) -> None:
+    end = time.monotonic() + timeout
+    while _stored(out) < n:
+        assert process.poll() is None, process.communicate()
+        assert time.monotonic() < end, f"fewer than {n} results after {timeout} s"
+        time.sleep(0.02)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except FileNotFoundError:
+        return False
+    return state not in ("Z", "X")
+
+
+def _snapshot(out: Path) -> dict[str, dict]:
+    with SweepStore(out / STORE_FILE) as store:
+        return store.rows()
+
+
+@pytest.mark.skipif(sys.platform != "linux", reason="signals and /proc as on Linux")
+def test_killed_and_interrupted_sweeps_resume_without_loss_or_recomputation(tmp_path):
+    spec = write_spec(tmp_path, KD12)  # with metrics: 0.2-1 s a design, so the kills land mid-way
+    out = tmp_path / "out"
+    try:
+        # 1. Ctrl-C (SIGINT to the sweep's process): a clean stop, exit code 1
+        first = _start(spec, out, workers=1)
+        _wait_for_rows(first, out, 2)
+        first.send_signal(signal.SIGINT)
+        _, err = first.communicate(timeout=30)
+        assert first.returncode == 1, err.decode()
+        assert b"interrupted" in err
+        after_int = _snapshot(out)
+        assert 2 <= len(after_int) < 12
+        # 2. kill -9 of the parent of two worker processes, mid-way
+        second = _start(spec, out, workers=2)
+        _wait_for_rows(second, out, len(after_int) + 2)
+        second.kill()
+        second.communicate(timeout=30)
+        after_kill = _snapshot(out)
+        assert len(after_kill) < 12, "the kill came too late to test anything"
+        workers = {int(row["worker"].split(":")[1]) for row in after_kill.values() if row["session"] == 2}
+        end = time.monotonic() + 15
+        while any(_alive(pid) for pid in workers) and time.monotonic() < end:
+            time.sleep(0.1)
+        assert not any(_alive(pid) for pid in workers), "workers outlived their killed parent"
+        # 3. run again: the rest is computed, nothing stored is touched
+        third = subprocess.run([sys.executable, "-m", "prosim", "sweep", str(spec), "--out", str(out),
+                                "--workers", "2"], capture_output=True, timeout=300)
+        assert third.returncode == 0, third.stderr.decode()
+        final = _snapshot(out)
+    finally:
+        for process in locals().get("first"), locals().get("second"):
+            if process is not None and process.poll() is None:
+                os.killpg(process.pid, signal.SIGKILL)
+    assert sorted(row["idx"] for row in final.values()) == list(range(12)), "every design exactly once"
+    for key, row in after_kill.items():
+        assert final[key] == row, "a design stored before the kill was recomputed or changed"
+    for key, row in after_int.items():
+        assert after_kill[key] == row, "a design stored before Ctrl-C was recomputed or changed"
+    with SweepStore(out / STORE_FILE) as store:
+        sessions = store.sessions()
+    assert [s["id"] for s in sessions] == [1, 2, 3]
+    assert sessions[0]["interrupted"] == 1 and sessions[1]["ended"] is None, "the killed run never ended"
+    assert sum(row["session"] == 3 for row in final.values()) == 12 - len(after_kill) == sessions[2]["computed"]
+    assert {row["session"] for row in after_int.values()} == {1}
+
+
+# ------------------------------------------------------------------------------------------------------------
+# Outputs: CSV, summary, CLI
+
+
+def test_csv_has_a_row_per_design_with_hash_verdict_radius_axes_and_steps(serial_sweep, tmp_path):
+    _, run, _ = serial_sweep
+    records = load_records(run.plan, run.folder)
+    path = export_csv(run.plan, records, tmp_path / "results.csv")
+    with path.open() as handle:
+        rows = list(csv.DictReader(handle))
+    assert len(rows) == 4
+    header = list(rows[0])
+    assert header[:5] == ["index", "design_hash", "verdict", "reason", "spectral_radius"]
+    assert header[5] == "prosthesis.knee.kd"
+    assert {"steps.HU.duration", "steps.PR.length"} <= set(header)
+    assert any(c.startswith("metrics.") for c in header) and header[-1] == "duration_s"
+    assert [float(r["prosthesis.knee.kd"]) for r in rows] == [5.0, 20.0, 80.0, 200.0]
+    assert rows[2]["design_hash"] == run.plan.designs[2].design_hash
+
+
+def test_summary_counts_ranges_and_best(serial_sweep):
+    _, run, _ = serial_sweep
+    records = load_records(run.plan, run.folder)
+    summary = summarize(run.plan, records, "spectral_radius", n_best=2)
+    assert summary.counts["stable"] == 4 and summary.stored == summary.total == 4
+    (kd,) = summary.ranges
+    assert (kd.path, kd.units, kd.low, kd.high, kd.stable, kd.tried) == ("prosthesis.knee.kd", "N m s/rad", 5.0,
+                                                                         200.0, 4, 4)
+    radii = sorted(r["spectral_radius"] for r in records)
+    assert [r["spectral_radius"] for r in summary.best] == radii[:2]
+    longest = summarize(run.plan, records, "PR.duration:desc", n_best=1)
+    assert longest.best_column == "steps.PR.duration" and longest.descending
+    assert longest.best[0]["steps.PR.duration"] == max(r["steps.PR.duration"] for r in records)
+    with pytest.raises(DesignError, match="no such numeric column"):
+        summarize(run.plan, records, "speediness")
+
+
+def test_cli_sweep_writes_store_csv_figure_and_summary(serial_sweep, tmp_path):
+    spec, run, _ = serial_sweep
+    out = tmp_path / "cli"
+    shutil.copytree(run.folder, out)  # resumed: the CLI computes nothing, only reads, writes and prints
+    result = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(out), "--workers", "1"])
+    assert result.exit_code == 0, result.output
+    for words in ("4 designs, 4 stored", "0 computed now", "stable", "prosthesis.knee.kd: stable from 5 to 200",
+                  "best stable designs by spectral_radius"):
+        assert words in result.output, words
+    assert (out / "results.csv").is_file() and (out / "spectral_radius.png").stat().st_size > 10_000
+    bad = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(out), "--best", "nope"])
+    assert bad.exit_code == 2 and "no such numeric column" in bad.output
+
+
+# ------------------------------------------------------------------------------------------------------------
+# Figures
+
+
+def _fake_records(plan, verdicts):
+    records = []
+    for planned, verdict in zip(plan.designs, verdicts, strict=True):
+        radius = {"stable": 0.1 + 0.05 * planned.index, "unstable": 1.3}.get(verdict)
+        records.append({"index": planned.index, "verdict": verdict, "spectral_radius": radius, **planned.params})
+    return records
+
+
+@pytest.mark.images
+def test_stability_map_shows_radius_verdicts_boundary_and_units(tmp_path):
+    from prosim.render.style import save_figure
+    from prosim.render.sweep_figures import stability_figure
+
+    spec = parse_sweep_spec({"base": str(P1), "axes": {
+        "prosthesis.knee.kp": {"start": 100, "stop": 10000, "num": 3, "scale": "log"},
+        "prosthesis.knee.kd": {"values": [5, 50, 500]}}})
+    plan = plan_sweep(spec, tmp_path / "gains.yaml")
+    verdicts = ["falls", "no_orbit", "falls", "stable", "stable", "unstable", "stable", "stable", "error"]
+    fig = stability_figure(plan, _fake_records(plan, verdicts))
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == "prosthesis.knee.kp (N m/rad)" and ax.get_ylabel() == "prosthesis.knee.kd (N m s/rad)"
+    assert ax.get_xscale() == "log" and ax.get_yscale() == "linear"
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    for words in ("stable (colour: spectral radius)", "unstable (radius >= 1)", "falls", "no orbit", "error",
+                  "stable boundary"):
+        assert any(words in label for label in labels), words
+    assert "spectral radius" in fig.axes[1].get_ylabel()
+    path = save_figure(fig, tmp_path / "map.png")
+    from matplotlib.image import imread
+
+    height, width = imread(path).shape[:2]
+    assert (width, height) == (1015, 945), (width, height)
+
+
+@pytest.mark.images
+def test_one_axis_figure_plots_radius_against_the_parameter(tmp_path):
+    from prosim.render.sweep_figures import radius_figure
+
+    spec = parse_sweep_spec({"base": str(P1), "axes": {"controller.hip_velocity_scale": {"start": 1, "stop": 3,
+                                                                                         "num": 5}}})
+    plan = plan_sweep(spec, tmp_path / "hip.yaml")
+    fig = radius_figure(plan, _fake_records(plan, ["falls", "no_orbit", "stable", "unstable", "stable"]))
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == "controller.hip_velocity_scale (dimensionless)"
+    assert ax.get_ylabel() == "spectral radius"
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert {"stable", "unstable", "falls", "no orbit", "stability limit (radius 1)"} <= set(labels)
+
+
+def test_load_sweep_spec_reads_a_file(tmp_path):
+    spec = write_spec(tmp_path, KD4)
+    assert load_sweep_spec(spec).axes["prosthesis.knee.kd"].values == [5.0, 20.0, 80.0, 200.0]
