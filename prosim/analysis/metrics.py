@@ -16,9 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from prosim.control.law import ALPHA, control_law
+from prosim.control.law import ALPHA
 from prosim.model.dynamics import kinetic_energy
 from prosim.model.parameters import GRAVITY, swap_legs
+from prosim.simulate.compiled import closed_loop_along
 from prosim.simulate.results import DomainSegment, HybridTrajectory
 from prosim.simulate.system import Domain, HybridSystem
 
@@ -38,26 +39,20 @@ class _Dense:
 
 
 def _dense(domain: Domain, seg: DomainSegment) -> _Dense:
-    def evaluate(x):
-        u, ddq, _ = control_law(x[:4], x[4:], domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl,
-                                seg.p0)
-        return u, np.concatenate((x[4:], ddq))
-
-    ends = [evaluate(x)[1] for x in seg.x]
-    s = np.linspace(0.0, 1.0, SUBDIVISIONS + 1)
+    x, t = seg.x, seg.t
+    keep = np.flatnonzero(np.diff(t) > 0.0)  # intervals of positive length
+    _, ddq = closed_loop_along(domain, x, seg.p0)
+    f = np.concatenate((x[:, 4:], ddq), axis=1)  # dx/dt at the steps
+    s = np.linspace(0.0, 1.0, SUBDIVISIONS + 1)[:-1]
     h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
-    ts, us, xs = [], [], []
-    for i in range(len(seg.t) - 1):
-        t0, h = seg.t[i], seg.t[i + 1] - seg.t[i]
-        if h <= 0.0:
-            continue
-        for k in range(0 if not ts else 1, SUBDIVISIONS + 1):
-            x = h00[k] * seg.x[i] + h10[k] * h * ends[i] + h01[k] * seg.x[i + 1] + h11[k] * h * ends[i + 1]
-            ts.append(t0 + s[k] * h)
-            us.append(evaluate(x)[0])
-            xs.append(x)
-    x = np.array(xs)
-    return _Dense(np.array(ts), np.array(us), x[:, 4:], x[:, :4])
+    h = (t[keep + 1] - t[keep])[:, None, None]
+    xs = (h00[None, :, None] * x[keep][:, None] + h10[None, :, None] * h * f[keep][:, None]
+          + h01[None, :, None] * x[keep + 1][:, None] + h11[None, :, None] * h * f[keep + 1][:, None])
+    ts = t[keep][:, None] + s[None, :] * h[:, :, 0]
+    xs = np.concatenate((xs.reshape(-1, 8), x[keep[-1] + 1][None]))
+    ts = np.concatenate((ts.ravel(), [t[keep[-1] + 1]]))
+    u, _ = closed_loop_along(domain, xs, seg.p0)
+    return _Dense(ts, u, xs[:, 4:], xs[:, :4])
 
 
 def _actuator(torque: np.ndarray, rate: np.ndarray, t: np.ndarray) -> dict:

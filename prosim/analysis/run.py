@@ -14,9 +14,10 @@ from prosim.analysis.metrics import gait_metrics
 from prosim.analysis.orbit import PeriodicOrbit, expand_state, find_periodic_orbit, reduce_state
 from prosim.analysis.robustness import robustness_margins
 from prosim.config import ResolvedDesign, design_hash
-from prosim.control.law import ALPHA, HU_LITERAL, PR, control_law, outputs
+from prosim.control.law import ALPHA, HU_LITERAL, PR, outputs
 from prosim.model._generated import hip_x, hip_x_jacobian, joint_points
 from prosim.simulate import reference
+from prosim.simulate.compiled import closed_loop_along
 from prosim.simulate.results import HybridTrajectory
 from prosim.simulate.system import HybridSystem, SolverSettings, build_system, solver_settings
 
@@ -148,9 +149,9 @@ def trajectory_arrays(system: HybridSystem, traj: HybridTrajectory) -> dict[str,
         d = names.index(seg.domain)
         dom = system.domains[d]
         pros_knee = {"human": 3, "prosthesis": 1}.get(dom.stance_leg) if system.kind == "prosthetic" else None
-        for t, x in zip(seg.t, seg.x, strict=True):
+        torques, _ = closed_loop_along(dom, seg.x, seg.p0)
+        for t, x, u in zip(seg.t, seg.x, torques, strict=True):
             q, dq = x[:4], x[4:]
-            u, _, _ = control_law(q, dq, dom.p, dom.mode, dom.codes, dom.coeffs, dom.ctrl, seg.p0)
             ya, yd, tau = outputs(q, dq, dom.p, dom.codes, dom.coeffs, dom.ctrl, seg.p0)
             pts = np.vstack(([0.0, 0.0], joint_points(q, dom.p)))
             pts[:, 0] += foot_x

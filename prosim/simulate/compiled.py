@@ -438,3 +438,23 @@ def warm_up() -> None:
     ctrl = np.array([1.0, 1.0, 0.02, 1000.0, 50.0, 0.0])
     x0 = np.array([-0.37, -0.15, -2.33, -0.27, 6.0, -11.0, 3.9, -4.4])
     integrate(x0, p, 0, codes, coeffs, ctrl, DOP853, 1e-6, 1e-8, 0.01, 0.02, True, 0.0)
+
+
+@njit(cache=True, **JIT_OPTIONS)
+def closed_loop_many(xs, p, mode, codes, coeffs, ctrl, p0):
+    """Torques (N, 4) and accelerations (N, 4) of the closed loop at the states ``xs`` (N, 8)."""
+    n = xs.shape[0]
+    u = np.empty((n, 4))
+    ddq = np.empty((n, 4))
+    ws = new_workspace()
+    for i in range(n):
+        control_law_into(xs[i, :4], xs[i, 4:], p, mode, codes, coeffs, ctrl, p0, ws)
+        u[i] = ws.u
+        ddq[i] = ws.ddq
+    return u, ddq
+
+
+def closed_loop_along(domain, xs, p0):
+    """``closed_loop_many`` for a ``Domain``: (torques (N, 4) N m, accelerations (N, 4) rad/s^2)."""
+    xs = np.ascontiguousarray(xs, dtype=np.float64)
+    return closed_loop_many(xs, domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl, float(p0))
