@@ -6,6 +6,8 @@ Checked for content (axes, labels with units, the prosthesis red, the fall marke
 
 from __future__ import annotations
 
+import shutil
+
 import json
 import struct
 import subprocess
@@ -103,6 +105,7 @@ def test_write_figures_without_a_trajectory_draws_only_the_eigenvalues(prostheti
 
 def test_write_figures_into_another_folder(healthy_run, run_copy, tmp_path):
     run_dir = run_copy(healthy_run)
+    shutil.rmtree(run_dir / "figures", ignore_errors=True)  # another test may have drawn them already
     written = write_figures(run_dir, out=tmp_path / "elsewhere")
     assert all(p.parent == tmp_path / "elsewhere" for p in written)
     assert not (run_dir / "figures").exists()
