@@ -6,9 +6,8 @@ Checked for content (axes, labels with units, the prosthesis red, the fall marke
 
 from __future__ import annotations
 
-import shutil
-
 import json
+import shutil
 import struct
 import subprocess
 import sys
