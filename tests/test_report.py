@@ -237,3 +237,26 @@ def test_write_report_writes_the_document(healthy_run, tmp_path):
     out = write_report([run_dir], tmp_path / "out" / "report.html")
     assert out == tmp_path / "out" / "report.html"
     assert out.read_text(encoding="utf-8").startswith("<!DOCTYPE html>")
+
+
+def test_report_shows_a_sweep_folder(tmp_path):
+    """`prosim report DIR` on a sweep folder: designs per verdict, the best designs, the map, nothing external."""
+    import yaml
+    from typer.testing import CliRunner
+
+    from prosim import cli
+
+    p1 = Path(__file__).resolve().parents[1] / "designs" / "paper" / "P1.yaml"
+    spec = tmp_path / "gains.yaml"
+    spec.write_text(yaml.safe_dump({"base": str(p1), "axes": {"prosthesis.knee.kd": {"values": [20.0, 50.0]},
+                                                               "prosthesis.knee.kp": {"values": [1000.0, 2000.0]}},
+                                    "metrics": False}))
+    runner = CliRunner()
+    done = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(tmp_path / "sweep"), "--workers", "1"])
+    assert done.exit_code == 0, done.output
+    report = runner.invoke(cli.app, ["report", str(tmp_path / "sweep"), "--out", str(tmp_path / "r.html")])
+    assert report.exit_code == 0, report.output
+    text = (tmp_path / "r.html").read_text()
+    assert "Sweep: sweep" in text and "Designs per verdict" in text and "prosthesis.knee.kp" in text
+    assert text.count("data:image/png;base64,") == len(list((tmp_path / "sweep").glob("*.png"))) >= 1
+    assert "http://" not in text and "https://" not in text

@@ -582,6 +582,44 @@ def _nav(runs: Sequence[_Run]) -> str:
     return f"<nav><ul>{''.join(items)}</ul></nav>"
 
 
+def is_sweep_folder(folder: Path) -> bool:
+    """A folder written by ``prosim sweep`` (a ``results.sqlite`` store, no ``result.json``)."""
+    return (folder / "results.sqlite").is_file() and not (folder / "result.json").exists()
+
+
+def _sweep_section(folder: Path, anchor: str) -> str:
+    """A sweep folder: designs per verdict, the ten best stable ones, the stability map (read-only)."""
+    import json
+    import sqlite3
+
+    try:
+        with sqlite3.connect(f"file:{folder / 'results.sqlite'}?mode=ro", uri=True) as db:
+            rows = db.execute("SELECT idx, params, verdict, reason, spectral_radius FROM results ORDER BY idx")
+            records = [(i, json.loads(p), v, r, sr) for i, p, v, r, sr in rows]
+    except sqlite3.Error as exc:
+        raise DesignError(f"{folder}: results.sqlite is not a prosim sweep store ({exc})") from exc
+    axes = list(records[0][1]) if records else []
+    counts: dict[str, int] = {}
+    for _, _, verdict, reason, _ in records:
+        key = verdict + (f" ({reason})" if reason else "")
+        counts[key] = counts.get(key, 0) + 1
+    parts = [f'<section class="run" id="{anchor}"><h2>Sweep: {_text(folder.name)}</h2>',
+             f"<p>{len(records)} designs over {_text(', '.join(axes) or 'no axis')}.</p>",
+             _table(("verdict", "designs"), [[_text(k), str(n)] for k, n in sorted(counts.items())],
+                    "Designs per verdict (and fall reason)", (False, True))]
+    stable = sorted((r for r in records if r[2] == "stable"), key=lambda r: r[4])[:10]
+    if stable:
+        head = ("#", *(_text(a) for a in axes), "spectral radius")
+        body = [[str(i), *(_text(p[a]) for a in axes), _num(sr)] for i, p, _, _, sr in stable]
+        parts.append(_table(head, body, "The ten stable designs with the smallest spectral radius",
+                            (True, *(True,) * len(axes), True)))
+    for png in sorted(folder.glob("*.png")):
+        parts.append(f'<figure><img alt="{_text(png.stem)}" src="{_data_uri(png)}">'
+                     f"<figcaption>{_text(png.stem.replace('_', ' '))}</figcaption></figure>")
+    parts.append("</section>")
+    return "".join(parts)
+
+
 def build_report(run_dirs: list[Path]) -> str:
     """One self-contained HTML document for the run folders ``run_dirs`` (read, never simulated).
 
@@ -606,12 +644,14 @@ def build_report(run_dirs: list[Path]) -> str:
     """
     if not run_dirs:
         raise DesignError("no run folders given: pass one or more folders written by `prosim simulate`")
-    runs = _load([Path(d) for d in run_dirs])
-    title = "prosim report: " + ", ".join(r.label for r in runs)
+    sweeps = [Path(d) for d in run_dirs if is_sweep_folder(Path(d))]
+    runs = _load([Path(d) for d in run_dirs if not is_sweep_folder(Path(d))])
+    title = "prosim report: " + ", ".join([*(r.label for r in runs), *(f"sweep {d.name}" for d in sweeps)])
     body = [
         f'<header><h1>{_text(title)}</h1><p class="muted">Simulated walking of a human-inspired hybrid '
         f"biped (planar, knees, point feet), healthy or with a transfemoral prosthesis. {len(runs)} run "
-        f"folder{'s' if len(runs) != 1 else ''}; built with prosim {_text(prosim.__version__)} from the "
+        f"folder{'s' if len(runs) != 1 else ''}, {len(sweeps)} sweep{'s' if len(sweeps) != 1 else ''}; "
+        f"built with prosim {_text(prosim.__version__)} from the "
         "folders' files alone.</p>",
         _nav(runs),
         "</header><main>",
@@ -619,6 +659,7 @@ def build_report(run_dirs: list[Path]) -> str:
     if len(runs) > 1:
         body.append(_comparison_section(runs))
     body.extend(_run_section(r) for r in runs)
+    body.extend(_sweep_section(d, f"sweep-{k}") for k, d in enumerate(sweeps, start=1))
     body.append(
         "</main><footer><p>Angles in rad, rates in rad/s, torques in N m, lengths in m, durations in s. "
         "Stance ankle q0, stance knee q1, hip q2, swing knee q3 (knees negative when flexed).</p>"
