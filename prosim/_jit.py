@@ -12,6 +12,7 @@ import os
 from pathlib import Path
 
 import numba
+import scipy
 from numba.extending import register_jitable
 
 JIT_OPTIONS = {"error_model": "numpy"}
@@ -45,6 +46,7 @@ def engine_cache_dir() -> Path:
         digest.update((root / name).read_bytes())
     base = Path(os.environ.get("PROSIM_CACHE_DIR") or Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
                 / "prosim")
+    digest.update(scipy.__version__.encode())  # the Runge-Kutta tableaux come from scipy
     return base / f"engine-{numba.__version__}-{digest.hexdigest()[:16]}"
 
 

@@ -10,6 +10,7 @@ from typing import Annotated
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 
 import prosim
 from prosim.errors import DesignError, ProsimError
@@ -23,16 +24,16 @@ DesignArg = Annotated[Path, typer.Argument(help="A design YAML file (see `prosim
 
 
 def _fail(exc: BaseException) -> None:
-    if isinstance(exc, DesignError):
-        err_console.print(f"[bold red]error:[/] {exc}", markup=True, highlight=False, soft_wrap=True)
-        raise typer.Exit(2)
+    """Print the error without a traceback (its text is never read as markup) and exit with its code."""
+    if isinstance(exc, OSError) and not isinstance(exc, ProsimError):  # a file we could not write or read
+        exc = DesignError(f"{getattr(exc, 'filename', '') or ''}: {exc.strerror or exc}; check the path")
     if isinstance(exc, ProsimError):
-        err_console.print(f"[bold red]error:[/] {exc}", highlight=False, soft_wrap=True)
+        err_console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
         raise typer.Exit(exc.exit_code)
     where = traceback.extract_tb(exc.__traceback__)[-1]
     err_console.print(f"[bold red]internal error (a bug in prosim {prosim.__version__}):[/] "
-                      f"{type(exc).__name__}: {exc} at {where.filename}:{where.lineno}. Please report it with "
-                      "the design file and this message.", highlight=False, soft_wrap=True)
+                      + escape(f"{type(exc).__name__}: {exc} at {where.filename}:{where.lineno}. Please report it "
+                               "with the design file and this message."), highlight=False, soft_wrap=True)
     raise typer.Exit(3)
 
 
@@ -56,12 +57,13 @@ def simulate(
         if engine not in ENGINES:
             raise DesignError(f"--engine {engine}: unknown engine; choose one of {', '.join(ENGINES)}")
         resolved = resolve_design(design)
+        folder = out if out is not None else default_run_dir(design)
+        folder.mkdir(parents=True, exist_ok=True)  # fail on an unwritable folder before the work, not after
         if engine == "compiled" and not engine_is_compiled():
-            err_console.print("compiling the engine, first run only (about 20 s)")
+            err_console.print("compiling the engine, first run only (about 25 s)")
         with err_console.status("finding the periodic orbit") as status:
             run = simulate_design(resolved, engine, lambda msg: status.update(msg), robustness=robustness)
-        folder = out if out is not None else default_run_dir(design)
-        doc = write_run(run, folder)
+        doc = write_run(run, folder, keep_figures=figures)
         if figures:
             from prosim.render.figures import write_figures
 
@@ -112,8 +114,8 @@ def sweep(
         with SweepProgress(err_console) as bar:
             run = run_sweep(plan, folder, workers or None, dask, bar.update)
         records = load_records(run.plan, folder)
-        summary = summarize(run.plan, records, best)
         paths = [export_csv(run.plan, records, folder / "results.csv"), write_sweep_figure(run.plan, records, folder)]
+        summary = summarize(run.plan, records, best)  # after the exports: a bad --best loses nothing
     except Exception as exc:  # noqa: BLE001
         _fail(exc)
     for part in summary_tables(summary, run):

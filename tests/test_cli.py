@@ -101,3 +101,37 @@ def test_simulate_h1_prints_the_tables_and_exits_0(tmp_path, monkeypatch):
         assert text in result.output, text
     doc = json.loads((tmp_path / "runs" / "paper" / "H1" / "result.json").read_text())  # the default folder
     assert doc["verdict"] == "stable" and len(doc["eigenvalues"]) == 7
+
+
+def test_a_message_with_brackets_is_printed_as_text_not_markup(tmp_path):
+    path = tmp_path / "[bold]x.yaml"
+    path.write_text("subject: S1\nmodel: healthy\ncontroler: {}\n")
+    result = invoke("validate", path)
+    assert result.exit_code == 2 and "[bold]x.yaml" in result.output and "Traceback" not in result.output
+
+
+def test_a_run_folder_stands_alone(tmp_path):
+    """The run's design.yaml names the subject.yaml beside it: the folder validates wherever it is."""
+    result = invoke("simulate", ROOT / "designs" / "paper" / "H1.yaml", "--out", tmp_path / "run", "--no-figures")
+    assert result.exit_code == 0, result.output
+    moved = tmp_path / "elsewhere"
+    (tmp_path / "run").rename(moved)
+    check = invoke("validate", moved / "design.yaml")
+    assert check.exit_code == 0, check.output
+    assert str(moved / "subject.yaml") in check.output.replace("\n", "")
+
+
+def test_an_initial_guess_off_the_section_is_a_design_error(tmp_path):
+    design = tmp_path / "d.yaml"
+    design.write_text("subject: S1\nmodel: healthy\ninitial_guess: {q: [0.3, -0.149, -2.32, -0.27], "
+                      "dq: [6.2, -11.4, 3.9, -4.4]}\n")
+    (tmp_path / "subjects").symlink_to(ROOT / "subjects")
+    result = invoke("simulate", design, "--out", tmp_path / "out", "--no-figures")
+    assert result.exit_code == 2 and "initial_guess.q[0]" in result.output, result.output
+
+
+def test_an_unwritable_run_folder_fails_before_the_work(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    result = invoke("simulate", ROOT / "designs" / "paper" / "H1.yaml", "--out", blocker / "run")
+    assert result.exit_code == 2 and "Traceback" not in result.output, result.output

@@ -32,12 +32,13 @@ def _orbit(name):
     return run.system, run.settings, run.orbit.x_star
 
 
-def _compare(domain, x, settings):
+def _compare(domain, x, settings, same_steps=True):
     a = compiled.integrate_domain(domain, x, settings)
     b = reference.integrate_domain(domain, x, settings)
     assert a.status == b.status, (a.status, b.status)
     assert_allclose(a.t[-1], b.t[-1], rtol=0, atol=tol.ENGINE_TIME, err_msg="event time")
-    assert a.rhs_evaluations == b.rhs_evaluations, "the engines took different steps"
+    if same_steps:  # on the orbits; off them a 1-ulp difference at an accept/reject boundary may change a step
+        assert a.rhs_evaluations == b.rhs_evaluations, "the engines took different steps"
     if a.struck:
         assert_allclose(a.x_plus, b.x_plus, rtol=0, atol=tol.ENGINE_STATE, err_msg="post-impact state")
     else:
@@ -68,7 +69,7 @@ def test_engines_agree_near_the_orbits(name, delta, domain):
     if d == 1:  # the state entering PR on the orbit
         x = compiled.integrate_domain(system.domains[0], x, settings).x_plus
     x = x + delta * np.array([0.2, 0.2, 0.2, 0.2, 10, 10, 10, 10])
-    _compare(system.domains[d], x, settings)
+    _compare(system.domains[d], x, settings, same_steps=False)
 
 
 @pytest.mark.parametrize("name", ["H1", "P1"])

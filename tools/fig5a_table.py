@@ -36,7 +36,7 @@ def main(argv=None):
     ap.add_argument("--engine", default="compiled")
     args = ap.parse_args(argv)
     head = f"{'design':24s} {'verdict':22s} {'radius':>8s} "
-    print(head + f"{'dq0 (rad)':>9s} {'max|dq| rad':>11s} {'max|ddq| rad/s':>15s}")
+    print(head + f"{'d q0 (rad)':>10s} {'max|dq| rad':>11s} {'max|ddq| rad/s':>15s}")
     for name in DESIGNS:
         run = simulate_design(resolve_design(ROOT / "designs" / f"{name}.yaml"), args.engine)
         o = run.orbit
@@ -45,9 +45,9 @@ def main(argv=None):
         if o.x_star is not None:
             ref = np.array(FIG5A[Path(name).name])
             d = o.x_star - ref
-            cols = f"{d[0]:+9.3f} {np.abs(d[:4]).max():11.3f} {np.abs(d[4:]).max():15.3f}"
+            cols = f"{d[0]:+10.3f} {np.abs(d[:4]).max():11.3f} {np.abs(d[4:]).max():15.3f}"
         else:
-            cols = f"{'-':>9s} {'-':>11s} {'-':>15s}"
+            cols = f"{'-':>10s} {'-':>11s} {'-':>15s}"
         print(f"{name:24s} {verdict:22s} {radius} {cols}")
 
 

@@ -55,13 +55,13 @@ def _dense(domain: Domain, seg: DomainSegment) -> _Dense:
     return _Dense(ts, u, xs[:, 4:], xs[:, :4])
 
 
-def _actuator(torque: np.ndarray, rate: np.ndarray, t: np.ndarray) -> dict:
-    """Requirements of one actuated joint over a period (pieces of (torque, rate, time) per segment)."""
+def _actuator(torque: np.ndarray, rate: np.ndarray, t: np.ndarray, period: float) -> dict:
+    """Requirements of one actuated joint over a period (pieces of (torque, rate, time) per segment; the
+    joint's torque is zero outside them, e.g. a prosthetic ankle while the prosthesis swings)."""
     power = [u * w for u, w in zip(torque, rate, strict=True)]
     integral = lambda f: float(sum(np.trapezoid(f(p), tt) for p, tt in zip(power, t, strict=True)))  # noqa: E731
     u_all, w_all, p_all = np.concatenate(torque), np.concatenate(rate), np.concatenate(power)
-    duration = sum(tt[-1] - tt[0] for tt in t)
-    mean_square = sum(np.trapezoid(u * u, tt) for u, tt in zip(torque, t, strict=True)) / duration
+    mean_square = sum(np.trapezoid(u * u, tt) for u, tt in zip(torque, t, strict=True)) / period
     positive, negative = integral(lambda p: np.maximum(p, 0.0)), integral(lambda p: np.minimum(p, 0.0))
     return {
         "peak_torque_Nm": float(np.abs(u_all).max()),
@@ -144,9 +144,9 @@ def gait_metrics(system: HybridSystem, traj: HybridTrajectory, total_mass: float
         },
     }
     if system.kind == "prosthetic":
-        out["prosthetic_knee"] = _actuator(knee["torque"], knee["rate"], knee["t"])
+        out["prosthetic_knee"] = _actuator(knee["torque"], knee["rate"], knee["t"], period)
         if any(dom.ctrl[ALPHA] != 0.0 for dom in system.domains):
-            out["prosthetic_ankle"] = _actuator(ankle["torque"], ankle["rate"], ankle["t"])
+            out["prosthetic_ankle"] = _actuator(ankle["torque"], ankle["rate"], ankle["t"], period)
     out["symmetry"] = _symmetry(system, dense)
     return out
 

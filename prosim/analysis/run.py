@@ -15,6 +15,7 @@ from prosim.analysis.orbit import PeriodicOrbit, expand_state, find_periodic_orb
 from prosim.analysis.robustness import robustness_margins
 from prosim.config import ResolvedDesign, design_hash
 from prosim.control.law import ALPHA, HU_LITERAL, PR, outputs
+from prosim.errors import DesignError
 from prosim.model._generated import hip_x, hip_x_jacobian, joint_points
 from prosim.simulate import reference
 from prosim.simulate.compiled import closed_loop_along
@@ -39,6 +40,8 @@ def engine_is_compiled() -> bool:
 ENGINES = {"compiled": _compiled_step, "reference": reference.integrate_domain}
 """Step functions by engine name: the compiled engine (default) and the scipy reference path (the oracle)."""
 RESULT_SCHEMA = 1
+GUESS_Q0_TOL = 0.01
+"""How far a design's initial_guess q0 may be from the section's (rad): it is recomputed from h(q) = 0."""
 
 GUESS_SOURCES = ("design", "healthy fixed point", "human strike")
 
@@ -72,15 +75,33 @@ def initial_guess(resolved: ResolvedDesign, system: HybridSystem, settings: Solv
     guess = resolved.design.initial_guess
     if guess is not None:
         x = np.concatenate((np.asarray(guess.q, float), np.asarray(guess.dq, float)))
-        return reduce_state(x), "design"
+        z = reduce_state(x)
+        q0 = expand_state(z, system)[0]
+        if not abs(q0 - x[0]) < GUESS_Q0_TOL:
+            where = resolved.design_path or "the design"
+            raise DesignError(
+                f"{where}: initial_guess.q[0] = {x[0]:.6f} rad does not put the swing foot on the ground: the "
+                f"section (spec 9) needs q0 = {q0:.6f} rad for these q1..q3; give that value (q0 follows from "
+                "h(q) = 0)",
+                [("initial_guess.q", "q0 off the section")])
+        return z, "design"
     if system.kind == "prosthetic":
         healthy = build_system(_healthy_counterpart(resolved))
         say("initial guess: the healthy fixed point of the same subject")
-        z_h = reduce_state(human_strike_guess(healthy.domains[0]))
-        orbit = find_periodic_orbit(healthy, z_h, settings, step, stability=False)
-        if orbit.x_star is not None:
-            return reduce_state(orbit.x_star), "healthy fixed point"
-    return reduce_state(human_strike_guess(system.domains[0])), "human strike"
+        try:
+            z_h = reduce_state(human_strike_guess(healthy.domains[0]))
+        except (ValueError, np.linalg.LinAlgError):
+            z_h = None
+        if z_h is not None:
+            orbit = find_periodic_orbit(healthy, z_h, settings, step, stability=False)
+            if orbit.x_star is not None:
+                return reduce_state(orbit.x_star), "healthy fixed point"
+    try:
+        return reduce_state(human_strike_guess(system.domains[0])), "human strike"
+    except (ValueError, np.linalg.LinAlgError) as exc:
+        raise DesignError(
+            f"{resolved.subject_path}: no initial guess from the human functions ({exc}); give the design an "
+            "initial_guess (a post-impact state on the section, spec 9)", [("initial_guess", str(exc))]) from exc
 
 
 def explain(system: HybridSystem, orbit: PeriodicOrbit) -> str:
@@ -173,6 +194,12 @@ def trajectory_arrays(system: HybridSystem, traj: HybridTrajectory) -> dict[str,
     }
 
 
+def body_mass(system: HybridSystem) -> float:
+    """The walker's mass (kg): the hip, both legs as built (a prosthesis with its own masses included)."""
+    p = system.domains[0].p
+    return float(p[0] + p[1] + p[5] + p[9] + p[13])
+
+
 def result_document(run: RunResult) -> dict:
     """The ``result.json`` document (schema 1 of the architecture)."""
     orbit = run.orbit
@@ -189,7 +216,7 @@ def result_document(run: RunResult) -> dict:
     s = run.settings
     metrics = None
     if steps and orbit.trajectory is not None:
-        metrics = gait_metrics(run.system, orbit.trajectory, run.resolved.subject.total_mass)
+        metrics = gait_metrics(run.system, orbit.trajectory, body_mass(run.system))
         if run.robustness is not None:
             metrics["robustness"] = run.robustness
     return {

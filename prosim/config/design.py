@@ -164,7 +164,11 @@ class Design(FrozenModel):
     controller: Controller = Field(default_factory=Controller, description="Controller settings")
     solver: Solver = Field(default_factory=Solver, description="Integrator settings")
     initial_guess: InitialGuess | None = Field(
-        default=None, description="Post-impact state to start the orbit search from; null: spec 9's rule"
+        default=None, description=(
+            "Post-impact state (q, dq) on the section to start the orbit search from; q0 must put the swing foot "
+            "on the ground (it is checked). null: for a prosthetic design the same subject's healthy fixed point, "
+            "else the zero-dynamics state at the human's foot strike carried through the impact"
+        )
     )
 
     @model_validator(mode="after")

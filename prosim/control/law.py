@@ -222,8 +222,8 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws):
             ws.F_h[j] = F[j] + u[j]  # the drift with the known ankle and knee torques
         ws.F_h[2], ws.F_h[3] = F[2], F[3]
         cond = _linearize(R, Minv, ws.F_h, NSL_NSK, HIP_SWK, ws, u[2:4])
-        if ctrl[ALPHA] != 0.0:
-            cond = max(cond, cond_h)
+        if ctrl[ALPHA] != 0.0 and not cond_h <= cond:  # NaN-safe: a singular healthy matrix counts
+            cond = cond_h
     for j in range(4):
         F[j] += u[j]  # the generalized forces -bias + u
     matvec_into(Minv, F, ws.ddq)

@@ -156,10 +156,17 @@ def load_run(run_dir: Path) -> RunData:
         raise DesignError(
             f"{result_path}: not a valid result file ({exc}); re-run `prosim simulate`"
         ) from exc
+    if not isinstance(result, dict) or "verdict" not in result:
+        raise DesignError(f"{result_path}: not a prosim result (no verdict); re-run `prosim simulate`")
     trajectory = None
     if (run_dir / "trajectory.npz").is_file():
-        with np.load(run_dir / "trajectory.npz") as npz:
-            trajectory = MappingProxyType({k: npz[k] for k in npz.files})
+        try:
+            with np.load(run_dir / "trajectory.npz", allow_pickle=False) as npz:
+                trajectory = MappingProxyType({k: npz[k] for k in npz.files})
+        except (OSError, ValueError) as exc:
+            raise DesignError(
+                f"{run_dir / 'trajectory.npz'}: unreadable ({exc}); re-run `prosim simulate`"
+            ) from exc
     return RunData(
         run_dir,
         MappingProxyType(result),

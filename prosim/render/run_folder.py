@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -20,14 +21,20 @@ def default_run_dir(design_path: Path) -> Path:
     return Path("runs", design_path.stem)
 
 
-def write_run(run: RunResult, out: Path) -> dict:
-    """Write the run folder ``out`` and return the result document."""
+def write_run(run: RunResult, out: Path, keep_figures: bool = True) -> dict:
+    """Write the run folder ``out`` and return the result document.
+
+    The folder stands alone: its ``design.yaml`` names the ``subject.yaml`` beside it. Figures of an earlier
+    run are removed unless ``keep_figures`` (the caller draws new ones).
+    """
     out.mkdir(parents=True, exist_ok=True)
+    if not keep_figures and (out / "figures").is_dir():
+        shutil.rmtree(out / "figures")
     traj = run.orbit.trajectory
     arrays = trajectory_arrays(run.system, traj) if traj is not None else None
     doc = result_document(run)
     (out / "result.json").write_text(json.dumps(doc, indent=2) + "\n")
-    (out / "design.yaml").write_text(dump_yaml(run.resolved.design))
+    (out / "design.yaml").write_text(dump_yaml(run.resolved.design.model_copy(update={"subject": "subject.yaml"})))
     (out / "subject.yaml").write_text(dump_yaml(run.resolved.subject))
     if arrays is not None:
         np.savez_compressed(out / "trajectory.npz", **arrays)

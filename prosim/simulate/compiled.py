@@ -7,7 +7,7 @@ checks located on the step's dense output by Brent's method (scipy's ``brentq`` 
 precision in time), then the impact and the relabeling. Nothing raises inside compiled code: one call per
 domain returns a status code (``STATUS``).
 
-Every function is a module-level ``@njit(cache=True)``: the first process compiles (about 20 s) and writes
+Every function is a module-level ``@njit(cache=True)``: the first process compiles (about 25 s) and writes
 numba's cache into ``prosim._jit.engine_cache_dir()`` (a folder keyed on the engine's sources); later
 processes load it.
 """
@@ -393,6 +393,9 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
                 x_plus[4:] = dq_plus
             return best_k, best_t, x_end, x_plus, nfev, ts[:count], xs[:count], p0, 0.0
         if t == t_bound:
+            if count >= ts.size:
+                ts = np.concatenate((ts, np.empty(ts.size)))
+                xs = np.concatenate((xs, np.empty((xs.shape[0], n))))
             if not record:
                 count = 1
             ts[count] = t

@@ -31,14 +31,14 @@ class _SingularControl(Exception):
 
 def _closed_loop(domain: Domain, p0: float):
     p, mode, codes, coeffs, ctrl = domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl
-    counter = [0]
+    counter = [0, 1]  # evaluations; whether to check the decoupling matrix (not on dense-output stages)
     ws = new_workspace()
 
     def rhs(t, x):
         counter[0] += 1
         q, dq = x[:4], x[4:]
         cond = control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws)
-        if not cond < SINGULAR_CONDITION:
+        if counter[1] and not cond < SINGULAR_CONDITION:
             raise _SingularControl(t, x.copy(), cond)
         return np.concatenate((dq, ws.ddq))
 
@@ -120,8 +120,14 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, d
         events = []
         for k in monitors:
             if values[k] > 0.0 and new_values[k] <= 0.0:
-                sol = sol or solver.dense_output()
-                t_event = _locate(monitors[k], sol, t_old, solver.t)
+                if sol is None:
+                    counter[1] = 0  # the interpolant's extra stages are not states of the walker (as compiled)
+                    sol = solver.dense_output()
+                    counter[1] = 1
+                try:
+                    t_event = _locate(monitors[k], sol, t_old, solver.t)
+                except ValueError:  # no sign change on the interpolant after all (rounding): not an event
+                    continue
                 x_event = sol(t_event)
                 if k == STRIKE and swing_foot_x(x_event[:4], p) <= FOOT_AHEAD:
                     continue  # scuffing: the foot dips while still behind, ignored (spec section 5)

@@ -37,6 +37,7 @@ from prosim.config import (
 from prosim.config.loading import _is_model, _strip_none
 from prosim.config.sweep import AxisField, axis_field
 from prosim.errors import DesignError
+from prosim.simulate.system import build_system
 
 __all__ = ["PlannedDesign", "SweepPlan", "load_sweep", "plan_sweep", "store_key"]
 
@@ -248,6 +249,7 @@ def plan_sweep(spec: SweepSpec, spec_path: str | Path | None = None) -> SweepPla
             if design.subject not in subjects:
                 subjects[design.subject] = resolve(design, base_path)
             resolved = replace(subjects[design.subject], design=design)
+            build_system(resolved)  # the subject's forms and the domains, as `prosim validate` checks them
         except DesignError as exc:
             failures.append((index, exc))
             continue
