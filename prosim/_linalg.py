@@ -100,31 +100,8 @@ def _rows_times(R, rows, A):
 def _inv(A):
     def impl(A):
         n = A.shape[0]
-        w = np.zeros((n, 2 * n))  # one allocation: [A | I] reduced to [I | A^-1]
-        for i in range(n):
-            for j in range(n):
-                w[i, j] = A[i, j]
-            w[i, n + i] = 1.0
-        for c in range(n):  # Gauss-Jordan with partial pivoting
-            piv = c
-            big = abs(w[c, c])
-            for r in range(c + 1, n):
-                if abs(w[r, c]) > big:
-                    big, piv = abs(w[r, c]), r
-            if big == 0.0:
-                return np.full((n, n), np.nan)
-            if piv != c:
-                for j in range(2 * n):
-                    w[c, j], w[piv, j] = w[piv, j], w[c, j]
-            d = 1.0 / w[c, c]
-            for j in range(c, 2 * n):
-                w[c, j] *= d
-            for r in range(n):
-                if r != c:
-                    m = w[r, c]
-                    for j in range(c, 2 * n):
-                        w[r, j] -= m * w[c, j]
-        out = w[:, n:]
+        out = np.empty((n, n))
+        inv_into(A, out, np.empty((n, 2 * n)))
         return out
 
     return impl

@@ -8,23 +8,16 @@ import pytest
 from numpy.testing import assert_allclose
 
 from prosim.analysis.run import result_document, simulate_design
-from prosim.config import parse_design, resolve, resolve_design
+from prosim.config import resolve_design
 from tests import tolerances as tol
+from tests.physics import design_variant
 
 P1 = Path(__file__).resolve().parents[1] / "designs" / "paper" / "P1.yaml"
 H1 = P1.with_name("H1.yaml")
 
 
 def _p1_with(**changes):
-    base = resolve_design(P1)
-    data = base.design.model_dump(mode="json")
-    for dotted, value in changes.items():
-        node = data
-        *head, last = dotted.split("__")
-        for key in head:
-            node = node[key]
-        node[last] = value
-    return resolve(parse_design(data, str(P1)), P1)
+    return design_variant(P1, **changes)
 
 
 def _metrics(resolved, **kwargs):

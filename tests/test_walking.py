@@ -10,30 +10,19 @@ from numpy.testing import assert_allclose
 
 from prosim.analysis.orbit import poincare_map, reduce_state
 from prosim.analysis.run import ENGINES, simulate_design
-from prosim.config import parse_design, resolve, resolve_design
+from prosim.config import resolve_design
 from prosim.control.law import PASSIVE
 from prosim.model._generated import hip_x_jacobian, swing_foot_height, swing_foot_x
 from prosim.simulate import reference
 from prosim.simulate.reference import integrate_domain
 from prosim.simulate.system import Domain, SolverSettings, build_system
 from tests import tolerances as tol
+from tests.physics import design_variant
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
 
 H1_REF = np.array([-0.375778, -0.149110, -2.324713, -0.271604, 6.157149, -11.367648, 3.864793, -4.434317])
 P1_REF = np.array([-0.374952, -0.149106, -2.354013, -0.312116, 8.298474, -15.351593, 5.364306, -5.443827])
-
-
-def _variant(path: Path, **changes) -> object:
-    """The design at ``path`` with dotted-path fields changed, resolved like a file beside it."""
-    data = resolve_design(path).design.model_dump(mode="json")
-    for dotted, value in changes.items():
-        node = data
-        *head, last = dotted.split("__")
-        for key in head:
-            node = node[key]
-        node[last] = value
-    return resolve(parse_design(data, str(path)), path)
 
 
 @pytest.fixture(scope="module")
@@ -93,7 +82,7 @@ def test_p1_reproduces_the_spec(p1):
 @pytest.mark.slow
 @pytest.mark.parametrize("eps", [0.01, 0.05])
 def test_h1_is_insensitive_to_eps(h1, eps):
-    run = simulate_design(_variant(DESIGNS / "paper" / "H1.yaml", controller__eps=eps,
+    run = simulate_design(design_variant(DESIGNS / "paper" / "H1.yaml", controller__eps=eps,
                                    initial_guess={"q": list(H1_REF[:4]), "dq": list(H1_REF[4:])}))
     # spec 10.2 says < 1e-3; at eps = 0.05 the velocities move by 1.03e-3 (configurations by 2e-5)
     assert_allclose(run.orbit.x_star, h1.orbit.x_star, rtol=0, atol=1.1e-3, err_msg=f"eps = {eps}")
@@ -104,7 +93,7 @@ def test_h1_is_insensitive_to_eps(h1, eps):
 @pytest.mark.slow
 def test_h1_is_insensitive_to_the_integrator(h1):
     """DOP853 at rtol 1e-8 (the design) against RK45 at rtol 1e-10: fixed points within 1e-9 (spec 10.2)."""
-    run = simulate_design(_variant(DESIGNS / "paper" / "H1.yaml", solver__method="RK45", solver__rtol=1e-10,
+    run = simulate_design(design_variant(DESIGNS / "paper" / "H1.yaml", solver__method="RK45", solver__rtol=1e-10,
                                    solver__atol=1e-11,
                                    initial_guess={"q": list(H1_REF[:4]), "dq": list(H1_REF[4:])}))
     assert_allclose(run.orbit.x_star, h1.orbit.x_star, rtol=0, atol=1e-9)

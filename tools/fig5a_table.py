@@ -10,6 +10,7 @@ Fig. 5a's column of the same name: the largest absolute difference of the angles
 from __future__ import annotations
 
 import argparse
+import json
 from pathlib import Path
 
 import numpy as np
@@ -18,16 +19,8 @@ from prosim.analysis.run import simulate_design
 from prosim.config import resolve_design
 
 ROOT = Path(__file__).resolve().parents[1]
-FIG5A = {  # post-impact fixed points, q then dq (rad, rad/s), spec section 10.1
-    "P1": [-0.388, 0.011, -2.521, -0.249, 2.597, -1.854, -0.806, -1.344],
-    "P2": [-0.422, -0.064, -2.412, -0.366, 14.707, -20.070, 4.857, 2.145],
-    "P3": [-0.305, -0.174, -2.490, -0.387, 21.433, -29.016, 8.603, 0.852],
-    "P4": [-0.370, -0.015, -2.477, -0.180, 4.286, -4.624, -0.089, -2.631],
-    "H1": [-0.366, -0.006, -2.540, -0.247, 3.961, -3.990, 0.329, -0.654],
-    "H2": [-0.410, -0.066, -2.432, -0.366, 10.904, -14.556, 3.238, -1.748],
-    "H3": [-0.343, -0.153, -2.362, -0.264, 17.388, -23.598, 5.925, -3.221],
-    "H4": [-0.326, 0.014, -2.611, -0.182, 1.093, 0.001, -0.519, -0.164],
-}
+FIG5A = json.loads((ROOT / "tests" / "data" / "paper_fig5a.json").read_text())["fixed_points"]
+"""Post-impact fixed points, q then dq (rad, rad/s), spec section 10.1 (the golden data of the tests)."""
 DESIGNS = [f"paper/{k}{i}" for k in "HP" for i in range(1, 5)] + [f"paper-as-printed/P{i}" for i in range(1, 5)]
 
 

@@ -67,6 +67,12 @@ def _rhs(x, p, mode, codes, coeffs, ctrl, p0, ws, out):
 
 
 @njit(cache=True, **JIT_OPTIONS)
+def _grow(ts, xs):
+    """The recording buffers, twice as long."""
+    return np.concatenate((ts, np.empty(ts.size))), np.concatenate((xs, np.empty(xs.shape)))
+
+
+@njit(cache=True, **JIT_OPTIONS)
 def _rms(v):
     return math.sqrt(np.sum(v * v) / v.size)
 
@@ -380,8 +386,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
             x_end = np.empty(n)
             _dense_eval(method, best_t, t_old, h, y_old, F, x_end)
             if count >= ts.size:
-                ts = np.concatenate((ts, np.empty(ts.size)))
-                xs = np.concatenate((xs, np.empty((xs.shape[0], n))))
+                ts, xs = _grow(ts, xs)
             if not record:
                 count = 1
             ts[count] = best_t
@@ -394,8 +399,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
             return best_k, best_t, x_end, x_plus, nfev, ts[:count], xs[:count], p0, 0.0
         if t == t_bound:
             if count >= ts.size:
-                ts = np.concatenate((ts, np.empty(ts.size)))
-                xs = np.concatenate((xs, np.empty((xs.shape[0], n))))
+                ts, xs = _grow(ts, xs)
             if not record:
                 count = 1
             ts[count] = t
@@ -404,8 +408,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
             return NO_STRIKE, t, y.copy(), x_plus, nfev, ts[:count], xs[:count], p0, 0.0
         if record:
             if count >= ts.size:
-                ts = np.concatenate((ts, np.empty(ts.size)))
-                xs = np.concatenate((xs, np.empty((xs.shape[0], n))))
+                ts, xs = _grow(ts, xs)
             ts[count] = t
             xs[count] = y
             count += 1
