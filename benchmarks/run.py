@@ -33,8 +33,14 @@ from prosim.simulate import compiled, reference  # noqa: E402
 from prosim.simulate.system import build_system, solver_settings  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
-TARGETS = {"ratio": 150.0, "H1 ms/step": 0.5, "H1 ms/design": 20.0, "P1 ms/design": 40.0, "warm simulate s": 2.0,
-           "first compile s": 20.0}
+TARGETS = {
+    "ratio": 150.0,
+    "H1 ms/step": 0.5,
+    "H1 ms/design": 20.0,
+    "P1 ms/design": 40.0,
+    "warm simulate s": 2.0,
+    "first compile s": 20.0,
+}
 
 
 def median_time(fn, repeats):
@@ -77,7 +83,9 @@ def bench_design(name, repeats):
     t_1000 = median_time(thousand, max(1, repeats // 2))
     return {
         "design": f"designs/paper/{name}.yaml",
-        "method": settings.method, "rtol": settings.rtol, "atol": settings.atol,
+        "method": settings.method,
+        "rtol": settings.rtol,
+        "atol": settings.atol,
         "reference_ms_per_step": 1e3 * t_ref / steps,
         "compiled_ms_per_step": 1e3 * t_cmp / steps,
         "ratio": t_ref / t_cmp,
@@ -85,13 +93,22 @@ def bench_design(name, repeats):
         "compiled_us_per_rhs_evaluation": 1e6 * t_cmp / nfev,
         "ms_per_design": 1e3 * t_design,
         "steps_per_second": 1000 / t_1000,
-        "verdict": run.orbit.verdict, "spectral_radius": run.orbit.spectral_radius,
+        "verdict": run.orbit.verdict,
+        "spectral_radius": run.orbit.spectral_radius,
     }
 
 
 def warm_cli(repeats):
-    cmd = [sys.executable, "-m", "prosim", "simulate", "designs/paper/H1.yaml", "--no-figures",
-           "--out", tempfile.mkdtemp()]
+    cmd = [
+        sys.executable,
+        "-m",
+        "prosim",
+        "simulate",
+        "designs/paper/H1.yaml",
+        "--no-figures",
+        "--out",
+        tempfile.mkdtemp(),
+    ]
     subprocess.run(cmd, cwd=ROOT, check=False, capture_output=True)  # make sure the cache is warm
     times = []
     for _ in range(repeats):
@@ -107,8 +124,9 @@ def first_compile():
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, PROSIM_CACHE_DIR=cache)
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-c", "from prosim.simulate import compiled; compiled.warm_up()"],
-                       env=env, check=True)
+        subprocess.run(
+            [sys.executable, "-c", "from prosim.simulate import compiled; compiled.warm_up()"], env=env, check=True
+        )
         return time.perf_counter() - t0
 
 
@@ -121,20 +139,32 @@ def main(argv=None):
     rows = {name: bench_design(name, args.repeats) for name in ("H1", "P1")}
     cli_s = warm_cli(args.repeats)
     compile_s = first_compile()
-    print(f"prosim benchmark on {platform.node()} ({os.cpu_count()} cores), {platform.python_version()}, "
-          f"numpy {np.__version__}; medians of {args.repeats} runs after warm-up")
+    print(
+        f"prosim benchmark on {platform.node()} ({os.cpu_count()} cores), {platform.python_version()}, "
+        f"numpy {np.__version__}; medians of {args.repeats} runs after warm-up"
+    )
     header = f"{'':22s}" + "".join(f"{n:>14s}" for n in rows)
     print(header)
-    for key, fmt in (("reference_ms_per_step", "{:14.2f}"), ("compiled_ms_per_step", "{:14.3f}"),
-                     ("ratio", "{:13.0f}x"), ("rhs_evaluations_per_step", "{:14.0f}"),
-                     ("compiled_us_per_rhs_evaluation", "{:14.3f}"), ("ms_per_design", "{:14.1f}"),
-                     ("steps_per_second", "{:14.0f}")):
+    for key, fmt in (
+        ("reference_ms_per_step", "{:14.2f}"),
+        ("compiled_ms_per_step", "{:14.3f}"),
+        ("ratio", "{:13.0f}x"),
+        ("rhs_evaluations_per_step", "{:14.0f}"),
+        ("compiled_us_per_rhs_evaluation", "{:14.3f}"),
+        ("ms_per_design", "{:14.1f}"),
+        ("steps_per_second", "{:14.0f}"),
+    ):
         print(f"{key:22.22s}" + "".join(fmt.format(r[key]) for r in rows.values()))
     print(f"warm `prosim simulate designs/paper/H1.yaml --no-figures`: {cli_s:.2f} s wall")
     print(f"first compile (fresh process, empty cache): {compile_s:.1f} s")
-    measured = {"ratio": min(r["ratio"] for r in rows.values()), "H1 ms/step": rows["H1"]["compiled_ms_per_step"],
-                "H1 ms/design": rows["H1"]["ms_per_design"], "P1 ms/design": rows["P1"]["ms_per_design"],
-                "warm simulate s": cli_s, "first compile s": compile_s}
+    measured = {
+        "ratio": min(r["ratio"] for r in rows.values()),
+        "H1 ms/step": rows["H1"]["compiled_ms_per_step"],
+        "H1 ms/design": rows["H1"]["ms_per_design"],
+        "P1 ms/design": rows["P1"]["ms_per_design"],
+        "warm simulate s": cli_s,
+        "first compile s": compile_s,
+    }
     print("targets:")
     for key, target in TARGETS.items():
         value = measured[key]
@@ -142,9 +172,15 @@ def main(argv=None):
         factor = target / value if key == "ratio" else value / target
         verdict = "met" if ok else f"MISSED by {factor:.2f}x"
         print(f"  {key:18s} {value:10.3f}  target {'>=' if key == 'ratio' else '<='} {target:g}  {verdict}")
-    doc = {"machine": {"node": platform.node(), "cores": os.cpu_count(), "python": platform.python_version()},
-           "repeats": args.repeats, "designs": rows, "warm_simulate_s": cli_s, "first_compile_s": compile_s,
-           "targets": TARGETS, "measured": measured}
+    doc = {
+        "machine": {"node": platform.node(), "cores": os.cpu_count(), "python": platform.python_version()},
+        "repeats": args.repeats,
+        "designs": rows,
+        "warm_simulate_s": cli_s,
+        "first_compile_s": compile_s,
+        "targets": TARGETS,
+        "measured": measured,
+    }
     args.out.write_text(json.dumps(doc, indent=2) + "\n")
     print(f"wrote {args.out}")
 

@@ -40,10 +40,14 @@ TARGET_S = 30.0
 def spec_for(n: int, metrics: bool) -> dict:
     kp_num = max(1, round(math.sqrt(n * 1.6)))
     kd_num = max(1, math.ceil(n / kp_num))
-    return {"base": str(ROOT / "designs" / "paper" / "P1.yaml"),
-            "axes": {"prosthesis.knee.kp": {"start": 300, "stop": 10000, "num": kp_num, "scale": "log"},
-                     "prosthesis.knee.kd": {"start": 5, "stop": 200, "num": kd_num, "scale": "log"}},
-            "metrics": metrics}
+    return {
+        "base": str(ROOT / "designs" / "paper" / "P1.yaml"),
+        "axes": {
+            "prosthesis.knee.kp": {"start": 300, "stop": 10000, "num": kp_num, "scale": "log"},
+            "prosthesis.knee.kd": {"start": 5, "stop": 200, "num": kd_num, "scale": "log"},
+        },
+        "metrics": metrics,
+    }
 
 
 def profile(plan, k: int) -> dict:
@@ -85,12 +89,18 @@ def profile(plan, k: int) -> dict:
         "gait metrics": cum("metrics.py:gait_metrics"),
         "explain + row": cum("run.py:explain"),
     }
-    out = {"designs": len(items), "total_s": total, "per_design_ms": 1e3 * total / len(items),
-           "integrations_per_design": calls["integrations"] / len(items),
-           "ms_per_integration": 1e3 * cum("compiled.py:integrate") / max(1, calls["integrations"]),
-           "stages_ms_per_design": {k: 1e3 * v / len(items) for k, v in stages.items()}}
-    print(f"\nprofile of {len(items)} designs in one process: {out['per_design_ms']:.1f} ms a design, "
-          f"{out['integrations_per_design']:.1f} domain integrations a design at {out['ms_per_integration']:.2f} ms")
+    out = {
+        "designs": len(items),
+        "total_s": total,
+        "per_design_ms": 1e3 * total / len(items),
+        "integrations_per_design": calls["integrations"] / len(items),
+        "ms_per_integration": 1e3 * cum("compiled.py:integrate") / max(1, calls["integrations"]),
+        "stages_ms_per_design": {k: 1e3 * v / len(items) for k, v in stages.items()},
+    }
+    print(
+        f"\nprofile of {len(items)} designs in one process: {out['per_design_ms']:.1f} ms a design, "
+        f"{out['integrations_per_design']:.1f} domain integrations a design at {out['ms_per_integration']:.2f} ms"
+    )
     for name, ms in out["stages_ms_per_design"].items():
         print(f"  {name:45s} {ms:8.1f} ms/design")
     return out
@@ -115,8 +125,10 @@ def main() -> None:
         spec_path.write_text(yaml.safe_dump(spec_for(args.designs, args.metrics)))
         plan = load_sweep(spec_path)
         n = len(plan.designs)
-        print(f"{n} designs (P1, kp x kd {plan.grid_shape}), metrics {'on' if args.metrics else 'off'}, "
-              f"{args.workers} workers; engine ready in {warm:.1f} s")
+        print(
+            f"{n} designs (P1, kp x kd {plan.grid_shape}), metrics {'on' if args.metrics else 'off'}, "
+            f"{args.workers} workers; engine ready in {warm:.1f} s"
+        )
         start = time.perf_counter()
         run = run_sweep(plan, Path(tmp) / "out", workers=args.workers)
         wall = time.perf_counter() - start
@@ -124,21 +136,30 @@ def main() -> None:
             rows = list(store.rows().values())
         durations = [r["duration_s"] for r in rows]
         result = {
-            "designs": n, "workers": args.workers, "metrics": args.metrics, "wall_s": wall,
-            "wall_per_design_ms": 1e3 * wall / n, "compute_mean_ms": 1e3 * statistics.mean(durations),
-            "compute_median_ms": 1e3 * statistics.median(durations), "compute_sum_s": sum(durations),
-            "counts": run.counts, "target_s": TARGET_S * n / 1000,
-            "machine": {"python": sys.version.split()[0], "platform": platform.platform(),
-                        "cpus": os.cpu_count()},
+            "designs": n,
+            "workers": args.workers,
+            "metrics": args.metrics,
+            "wall_s": wall,
+            "wall_per_design_ms": 1e3 * wall / n,
+            "compute_mean_ms": 1e3 * statistics.mean(durations),
+            "compute_median_ms": 1e3 * statistics.median(durations),
+            "compute_sum_s": sum(durations),
+            "counts": run.counts,
+            "target_s": TARGET_S * n / 1000,
+            "machine": {"python": sys.version.split()[0], "platform": platform.platform(), "cpus": os.cpu_count()},
         }
         ideal = result["compute_sum_s"] / args.workers
-        print(f"wall {wall:.1f} s = {result['wall_per_design_ms']:.1f} ms a design "
-              f"(target {result['target_s']:.0f} s: {'met' if wall <= result['target_s'] else 'NOT met'}, "
-              f"{wall / result['target_s']:.2f}x the target)")
-        print(f"compute in the workers: mean {result['compute_mean_ms']:.1f} ms, median "
-              f"{result['compute_median_ms']:.1f} ms a design; {result['compute_sum_s']:.1f} s in all, "
-              f"{ideal:.1f} s ideal on {args.workers} workers; the other {wall - ideal:.1f} s: worker start-up, "
-              "the base's solve, idle tail, commits")
+        print(
+            f"wall {wall:.1f} s = {result['wall_per_design_ms']:.1f} ms a design "
+            f"(target {result['target_s']:.0f} s: {'met' if wall <= result['target_s'] else 'NOT met'}, "
+            f"{wall / result['target_s']:.2f}x the target)"
+        )
+        print(
+            f"compute in the workers: mean {result['compute_mean_ms']:.1f} ms, median "
+            f"{result['compute_median_ms']:.1f} ms a design; {result['compute_sum_s']:.1f} s in all, "
+            f"{ideal:.1f} s ideal on {args.workers} workers; the other {wall - ideal:.1f} s: worker start-up, "
+            "the base's solve, idle tail, commits"
+        )
         print(f"verdicts: {run.counts}")
         if args.profile:
             result["profile"] = profile(run.plan, args.profile)

@@ -44,8 +44,10 @@ def engine_cache_dir() -> Path:
     digest = hashlib.sha256()
     for name in ENGINE_SOURCES:
         digest.update((root / name).read_bytes())
-    base = Path(os.environ.get("PROSIM_CACHE_DIR") or Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-                / "prosim")
+    base = Path(
+        os.environ.get("PROSIM_CACHE_DIR")
+        or Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "prosim"
+    )
     digest.update(scipy.__version__.encode())  # the Runge-Kutta tableaux come from scipy
     return base / f"engine-{numba.__version__}-{digest.hexdigest()[:16]}"
 

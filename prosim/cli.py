@@ -15,8 +15,12 @@ from rich.markup import escape
 import prosim
 from prosim.errors import DesignError, ProsimError
 
-app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
-                  help="Try a powered transfemoral prosthesis on a human-inspired hybrid biped in simulation.")
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    help="Try a powered transfemoral prosthesis on a human-inspired hybrid biped in simulation.",
+)
 out_console = Console()
 err_console = Console(stderr=True)
 
@@ -31,9 +35,15 @@ def _fail(exc: BaseException) -> None:
         err_console.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
         raise typer.Exit(exc.exit_code)
     where = traceback.extract_tb(exc.__traceback__)[-1]
-    err_console.print(f"[bold red]internal error (a bug in prosim {prosim.__version__}):[/] "
-                      + escape(f"{type(exc).__name__}: {exc} at {where.filename}:{where.lineno}. Please report it "
-                               "with the design file and this message."), highlight=False, soft_wrap=True)
+    err_console.print(
+        f"[bold red]internal error (a bug in prosim {prosim.__version__}):[/] "
+        + escape(
+            f"{type(exc).__name__}: {exc} at {where.filename}:{where.lineno}. Please report it "
+            "with the design file and this message."
+        ),
+        highlight=False,
+        soft_wrap=True,
+    )
     raise typer.Exit(3)
 
 
@@ -101,8 +111,9 @@ def sweep(
     out: Annotated[Path | None, typer.Option(help="Output folder (default runs/sweeps/<spec stem>).")] = None,
     workers: Annotated[int, typer.Option(min=0, help="Worker processes; 0: all cores.")] = 0,
     dask: Annotated[str | None, typer.Option(help="'local' (a LocalCluster) or a Dask scheduler address.")] = None,
-    best: Annotated[str, typer.Option(help="Rank stable designs by this column; COLUMN:desc for largest first.")]
-    = "spectral_radius",
+    best: Annotated[
+        str, typer.Option(help="Rank stable designs by this column; COLUMN:desc for largest first.")
+    ] = "spectral_radius",
 ) -> None:
     """Run a design sweep in parallel into a resumable store; write results.csv, a stability map, a summary."""
     from prosim.analysis.sweep import export_csv, load_records, load_sweep, run_sweep, summarize
@@ -152,10 +163,22 @@ def fit(
 
     try:
         options = fitting.FitOptions(
-            mass=mass, height=height, segment_masses=fitting.parse_segment_masses(segment_masses),
-            markers=fitting.parse_marker_map(markers), subject_id=subject_id, source=source, forward=forward,
-            vertical=vertical, units=units, treadmill_speed=treadmill_speed, cutoff_hz=cutoff, events=events,
-            max_gap=max_gap, forms=fitting.parse_forms(forms), hip_point=hip_point)
+            mass=mass,
+            height=height,
+            segment_masses=fitting.parse_segment_masses(segment_masses),
+            markers=fitting.parse_marker_map(markers),
+            subject_id=subject_id,
+            source=source,
+            forward=forward,
+            vertical=vertical,
+            units=units,
+            treadmill_speed=treadmill_speed,
+            cutoff_hz=cutoff,
+            events=events,
+            max_gap=max_gap,
+            forms=fitting.parse_forms(forms),
+            hip_point=hip_point,
+        )
         with err_console.status("fitting the human functions"):
             result = fitting.fit_data(data, options, out)
             paths = fitting.write_fit(result, out)
@@ -181,8 +204,10 @@ def validate(design: DesignArg) -> None:
         build_system(resolved)
     except Exception as exc:  # noqa: BLE001
         _fail(exc)
-    out_console.print(f"{design}: valid ({resolved.design.model}, subject {resolved.subject.id} "
-                      f"from {resolved.subject_path})", highlight=False)
+    out_console.print(
+        f"{design}: valid ({resolved.design.model}, subject {resolved.subject.id} from {resolved.subject_path})",
+        highlight=False,
+    )
 
 
 @app.command()

@@ -20,9 +20,9 @@ ASYMMETRIC = pack_parameters(S1_LEG, PROSTHESIS, S1_HIP)
 FIG5A = json.loads((Path(__file__).parent / "data" / "paper_fig5a.json").read_text())["fixed_points"]
 """The paper's Fig. 5a post-impact fixed points (spec 10.1): q then dq, rad and rad/s, 3 decimals."""
 
-angles = st.tuples(
-    st.floats(-0.6, 0.6), st.floats(-1.2, 0.1), st.floats(-3.6, -2.0), st.floats(-1.4, 0.0)
-).map(np.array)
+angles = st.tuples(st.floats(-0.6, 0.6), st.floats(-1.2, 0.1), st.floats(-3.6, -2.0), st.floats(-1.4, 0.0)).map(
+    np.array
+)
 rates = st.tuples(*[st.floats(-15.0, 15.0)] * 4).map(np.array)
 params = st.sampled_from([SYMMETRIC, ASYMMETRIC])
 

@@ -85,8 +85,23 @@ def test_simulate_a_falling_design_exits_1_and_writes_the_run_folder(tmp_path):
     assert doc["fall"]["domain"] == "PR" and doc["fixed_point"] is None and doc["eigenvalues"] == []
     for name in ("design.yaml", "subject.yaml", "trajectory.npz"):
         assert (tmp_path / name).exists(), name
-    expected = {"schema", "verdict", "reason", "fall", "spectral_radius", "eigenvalues", "fixed_point", "newton",
-                "steps", "metrics", "design_hash", "prosim_version", "engine", "solver", "created"}
+    expected = {
+        "schema",
+        "verdict",
+        "reason",
+        "fall",
+        "spectral_radius",
+        "eigenvalues",
+        "fixed_point",
+        "newton",
+        "steps",
+        "metrics",
+        "design_hash",
+        "prosim_version",
+        "engine",
+        "solver",
+        "created",
+    }
     assert expected <= set(doc)
 
 
@@ -123,8 +138,9 @@ def test_a_run_folder_stands_alone(tmp_path):
 
 def test_an_initial_guess_off_the_section_is_a_design_error(tmp_path):
     design = tmp_path / "d.yaml"
-    design.write_text("subject: S1\nmodel: healthy\ninitial_guess: {q: [0.3, -0.149, -2.32, -0.27], "
-                      "dq: [6.2, -11.4, 3.9, -4.4]}\n")
+    design.write_text(
+        "subject: S1\nmodel: healthy\ninitial_guess: {q: [0.3, -0.149, -2.32, -0.27], dq: [6.2, -11.4, 3.9, -4.4]}\n"
+    )
     (tmp_path / "subjects").symlink_to(ROOT / "subjects")
     result = invoke("simulate", design, "--out", tmp_path / "out", "--no-figures")
     assert result.exit_code == 2 and "initial_guess.q[0]" in result.output, result.output

@@ -271,9 +271,7 @@ def test_paper_designs(i: int) -> None:
         prosthesis = design.effective_prosthesis()
         assert prosthesis is not None and prosthesis.ankle.mode == "passive"
         assert (prosthesis.knee.kp, prosthesis.knee.kd) == (1000.0, 50.0)
-        assert prosthesis.thigh is None and prosthesis.shank is None, (
-            "the paper's prosthesis is the human leg"
-        )
+        assert prosthesis.thigh is None and prosthesis.shank is None, "the paper's prosthesis is the human leg"
         resolved = resolve_design(REPO_ROOT / "designs" / folder / f"P{i}.yaml")
         own = resolved.subject.segments
         assert resolved.effective_prosthesis_segments() == (own.thigh, own.shank)

@@ -27,20 +27,25 @@ from tests import tolerances as tol
 from tests.physics import ASYMMETRIC, SYMMETRIC, angles, params, rates
 
 S1_CODES = np.array([0, 1, 1, 2])
-S1_COEFFS = np.array([
-    [0.705, 1.177, 0.0, 0.0],
-    [0.083, 13.326, math.pi / 2, -0.257],
-    [-0.405, 7.461, -2.453, -0.119],
-    [-1.015, 0.243, 0.119, -0.149],
-])
+S1_COEFFS = np.array(
+    [
+        [0.705, 1.177, 0.0, 0.0],
+        [0.083, 13.326, math.pi / 2, -0.257],
+        [-0.405, 7.461, -2.453, -0.119],
+        [-1.015, 0.243, 0.119, -0.149],
+    ]
+)
 CTRL = np.array([1.177, 1.177 * 2.5, 0.02, 1000.0, 50.0, 0.0])
 
 
-@pytest.mark.parametrize("form, coefficients", [
-    ("linear", {"c0": 0.7, "c1": 1.2}),
-    ("sinusoid", {"A": -0.405, "w": 7.461, "phi": -2.453, "c": -0.119}),
-    ("gaussian", {"A": -1.015, "mu": 0.243, "sigma": 0.119, "c": -0.149}),
-])
+@pytest.mark.parametrize(
+    "form, coefficients",
+    [
+        ("linear", {"c0": 0.7, "c1": 1.2}),
+        ("sinusoid", {"A": -0.405, "w": 7.461, "phi": -2.453, "c": -0.119}),
+        ("gaussian", {"A": -1.015, "mu": 0.243, "sigma": 0.119, "c": -0.149}),
+    ],
+)
 @given(t=st.floats(-0.5, 1.5))
 def test_form_derivatives_match_finite_differences(form, coefficients, t):
     code, c = forms.pack(form, coefficients)
@@ -56,8 +61,12 @@ def test_forms_evaluate_as_the_spec_writes_them():
     code, c = forms.pack("sinusoid", {"A": 0.083, "w": 13.326, "phi": math.pi / 2, "c": -0.257})
     assert_allclose(forms.evaluate(code, c, 0.1)[0], 0.083 * math.cos(1.3326) - 0.257, rtol=0, atol=tol.ALGEBRA)
     code, c = forms.pack("gaussian", {"A": -1.015, "mu": 0.243, "sigma": 0.119, "c": -0.149})
-    assert_allclose(forms.evaluate(code, c, 0.3)[0], -1.015 * math.exp(-((0.3 - 0.243) / 0.119) ** 2) - 0.149,
-                    rtol=0, atol=tol.ALGEBRA)
+    assert_allclose(
+        forms.evaluate(code, c, 0.3)[0],
+        -1.015 * math.exp(-(((0.3 - 0.243) / 0.119) ** 2)) - 0.149,
+        rtol=0,
+        atol=tol.ALGEBRA,
+    )
 
 
 def test_pack_rejects_unknown_forms_and_coefficients():

@@ -152,9 +152,7 @@ def test_tiles_red_leg_is_the_swing_leg_in_hu_and_the_stance_leg_in_pr(prostheti
 
     # each stick: the swing leg (3 points: hip, knee, foot), then the stance leg (foot, knee, hip)
     def red_legs(ax):
-        return [
-            ln for ln in ax.lines if to_hex(ln.get_color()) == PROSTHESIS_COLOR and len(ln.get_xdata()) == 3
-        ]
+        return [ln for ln in ax.lines if to_hex(ln.get_color()) == PROSTHESIS_COLOR and len(ln.get_xdata()) == 3]
 
     hu_red, pr_red = red_legs(hu), red_legs(pr)
     assert len(hu_red) == len(pr_red) == figures.TILES_PER_ROW
@@ -165,9 +163,7 @@ def test_tiles_red_leg_is_the_swing_leg_in_hu_and_the_stance_leg_in_pr(prostheti
 def test_tiles_of_a_fall_mark_the_fall(failed_run):
     fig = tiles_figure(load_run(failed_run))
     last = fig.axes[-1]
-    crosses = [
-        line for line in last.lines if line.get_marker() == "x" and to_hex(line.get_color()) == FALL_COLOR
-    ]
+    crosses = [line for line in last.lines if line.get_marker() == "x" and to_hex(line.get_color()) == FALL_COLOR]
     assert len(crosses) == 1
     assert "falls: fell_back" in all_texts(fig)
 
@@ -183,11 +179,7 @@ def test_phase_portraits_four_joints_with_units_impacts_and_fixed_point(any_run,
     periodic = run.result["fixed_point"] is not None
     impacts = n_segments - 1 + (1 if periodic else 0)
     for ax in fig.axes:
-        dashed = [
-            line
-            for line in ax.lines
-            if line.get_linestyle() not in ("-", "None") and len(line.get_xdata()) == 2
-        ]
+        dashed = [line for line in ax.lines if line.get_linestyle() not in ("-", "None") and len(line.get_xdata()) == 2]
         assert len(dashed) == impacts, "each impact a dashed jump"
         fixed = [line for line in ax.lines if line.get_marker() == "o"]
         assert len(fixed) == (1 if periodic else 0)
@@ -224,11 +216,7 @@ def test_outputs_rows_domains_columns_outputs_with_units(healthy_run, prosthetic
 
 def test_outputs_prosthetic_knee_red_in_its_column(prosthetic_run, healthy_run):
     fig = outputs_figure(load_run(prosthetic_run))
-    red = [
-        k
-        for k, ax in enumerate(fig.axes)
-        if any(to_hex(line.get_color()) == PROSTHESIS_COLOR for line in ax.lines)
-    ]
+    red = [k for k, ax in enumerate(fig.axes) if any(to_hex(line.get_color()) == PROSTHESIS_COLOR for line in ax.lines)]
     assert red == [3, 5], "HU: the swing knee is the prosthesis; PR: the stance knee"
     assert not red_lines(outputs_figure(load_run(healthy_run)))
 
@@ -250,9 +238,7 @@ def test_torques_prosthetic_knee_line_is_the_prosthetic_knee_torque(prosthetic_r
     pk = run.trajectory["prosthetic_knee_torque"]
     thick = [line for line in red_lines(fig) if line.get_linewidth() >= 1.5]
     drawn = np.concatenate([line.get_ydata() for line in sorted(thick, key=lambda ln: ln.get_xdata()[0])])
-    np.testing.assert_allclose(
-        drawn, pk, rtol=0, atol=1e-9, err_msg="the red curve is prosthetic_knee_torque"
-    )
+    np.testing.assert_allclose(drawn, pk, rtol=0, atol=1e-9, err_msg="the red curve is prosthetic_knee_torque")
 
 
 def test_eigenvalues_on_the_unit_circle_dominant_annotated(prosthetic_run):

@@ -82,12 +82,22 @@ def to_lab(p: np.ndarray, lateral: float, frame: str) -> np.ndarray:
     """A sagittal (n, 2) trajectory in metres as lab (n, 3) mm: ``xyz`` = X forward, Y lateral, Z up (Vicon);
     ``opensim`` = X forward, Y up, Z lateral; ``minus_x`` = walking along -X, Z up."""
     x, y, z = 1000 * p[:, 0], np.full(p.shape[0], 1000 * lateral), 1000 * p[:, 1]
-    return {"xyz": np.column_stack((x, y, z)), "opensim": np.column_stack((x, z, y)),
-            "minus_x": np.column_stack((-x, -y, z))}[frame]
+    return {
+        "xyz": np.column_stack((x, y, z)),
+        "opensim": np.column_stack((x, z, y)),
+        "minus_x": np.column_stack((-x, -y, z)),
+    }[frame]
 
 
-def write_c3d(path: Path, rate: float, points: dict[str, np.ndarray], events=(), mass: float | None = None,
-              units: str = "mm", first_frame: int = 1) -> Path:
+def write_c3d(
+    path: Path,
+    rate: float,
+    points: dict[str, np.ndarray],
+    events=(),
+    mass: float | None = None,
+    units: str = "mm",
+    first_frame: int = 1,
+) -> Path:
     """A C3D file with the ``c3d`` library's own writer: points (n, 3) in ``units``, NaN as gaps (residual -1),
     events ``(label, context, time)`` in the EVENT group, the body mass in PROCESSING:BODYMASS."""
     import c3d
@@ -130,11 +140,14 @@ def write_trc(path: Path, time: np.ndarray, points: dict[str, np.ndarray], units
     """An OpenSim TRC file by hand (tab-separated; NaN written as blank cells)."""
     labels = list(points)
     rate = (time.size - 1) / (time[-1] - time[0])
-    lines = [f"PathFileType\t4\t(X/Y/Z)\t{path.name}",
-             "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames",
-             f"{rate:.2f}\t{rate:.2f}\t{time.size}\t{len(labels)}\t{units}\t{rate:.2f}\t1\t{time.size}",
-             "Frame#\tTime\t" + "\t\t\t".join(labels) + "\t\t",
-             "\t\t" + "\t".join(f"X{i + 1}\tY{i + 1}\tZ{i + 1}" for i in range(len(labels))), ""]
+    lines = [
+        f"PathFileType\t4\t(X/Y/Z)\t{path.name}",
+        "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames",
+        f"{rate:.2f}\t{rate:.2f}\t{time.size}\t{len(labels)}\t{units}\t{rate:.2f}\t1\t{time.size}",
+        "Frame#\tTime\t" + "\t\t\t".join(labels) + "\t\t",
+        "\t\t" + "\t".join(f"X{i + 1}\tY{i + 1}\tZ{i + 1}" for i in range(len(labels))),
+        "",
+    ]
     for i, t in enumerate(time):
         cells = [str(i + 1), f"{t:.5f}"]
         for label in labels:
@@ -160,20 +173,30 @@ def real_trial_in_lab(frame: str, labels: dict[str, str]) -> tuple[np.ndarray, d
 
 def _chain(q0: float, q1: float, q2: float, q3: float, Lt: float, Lc: float) -> dict[str, np.ndarray]:
     """Joint positions of spec section 3's chain, the stance ankle at the origin."""
+
     def u(a):
         return np.array([math.sin(a), math.cos(a)])
+
     knee = Lc * u(q0)
     hip = knee + Lt * u(q0 + q1)
     phi = q0 + q1 + q2
     nknee = hip + Lt * u(phi)
-    return {"knee": knee, "hip": hip, "nknee": nknee, "nfoot": nknee + Lc * u(phi - q3),
-            "calf_s": q0, "calf_w": phi + math.pi - q3}
+    return {
+        "knee": knee,
+        "hip": hip,
+        "nknee": nknee,
+        "nfoot": nknee + Lc * u(phi - q3),
+        "calf_s": q0,
+        "calf_w": phi + math.pi - q3,
+    }
 
 
 def _pose(sid_functions, tau: float, Lt: float, Lc: float) -> dict[str, np.ndarray]:
     """The configuration whose outputs equal the human functions at ``tau`` (hip position, knees, slope)."""
-    value = {name: form_values(fn.form, list(fn.coefficients.values()), np.array([tau]))[0]
-             for name, fn in sid_functions.items()}
+    value = {
+        name: form_values(fn.form, list(fn.coefficients.values()), np.array([tau]))[0]
+        for name, fn in sid_functions.items()
+    }
     q1, q3 = value["stance_knee"], value["swing_knee"]
     q0 = brentq(lambda a: Lc * math.sin(a) + Lt * math.sin(a + q1) - value["hip_position"], -1.2, 1.2)
 
@@ -191,13 +214,16 @@ def _pose(sid_functions, tau: float, Lt: float, Lc: float) -> dict[str, np.ndarr
 def _foot(ankle: np.ndarray, calf: float) -> tuple[np.ndarray, np.ndarray]:
     """Heel and toe of a rigid foot at right angles to the calf (angle from the vertical, upper end forward)."""
     c, s = math.cos(calf), math.sin(calf)
+
     def rot(v):
         return np.array([c * v[0] + s * v[1], -s * v[0] + c * v[1]])
+
     return ankle + rot(np.array([-0.06, -0.06])), ankle + rot(np.array([0.16, -0.07]))
 
 
-def synthetic_trial(subject_id: str, hip_offset: float = -0.3, steps: int = 4, rate: float = 200.0,
-                    noise: float = 0.5e-3, seed: int = 1):
+def synthetic_trial(
+    subject_id: str, hip_offset: float = -0.3, steps: int = 4, rate: float = 200.0, noise: float = 0.5e-3, seed: int = 1
+):
     """Markers (mm, Vicon lab frame) and heel-strike events of a walker whose four behaviours are exactly the
     Table I functions of ``subject_id`` (hip offset in section 3's frame), plus Gaussian noise (m).
 
@@ -230,10 +256,18 @@ def synthetic_trial(subject_id: str, hip_offset: float = -0.3, steps: int = 4, r
         base = np.array([k * step_length, 0.08])  # the stance ankle, 8 cm above the ground
         heel_s, toe_s = _foot(base, 0.0)  # the stance foot flat on the ground
         heel_w, toe_w = _foot(base + c["nfoot"], c["calf_w"])
-        marks = {(stance, "GTR"): base + c["hip"], (stance, "KNE"): base + c["knee"], (stance, "ANK"): base,
-                 (stance, "HEE"): heel_s, (stance, "TOE"): toe_s, (swing, "GTR"): base + c["hip"],
-                 (swing, "KNE"): base + c["nknee"], (swing, "ANK"): base + c["nfoot"], (swing, "HEE"): heel_w,
-                 (swing, "TOE"): toe_w}
+        marks = {
+            (stance, "GTR"): base + c["hip"],
+            (stance, "KNE"): base + c["knee"],
+            (stance, "ANK"): base,
+            (stance, "HEE"): heel_s,
+            (stance, "TOE"): toe_s,
+            (swing, "GTR"): base + c["hip"],
+            (swing, "KNE"): base + c["nknee"],
+            (swing, "ANK"): base + c["nfoot"],
+            (swing, "HEE"): heel_w,
+            (swing, "TOE"): toe_w,
+        }
         for (side, label), p in marks.items():
             p = p + rng.normal(0.0, noise, 2)
             points[f"{side}{label}"][i] = [1000 * p[0], 90.0 if side == "R" else -90.0, 1000 * p[1]]
@@ -273,9 +307,12 @@ def test_existing_form_codes_are_unchanged_and_every_form_fits_the_packed_slots(
 def test_the_fitter_evaluates_every_form_as_the_engine_does():
     """The vectorised forms of the fitter and the engine's scalar ``evaluate`` are one function."""
     t = np.linspace(-0.2, 1.2, 57)
-    coefficients = {"linear": {"c0": -0.3, "c1": 1.1},
-                    "sinusoid": {"A": 0.4, "w": 7.0, "phi": 0.6, "c": 0.05},
-                    "gaussian": {"A": -1.0, "mu": 0.24, "sigma": 0.12, "c": -0.15}, **NEW_FORMS}
+    coefficients = {
+        "linear": {"c0": -0.3, "c1": 1.1},
+        "sinusoid": {"A": 0.4, "w": 7.0, "phi": 0.6, "c": 0.05},
+        "gaussian": {"A": -1.0, "mu": 0.24, "sigma": 0.12, "c": -0.15},
+        **NEW_FORMS,
+    }
     assert set(coefficients) == set(forms.FORMS)
     for name, coeffs in coefficients.items():
         code, c = forms.pack(name, coeffs)
@@ -297,8 +334,11 @@ def test_new_forms_compile_with_numba():
 
 @pytest.mark.parametrize("form", ["sinusoid", "gaussian", "cwf", "fourier2", "fourier3"])
 def test_fit_form_recovers_a_noise_free_curve_of_its_own_form(form):
-    truth = {"sinusoid": {"A": 0.405, "w": 7.461, "phi": 0.689, "c": -0.119},
-             "gaussian": {"A": -1.015, "mu": 0.243, "sigma": 0.119, "c": -0.149}, **NEW_FORMS}[form]
+    truth = {
+        "sinusoid": {"A": 0.405, "w": 7.461, "phi": 0.689, "c": -0.119},
+        "gaussian": {"A": -1.015, "mu": 0.243, "sigma": 0.119, "c": -0.149},
+        **NEW_FORMS,
+    }[form]
     tau = np.linspace(0.0, 0.54, 82)
     y = form_values(form, list(truth.values()), tau)
     fit = fit_form(form, tau, y)
@@ -320,8 +360,9 @@ def test_synthetic_markers_from_table_i_are_fitted_back_to_table_i(sid, tmp_path
     for name in BEHAVIOURS:
         best, fn = result.fits[name].best, truth[name]
         assert best.form == fn.form, f"{sid} {name}: chose {best.form}, the truth is {fn.form}"
-        rms = float(np.sqrt(np.mean((best.values(tau) - form_values(fn.form, list(fn.coefficients.values()),
-                                                                       tau)) ** 2)))
+        rms = float(
+            np.sqrt(np.mean((best.values(tau) - form_values(fn.form, list(fn.coefficients.values()), tau)) ** 2))
+        )
         assert rms < RECOVERY_RMS, f"{sid} {name}: rms {rms:.2e}"
         assert best.cor > RECOVERY_COR, f"{sid} {name}: COR {best.cor}"
     subject = load_subject(ROOT / "subjects" / sid / "subject.yaml")
@@ -408,9 +449,13 @@ def test_the_shipped_subject_is_what_a_fresh_fit_gives(real):
         a, b = getattr(shipped.human_functions, name), getattr(fresh.human_functions, name)
         assert a.form == b.form, name
         assert a.coefficients.keys() == b.coefficients.keys(), name
-        assert_allclose([a.coefficients[k] for k in a.coefficients], [b.coefficients[k] for k in a.coefficients],
-                        rtol=0, atol=SHIPPED,
-                        err_msg=f"subjects/fukuchi2018 is stale: rerun the command in its README ({name})")
+        assert_allclose(
+            [a.coefficients[k] for k in a.coefficients],
+            [b.coefficients[k] for k in a.coefficients],
+            rtol=0,
+            atol=SHIPPED,
+            err_msg=f"subjects/fukuchi2018 is stale: rerun the command in its README ({name})",
+        )
     assert shipped.segments == fresh.segments
     fit = json.loads((FUKUCHI / "fit.json").read_text())
     assert fit["source"]["sha256"] == real.source.sha256
@@ -442,8 +487,10 @@ def test_c3d_fixture_points_gaps_events_and_mass():
     assert list(rec.points) == ["Subject:LTOE", "LFEP"]
     assert_allclose(rec.time, (10 + np.arange(12)) / 100.0, rtol=0, atol=1e-12, err_msg="first frame 11")
     assert np.isnan(rec.points["Subject:LTOE"][4:6]).all() and np.isfinite(rec.points["LFEP"]).all()
-    assert [(round(e.time, 6), e.side, e.kind) for e in rec.events] == [(0.13, "L", "heel_strike"),
-                                                                        (0.15, "R", "toe_off")]
+    assert [(round(e.time, 6), e.side, e.kind) for e in rec.events] == [
+        (0.13, "L", "heel_strike"),
+        (0.15, "R", "toe_off"),
+    ]
 
 
 def test_trc_fixture_points_and_gaps():
@@ -459,8 +506,13 @@ def coefficients_of_the_csv(real):
     return {name: (fit.best.form, list(fit.best.coefficients.values())) for name, fit in real.fits.items()}
 
 
-PIG_JOINT_CENTRES = {"hip": "{side}FEP", "knee": "{side}FEO", "ankle": "{side}TIO", "heel": "{side}HEE",
-                     "toe": "{side}TOE"}
+PIG_JOINT_CENTRES = {
+    "hip": "{side}FEP",
+    "knee": "{side}FEO",
+    "ankle": "{side}TIO",
+    "heel": "{side}HEE",
+    "toe": "{side}TOE",
+}
 MARKERS = {"hip": "{side}GTR", "knee": "{side}KNE", "ankle": "{side}ANK", "heel": "{side}HEE", "toe": "{side}TOE"}
 
 
@@ -481,8 +533,13 @@ def _same_fit(result, expected, atol=CROSS_FORMAT):
 
 def test_c3d_vicon_axes_markers_mm_events_and_mass_give_the_csv_fit(tmp_path, coefficients_of_the_csv):
     time, points = real_trial_in_lab("xyz", MARKERS)
-    events = [("Foot Strike", "Right", 0.54), ("Foot Strike", "Left", 1.0733), ("Foot Strike", "Right", 1.6133),
-              ("Foot Strike", "Left", 2.1667), ("Foot Off", "Left", 0.6867)]
+    events = [
+        ("Foot Strike", "Right", 0.54),
+        ("Foot Strike", "Left", 1.0733),
+        ("Foot Strike", "Right", 1.6133),
+        ("Foot Strike", "Left", 2.1667),
+        ("Foot Off", "Left", 0.6867),
+    ]
     path = write_c3d(tmp_path / "trial.c3d", 150.0, points, events, mass=70.0)
     result = fit_data(path, FitOptions())
     assert result.trial.axes == ("+x", "+z") and result.events.method == "file"
@@ -512,8 +569,13 @@ def test_trc_opensim_axes_and_plug_in_gait_joint_centres_give_the_csv_fit(tmp_pa
 
 
 def test_unknown_labels_need_markers_and_then_work(tmp_path, coefficients_of_the_csv):
-    odd = {"hip": "hipjc_{side}x", "knee": "kneejc_{side}x", "ankle": "anklejc_{side}x", "heel": "heel_{side}x",
-           "toe": "toe_{side}x"}
+    odd = {
+        "hip": "hipjc_{side}x",
+        "knee": "kneejc_{side}x",
+        "ankle": "anklejc_{side}x",
+        "heel": "heel_{side}x",
+        "toe": "toe_{side}x",
+    }
     time, points = real_trial_in_lab("opensim", odd)
     path = write_trc(tmp_path / "odd.trc", time, points)
     with pytest.raises(DesignError, match=r"missing landmark\(s\): left hip .*--markers"):
@@ -582,12 +644,14 @@ def test_missing_mass_and_bad_options_are_errors():
     with pytest.raises(DesignError, match="--forms"):
         parse_forms("stance_knee=cubic")
     assert parse_forms("stance_knee=cwf|fourier3") == {"stance_knee": ("cwf", "fourier3")}
-    for options, match in ((FitOptions(mass=70.0, events="guess"), "--events"),
-                           (FitOptions(mass=70.0, hip_point="pelvis"), "--hip-point"),
-                           (FitOptions(mass=5.0), "--mass 5"),
-                           (FitOptions(mass=70.0, cutoff_hz=100.0), "Nyquist"),
-                           (FitOptions(mass=70.0, vertical="q"), "--vertical"),
-                           (FitOptions(mass=70.0, subject_id="a b"), "--subject-id")):
+    for options, match in (
+        (FitOptions(mass=70.0, events="guess"), "--events"),
+        (FitOptions(mass=70.0, hip_point="pelvis"), "--hip-point"),
+        (FitOptions(mass=5.0), "--mass 5"),
+        (FitOptions(mass=70.0, cutoff_hz=100.0), "Nyquist"),
+        (FitOptions(mass=70.0, vertical="q"), "--vertical"),
+        (FitOptions(mass=70.0, subject_id="a b"), "--subject-id"),
+    ):
         with pytest.raises(DesignError, match=match):
             fit_data(CSV, options)
 

@@ -26,8 +26,16 @@ def test_fit_prints_the_table_and_writes_subject_fit_json_and_figure(tmp_path):
     result = runner.invoke(app, ["fit", str(CSV), "--mass", "70", "--out", str(out), "--height", "1.7"])
     assert result.exit_code == 0, result.output
     text = result.output
-    for word in ("hip_position", "swing_slope", "stance_knee", "swing_knee", "COR", "3 steps averaged",
-                 "forms tried", "thigh (hip to knee)"):
+    for word in (
+        "hip_position",
+        "swing_slope",
+        "stance_knee",
+        "swing_knee",
+        "COR",
+        "3 steps averaged",
+        "forms tried",
+        "thigh (hip to knee)",
+    ):
         assert word in text, word
     subject = load_subject(out / "subject.yaml")
     assert subject.id == "me" and subject.height == 1.7
@@ -40,15 +48,18 @@ def test_fit_prints_the_table_and_writes_subject_fit_json_and_figure(tmp_path):
     assert (width, height) == (1400, 1085)
 
 
-@pytest.mark.parametrize("case, match", [
-    ("short", "no steps"),
-    ("no_knee", "missing landmark"),
-    ("gap", "NaN gap"),
-    ("mm", "wrong unit"),
-    ("no_mass", "no body mass"),
-    ("missing", "no such file"),
-    ("bad_markers", "--markers"),
-])
+@pytest.mark.parametrize(
+    "case, match",
+    [
+        ("short", "no steps"),
+        ("no_knee", "missing landmark"),
+        ("gap", "NaN gap"),
+        ("mm", "wrong unit"),
+        ("no_mass", "no body mass"),
+        ("missing", "no such file"),
+        ("bad_markers", "--markers"),
+    ],
+)
 def test_bad_data_exits_2_with_a_message_and_no_traceback(case, match, tmp_path):
     time, pts = read_csv_columns()
     args = ["--mass", "70"]
@@ -94,7 +105,9 @@ def test_the_example_designs_on_the_fitted_subject_walk(design):
 
 
 def test_write_fit_figure_writes_a_png(tmp_path):
-    result = fit_data(CSV, FitOptions(mass=70.0, forms={"swing_slope": ("sinusoid",), "stance_knee": ("cwf",),
-                                                         "swing_knee": ("cwf",)}))
+    result = fit_data(
+        CSV,
+        FitOptions(mass=70.0, forms={"swing_slope": ("sinusoid",), "stance_knee": ("cwf",), "swing_knee": ("cwf",)}),
+    )
     path = write_fit_figure(result, tmp_path / "f" / "fit.png")
     assert path.stat().st_size > 20_000

@@ -32,8 +32,10 @@ def test_healthy_symmetry_indices_are_zero():
 
 def test_a_heavier_prosthesis_makes_the_gait_more_asymmetric():
     """Heavier prosthetic shank (3.5, 5.5, 7.5 kg): every index grows in magnitude, monotonically."""
-    rows = [_metrics(_p1_with(prosthesis__shank={"mass": m, "length": 0.436, "com": 0.5, "inertia": 0.0}))
-            for m in (3.5, 5.5, 7.5)]
+    rows = [
+        _metrics(_p1_with(prosthesis__shank={"mass": m, "length": 0.436, "com": 0.5, "inertia": 0.0}))
+        for m in (3.5, 5.5, 7.5)
+    ]
     for key in ("step_duration_pct", "step_length_pct", "swing_knee_flexion_pct"):
         values = [abs(r["symmetry"][key]) for r in rows]
         assert values[0] < values[1] < values[2], (key, values)
@@ -55,8 +57,9 @@ def test_prosthetic_knee_requirements_are_consistent():
 def test_robustness_margins_shrink_towards_the_fall_boundary():
     """hip_velocity_scale from 2.5 down towards 1.9, where S1 stops walking (spec 8.3): the smallest
     velocity margin shrinks monotonically (bisection resolution 0.04 rad/s)."""
-    margins = [_metrics(_p1_with(controller__hip_velocity_scale=c), robustness=True)["robustness"]
-               for c in (2.5, 2.2, 2.0)]
+    margins = [
+        _metrics(_p1_with(controller__hip_velocity_scale=c), robustness=True)["robustness"] for c in (2.5, 2.2, 2.0)
+    ]
     values = [m["smallest_velocity_margin_rad_per_s"] for m in margins]
     assert values[0] > values[1] > values[2], values
     steps_down = [m["step_down_m"]["value"] for m in margins]

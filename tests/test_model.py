@@ -31,8 +31,11 @@ def test_kinetic_energy_from_independent_point_velocities(q, dq):
     vel = (pts(h) - pts(-h)) / (2 * h)  # foot, knee, hip, nknee, nfoot
     m_h, m_c, m_t = p[0], p[1], p[5]
     mid = lambda a, b: 0.5 * (vel[a] + vel[b])  # noqa: E731
-    T = 0.5 * (m_h * vel[2] @ vel[2] + m_c * (mid(0, 1) @ mid(0, 1) + mid(3, 4) @ mid(3, 4))
-               + m_t * (mid(1, 2) @ mid(1, 2) + mid(2, 3) @ mid(2, 3)))
+    T = 0.5 * (
+        m_h * vel[2] @ vel[2]
+        + m_c * (mid(0, 1) @ mid(0, 1) + mid(3, 4) @ mid(3, 4))
+        + m_t * (mid(1, 2) @ mid(1, 2) + mid(2, 3) @ mid(2, 3))
+    )
     T_model = 0.5 * dq @ gen.mass_matrix(q, p) @ dq
     assert_allclose(T_model, T, rtol=1e-8, atol=1e-8, err_msg="M(q) disagrees with the joints' kinematics")
     assert_allclose(gen.kinetic_energy(q, dq, p), T_model, rtol=tol.ALGEBRA, atol=tol.ALGEBRA)
@@ -47,8 +50,9 @@ def test_bias_is_lagrange_from_mass_matrix_and_potential(q, dq, p):
     coriolis = np.einsum("kji,i,j->k", dM, dq, dq) - 0.5 * np.einsum("ijk,i,j->k", dM, dq, dq)
     G = central_difference(lambda s: np.array(gen.potential_energy(s, p)), q, h)
     assert_allclose(gen.gravity(q, p), G, rtol=tol.FD_FIRST, atol=tol.FD_FIRST, err_msg="G != dV/dq")
-    assert_allclose(gen.bias(q, dq, p), coriolis + G, rtol=tol.FD_FIRST, atol=1e-5 * (1 + dq @ dq),
-                    err_msg="bias != C dq + G")
+    assert_allclose(
+        gen.bias(q, dq, p), coriolis + G, rtol=tol.FD_FIRST, atol=1e-5 * (1 + dq @ dq), err_msg="bias != C dq + G"
+    )
 
 
 @pytest.mark.parametrize("p", [SYMMETRIC, ASYMMETRIC], ids=["symmetric", "asymmetric"])
@@ -143,13 +147,15 @@ def test_analytic_jacobians_and_curvatures_match_finite_differences(q, dq, p):
         J = central_difference(lambda s, f=f: np.array(f(s, p)), q, 1e-6)
         assert_allclose(jac(q, p), J, rtol=tol.FD_FIRST, atol=tol.FD_FIRST, err_msg=f.__name__)
         if curv is not None:  # d^2/ds^2 f(q + s dq) at s = 0
+
             def second(h, f=f):
                 return (f(q + h * dq, p) - 2 * f(q, p) + f(q - h * dq, p)) / h**2
 
             h = 2e-4 / max(1.0, np.abs(dq).max())
             fd = (4 * second(h / 2) - second(h)) / 3  # Richardson: truncation O(h^4)
-            assert_allclose(curv(q, dq, p), fd, rtol=tol.FD_SECOND, atol=tol.FD_SECOND * (1 + dq @ dq),
-                            err_msg=curv.__name__)
+            assert_allclose(
+                curv(q, dq, p), fd, rtol=tol.FD_SECOND, atol=tol.FD_SECOND * (1 + dq @ dq), err_msg=curv.__name__
+            )
 
 
 def test_generated_module_matches_a_fresh_derivation():

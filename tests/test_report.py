@@ -248,9 +248,18 @@ def test_report_shows_a_sweep_folder(tmp_path):
 
     p1 = Path(__file__).resolve().parents[1] / "designs" / "paper" / "P1.yaml"
     spec = tmp_path / "gains.yaml"
-    spec.write_text(yaml.safe_dump({"base": str(p1), "axes": {"prosthesis.knee.kd": {"values": [20.0, 50.0]},
-                                                               "prosthesis.knee.kp": {"values": [1000.0, 2000.0]}},
-                                    "metrics": False}))
+    spec.write_text(
+        yaml.safe_dump(
+            {
+                "base": str(p1),
+                "axes": {
+                    "prosthesis.knee.kd": {"values": [20.0, 50.0]},
+                    "prosthesis.knee.kp": {"values": [1000.0, 2000.0]},
+                },
+                "metrics": False,
+            }
+        )
+    )
     runner = CliRunner()
     done = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(tmp_path / "sweep"), "--workers", "1"])
     assert done.exit_code == 0, done.output

@@ -76,21 +76,24 @@ def test_knee_gain_example_has_at_least_400_designs():
     assert len(plan.designs) >= 400 and plan.grid_shape == (20, 20)
 
 
-@pytest.mark.parametrize("axes, extra, field, words", [
-    ({"prosthesis.knee.kpp": {"values": [1.0]}}, {}, "axes.prosthesis.knee.kpp", "did you mean 'kp'"),
-    ({"prosthesis.knee": {"values": [1.0]}}, {}, "axes.prosthesis.knee", "group of fields"),
-    ({"controler.eps": {"values": [0.02]}}, {}, "axes.controler.eps", "names no field"),
-    ({"prosthesis.knee.kd": {"values": []}}, {}, "axes.prosthesis.knee.kd.values", "at least 1"),
-    ({}, {}, "axes", "at least 1"),
-    ({"prosthesis.knee.kd": {"start": 0, "stop": 10, "num": 3, "scale": "log"}}, {}, "start", "> 0 on a log scale"),
-    ({"prosthesis.knee.kd": {"start": 1, "stop": 10}}, {}, "num", "needs num"),
-    ({"prosthesis.knee.kd": {"values": [1.0], "start": 1}}, {}, "start", "not both"),
-    ({"controller.construction": {"values": ["overide"]}}, {}, "values", "not one of 'override', 'literal'"),
-    ({"controller.construction": {"start": 1, "stop": 2, "num": 2}}, {}, "controller.construction", "give values"),
-    ({"prosthesis.knee.kd": {"values": ["soft"]}}, {}, "values", "is a number"),
-    ({"prosthesis.knee.kd": {"values": [1.0]}}, {"sample": {"n": 3}}, "sample", "unknown key"),
-    ({"prosthesis.knee.kd": {"values": [1.0]}}, {"samples": {"n": 0}}, "samples.n", ">= 1"),
-])
+@pytest.mark.parametrize(
+    "axes, extra, field, words",
+    [
+        ({"prosthesis.knee.kpp": {"values": [1.0]}}, {}, "axes.prosthesis.knee.kpp", "did you mean 'kp'"),
+        ({"prosthesis.knee": {"values": [1.0]}}, {}, "axes.prosthesis.knee", "group of fields"),
+        ({"controler.eps": {"values": [0.02]}}, {}, "axes.controler.eps", "names no field"),
+        ({"prosthesis.knee.kd": {"values": []}}, {}, "axes.prosthesis.knee.kd.values", "at least 1"),
+        ({}, {}, "axes", "at least 1"),
+        ({"prosthesis.knee.kd": {"start": 0, "stop": 10, "num": 3, "scale": "log"}}, {}, "start", "> 0 on a log scale"),
+        ({"prosthesis.knee.kd": {"start": 1, "stop": 10}}, {}, "num", "needs num"),
+        ({"prosthesis.knee.kd": {"values": [1.0], "start": 1}}, {}, "start", "not both"),
+        ({"controller.construction": {"values": ["overide"]}}, {}, "values", "not one of 'override', 'literal'"),
+        ({"controller.construction": {"start": 1, "stop": 2, "num": 2}}, {}, "controller.construction", "give values"),
+        ({"prosthesis.knee.kd": {"values": ["soft"]}}, {}, "values", "is a number"),
+        ({"prosthesis.knee.kd": {"values": [1.0]}}, {"sample": {"n": 3}}, "sample", "unknown key"),
+        ({"prosthesis.knee.kd": {"values": [1.0]}}, {"samples": {"n": 0}}, "samples.n", ">= 1"),
+    ],
+)
 def test_bad_specs_are_rejected_naming_the_field(axes, extra, field, words):
     with pytest.raises(DesignError) as info:
         parse_sweep_spec({"base": "P1.yaml", "axes": axes, **extra}, "sweeps/bad.yaml")
@@ -133,8 +136,13 @@ def test_cli_rejects_a_bad_spec_with_exit_2_and_runs_nothing(tmp_path):
 
 
 def test_grid_is_the_product_of_the_axes_first_axis_slowest(tmp_path):
-    spec = write_spec(tmp_path, {"prosthesis.knee.kp": {"start": 100, "stop": 10000, "num": 3, "scale": "log"},
-                                 "prosthesis.knee.kd": {"values": [5, 50]}})
+    spec = write_spec(
+        tmp_path,
+        {
+            "prosthesis.knee.kp": {"start": 100, "stop": 10000, "num": 3, "scale": "log"},
+            "prosthesis.knee.kd": {"values": [5, 50]},
+        },
+    )
     plan = load_sweep(spec)
     assert plan.grid_shape == (3, 2)
     got = [(p.params["prosthesis.knee.kp"], p.params["prosthesis.knee.kd"]) for p in plan.designs]
@@ -146,14 +154,17 @@ def test_grid_is_the_product_of_the_axes_first_axis_slowest(tmp_path):
 
 
 def test_grid_values_are_rounded_to_12_digits():
-    spec = parse_sweep_spec({"base": "x", "axes": {"controller.hip_velocity_scale": {"start": 1, "stop": 3,
-                                                                                     "num": 21}}})
+    spec = parse_sweep_spec(
+        {"base": "x", "axes": {"controller.hip_velocity_scale": {"start": 1, "stop": 3, "num": 21}}}
+    )
     assert spec.axes["controller.hip_velocity_scale"].grid()[9] == 1.9
 
 
 def test_latin_hypercube_samples_each_stratum_once_and_repeat_with_the_seed(tmp_path):
-    axes = {"prosthesis.knee.kp": {"start": 100, "stop": 10000, "scale": "log"},
-            "prosthesis.knee.kd": {"start": 0, "stop": 100}}
+    axes = {
+        "prosthesis.knee.kp": {"start": 100, "stop": 10000, "scale": "log"},
+        "prosthesis.knee.kd": {"start": 0, "stop": 100},
+    }
     n = 16
     plans = [load_sweep(write_spec(tmp_path / str(seed), axes, samples={"n": n, "seed": seed})) for seed in (1, 1, 2)]
     kp = np.array([p.params["prosthesis.knee.kp"] for p in plans[0].designs])
@@ -176,8 +187,15 @@ def test_an_omitted_segment_is_filled_from_the_subjects_own_leg(tmp_path):
 
 
 def test_choice_axes_and_identical_designs(tmp_path):
-    plan = load_sweep(write_spec(tmp_path, {"controller.construction": {"values": ["override", "literal"]},
-                                            "prosthesis.knee.kd": {"values": [50, 50.0]}}))
+    plan = load_sweep(
+        write_spec(
+            tmp_path,
+            {
+                "controller.construction": {"values": ["override", "literal"]},
+                "prosthesis.knee.kd": {"values": [50, 50.0]},
+            },
+        )
+    )
     assert [p.resolved.design.controller.construction for p in plan.designs] == ["override"] * 2 + ["literal"] * 2
     assert len(plan.designs) == 4 and len(plan.unique()) == 2, "the same design twice is computed once"
     assert axis_field("prosthesis.ankle.mode").choices == ("passive", "powered")
@@ -360,8 +378,11 @@ def test_killed_and_interrupted_sweeps_resume_without_loss_or_recomputation(tmp_
             time.sleep(0.1)
         assert not any(_alive(pid) for pid in workers), "workers outlived their killed parent"
         # 3. run again: the rest is computed, nothing stored is touched
-        third = subprocess.run([sys.executable, "-m", "prosim", "sweep", str(spec), "--out", str(out),
-                                "--workers", "2"], capture_output=True, timeout=300)
+        third = subprocess.run(
+            [sys.executable, "-m", "prosim", "sweep", str(spec), "--out", str(out), "--workers", "2"],
+            capture_output=True,
+            timeout=300,
+        )
         assert third.returncode == 0, third.stderr.decode()
         final = _snapshot(out)
     finally:
@@ -407,8 +428,14 @@ def test_summary_counts_ranges_and_best(serial_sweep):
     summary = summarize(run.plan, records, "spectral_radius", n_best=2)
     assert summary.counts["stable"] == 4 and summary.stored == summary.total == 4
     (kd,) = summary.ranges
-    assert (kd.path, kd.units, kd.low, kd.high, kd.stable, kd.tried) == ("prosthesis.knee.kd", "N m s/rad", 5.0,
-                                                                         200.0, 4, 4)
+    assert (kd.path, kd.units, kd.low, kd.high, kd.stable, kd.tried) == (
+        "prosthesis.knee.kd",
+        "N m s/rad",
+        5.0,
+        200.0,
+        4,
+        4,
+    )
     radii = sorted(r["spectral_radius"] for r in records)
     assert [r["spectral_radius"] for r in summary.best] == radii[:2]
     longest = summarize(run.plan, records, "PR.duration:desc", n_best=1)
@@ -424,8 +451,13 @@ def test_cli_sweep_writes_store_csv_figure_and_summary(serial_sweep, tmp_path):
     shutil.copytree(run.folder, out)  # resumed: the CLI computes nothing, only reads, writes and prints
     result = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(out), "--workers", "1"])
     assert result.exit_code == 0, result.output
-    for words in ("4 designs, 4 stored", "0 computed now", "stable", "prosthesis.knee.kd: stable from 5 to 200",
-                  "best stable designs by spectral_radius"):
+    for words in (
+        "4 designs, 4 stored",
+        "0 computed now",
+        "stable",
+        "prosthesis.knee.kd: stable from 5 to 200",
+        "best stable designs by spectral_radius",
+    ):
         assert words in result.output, words
     assert (out / "results.csv").is_file() and (out / "spectral_radius.png").stat().st_size > 10_000
     bad = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(out), "--best", "nope"])
@@ -449,9 +481,15 @@ def test_stability_map_shows_radius_verdicts_boundary_and_units(tmp_path):
     from prosim.render.style import save_figure
     from prosim.render.sweep_figures import stability_figure
 
-    spec = parse_sweep_spec({"base": str(P1), "axes": {
-        "prosthesis.knee.kp": {"start": 100, "stop": 10000, "num": 3, "scale": "log"},
-        "prosthesis.knee.kd": {"values": [5, 50, 500]}}})
+    spec = parse_sweep_spec(
+        {
+            "base": str(P1),
+            "axes": {
+                "prosthesis.knee.kp": {"start": 100, "stop": 10000, "num": 3, "scale": "log"},
+                "prosthesis.knee.kd": {"values": [5, 50, 500]},
+            },
+        }
+    )
     plan = plan_sweep(spec, tmp_path / "gains.yaml")
     verdicts = ["falls", "no_orbit", "falls", "stable", "stable", "unstable", "stable", "stable", "error"]
     fig = stability_figure(plan, _fake_records(plan, verdicts))
@@ -459,8 +497,14 @@ def test_stability_map_shows_radius_verdicts_boundary_and_units(tmp_path):
     assert ax.get_xlabel() == "prosthesis.knee.kp (N m/rad)" and ax.get_ylabel() == "prosthesis.knee.kd (N m s/rad)"
     assert ax.get_xscale() == "log" and ax.get_yscale() == "linear"
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
-    for words in ("stable (colour: spectral radius)", "unstable (radius >= 1)", "falls", "no orbit", "error",
-                  "stable boundary"):
+    for words in (
+        "stable (colour: spectral radius)",
+        "unstable (radius >= 1)",
+        "falls",
+        "no orbit",
+        "error",
+        "stable boundary",
+    ):
         assert any(words in label for label in labels), words
     assert "spectral radius" in fig.axes[1].get_ylabel()
     path = save_figure(fig, tmp_path / "map.png")
@@ -474,8 +518,9 @@ def test_stability_map_shows_radius_verdicts_boundary_and_units(tmp_path):
 def test_one_axis_figure_plots_radius_against_the_parameter(tmp_path):
     from prosim.render.sweep_figures import radius_figure
 
-    spec = parse_sweep_spec({"base": str(P1), "axes": {"controller.hip_velocity_scale": {"start": 1, "stop": 3,
-                                                                                         "num": 5}}})
+    spec = parse_sweep_spec(
+        {"base": str(P1), "axes": {"controller.hip_velocity_scale": {"start": 1, "stop": 3, "num": 5}}}
+    )
     plan = plan_sweep(spec, tmp_path / "hip.yaml")
     fig = radius_figure(plan, _fake_records(plan, ["falls", "no_orbit", "stable", "unstable", "stable"]))
     ax = fig.axes[0]

@@ -75,15 +75,21 @@ def test_p1_reproduces_the_spec(p1):
     assert_allclose(abs(orbit.eigenvalues[0]), 0.1448, rtol=0, atol=tol.SPEC_EIGENVALUE)
     hu, pr = orbit.trajectory.segments
     assert (hu.domain, pr.domain) == ("HU", "PR")
-    assert_allclose([hu.duration, hu.length, pr.duration, pr.length], [0.2562, 0.7210, 0.5449, 0.7021],
-                    rtol=0, atol=tol.SPEC_STEP)
+    assert_allclose(
+        [hu.duration, hu.length, pr.duration, pr.length], [0.2562, 0.7210, 0.5449, 0.7021], rtol=0, atol=tol.SPEC_STEP
+    )
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("eps", [0.01, 0.05])
 def test_h1_is_insensitive_to_eps(h1, eps):
-    run = simulate_design(design_variant(DESIGNS / "paper" / "H1.yaml", controller__eps=eps,
-                                   initial_guess={"q": list(H1_REF[:4]), "dq": list(H1_REF[4:])}))
+    run = simulate_design(
+        design_variant(
+            DESIGNS / "paper" / "H1.yaml",
+            controller__eps=eps,
+            initial_guess={"q": list(H1_REF[:4]), "dq": list(H1_REF[4:])},
+        )
+    )
     # spec 10.2 says < 1e-3; at eps = 0.05 the velocities move by 1.03e-3 (configurations by 2e-5)
     assert_allclose(run.orbit.x_star, h1.orbit.x_star, rtol=0, atol=1.1e-3, err_msg=f"eps = {eps}")
     assert_allclose(run.orbit.x_star[:4], h1.orbit.x_star[:4], rtol=0, atol=1e-4)
@@ -93,9 +99,15 @@ def test_h1_is_insensitive_to_eps(h1, eps):
 @pytest.mark.slow
 def test_h1_is_insensitive_to_the_integrator(h1):
     """DOP853 at rtol 1e-8 (the design) against RK45 at rtol 1e-10: fixed points within 1e-9 (spec 10.2)."""
-    run = simulate_design(design_variant(DESIGNS / "paper" / "H1.yaml", solver__method="RK45", solver__rtol=1e-10,
-                                   solver__atol=1e-11,
-                                   initial_guess={"q": list(H1_REF[:4]), "dq": list(H1_REF[4:])}))
+    run = simulate_design(
+        design_variant(
+            DESIGNS / "paper" / "H1.yaml",
+            solver__method="RK45",
+            solver__rtol=1e-10,
+            solver__atol=1e-11,
+            initial_guess={"q": list(H1_REF[:4]), "dq": list(H1_REF[4:])},
+        )
+    )
     assert_allclose(run.orbit.x_star, h1.orbit.x_star, rtol=0, atol=1e-9)
     assert_allclose(abs(run.orbit.eigenvalues[0]), abs(h1.orbit.eigenvalues[0]), rtol=0, atol=1e-6)
 
@@ -156,8 +168,17 @@ def test_joint_work_over_a_period_equals_the_energy_lost_at_impacts(fixture, req
     m = result_document(run)["metrics"]
     effort = m["effort"]
     assert effort["impact_energy_loss_J"] > 1.0
-    assert_allclose(effort["net_joint_work_J"], effort["impact_energy_loss_J"], rtol=tol.WORK_BALANCE, atol=0,
-                    err_msg="work-energy balance")
+    assert_allclose(
+        effort["net_joint_work_J"],
+        effort["impact_energy_loss_J"],
+        rtol=tol.WORK_BALANCE,
+        atol=0,
+        err_msg="work-energy balance",
+    )
     assert_allclose(m["speed_m_per_s"], m["distance_m"] / m["period_s"], rtol=tol.ALGEBRA, atol=0)
-    assert_allclose(effort["total_absolute_work_J"],
-                    effort["human_absolute_work_J"] + effort["prosthesis_absolute_work_J"], rtol=tol.ALGEBRA, atol=0)
+    assert_allclose(
+        effort["total_absolute_work_J"],
+        effort["human_absolute_work_J"] + effort["prosthesis_absolute_work_J"],
+        rtol=tol.ALGEBRA,
+        atol=0,
+    )

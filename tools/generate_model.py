@@ -71,6 +71,7 @@ def chain(base):
 
 def energies(ch, coords, speeds):
     """Kinetic and potential energy of a chain in the given coordinates."""
+
     def vel(r):
         return r.jacobian(coords) * sp.Matrix(speeds)
 
@@ -261,8 +262,10 @@ def render():
             body = body.replace("    return out", "    return None")
             args_list = ", ".join(args)
             parts.append(f"\n\n@jitable\n{into}\n{body}\n")
-            parts.append(f'\n\n@jitable\ndef {name}({args_list}):\n    """{doc}"""\n'
-                         f"    out = np.empty(({INTO[name]},))\n    {name}_into({args_list}, out)\n    return out\n")
+            parts.append(
+                f'\n\n@jitable\ndef {name}({args_list}):\n    """{doc}"""\n'
+                f"    out = np.empty(({INTO[name]},))\n    {name}_into({args_list}, out)\n    return out\n"
+            )
             continue
         parts.append("\n\n" + text + "\n")
     names = ", ".join(f'"{n}"' for n in derive())

@@ -58,8 +58,10 @@ def zero_dynamics_strike_state(domain: Domain, tau: float) -> np.ndarray:
         if ok == 1 and abs(sol[0]) < math.pi / 2 and swing_foot_x(q, p) > 0.0:
             break
     else:
-        raise ValueError(f"no configuration on the zero-dynamics surface at tau = {tau:.3f} s puts the swing "
-                         "foot on the ground ahead of the stance foot")
+        raise ValueError(
+            f"no configuration on the zero-dynamics surface at tau = {tau:.3f} s puts the swing "
+            "foot on the ground ahead of the stance foot"
+        )
     rows = np.array([hip_x_jacobian(q, p), [0.0, 1.0, 0.0, 0.0], slope_jacobian(q, p), [0.0, 0.0, 0.0, 1.0]])
     dq = np.linalg.solve(rows, [domain.ctrl[V_HIP], dstk, dnsl, dnsk])
     return np.concatenate((q, dq))

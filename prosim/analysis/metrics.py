@@ -46,8 +46,12 @@ def _dense(domain: Domain, seg: DomainSegment) -> _Dense:
     s = np.linspace(0.0, 1.0, SUBDIVISIONS + 1)[:-1]
     h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
     h = (t[keep + 1] - t[keep])[:, None, None]
-    xs = (h00[None, :, None] * x[keep][:, None] + h10[None, :, None] * h * f[keep][:, None]
-          + h01[None, :, None] * x[keep + 1][:, None] + h11[None, :, None] * h * f[keep + 1][:, None])
+    xs = (
+        h00[None, :, None] * x[keep][:, None]
+        + h10[None, :, None] * h * f[keep][:, None]
+        + h01[None, :, None] * x[keep + 1][:, None]
+        + h11[None, :, None] * h * f[keep + 1][:, None]
+    )
     ts = t[keep][:, None] + s[None, :] * h[:, :, 0]
     xs = np.concatenate((xs.reshape(-1, 8), x[keep[-1] + 1][None]))
     ts = np.concatenate((ts.ravel(), [t[keep[-1] + 1]]))

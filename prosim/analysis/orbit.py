@@ -56,8 +56,9 @@ class MapResult:
         return self.trajectory.fall
 
 
-def run_cycle(system: HybridSystem, x0: np.ndarray, settings: SolverSettings, step: StepFunction,
-              start: int = 0) -> HybridTrajectory:
+def run_cycle(
+    system: HybridSystem, x0: np.ndarray, settings: SolverSettings, step: StepFunction, start: int = 0
+) -> HybridTrajectory:
     """Integrate once around the domain cycle from ``x0`` at the start of domain ``start``."""
     segments = []
     x, d = x0, start
@@ -149,8 +150,14 @@ def _sorted_eigenvalues(Jac: np.ndarray) -> np.ndarray:
     return ev[order]
 
 
-def find_periodic_orbit(system: HybridSystem, z0: np.ndarray, settings: SolverSettings, step: StepFunction,
-                        progress: Callable[[str], None] | None = None, stability: bool = True) -> PeriodicOrbit:
+def find_periodic_orbit(
+    system: HybridSystem,
+    z0: np.ndarray,
+    settings: SolverSettings,
+    step: StepFunction,
+    progress: Callable[[str], None] | None = None,
+    stability: bool = True,
+) -> PeriodicOrbit:
     """Fixed point of P by forward iteration then Newton with backtracking, its eigenvalues and verdict.
 
     Every run is bounded: at most ``FORWARD_MAPS`` forward maps and ``NEWTON_ITERATIONS`` Newton steps, each
@@ -163,9 +170,17 @@ def find_periodic_orbit(system: HybridSystem, z0: np.ndarray, settings: SolverSe
 
     def fell(result: MapResult, maps: int, its: int, res: float) -> PeriodicOrbit:
         f = result.fall
-        return PeriodicOrbit("falls", f.reason, None, empty, None,
-                             NewtonReport(maps, its, res, False, "the walker fell"), result.trajectory, f,
-                             f.explanation)
+        return PeriodicOrbit(
+            "falls",
+            f.reason,
+            None,
+            empty,
+            None,
+            NewtonReport(maps, its, res, False, "the walker fell"),
+            result.trajectory,
+            f,
+            f.explanation,
+        )
 
     # 1. forward iteration: the walker's own convergence, and where it falls if it does
     res = float("inf")
@@ -219,26 +234,42 @@ def find_periodic_orbit(system: HybridSystem, z0: np.ndarray, settings: SolverSe
     report = NewtonReport(maps, its, res, converged, message)
     x_last = expand_state(z, system)
     if not converged:
-        text = (f"no periodic orbit found: after {maps} forward maps and {its} Newton iterations the residual "
-                f"max|P(z) - z| is {res:.3g} (needs < {NEWTON_TOL:g})" + (f"; {message}" if message else ""))
-        return PeriodicOrbit("no_orbit", "newton_failed", None, empty, None, report, current.trajectory,
-                             None, text, x_last)
+        text = (
+            f"no periodic orbit found: after {maps} forward maps and {its} Newton iterations the residual "
+            f"max|P(z) - z| is {res:.3g} (needs < {NEWTON_TOL:g})" + (f"; {message}" if message else "")
+        )
+        return PeriodicOrbit(
+            "no_orbit", "newton_failed", None, empty, None, report, current.trajectory, None, text, x_last
+        )
     if not stability:
-        return PeriodicOrbit("unknown", None, x_last, empty, None, report, current.trajectory, None,
-                             "fixed point found; stability not computed", x_last)
+        return PeriodicOrbit(
+            "unknown",
+            None,
+            x_last,
+            empty,
+            None,
+            report,
+            current.trajectory,
+            None,
+            "fixed point found; stability not computed",
+            x_last,
+        )
     # 3. stability: eigenvalues of dP/dz at (or within JACOBIAN_REUSE of) the fixed point
     try:
         if Jac is None or last_step >= JACOBIAN_REUSE:
             Jac = map_jacobian(system, z, settings, step)
     except _Fell as exc:
         f = exc.result.fall
-        text = (f"an orbit exists but a perturbation of {FD_STEP:g} makes the walker fall ({f.reason}): "
-                "treated as unstable")
+        text = (
+            f"an orbit exists but a perturbation of {FD_STEP:g} makes the walker fall ({f.reason}): treated as unstable"
+        )
         return PeriodicOrbit("unstable", f.reason, x_last, empty, None, report, current.trajectory, f, text)
     ev = _sorted_eigenvalues(Jac)
     radius = float(np.max(np.abs(ev)))
     verdict = "stable" if radius < 1.0 else "unstable"
-    text = (f"a periodic walking gait with spectral radius {radius:.4f} "
-            + ("< 1: perturbations die out step by step" if verdict == "stable" else
-               ">= 1: perturbations grow, the gait is not self-correcting"))
+    text = f"a periodic walking gait with spectral radius {radius:.4f} " + (
+        "< 1: perturbations die out step by step"
+        if verdict == "stable"
+        else ">= 1: perturbations grow, the gait is not self-correcting"
+    )
     return PeriodicOrbit(verdict, None, x_last, ev, Jac, report, current.trajectory, None, text, x_last)

@@ -80,8 +80,9 @@ def robustness_margins(system: HybridSystem, orbit: PeriodicOrbit, settings: Sol
     v = np.real(vecs[:, np.argmax(np.abs(ev))])
     v = v / np.max(np.abs(v))
     for sign, name in ((1.0, "plus"), (-1.0, "minus")):
-        m = _bisect(lambda a, s=sign: _returns(system, z_star, perturbed(s * a * v), settings, step),
-                    LIMITS["eigenvector"])
+        m = _bisect(
+            lambda a, s=sign: _returns(system, z_star, perturbed(s * a * v), settings, step), LIMITS["eigenvector"]
+        )
         out[f"eigenvector_{name}"] = m.as_dict()  # max-norm on z (rad and rad/s)
     for j in range(4):
         for sign, name in ((1.0, "plus"), (-1.0, "minus")):
@@ -95,6 +96,7 @@ def robustness_margins(system: HybridSystem, orbit: PeriodicOrbit, settings: Sol
             out[f"dq{j}_{name}_rad_per_s"] = m.as_dict()
     m = _bisect(lambda d: _returns(system, z_star, orbit.x_star, settings, step, first_drop=d), LIMITS["step_down"])
     out["step_down_m"] = m.as_dict()
-    out["smallest_velocity_margin_rad_per_s"] = float(min(out[f"dq{j}_{s}_rad_per_s"]["value"] for j in range(4)
-                                                          for s in ("plus", "minus")))
+    out["smallest_velocity_margin_rad_per_s"] = float(
+        min(out[f"dq{j}_{s}_rad_per_s"]["value"] for j in range(4) for s in ("plus", "minus"))
+    )
     return out

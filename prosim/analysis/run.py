@@ -62,14 +62,21 @@ class RunResult:
 
 def _healthy_counterpart(resolved: ResolvedDesign) -> ResolvedDesign:
     design = resolved.design.model_copy(
-        update={"model": "healthy", "prosthesis": None, "initial_guess": None,
-                "controller": resolved.design.controller.model_copy(
-                    update={"construction": "override", "hip_velocity_scale": 1.0})})
+        update={
+            "model": "healthy",
+            "prosthesis": None,
+            "initial_guess": None,
+            "controller": resolved.design.controller.model_copy(
+                update={"construction": "override", "hip_velocity_scale": 1.0}
+            ),
+        }
+    )
     return replace(resolved, design=design)
 
 
-def initial_guess(resolved: ResolvedDesign, system: HybridSystem, settings: SolverSettings, step,
-                  say: Callable[[str], None]) -> tuple[np.ndarray, str]:
+def initial_guess(
+    resolved: ResolvedDesign, system: HybridSystem, settings: SolverSettings, step, say: Callable[[str], None]
+) -> tuple[np.ndarray, str]:
     """z0 (7,) and where it came from: the design's guess; for a prosthetic design the same subject's
     healthy fixed point; else the human-strike state of prosim.analysis.initial."""
     guess = resolved.design.initial_guess
@@ -83,7 +90,8 @@ def initial_guess(resolved: ResolvedDesign, system: HybridSystem, settings: Solv
                 f"{where}: initial_guess.q[0] = {x[0]:.6f} rad does not put the swing foot on the ground: the "
                 f"section (spec 9) needs q0 = {q0:.6f} rad for these q1..q3; give that value (q0 follows from "
                 "h(q) = 0)",
-                [("initial_guess.q", "q0 off the section")])
+                [("initial_guess.q", "q0 off the section")],
+            )
         return z, "design"
     if system.kind == "prosthetic":
         healthy = build_system(_healthy_counterpart(resolved))
@@ -101,7 +109,9 @@ def initial_guess(resolved: ResolvedDesign, system: HybridSystem, settings: Solv
     except (ValueError, np.linalg.LinAlgError) as exc:
         raise DesignError(
             f"{resolved.subject_path}: no initial guess from the human functions ({exc}); give the design an "
-            "initial_guess (a post-impact state on the section, spec 9)", [("initial_guess", str(exc))]) from exc
+            "initial_guess (a post-impact state on the section, spec 9)",
+            [("initial_guess", str(exc))],
+        ) from exc
 
 
 def explain(system: HybridSystem, orbit: PeriodicOrbit) -> str:
@@ -134,8 +144,12 @@ def explain(system: HybridSystem, orbit: PeriodicOrbit) -> str:
     return text
 
 
-def simulate_design(resolved: ResolvedDesign, engine: str = "compiled",
-                    progress: Callable[[str], None] | None = None, robustness: bool = False) -> RunResult:
+def simulate_design(
+    resolved: ResolvedDesign,
+    engine: str = "compiled",
+    progress: Callable[[str], None] | None = None,
+    robustness: bool = False,
+) -> RunResult:
     """Find and judge the periodic orbit of one resolved design (with its robustness margins if asked)."""
     say = progress or (lambda _m: None)
     step = ENGINES[engine]
@@ -163,8 +177,9 @@ def trajectory_arrays(system: HybridSystem, traj: HybridTrajectory) -> dict[str,
     foot where the previous step put it; ``stance_is_prosthesis`` (N,) bool.
     """
     names = [d.name for d in system.domains]
-    cols: dict[str, list] = {k: [] for k in ("time", "segment", "domain", "state", "torque", "pk", "ya", "yd",
-                                               "tau", "points", "pros")}
+    cols: dict[str, list] = {
+        k: [] for k in ("time", "segment", "domain", "state", "torque", "pk", "ya", "yd", "tau", "points", "pros")
+    }
     t_offset, foot_x = 0.0, 0.0
     for k, seg in enumerate(traj.segments):
         d = names.index(seg.domain)
@@ -176,21 +191,37 @@ def trajectory_arrays(system: HybridSystem, traj: HybridTrajectory) -> dict[str,
             ya, yd, tau = outputs(q, dq, dom.p, dom.codes, dom.coeffs, dom.ctrl, seg.p0)
             pts = np.vstack(([0.0, 0.0], joint_points(q, dom.p)))
             pts[:, 0] += foot_x
-            for key, value in (("time", t_offset + t), ("segment", k), ("domain", d), ("state", x),
-                               ("torque", u), ("pk", u[pros_knee] if pros_knee is not None else np.nan),
-                               ("ya", ya), ("yd", yd), ("tau", tau), ("points", pts),
-                               ("pros", dom.stance_leg == "prosthesis")):
+            for key, value in (
+                ("time", t_offset + t),
+                ("segment", k),
+                ("domain", d),
+                ("state", x),
+                ("torque", u),
+                ("pk", u[pros_knee] if pros_knee is not None else np.nan),
+                ("ya", ya),
+                ("yd", yd),
+                ("tau", tau),
+                ("points", pts),
+                ("pros", dom.stance_leg == "prosthesis"),
+            ):
                 cols[key].append(value)
         t_offset += seg.duration
         if seg.struck:
             foot_x += seg.length
     return {
-        "time": np.array(cols["time"]), "segment": np.array(cols["segment"], dtype=np.int64),
-        "domain": np.array(cols["domain"], dtype=np.int64), "domain_names": np.array(names),
-        "state": np.array(cols["state"]), "torque": np.array(cols["torque"]),
-        "prosthetic_knee_torque": np.array(cols["pk"], dtype=float), "y_actual": np.array(cols["ya"]),
-        "y_desired": np.array(cols["yd"]), "tau": np.array(cols["tau"]), "points": np.array(cols["points"]),
-        "stance_is_prosthesis": np.array(cols["pros"], dtype=bool), "kind": np.array(system.kind),
+        "time": np.array(cols["time"]),
+        "segment": np.array(cols["segment"], dtype=np.int64),
+        "domain": np.array(cols["domain"], dtype=np.int64),
+        "domain_names": np.array(names),
+        "state": np.array(cols["state"]),
+        "torque": np.array(cols["torque"]),
+        "prosthetic_knee_torque": np.array(cols["pk"], dtype=float),
+        "y_actual": np.array(cols["ya"]),
+        "y_desired": np.array(cols["yd"]),
+        "tau": np.array(cols["tau"]),
+        "points": np.array(cols["points"]),
+        "stance_is_prosthesis": np.array(cols["pros"], dtype=bool),
+        "kind": np.array(system.kind),
     }
 
 
@@ -210,9 +241,15 @@ def result_document(run: RunResult) -> dict:
 
     steps = []
     if orbit.trajectory is not None and orbit.verdict in ("stable", "unstable"):
-        steps = [{"domain": s.domain, "duration": s.duration, "length": s.length, "stance_leg":
-                  run.system.domains[[d.name for d in run.system.domains].index(s.domain)].stance_leg}
-                 for s in orbit.trajectory.segments]
+        steps = [
+            {
+                "domain": s.domain,
+                "duration": s.duration,
+                "length": s.length,
+                "stance_leg": run.system.domains[[d.name for d in run.system.domains].index(s.domain)].stance_leg,
+            }
+            for s in orbit.trajectory.segments
+        ]
     s = run.settings
     metrics = None
     if steps and orbit.trajectory is not None:
@@ -224,21 +261,31 @@ def result_document(run: RunResult) -> dict:
         "verdict": orbit.verdict,
         "reason": orbit.reason,
         "explanation": explain(run.system, orbit),
-        "fall": None if fall is None else {"domain": fall.domain, "time": fall.time, "state": state(fall.state),
-                                           "explanation": fall.explanation},
+        "fall": None
+        if fall is None
+        else {"domain": fall.domain, "time": fall.time, "state": state(fall.state), "explanation": fall.explanation},
         "spectral_radius": orbit.spectral_radius,
         "eigenvalues": [[float(e.real), float(e.imag)] for e in orbit.eigenvalues],
         "fixed_point": None if orbit.x_star is None else state(orbit.x_star),
-        "newton": {"forward_maps": orbit.newton.forward_maps, "iterations": orbit.newton.iterations,
-                   "residual": orbit.newton.residual, "message": orbit.newton.message},
+        "newton": {
+            "forward_maps": orbit.newton.forward_maps,
+            "iterations": orbit.newton.iterations,
+            "residual": orbit.newton.residual,
+            "message": orbit.newton.message,
+        },
         "initial_guess": run.guess_source,
         "steps": steps,
         "metrics": metrics,
         "design_hash": design_hash(run.resolved),
         "prosim_version": prosim.__version__,
         "engine": run.engine,
-        "solver": {"method": s.method, "rtol": s.rtol, "atol": s.atol, "max_step_time": s.max_step_time,
-                   "max_step": s.max_step},
+        "solver": {
+            "method": s.method,
+            "rtol": s.rtol,
+            "atol": s.atol,
+            "max_step_time": s.max_step_time,
+            "max_step": s.max_step,
+        },
         "created": run.created,
     }
 

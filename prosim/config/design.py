@@ -103,9 +103,7 @@ class Controller(FrozenModel):
 class Solver(FrozenModel):
     """Settings of the integrator."""
 
-    method: Literal["DOP853", "RK45"] = Field(
-        default="DOP853", description="Runge-Kutta method (scipy's names)"
-    )
+    method: Literal["DOP853", "RK45"] = Field(default="DOP853", description="Runge-Kutta method (scipy's names)")
     rtol: Real = Field(
         default=1.0e-8,
         gt=1e-14,
@@ -164,11 +162,12 @@ class Design(FrozenModel):
     controller: Controller = Field(default_factory=Controller, description="Controller settings")
     solver: Solver = Field(default_factory=Solver, description="Integrator settings")
     initial_guess: InitialGuess | None = Field(
-        default=None, description=(
+        default=None,
+        description=(
             "Post-impact state (q, dq) on the section to start the orbit search from; q0 must put the swing foot "
             "on the ground (it is checked). null: for a prosthetic design the same subject's healthy fixed point, "
             "else the zero-dynamics state at the human's foot strike carried through the impact"
-        )
+        ),
     )
 
     @model_validator(mode="after")

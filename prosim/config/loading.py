@@ -98,14 +98,10 @@ def _read_mapping(path: str | Path, kind: str) -> dict[str, Any]:
                 where = f"line {mark.line + 1}, column {mark.column + 1}: "
             if exc.context:
                 start = exc.context_mark
-                on_line = (
-                    f" that starts on line {start.line + 1}" if start is not None and start != mark else ""
-                )
+                on_line = f" that starts on line {start.line + 1}" if start is not None and start != mark else ""
                 what += f" ({exc.context}{on_line})"
         hint = (
-            ""
-            if isinstance(exc, yaml.constructor.ConstructorError)
-            else "; check the indentation, colons and quotes"
+            "" if isinstance(exc, yaml.constructor.ConstructorError) else "; check the indentation, colons and quotes"
         )
         message = f"{source}: {where}invalid YAML: {what}{hint}"
         raise DesignError(message, [("", f"{where}invalid YAML: {what}")]) from exc
@@ -114,9 +110,7 @@ def _read_mapping(path: str | Path, kind: str) -> dict[str, Any]:
         raise DesignError(message, [("", "empty file")])
     if not isinstance(data, dict):
         found = type(data).__name__
-        message = (
-            f"{source}: the top level must be a mapping of {kind} fields (key: value lines), not a {found}"
-        )
+        message = f"{source}: the top level must be a mapping of {kind} fields (key: value lines), not a {found}"
         raise DesignError(message, [("", f"top level is a {found}, not a mapping")])
     return data
 
@@ -200,9 +194,7 @@ def _locate(root: type[BaseModel], loc: Sequence[int | str]) -> _Location:
             continue
         parts.append(str(item))  # a key of a dict field
         args = typing.get_args(annotation)
-        annotation = (
-            _strip_none(args[1]) if typing.get_origin(annotation) is dict and len(args) == 2 else None
-        )
+        annotation = _strip_none(args[1]) if typing.get_origin(annotation) is dict and len(args) == 2 else None
     return _Location(".".join(parts), units, model, _strip_none(annotation))
 
 
@@ -305,17 +297,13 @@ def _design_error(exc: ValidationError, root: type[BaseModel], source: str) -> D
     lines: list[str] = []
     problems: list[tuple[str, str]] = []
     errors = exc.errors(include_url=False)
-    item_failed = {
-        error["loc"][:-1] for error in errors if error["loc"] and isinstance(error["loc"][-1], int)
-    }
+    item_failed = {error["loc"][:-1] for error in errors if error["loc"] and isinstance(error["loc"][-1], int)}
     for error in errors:
         if error["type"] == "too_short" and error["loc"] in item_failed:
             continue  # pydantic counts only the items that validated; the bad item is reported on its own
         for path, message, shown in _problems(error, root):
             field = path or "(top level)"
-            lines.append(
-                f"{source}: {field} = {shown}: {message}" if shown else f"{source}: {field}: {message}"
-            )
+            lines.append(f"{source}: {field} = {shown}: {message}" if shown else f"{source}: {field}: {message}")
             problems.append((path, f"{message}; got {shown}" if shown else message))
     return DesignError("\n".join(lines), problems)
 
@@ -454,9 +442,7 @@ def resolve_subject_path(ref: str, design_path: Path | None) -> Path:
         if candidate.is_file():
             return candidate
         hint = f" (a folder; did you mean {Path(ref) / SUBJECT_FILE}?)" if candidate.is_dir() else ""
-        message = (
-            f"no subject file at {candidate}{hint}; a relative path is taken from the design file's folder"
-        )
+        message = f"no subject file at {candidate}{hint}; a relative path is taken from the design file's folder"
         raise DesignError(f"{source}: subject = {_show(ref)}: {message}", [("subject", message)])
     folders = _subject_folders(design_path)
     valid_id = ref not in (".", "..") and not ref.startswith(".")
@@ -468,12 +454,9 @@ def resolve_subject_path(ref: str, design_path: Path | None) -> Path:
     available = ", ".join(_available_ids(folders)) or "none"
     searched = "".join(f"\n    {folder / ref / SUBJECT_FILE}" for folder in folders)
     message = (
-        f"no subject with the id {ref!r}; ids available: {available}. "
-        "Use one of them, or a path to a subject file"
+        f"no subject with the id {ref!r}; ids available: {available}. Use one of them, or a path to a subject file"
     )
-    raise DesignError(
-        f"{source}: subject = {_show(ref)}: {message}. Searched:{searched}", [("subject", message)]
-    )
+    raise DesignError(f"{source}: subject = {_show(ref)}: {message}. Searched:{searched}", [("subject", message)])
 
 
 # ----------------------------------------------------------------------------------------------------
@@ -543,14 +526,10 @@ def resolve(design: Design, design_path: str | Path | None = None) -> ResolvedDe
         subject = load_subject(subject_path)
     except DesignError as exc:
         message = f"{source}: subject = {_show(ref)}: the subject file {subject_path} is invalid:\n{exc}"
-        problems = [
-            ("subject", f"{subject_path}: {field or '(file)'}: {what}") for field, what in exc.problems
-        ]
+        problems = [("subject", f"{subject_path}: {field or '(file)'}: {what}") for field, what in exc.problems]
         raise DesignError(message, problems) from exc
     if not _looks_like_path(ref) and subject.id != ref:
-        message = (
-            f"the subject file {subject_path} found for this id has id {subject.id!r}; fix one of the two"
-        )
+        message = f"the subject file {subject_path} found for this id has id {subject.id!r}; fix one of the two"
         raise DesignError(f"{source}: subject = {_show(ref)}: {message}", [("subject", message)])
     return ResolvedDesign(design=design, subject=subject, design_path=path, subject_path=subject_path)
 

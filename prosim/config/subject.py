@@ -133,8 +133,7 @@ class HumanFunctions(FrozenModel):
         json_schema_extra={"units": "m"},
     )
     swing_slope: HumanFunction = Field(
-        description="Slope dx/dz of the hip-to-swing-foot line (m_nsl), positive when the foot is behind "
-        "the hip",
+        description="Slope dx/dz of the hip-to-swing-foot line (m_nsl), positive when the foot is behind the hip",
         json_schema_extra={"units": "dimensionless"},
     )
     stance_knee: HumanFunction = Field(
@@ -156,12 +155,8 @@ class Subject(FrozenModel):
     description: str = Field(description="One line saying who this is")
     source: str = Field(description="Where the numbers come from (a citation, a data set)")
     sex: Literal["M", "F"] | None = Field(default=None, description="Sex as the source gives it")
-    age: int | None = Field(
-        default=None, ge=0, le=150, description="Age", json_schema_extra={"units": "years"}
-    )
-    height: Real | None = Field(
-        default=None, gt=0, le=3, description="Body height", json_schema_extra={"units": "m"}
-    )
+    age: int | None = Field(default=None, ge=0, le=150, description="Age", json_schema_extra={"units": "years"})
+    height: Real | None = Field(default=None, gt=0, le=3, description="Body height", json_schema_extra={"units": "m"})
     weight_printed: Real | None = Field(
         default=None,
         gt=0,
@@ -180,9 +175,7 @@ class Subject(FrozenModel):
         hip = self.human_functions.hip_position
         problems: list[tuple[str, str]] = []
         if hip.form != "linear":
-            problems.append(
-                (f"{base}.form", "must be 'linear' (c0 + c1 t): the phase variable divides by c1")
-            )
+            problems.append((f"{base}.form", "must be 'linear' (c0 + c1 t): the phase variable divides by c1"))
         elif set(hip.coefficients) != {"c0", "c1"}:
             names = ", ".join(sorted(hip.coefficients)) or "none"
             problems.append((f"{base}.coefficients", f"must have exactly the keys c0, c1 (got {names})"))

@@ -46,8 +46,7 @@ class Axis(FrozenModel):
         default=None,
         ge=1,
         le=100_000,
-        description="Number of grid values from start to stop; not needed with samples (which draw from the "
-        "range)",
+        description="Number of grid values from start to stop; not needed with samples (which draw from the range)",
     )
     scale: Literal["linear", "log"] = Field(
         default="linear",
@@ -68,13 +67,15 @@ class Axis(FrozenModel):
             if ranged:
                 problems.append((ranged[0], "give either values or start/stop(/num), not both"))
             if self.scale == "log" and any(isinstance(v, str) or v <= 0 for v in self.values):
-                problems.append(("scale", "log needs numbers > 0 (with values, the scale only sets how the "
-                                          "axis is drawn)"))
+                problems.append(
+                    ("scale", "log needs numbers > 0 (with values, the scale only sets how the axis is drawn)")
+                )
         else:
             for name in ("start", "stop"):
                 if getattr(self, name) is None:
-                    problems.append((name, "required field is missing; an axis is {start, stop, num} or "
-                                           "{values: [...]}"))
+                    problems.append(
+                        (name, "required field is missing; an axis is {start, stop, num} or {values: [...]}")
+                    )
             if self.scale == "log":
                 for name in ("start", "stop"):
                     value = getattr(self, name)
@@ -156,17 +157,27 @@ class SweepSpec(FrozenModel):
             if field.kind == "number" and axis.values is not None:
                 texts = [v for v in axis.values if isinstance(v, str)]
                 if texts:
-                    problems.append((f"{path}.values", f"{field.path} is a number ({field.units or 'no units'}); "
-                                                       f"got the text {texts[0]!r}"))
+                    problems.append(
+                        (
+                            f"{path}.values",
+                            f"{field.path} is a number ({field.units or 'no units'}); got the text {texts[0]!r}",
+                        )
+                    )
             if field.kind == "choice":
                 if axis.values is None:
-                    problems.append((path, f"{field.path} is a choice ({', '.join(map(repr, field.choices))}): "
-                                           "give values: [...], not a range"))
+                    problems.append(
+                        (
+                            path,
+                            f"{field.path} is a choice ({', '.join(map(repr, field.choices))}): "
+                            "give values: [...], not a range",
+                        )
+                    )
                 else:
                     bad = [v for v in axis.values if v not in field.choices]
                     if bad:
-                        problems.append((f"{path}.values", f"{bad[0]!r} is not one of "
-                                                           f"{', '.join(map(repr, field.choices))}"))
+                        problems.append(
+                            (f"{path}.values", f"{bad[0]!r} is not one of {', '.join(map(repr, field.choices))}")
+                        )
             if field.kind == "text" and axis.values is None:
                 problems.append((path, f"{field.path} is text: give values: [...], not a range"))
         if problems:
@@ -180,12 +191,18 @@ class SweepSpec(FrozenModel):
             count = 1
             for path, axis in self.axes.items():
                 if axis.values is None and axis.num is None:
-                    problems.append((f"axes.{path}.num", "required field is missing: a grid axis needs num "
-                                                         "(or give samples: {n: ...} to sample the range)"))
+                    problems.append(
+                        (
+                            f"axes.{path}.num",
+                            "required field is missing: a grid axis needs num "
+                            "(or give samples: {n: ...} to sample the range)",
+                        )
+                    )
                 count *= len(axis.values) if axis.values is not None else axis.num or 1
             if not problems and count > MAX_DESIGNS:
-                problems.append(("axes", f"the grid has {count} designs, more than {MAX_DESIGNS}; use fewer "
-                                         "values or samples"))
+                problems.append(
+                    ("axes", f"the grid has {count} designs, more than {MAX_DESIGNS}; use fewer values or samples")
+                )
         if problems:
             raise rule_error(problems)
         return self
@@ -269,8 +286,10 @@ def axis_field(path: str, root: type[BaseModel] = Design) -> AxisField:
             continue
         if sub:
             leaves = sorted({name for model in sub for name in model.model_fields})
-            raise KeyError(f"{path} is a group of fields, not one value; sweep one of its fields: "
-                           f"{', '.join(f'{path}.{leaf}' for leaf in leaves)}")
+            raise KeyError(
+                f"{path} is a group of fields, not one value; sweep one of its fields: "
+                f"{', '.join(f'{path}.{leaf}' for leaf in leaves)}"
+            )
         annotation = _strip_none(field.annotation)
         extra = field.json_schema_extra if isinstance(field.json_schema_extra, dict) else {}
         units = extra.get("units")
@@ -307,4 +326,3 @@ def load_sweep_spec(path: str | Path) -> SweepSpec:
         If the file is missing or unreadable, not YAML, not a mapping, or does not validate.
     """
     return parse_sweep_spec(_read_mapping(path, "sweep spec"), str(path))
-

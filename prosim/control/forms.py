@@ -41,10 +41,18 @@ FORMS: dict[str, Form] = {
         Form("sinusoid", 1, ("A", "w", "phi", "c"), "A sin(w t + phi) + c"),
         Form("gaussian", 2, ("A", "mu", "sigma", "c"), "A exp(-((t - mu)/sigma)^2) + c"),
         Form("cwf", 3, ("A", "B", "w", "z", "c"), "exp(-z t) (A cos(w t) + B sin(w t)) + c"),
-        Form("fourier2", 4, ("a0", "a1", "b1", "a2", "b2", "w"),
-             "a0 + a1 cos(w t) + b1 sin(w t) + a2 cos(2 w t) + b2 sin(2 w t)"),
-        Form("fourier3", 5, ("a0", "a1", "b1", "a2", "b2", "a3", "b3", "w"),
-             "a0 + sum over k = 1..3 of (a_k cos(k w t) + b_k sin(k w t))"),
+        Form(
+            "fourier2",
+            4,
+            ("a0", "a1", "b1", "a2", "b2", "w"),
+            "a0 + a1 cos(w t) + b1 sin(w t) + a2 cos(2 w t) + b2 sin(2 w t)",
+        ),
+        Form(
+            "fourier3",
+            5,
+            ("a0", "a1", "b1", "a2", "b2", "a3", "b3", "w"),
+            "a0 + sum over k = 1..3 of (a_k cos(k w t) + b_k sin(k w t))",
+        ),
     )
 }
 

@@ -43,9 +43,20 @@ compiled engine then evaluates the closed loop without touching the heap. ``u`` 
 @jitable
 def new_workspace():
     """A fresh ``Workspace``."""
-    return Workspace(np.empty(32), np.zeros((4, 8)), np.zeros((4, 8)), np.empty((4, 4)), np.empty((4, 4)),
-                     np.empty((4, 4)), np.empty((4, 8)), np.empty(4), np.zeros(4), np.empty(4), np.empty(4),
-                     np.empty(4))
+    return Workspace(
+        np.empty(32),
+        np.zeros((4, 8)),
+        np.zeros((4, 8)),
+        np.empty((4, 4)),
+        np.empty((4, 4)),
+        np.empty((4, 4)),
+        np.empty((4, 8)),
+        np.empty(4),
+        np.zeros(4),
+        np.empty(4),
+        np.empty(4),
+        np.empty(4),
+    )
 
 
 @jitable

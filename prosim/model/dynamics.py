@@ -31,6 +31,7 @@ def input_matrix():
     """Torque distribution B = I_4: a torque per shape coordinate, u0 between ground and stance calf (spec 4)."""
     return np.eye(4)
 
+
 __all__ = [
     "angular_momentum_about_swing_foot",
     "bias",

@@ -142,9 +142,7 @@ def load_run(run_dir: Path) -> RunData:
     run_dir = Path(run_dir)
     result_path = run_dir / "result.json"
     if not run_dir.is_dir():
-        raise DesignError(
-            f"{run_dir}: not a run folder (no such folder); give a folder written by `prosim simulate`"
-        )
+        raise DesignError(f"{run_dir}: not a run folder (no such folder); give a folder written by `prosim simulate`")
     if not result_path.is_file():
         raise DesignError(
             f"{run_dir}: not a run folder: result.json is missing; give a folder written by "
@@ -153,9 +151,7 @@ def load_run(run_dir: Path) -> RunData:
     try:
         result = json.loads(result_path.read_text(encoding="utf-8"))
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise DesignError(
-            f"{result_path}: not a valid result file ({exc}); re-run `prosim simulate`"
-        ) from exc
+        raise DesignError(f"{result_path}: not a valid result file ({exc}); re-run `prosim simulate`") from exc
     if not isinstance(result, dict) or "verdict" not in result:
         raise DesignError(f"{result_path}: not a prosim result (no verdict); re-run `prosim simulate`")
     trajectory = None
@@ -164,9 +160,7 @@ def load_run(run_dir: Path) -> RunData:
             with np.load(run_dir / "trajectory.npz", allow_pickle=False) as npz:
                 trajectory = MappingProxyType({k: npz[k] for k in npz.files})
         except (OSError, ValueError) as exc:
-            raise DesignError(
-                f"{run_dir / 'trajectory.npz'}: unreadable ({exc}); re-run `prosim simulate`"
-            ) from exc
+            raise DesignError(f"{run_dir / 'trajectory.npz'}: unreadable ({exc}); re-run `prosim simulate`") from exc
     return RunData(
         run_dir,
         MappingProxyType(result),
@@ -248,9 +242,7 @@ def _points_at(traj: Mapping[str, np.ndarray], seg: _Segment, at: np.ndarray) ->
 
 def _require_trajectory(run: RunData) -> Mapping[str, np.ndarray]:
     if run.trajectory is None:
-        raise DesignError(
-            f"{run.run_dir}: trajectory.npz is missing; re-run `prosim simulate` to draw this figure"
-        )
+        raise DesignError(f"{run.run_dir}: trajectory.npz is missing; re-run `prosim simulate` to draw this figure")
     return run.trajectory
 
 
@@ -271,9 +263,7 @@ def _draw_stick(ax: Axes, pts: np.ndarray, seg: _Segment, dx: float, width: floa
     x, z = pts[:, 0] + dx, pts[:, 1]
     ax.plot(x[2:], z[2:], color=seg.swing_color, lw=width, solid_capstyle="round", zorder=3)
     ax.plot(x[:3], z[:3], color=seg.stance_color, lw=width, solid_capstyle="round", zorder=4)
-    ax.plot(
-        x[[1, 3]], z[[1, 3]], ls="none", marker="o", ms=1.8, color="white", mec="#333333", mew=0.4, zorder=5
-    )
+    ax.plot(x[[1, 3]], z[[1, 3]], ls="none", marker="o", ms=1.8, color="white", mec="#333333", mew=0.4, zorder=5)
     ax.plot(x[2], z[2], marker="o", ms=3.5, color="#333333", zorder=6)
     ax.plot(x[0], z[0], marker="^", ms=4.0, color=seg.stance_color, mec="none", zorder=6)
 
@@ -314,9 +304,7 @@ def tiles_figure(run: RunData) -> Figure:
         fig = new_figure(PAGE_WIDTH, row_height * len(segs) + (0.3 if run.prosthetic else 0.05))
         rows = np.atleast_1d(fig.subfigures(len(segs), 1))
         for k, (sub, seg, at) in enumerate(zip(rows, segs, instants, strict=True)):
-            _tile_row(
-                sub, traj, seg, at, spacing, last=k == len(segs) - 1 and run.fell, label=fall_label(run)
-            )
+            _tile_row(sub, traj, seg, at, spacing, last=k == len(segs) - 1 and run.fell, label=fall_label(run))
         if run.prosthetic:
             fig.legend(
                 handles=[
@@ -364,8 +352,7 @@ def _tile_row(
     ax.set_axis_off()
     duration = at[-1] - at[0]
     sub.suptitle(
-        f"{DOMAIN_WORDS.get(seg.domain, seg.domain)}  ({duration:.3f} s"
-        + (", until the fall)" if last else ")"),
+        f"{DOMAIN_WORDS.get(seg.domain, seg.domain)}  ({duration:.3f} s" + (", until the fall)" if last else ")"),
         fontsize=7.5,
         x=0.01,
         ha="left",
@@ -422,16 +409,12 @@ def _phase_panel(ax: Axes, run: RunData, segs: list[_Segment], state: np.ndarray
 
 def _phase_legend(fig: Figure, run: RunData, segs: list[_Segment]) -> None:
     names = run.domain_names
-    handles = [
-        Line2D([], [], color=domain_color(n, names), label=n) for n in dict.fromkeys(s.domain for s in segs)
-    ]
+    handles = [Line2D([], [], color=domain_color(n, names), label=n) for n in dict.fromkeys(s.domain for s in segs)]
     handles.append(Line2D([], [], color="#555555", ls=(0, (3, 2)), lw=0.7, label="impact"))
     if run.result.get("fixed_point") is not None:
         handles.append(Line2D([], [], ls="none", marker="o", mfc="white", mec="black", label="fixed point"))
     if run.fell:
-        handles.append(
-            Line2D([], [], ls="none", marker="x", mew=1.5, color=FALL_COLOR, label=fall_label(run))
-        )
+        handles.append(Line2D([], [], ls="none", marker="x", mew=1.5, color=FALL_COLOR, label=fall_label(run)))
     fig.legend(handles=handles, loc="outside upper center", ncols=len(handles))
 
 
@@ -467,16 +450,12 @@ def outputs_figure(run: RunData) -> Figure:
         if run.prosthetic:
             handles.append(Line2D([], [], color=PROSTHESIS_COLOR, lw=1.4, label="prosthetic knee (PD)"))
         if run.fell:
-            handles.append(
-                Line2D([], [], ls="none", marker="x", mew=1.5, color=FALL_COLOR, label=fall_label(run))
-            )
+            handles.append(Line2D([], [], ls="none", marker="x", mew=1.5, color=FALL_COLOR, label=fall_label(run)))
         fig.legend(handles=handles, loc="outside lower center", ncols=len(handles))
     return fig
 
 
-def _outputs_row(
-    sub: SubFigure, run: RunData, traj: Mapping[str, np.ndarray], seg: _Segment, fell_here: bool
-) -> None:
+def _outputs_row(sub: SubFigure, run: RunData, traj: Mapping[str, np.ndarray], seg: _Segment, fell_here: bool) -> None:
     axes = sub.subplots(1, len(OUTPUTS))
     tau = traj["tau"][seg.rows]
     for j, (ax, (name, unit)) in enumerate(zip(axes, OUTPUTS, strict=True)):
@@ -517,16 +496,12 @@ def torques_figure(run: RunData) -> Figure:
         if any(seg.stance_is_prosthesis for seg in segs):
             handles.append(Line2D([], [], color=PROSTHESIS_COLOR, lw=0.9, label="prosthetic ankle"))
         if run.fell:
-            handles.append(
-                Line2D([], [], ls="none", marker="x", mew=1.5, color=FALL_COLOR, label=fall_label(run))
-            )
+            handles.append(Line2D([], [], ls="none", marker="x", mew=1.5, color=FALL_COLOR, label=fall_label(run)))
         fig.legend(handles=handles, loc="outside upper center", ncols=len(handles) if len(handles) < 4 else 2)
     return fig
 
 
-def _torque_panel(
-    ax: Axes, run: RunData, traj: Mapping[str, np.ndarray], segs: list[_Segment], j: int
-) -> None:
+def _torque_panel(ax: Axes, run: RunData, traj: Mapping[str, np.ndarray], segs: list[_Segment], j: int) -> None:
     t, u = traj["time"], traj["torque"]
     for seg in segs:
         knee = seg.prosthetic_knee == j
@@ -627,9 +602,7 @@ def _plot_moduli(ax: Axes, eig: np.ndarray) -> None:
     ax.vlines(rank, 1e-16, mod, color="#0072B2", lw=0.8)
     ax.plot(rank, mod, ls="none", marker="o", ms=3, color="#0072B2")
     ax.axhline(1.0, color=FALL_COLOR, ls="--", lw=0.7)
-    ax.text(
-        rank[-1] + 0.4, 1.0, "stability\nboundary", color=FALL_COLOR, fontsize=5.5, ha="right", va="bottom"
-    )
+    ax.text(rank[-1] + 0.4, 1.0, "stability\nboundary", color=FALL_COLOR, fontsize=5.5, ha="right", va="bottom")
     ax.set_yscale("log")
     ax.set_ylim(max(1e-12, 0.3 * mod.min()), 10.0)
     ax.set_xlim(0.4, rank[-1] + 0.6)
@@ -661,8 +634,7 @@ def _frames(run: RunData) -> list[tuple[_Segment, float, np.ndarray]]:
             t = time[seg.rows]
             at = np.arange(t[0], t[-1], 1.0 / GIF_FPS)
             frames.extend(
-                (seg, k * period + a, p + k * shift)
-                for a, p in zip(at, _points_at(traj, seg, at), strict=True)
+                (seg, k * period + a, p + k * shift) for a, p in zip(at, _points_at(traj, seg, at), strict=True)
             )
     frames.append((segs[-1], (periods - 1) * period + float(time[-1]), pts[-1] + (periods - 1) * shift))
     return frames

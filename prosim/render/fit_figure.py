@@ -42,20 +42,30 @@ def _coefficients(coefficients) -> str:
 
 def fit_tables(result: FitResult) -> list[Table]:
     """The Table I-like table (form, every coefficient, COR per function), the forms tried, the segments."""
-    title = (f"prosim fit: {result.subject_id} from {Path(result.source.path).name} - "
-             f"{len(result.averaged.steps)} steps averaged, mean step {result.averaged.duration:.3f} s")
+    title = (
+        f"prosim fit: {result.subject_id} from {Path(result.source.path).name} - "
+        f"{len(result.averaged.steps)} steps averaged, mean step {result.averaged.duration:.3f} s"
+    )
     main = Table(title=title, title_justify="left", caption=result.step_summary, caption_justify="left")
-    for name, justify in (("function", "left"), ("form", "left"), ("coefficients (t in s)", "left"),
-                          ("COR", "right"), ("rms", "right")):
+    for name, justify in (
+        ("function", "left"),
+        ("form", "left"),
+        ("coefficients (t in s)", "left"),
+        ("COR", "right"),
+        ("rms", "right"),
+    ):
         main.add_column(name, justify=justify, overflow="fold", no_wrap=name != "coefficients (t in s)")
     for name in BEHAVIOURS:
         best = result.fits[name].best
         unit = PANELS[name][2]
-        main.add_row(name, best.form, _coefficients(best.coefficients), f"{best.cor:.4f}",
-                     f"{best.rms:.2g} {unit}".strip())
+        main.add_row(
+            name, best.form, _coefficients(best.coefficients), f"{best.cor:.4f}", f"{best.rms:.2g} {unit}".strip()
+        )
 
-    tried = Table(title=f"forms tried: COR (chosen by the highest COR - {PARAMETER_PENALTY:g} x coefficients, "
-                  "marked *)", title_justify="left")
+    tried = Table(
+        title=f"forms tried: COR (chosen by the highest COR - {PARAMETER_PENALTY:g} x coefficients, marked *)",
+        title_justify="left",
+    )
     tried.add_column("function", no_wrap=True)
     forms = list(dict.fromkeys(f.form for name in BEHAVIOURS for f in result.fits[name].tried))
     for form in forms:
@@ -97,11 +107,13 @@ def fit_figure(result: FitResult) -> Figure:
             ax.grid(True)
         for ax in axes[1]:
             ax.set_xlabel(r"$\tau$, time from heel strike (s)")
-        handles = [Line2D([], [], color=STEP_COLORS["L"], lw=0.6, label="steps on the left leg"),
-                   Line2D([], [], color=STEP_COLORS["R"], lw=0.6, label="steps on the right leg"),
-                   Line2D([], [], color=MEAN_COLOR, lw=2.0, label=f"average of {len(av.steps)} steps"),
-                   Line2D([], [], color=FIT_COLOR, lw=1.1, ls="--", label="fitted function"),
-                   Line2D([], [], color=FIT_COLOR, lw=0.9, ls=":", label="fitted function beyond the mean step")]
+        handles = [
+            Line2D([], [], color=STEP_COLORS["L"], lw=0.6, label="steps on the left leg"),
+            Line2D([], [], color=STEP_COLORS["R"], lw=0.6, label="steps on the right leg"),
+            Line2D([], [], color=MEAN_COLOR, lw=2.0, label=f"average of {len(av.steps)} steps"),
+            Line2D([], [], color=FIT_COLOR, lw=1.1, ls="--", label="fitted function"),
+            Line2D([], [], color=FIT_COLOR, lw=0.9, ls=":", label="fitted function beyond the mean step"),
+        ]
         fig.legend(handles=handles, loc="outside lower center", ncols=3)
         fig.suptitle(f"{result.subject_id}: human functions fitted to {Path(result.source.path).name}")
     return fig

@@ -55,9 +55,7 @@ FIGURE_CAPTIONS = MappingProxyType(
             "Fig. 6, top rows). Solid: actual; dashed: desired; red: the prosthetic knee, tracked by its PD "
             "law."
         ),
-        "torques": (
-            "Joint torques over one period; the prosthetic knee red and thick. Dotted lines are the impacts."
-        ),
+        "torques": ("Joint torques over one period; the prosthetic knee red and thick. Dotted lines are the impacts."),
         "eigenvalues": (
             "Eigenvalues of the Poincare map's Jacobian on the guard (7 reduced coordinates): the complex "
             "plane with the unit circle (all inside: a stable gait) and the moduli on a log scale."
@@ -145,9 +143,7 @@ def _num(value: float | None, fmt: str = ".4f") -> str:
     return format(value, fmt)
 
 
-def _table(
-    head: Sequence[str], rows: Iterable[Sequence[str]], caption: str = "", numeric: Sequence[bool] = ()
-) -> str:
+def _table(head: Sequence[str], rows: Iterable[Sequence[str]], caption: str = "", numeric: Sequence[bool] = ()) -> str:
     """A table in a horizontally scrolling box, its caption above the box (so it wraps on a phone).
 
     Cells are HTML already (escape before); the first cell of a row is its header unless ``numeric``
@@ -161,8 +157,7 @@ def _table(
     parts.append("<tbody>")
     for row in rows:
         cells = "".join(
-            f'<td class="num">{c}</td>' if n else f"<td>{c}</td>"
-            for c, n in zip(row[1:], numeric[1:], strict=True)
+            f'<td class="num">{c}</td>' if n else f"<td>{c}</td>" for c, n in zip(row[1:], numeric[1:], strict=True)
         )
         first = f'<td class="num">{row[0]}</td>' if numeric[0] else f'<th scope="row">{row[0]}</th>'
         parts.append(f"<tr>{first}{cells}</tr>")
@@ -277,9 +272,7 @@ def _verdict_section(run: _Run) -> str:
             if radius < 1
             else "1 or more: a perturbation does not die out"
         )
-        rows.append(
-            f"<p>Spectral radius of the Poincare map: <strong>{_num(radius)}</strong> ({meaning}).</p>"
-        )
+        rows.append(f"<p>Spectral radius of the Poincare map: <strong>{_num(radius)}</strong> ({meaning}).</p>")
     return "".join(rows)
 
 
@@ -288,9 +281,7 @@ def _state_table(state: Mapping, caption: str) -> str:
         (f"q{i}, {_text(name)}", _num(state["q"][i], "+.6f"), _num(state["dq"][i], "+.6f"))
         for i, name in enumerate(JOINTS)
     ]
-    return _table(
-        ("coordinate", f"angle ({_ANGLE_UNIT})", f"rate ({_RATE_UNIT})"), rows, caption, (False, True, True)
-    )
+    return _table(("coordinate", f"angle ({_ANGLE_UNIT})", f"rate ({_RATE_UNIT})"), rows, caption, (False, True, True))
 
 
 def _steps_table(steps: Sequence[Mapping]) -> str:
@@ -327,9 +318,7 @@ def _results_section(run: _Run) -> str:
     if res.get("fixed_point"):
         first = run.data.domain_names[0] if run.data.domain_names else "the period"
         parts.append(
-            _state_table(
-                res["fixed_point"], f"Fixed point on the section (post-impact, start of {_text(first)})"
-            )
+            _state_table(res["fixed_point"], f"Fixed point on the section (post-impact, start of {_text(first)})")
         )
     elif res.get("fall") and res["fall"].get("state"):
         parts.append(_state_table(res["fall"]["state"], "No fixed point. State at the fall"))
@@ -436,8 +425,17 @@ def _provenance_section(run: _Run) -> str:
 
 def _metric_rows(metrics: Mapping) -> list[list[str]]:
     """Rows (name, value with unit) of a result's metrics object (docs/metrics.md)."""
-    units = {"_Nm": "N m", "_W": "W", "_J": "J", "_s": "s", "_m": "m", "_rad_per_s": "rad/s", "_rad": "rad",
-             "_pct": "%", "_m_per_s": "m/s"}
+    units = {
+        "_Nm": "N m",
+        "_W": "W",
+        "_J": "J",
+        "_s": "s",
+        "_m": "m",
+        "_rad_per_s": "rad/s",
+        "_rad": "rad",
+        "_pct": "%",
+        "_m_per_s": "m/s",
+    }
 
     def label(key: str) -> tuple[str, str]:
         for suffix in sorted(units, key=len, reverse=True):
@@ -468,8 +466,12 @@ def _metric_rows(metrics: Mapping) -> list[list[str]]:
             if isinstance(v, Mapping):
                 name, unit = label(key)
                 bound = "&ge; " if v.get("at_least") else ""
-                rows.append([f"robustness: {_text(name)}",
-                             f"{bound}{_num(v['value'], '.4g')} &plusmn; {_num(v['resolution'], '.2g')} {unit}"])
+                rows.append(
+                    [
+                        f"robustness: {_text(name)}",
+                        f"{bound}{_num(v['value'], '.4g')} &plusmn; {_num(v['resolution'], '.2g')} {unit}",
+                    ]
+                )
     return rows
 
 
@@ -477,8 +479,10 @@ def _metrics_section(run: _Run) -> str:
     metrics = run.result.get("metrics")
     if not metrics:
         return "<p>No metrics: they are computed on a periodic orbit.</p>"
-    caption = ("Over one period of the orbit; definitions, units and signs in prosim's docs/metrics.md. The peaks "
-               "occur in the controller's transient right after each impact.")
+    caption = (
+        "Over one period of the orbit; definitions, units and signs in prosim's docs/metrics.md. The peaks "
+        "occur in the controller's transient right after each impact."
+    )
     return _table(("metric", "value"), _metric_rows(metrics), caption, (False, True))
 
 
@@ -499,13 +503,10 @@ _SECTION_BODIES = MappingProxyType(
 def _run_section(run: _Run) -> str:
     subject = run.subject.get("id", "?")
     parts = [
-        f'<section class="run" id="{run.anchor}"><h2>{_text(run.label)}: {_text(subject)}, '
-        f"{_text(_model_of(run))}</h2>"
+        f'<section class="run" id="{run.anchor}"><h2>{_text(run.label)}: {_text(subject)}, {_text(_model_of(run))}</h2>'
     ]
     for key, heading in SECTIONS:
-        parts.append(
-            f'<section id="{run.anchor}-{key}"><h3>{heading}</h3>{_SECTION_BODIES[key](run)}</section>'
-        )
+        parts.append(f'<section id="{run.anchor}-{key}"><h3>{heading}</h3>{_SECTION_BODIES[key](run)}</section>')
     parts.append("</section>")
     return "".join(parts)
 
@@ -538,9 +539,7 @@ def _comparison_section(runs: Sequence[_Run]) -> str:
     ]
     rows.append(["period (s)", *(_num(p) for p in periods)])
     rows.append(["mean speed (m/s)", *(_num(v, ".3f") for v in speeds)])
-    rows.append(
-        ["peak |prosthetic knee torque| (N m)", *(_num(_peak_prosthetic_knee(r), ".1f") for r in runs)]
-    )
+    rows.append(["peak |prosthetic knee torque| (N m)", *(_num(_peak_prosthetic_knee(r), ".1f") for r in runs)])
 
     def metric(r, *path):
         node = r.result.get("metrics") or {}
@@ -572,9 +571,7 @@ def _comparison_section(runs: Sequence[_Run]) -> str:
 def _nav(runs: Sequence[_Run]) -> str:
     items = ['<li><a href="#comparison">Comparison</a></li>'] if len(runs) > 1 else []
     for r in runs:
-        subs = " &middot; ".join(
-            f'<a href="#{r.anchor}-{key}">{heading.lower()}</a>' for key, heading in SECTIONS
-        )
+        subs = " &middot; ".join(f'<a href="#{r.anchor}-{key}">{heading.lower()}</a>' for key, heading in SECTIONS)
         items.append(
             f'<li><a href="#{r.anchor}">{_text(r.label)}</a> '
             f'({_text(str(r.result.get("verdict")))}): <span class="muted">{subs}</span></li>'
@@ -603,19 +600,33 @@ def _sweep_section(folder: Path, anchor: str) -> str:
     for _, _, verdict, reason, _ in records:
         key = verdict + (f" ({reason})" if reason else "")
         counts[key] = counts.get(key, 0) + 1
-    parts = [f'<section class="run" id="{anchor}"><h2>Sweep: {_text(folder.name)}</h2>',
-             f"<p>{len(records)} designs over {_text(', '.join(axes) or 'no axis')}.</p>",
-             _table(("verdict", "designs"), [[_text(k), str(n)] for k, n in sorted(counts.items())],
-                    "Designs per verdict (and fall reason)", (False, True))]
+    parts = [
+        f'<section class="run" id="{anchor}"><h2>Sweep: {_text(folder.name)}</h2>',
+        f"<p>{len(records)} designs over {_text(', '.join(axes) or 'no axis')}.</p>",
+        _table(
+            ("verdict", "designs"),
+            [[_text(k), str(n)] for k, n in sorted(counts.items())],
+            "Designs per verdict (and fall reason)",
+            (False, True),
+        ),
+    ]
     stable = sorted((r for r in records if r[2] == "stable"), key=lambda r: r[4])[:10]
     if stable:
         head = ("#", *(_text(a) for a in axes), "spectral radius")
         body = [[str(i), *(_text(p[a]) for a in axes), _num(sr)] for i, p, _, _, sr in stable]
-        parts.append(_table(head, body, "The ten stable designs with the smallest spectral radius",
-                            (True, *(True,) * len(axes), True)))
+        parts.append(
+            _table(
+                head,
+                body,
+                "The ten stable designs with the smallest spectral radius",
+                (True, *(True,) * len(axes), True),
+            )
+        )
     for png in sorted(folder.glob("*.png")):
-        parts.append(f'<figure><img alt="{_text(png.stem)}" src="{_data_uri(png)}">'
-                     f"<figcaption>{_text(png.stem.replace('_', ' '))}</figcaption></figure>")
+        parts.append(
+            f'<figure><img alt="{_text(png.stem)}" src="{_data_uri(png)}">'
+            f"<figcaption>{_text(png.stem.replace('_', ' '))}</figcaption></figure>"
+        )
     parts.append("</section>")
     return "".join(parts)
 
@@ -668,9 +679,7 @@ def build_report(run_dirs: list[Path]) -> str:
     return (
         '<!DOCTYPE html>\n<html lang="en"><head><meta charset="utf-8">'
         '<meta name="viewport" content="width=device-width, initial-scale=1">'
-        f"<title>{_text(title)}</title><style>{_CSS}</style></head><body>"
-        + "".join(body)
-        + "</body></html>\n"
+        f"<title>{_text(title)}</title><style>{_CSS}</style></head><body>" + "".join(body) + "</body></html>\n"
     )
 
 

@@ -61,8 +61,15 @@ class SweepProgress:
 
     def __init__(self, console: Console):
         self._progress = Progress(
-            TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[counts]}"),
-            TimeElapsedColumn(), TextColumn("ETA"), TimeRemainingColumn(), console=console)
+            TextColumn("sweep"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("{task.fields[counts]}"),
+            TimeElapsedColumn(),
+            TextColumn("ETA"),
+            TimeRemainingColumn(),
+            console=console,
+        )
         self._task = self._progress.add_task("sweep", total=None, counts="")
         self._started = False
 
@@ -77,8 +84,10 @@ class SweepProgress:
         """``progress(done, total, counts)``: redraw the bar (the first call sets the designs already stored,
         so they do not count into the speed behind the ETA)."""
         failed = sum(counts.get(v, 0) for v in FAILED)
-        text = (f"[green]{counts.get('stable', 0)} stable[/] [yellow]{counts.get('unstable', 0)} unstable[/] "
-                f"[red]{failed} failed[/]")
+        text = (
+            f"[green]{counts.get('stable', 0)} stable[/] [yellow]{counts.get('unstable', 0)} unstable[/] "
+            f"[red]{failed} failed[/]"
+        )
         if not self._started:
             self._progress.reset(self._task, total=total, completed=done, counts=text)
             self._started = True
@@ -102,8 +111,10 @@ def summary_tables(summary: SweepSummary, run: SweepRun | None = None) -> list[A
     head = f"sweep: {summary.total} designs, {summary.stored} stored"
     if run is not None:
         unit = "worker" if run.workers == 1 else "workers"
-        head += (f"; {run.computed} computed now in {run.elapsed:.1f} s on {run.workers} {unit} ({run.backend}), "
-                 f"{run.skipped} found in the store")
+        head += (
+            f"; {run.computed} computed now in {run.elapsed:.1f} s on {run.workers} {unit} ({run.backend}), "
+            f"{run.skipped} found in the store"
+        )
     counts = Table(title="designs by verdict", title_justify="left")
     counts.add_column("verdict", no_wrap=True)
     counts.add_column("designs", justify="right")
@@ -137,8 +148,12 @@ def summary_tables(summary: SweepSummary, run: SweepRun | None = None) -> list[A
     if extra:  # named in full in the title
         best.add_column(summary.best_column.rsplit(".", 1)[-1], justify="right", overflow="fold")
     for record in summary.best:
-        cells = [str(record["index"]), *(_fmt(record.get(n)) for n in axis_names), record["verdict"],
-                 _fmt(record.get("spectral_radius"))]
+        cells = [
+            str(record["index"]),
+            *(_fmt(record.get(n)) for n in axis_names),
+            record["verdict"],
+            _fmt(record.get("spectral_radius")),
+        ]
         if extra:
             cells.append(_fmt(record.get(summary.best_column)))
         best.add_row(*cells)
@@ -199,12 +214,19 @@ def _legend_handles(present: set[str]) -> list[Any]:
     if "unstable" in present:
         handles.append(Patch(facecolor=UNSTABLE_COLOR, label="unstable (radius >= 1)"))
     if "falls" in present:
-        handles.append((Patch(facecolor=FALLS_COLOR, label="falls"),
-                        Line2D([], [], color="#404040", marker="x", linestyle="none", markersize=4)))
+        handles.append(
+            (
+                Patch(facecolor=FALLS_COLOR, label="falls"),
+                Line2D([], [], color="#404040", marker="x", linestyle="none", markersize=4),
+            )
+        )
     if "no_orbit" in present:
-        handles.append((Patch(facecolor=NO_ORBIT_COLOR, edgecolor="#BBBBBB", label="no orbit"),
-                        Line2D([], [], color="#404040", marker="o", markerfacecolor="none", linestyle="none",
-                               markersize=4)))
+        handles.append(
+            (
+                Patch(facecolor=NO_ORBIT_COLOR, edgecolor="#BBBBBB", label="no orbit"),
+                Line2D([], [], color="#404040", marker="o", markerfacecolor="none", linestyle="none", markersize=4),
+            )
+        )
     if "error" in present:
         handles.append(Patch(facecolor=ERROR_COLOR, label="error (prosim failed)"))
     return handles
@@ -253,24 +275,40 @@ def _grid_map(ax: Axes, plan: SweepPlan, records: Sequence[dict[str, Any]]) -> t
             category[j, i] = _CATEGORY[kind]
             present.add(kind)
     x_edges, y_edges = _edges(xs, x_log), _edges(ys, y_log)
-    mesh = ax.pcolormesh(x_edges, y_edges, np.ma.masked_invalid(radius), cmap=_colormap(),
-                         norm=Normalize(0.0, 1.0), shading="flat")
-    ax.pcolormesh(x_edges, y_edges, np.ma.masked_invalid(category), cmap=_CATEGORY_COLORS,
-                  norm=Normalize(-0.5, len(_CATEGORY) - 0.5), shading="flat")
+    mesh = ax.pcolormesh(
+        x_edges, y_edges, np.ma.masked_invalid(radius), cmap=_colormap(), norm=Normalize(0.0, 1.0), shading="flat"
+    )
+    ax.pcolormesh(
+        x_edges,
+        y_edges,
+        np.ma.masked_invalid(category),
+        cmap=_CATEGORY_COLORS,
+        norm=Normalize(-0.5, len(_CATEGORY) - 0.5),
+        shading="flat",
+    )
     gx, gy = np.meshgrid(xs, ys)
     size = max(1.5, min(5.0, 60.0 / max(xs.size, ys.size)))
     falls = category == _CATEGORY["falls"]
     ax.plot(gx[falls], gy[falls], linestyle="none", marker="x", color="#404040", markersize=size, markeredgewidth=0.6)
     no_orbit = category == _CATEGORY["no_orbit"]
-    ax.plot(gx[no_orbit], gy[no_orbit], linestyle="none", marker="o", markerfacecolor="none", color="#404040",
-            markersize=size, markeredgewidth=0.6)
+    ax.plot(
+        gx[no_orbit],
+        gy[no_orbit],
+        linestyle="none",
+        marker="o",
+        markerfacecolor="none",
+        color="#404040",
+        markersize=size,
+        markeredgewidth=0.6,
+    )
     if 0 < stable.sum() < stable.size:
         segments = _boundary(stable, x_edges, y_edges)
         ax.add_collection(LineCollection(segments, colors=BOUNDARY_COLOR, linewidths=1.8, capstyle="round"))
         ax.add_collection(LineCollection(segments, colors="black", linewidths=0.8, capstyle="round"))
     for num, log, labels, set_scale, set_ticks, set_labels in (
-            (x_num, x_log, x_labels, ax.set_xscale, ax.set_xticks, ax.set_xticklabels),
-            (y_num, y_log, y_labels, ax.set_yscale, ax.set_yticks, ax.set_yticklabels)):
+        (x_num, x_log, x_labels, ax.set_xscale, ax.set_xticks, ax.set_xticklabels),
+        (y_num, y_log, y_labels, ax.set_yscale, ax.set_yticks, ax.set_yticklabels),
+    ):
         if log:
             set_scale("log")
         if not num:
@@ -296,13 +334,16 @@ def _scatter_map(ax: Axes, plan: SweepPlan, records: Sequence[dict[str, Any]]) -
     kinds = [_category(r) for r in records]
     radius = np.array([r["spectral_radius"] if k is None else np.nan for r, k in zip(records, kinds, strict=True)])
     good = np.array([k is None for k in kinds])
-    mesh = ax.scatter(x[good], y[good], c=radius[good], cmap=_colormap(), norm=Normalize(0.0, 1.0), s=10,
-                      edgecolors="none")
+    mesh = ax.scatter(
+        x[good], y[good], c=radius[good], cmap=_colormap(), norm=Normalize(0.0, 1.0), s=10, edgecolors="none"
+    )
     present = {k for k in kinds if k is not None}
-    styles = {"unstable": {"marker": "o", "color": UNSTABLE_COLOR},
-              "falls": {"marker": "x", "color": "#404040"},
-              "no_orbit": {"marker": "o", "markerfacecolor": "none", "color": "#404040"},
-              "error": {"marker": "s", "color": ERROR_COLOR}}
+    styles = {
+        "unstable": {"marker": "o", "color": UNSTABLE_COLOR},
+        "falls": {"marker": "x", "color": "#404040"},
+        "no_orbit": {"marker": "o", "markerfacecolor": "none", "color": "#404040"},
+        "error": {"marker": "s", "color": ERROR_COLOR},
+    }
     for kind, style in styles.items():
         mask = np.array([k == kind for k in kinds])
         if mask.any():
@@ -316,8 +357,7 @@ def _scatter_map(ax: Axes, plan: SweepPlan, records: Sequence[dict[str, Any]]) -
             scaled = Triangulation(np.log(x) if x_log else x, np.log(y) if y_log else y)
             flat = TriAnalyzer(scaled).get_flat_tri_mask(min_circle_ratio=0.1)
             tri = Triangulation(x, y, triangles=scaled.triangles, mask=flat)
-            ax.tricontour(tri, good.astype(float), levels=[0.5], colors="black", linewidths=0.8,
-                          linestyles="dashed")
+            ax.tricontour(tri, good.astype(float), levels=[0.5], colors="black", linewidths=0.8, linestyles="dashed")
         except (ValueError, RuntimeError):  # degenerate point sets (collinear samples): no boundary
             pass
     if not x_num:
@@ -345,12 +385,21 @@ def stability_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figu
         bar.set_label("spectral radius (stable < 1)")
         handles = _legend_handles(present)
         if 0 < n_stable < len(records):
-            style = {"linestyle": "solid", "linewidth": 0.8} if plan.grid_shape is not None else {
-                "linestyle": "dashed", "linewidth": 0.8}
+            style = (
+                {"linestyle": "solid", "linewidth": 0.8}
+                if plan.grid_shape is not None
+                else {"linestyle": "dashed", "linewidth": 0.8}
+            )
             handles.append(Line2D([], [], color="black", label="stable boundary", **style))
         labels = [h[0].get_label() if isinstance(h, tuple) else h.get_label() for h in handles]
-        fig.legend(handles=handles, labels=labels, loc="outside lower center", ncols=3, frameon=False,
-                   handler_map={tuple: HandlerTuple(ndivide=1)})
+        fig.legend(
+            handles=handles,
+            labels=labels,
+            loc="outside lower center",
+            ncols=3,
+            frameon=False,
+            handler_map={tuple: HandlerTuple(ndivide=1)},
+        )
     return fig
 
 
@@ -369,32 +418,59 @@ def radius_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figure:
             return float(record[field.path]) if numeric else float(labels.index(record[field.path]))
 
         with_radius = [r for r in order if r.get("spectral_radius") is not None]
-        ax.plot([x_of(r) for r in with_radius], [r["spectral_radius"] for r in with_radius], color="#7f7f7f",
-                linewidth=0.6, zorder=1)
+        ax.plot(
+            [x_of(r) for r in with_radius],
+            [r["spectral_radius"] for r in with_radius],
+            color="#7f7f7f",
+            linewidth=0.6,
+            zorder=1,
+        )
         radii = [r["spectral_radius"] for r in with_radius]
         top = max([1.1, *(1.05 * v for v in radii if math.isfinite(v))])
         ax.axhline(1.0, color=UNSTABLE_COLOR, linewidth=0.8, linestyle="dashed", label="stability limit (radius 1)")
         strip = blended_transform_factory(ax.transAxes, ax.transData)  # x along the axes, y in data
-        for verdict, style in (("stable", {"marker": "o", "color": STABLE_COLOR}),
-                               ("unstable", {"marker": "o", "color": UNSTABLE_COLOR})):
+        for verdict, style in (
+            ("stable", {"marker": "o", "color": STABLE_COLOR}),
+            ("unstable", {"marker": "o", "color": UNSTABLE_COLOR}),
+        ):
             pts = [r for r in with_radius if r["verdict"] == verdict]
             if pts:
-                ax.plot([x_of(r) for r in pts], [r["spectral_radius"] for r in pts], linestyle="none",
-                        markersize=3.5, label=verdict, **style)
-        for verdict, style in (("unstable", {"marker": "o", "color": UNSTABLE_COLOR, "markerfacecolor": "none"}),
-                               ("falls", {"marker": "x", "color": "#404040"}),
-                               ("no_orbit", {"marker": "o", "color": "#404040", "markerfacecolor": "none"}),
-                               ("error", {"marker": "s", "color": ERROR_COLOR})):
+                ax.plot(
+                    [x_of(r) for r in pts],
+                    [r["spectral_radius"] for r in pts],
+                    linestyle="none",
+                    markersize=3.5,
+                    label=verdict,
+                    **style,
+                )
+        for verdict, style in (
+            ("unstable", {"marker": "o", "color": UNSTABLE_COLOR, "markerfacecolor": "none"}),
+            ("falls", {"marker": "x", "color": "#404040"}),
+            ("no_orbit", {"marker": "o", "color": "#404040", "markerfacecolor": "none"}),
+            ("error", {"marker": "s", "color": ERROR_COLOR}),
+        ):
             pts = [r for r in order if r["verdict"] == verdict and r.get("spectral_radius") is None]
             if pts:
-                label = {"unstable": "unstable (no radius: a perturbation falls)", "falls": "falls",
-                         "no_orbit": "no orbit", "error": "error"}[verdict]
-                ax.plot([x_of(r) for r in pts], [-0.05 * top] * len(pts), linestyle="none", markersize=4,
-                        markeredgewidth=0.8, label=label, **style)
+                label = {
+                    "unstable": "unstable (no radius: a perturbation falls)",
+                    "falls": "falls",
+                    "no_orbit": "no orbit",
+                    "error": "error",
+                }[verdict]
+                ax.plot(
+                    [x_of(r) for r in pts],
+                    [-0.05 * top] * len(pts),
+                    linestyle="none",
+                    markersize=4,
+                    markeredgewidth=0.8,
+                    label=label,
+                    **style,
+                )
         if len(with_radius) < len(records):  # a strip below zero for the designs without a spectral radius
             ax.axhspan(-0.1 * top, 0.0, color="#EBEBEB", linewidth=0, zorder=0)
-            ax.text(0.995, -0.05 * top, "no radius", transform=strip, fontsize=5.5, ha="right", va="center",
-                    color="#404040")
+            ax.text(
+                0.995, -0.05 * top, "no radius", transform=strip, fontsize=5.5, ha="right", va="center", color="#404040"
+            )
         ax.set_ylim(-0.1 * top if len(with_radius) < len(records) else 0.0, top)
         ax.set_yticks([t for t in ax.get_yticks() if 0.0 <= t <= top])
         if log:

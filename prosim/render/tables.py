@@ -14,8 +14,11 @@ def result_tables(run: RunResult, doc: dict) -> list[Table]:
     """The fixed point, the eigenvalues and the verdict with the steps, as rich tables."""
     tables = []
     design = run.resolved.design
-    head = Table(title=f"prosim: {run.resolved.subject.id} {design.model}  ({run.engine} engine)",
-                 show_header=False, title_justify="left")
+    head = Table(
+        title=f"prosim: {run.resolved.subject.id} {design.model}  ({run.engine} engine)",
+        show_header=False,
+        title_justify="left",
+    )
     head.add_column("what", style="bold")
     head.add_column("value")
     style = VERDICT_STYLE.get(doc["verdict"], "bold")
@@ -24,8 +27,11 @@ def result_tables(run: RunResult, doc: dict) -> list[Table]:
     if doc["spectral_radius"] is not None:
         head.add_row("spectral radius", f"{doc['spectral_radius']:.6f}")
     nw = doc["newton"]
-    head.add_row("search", f"{nw['forward_maps']} forward maps, {nw['iterations']} Newton iterations, "
-                 f"residual {nw['residual']:.2e}; initial guess: {doc['initial_guess']}")
+    head.add_row(
+        "search",
+        f"{nw['forward_maps']} forward maps, {nw['iterations']} Newton iterations, "
+        f"residual {nw['residual']:.2e}; initial guess: {doc['initial_guess']}",
+    )
     if doc["fall"] is not None:
         f = doc["fall"]
         head.add_row("fall", f"in {f['domain']} at t = {f['time']:.4f} s")
@@ -33,8 +39,11 @@ def result_tables(run: RunResult, doc: dict) -> list[Table]:
 
     state = doc["fixed_point"] or (doc["fall"] or {}).get("state")
     if state is not None:
-        label = "fixed point (post-impact, start of " + run.system.domains[0].name + ")" \
-            if doc["fixed_point"] else "state at the fall"
+        label = (
+            "fixed point (post-impact, start of " + run.system.domains[0].name + ")"
+            if doc["fixed_point"]
+            else "state at the fall"
+        )
         t = Table(title=label, title_justify="left")
         t.add_column("coordinate")
         t.add_column("angle (rad)", justify="right")
@@ -64,8 +73,9 @@ def result_tables(run: RunResult, doc: dict) -> list[Table]:
 
     m = doc.get("metrics")
     if m:
-        t = Table(title="gait and device metrics (one period; docs/metrics.md)", title_justify="left",
-                  show_header=False)
+        t = Table(
+            title="gait and device metrics (one period; docs/metrics.md)", title_justify="left", show_header=False
+        )
         t.add_column("metric")
         t.add_column("value", justify="right")
         t.add_row("walking speed", f"{m['speed_m_per_s']:.3f} m/s")
@@ -73,29 +83,41 @@ def result_tables(run: RunResult, doc: dict) -> list[Table]:
         sym = m["symmetry"]
         a, b = sym["sides"]
         if a != "left":
-            t.add_row(f"step duration on the {a} / {b} leg",
-                      f"{sym['step_duration_s'][0]:.3f} / {sym['step_duration_s'][1]:.3f} s "
-                      f"({sym['step_duration_pct']:+.1f} %)")
-            t.add_row(f"step length on the {a} / {b} leg",
-                      f"{sym['step_length_m'][0]:.3f} / {sym['step_length_m'][1]:.3f} m "
-                      f"({sym['step_length_pct']:+.1f} %)")
-            t.add_row(f"peak swing knee flexion, {a} / {b}",
-                      f"{sym['peak_swing_knee_flexion_rad'][0]:.3f} / {sym['peak_swing_knee_flexion_rad'][1]:.3f}"
-                      f" rad ({sym['swing_knee_flexion_pct']:+.1f} %)")
+            t.add_row(
+                f"step duration on the {a} / {b} leg",
+                f"{sym['step_duration_s'][0]:.3f} / {sym['step_duration_s'][1]:.3f} s "
+                f"({sym['step_duration_pct']:+.1f} %)",
+            )
+            t.add_row(
+                f"step length on the {a} / {b} leg",
+                f"{sym['step_length_m'][0]:.3f} / {sym['step_length_m'][1]:.3f} m ({sym['step_length_pct']:+.1f} %)",
+            )
+            t.add_row(
+                f"peak swing knee flexion, {a} / {b}",
+                f"{sym['peak_swing_knee_flexion_rad'][0]:.3f} / {sym['peak_swing_knee_flexion_rad'][1]:.3f}"
+                f" rad ({sym['swing_knee_flexion_pct']:+.1f} %)",
+            )
         e = m["effort"]
-        t.add_row("absolute joint work, human / prosthesis",
-                  f"{e['human_absolute_work_J']:.1f} / {e['prosthesis_absolute_work_J']:.1f} J")
+        t.add_row(
+            "absolute joint work, human / prosthesis",
+            f"{e['human_absolute_work_J']:.1f} / {e['prosthesis_absolute_work_J']:.1f} J",
+        )
         t.add_row("mechanical cost of transport", f"{e['total_cost_of_transport']:.3f}")
         for key, label in (("prosthetic_knee", "prosthetic knee"), ("prosthetic_ankle", "prosthetic ankle")):
             if key in m:
                 k = m[key]
                 t.add_row(f"{label}: peak / rms torque", f"{k['peak_torque_Nm']:.1f} / {k['rms_torque_Nm']:.1f} N m")
                 t.add_row(f"{label}: peak speed", f"{k['peak_speed_rad_per_s']:.2f} rad/s")
-                t.add_row(f"{label}: peak power + / -",
-                          f"{k['peak_positive_power_W']:.0f} / {k['peak_negative_power_W']:.0f} W")
-                t.add_row(f"{label}: work + / - per stride",
-                          f"{k['positive_work_J']:.2f} / {k['negative_work_J']:.2f} J")
-                t.add_row(f"{label}: energy per stride (no regen / ideal regen)",
-                          f"{k['energy_without_regeneration_J']:.2f} / {k['energy_with_ideal_regeneration_J']:.2f} J")
+                t.add_row(
+                    f"{label}: peak power + / -",
+                    f"{k['peak_positive_power_W']:.0f} / {k['peak_negative_power_W']:.0f} W",
+                )
+                t.add_row(
+                    f"{label}: work + / - per stride", f"{k['positive_work_J']:.2f} / {k['negative_work_J']:.2f} J"
+                )
+                t.add_row(
+                    f"{label}: energy per stride (no regen / ideal regen)",
+                    f"{k['energy_without_regeneration_J']:.2f} / {k['energy_with_ideal_regeneration_J']:.2f} J",
+                )
         tables.append(t)
     return tables

@@ -421,8 +421,20 @@ def integrate_domain(domain, x0, settings, record: bool = True, drop: float = 0.
 
     x0 = np.ascontiguousarray(x0, dtype=np.float64)
     status, t_end, x_end, x_plus, nfev, ts, xs, p0, info = integrate(
-        x0, domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl, METHODS[settings.method],
-        settings.rtol, settings.atol, settings.max_step_time, settings.max_step, record, drop)
+        x0,
+        domain.p,
+        domain.mode,
+        domain.codes,
+        domain.coeffs,
+        domain.ctrl,
+        METHODS[settings.method],
+        settings.rtol,
+        settings.atol,
+        settings.max_step_time,
+        settings.max_step,
+        record,
+        drop,
+    )
     name = STATUS[status]
     if status == STRIKE:
         length = float(swing_foot_x(x_end[:4], domain.p))
@@ -439,8 +451,9 @@ def warm_up() -> None:
     """Compile (or load from the cache) the engine by integrating a short stretch of a toy domain."""
     p = np.array([60.0, 5.0, 0.4, 0.5, 0.0, 9.0, 0.4, 0.5, 0.0, 9.0, 0.4, 0.5, 0.0, 5.0, 0.4, 0.5, 0.0, 9.81])
     codes = np.array([0, 1, 1, 2], dtype=np.int64)
-    coeffs = np.array([[0.0, 1.0, 0.0, 0.0], [0.1, 13.0, 1.57, -0.25], [-0.4, 7.5, -2.45, -0.12],
-                       [-1.0, 0.24, 0.12, -0.15]])
+    coeffs = np.array(
+        [[0.0, 1.0, 0.0, 0.0], [0.1, 13.0, 1.57, -0.25], [-0.4, 7.5, -2.45, -0.12], [-1.0, 0.24, 0.12, -0.15]]
+    )
     ctrl = np.array([1.0, 1.0, 0.02, 1000.0, 50.0, 0.0])
     x0 = np.array([-0.37, -0.15, -2.33, -0.27, 6.0, -11.0, 3.9, -4.4])
     integrate(x0, p, 0, codes, coeffs, ctrl, DOP853, 1e-6, 1e-8, 0.01, 0.02, True, 0.0)

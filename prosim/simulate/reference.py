@@ -85,8 +85,9 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, d
         if status == STRIKE:
             q_plus, dq_plus = impact_map(x[:4], x[4:], p)
             x_plus = np.concatenate((q_plus, dq_plus))
-            return DomainSegment(domain.name, t_arr, x_arr, STRIKE, None, x.copy(), x_plus, p0,
-                                 float(swing_foot_x(x[:4], p)), counter[0])
+            return DomainSegment(
+                domain.name, t_arr, x_arr, STRIKE, None, x.copy(), x_plus, p0, float(swing_foot_x(x[:4], p)), counter[0]
+            )
         fall = Fall(status, domain.name, float(t), x.copy(), detail)
         return DomainSegment(domain.name, t_arr, x_arr, status, fall, None, None, p0, float("nan"), counter[0])
 
@@ -97,8 +98,9 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, d
             return finish(reason, 0.0, x0.copy(), "already at the step's start")
 
     try:
-        solver = SOLVERS[settings.method](rhs, 0.0, x0, settings.max_step_time, rtol=settings.rtol,
-                                          atol=settings.atol, max_step=settings.max_step)
+        solver = SOLVERS[settings.method](
+            rhs, 0.0, x0, settings.max_step_time, rtol=settings.rtol, atol=settings.atol, max_step=settings.max_step
+        )
     except _SingularControl as exc:
         return finish("singular_control", exc.t, exc.x, f"condition number {exc.cond:.3g}")
     values = {k: f(x0) for k, f in monitors.items()}

@@ -156,8 +156,9 @@ def build_system(resolved: ResolvedDesign) -> HybridSystem:
         return c
 
     if design.model == "healthy":
-        dom = Domain("H", pack_parameters(human, human, hip_mass), HEALTHY, codes, coeffs, ctrl(v_hip),
-                     "human", "human")
+        dom = Domain(
+            "H", pack_parameters(human, human, hip_mass), HEALTHY, codes, coeffs, ctrl(v_hip), "human", "human"
+        )
         return HybridSystem((dom,), (Transition(0, 0),), "healthy")
 
     pros = design.effective_prosthesis()
@@ -165,8 +166,24 @@ def build_system(resolved: ResolvedDesign) -> HybridSystem:
     kp, kd = pros.knee.kp, pros.knee.kd
     alpha = pros.ankle.alpha if pros.ankle.mode == "powered" else 0.0
     hu_mode = HU_OVERRIDE if ctl.construction == "override" else HU_LITERAL
-    hu = Domain("HU", pack_parameters(human, prosthesis, hip_mass), hu_mode, codes, coeffs,
-                ctrl(ctl.hip_velocity_scale * v_hip, kp, kd), "human", "prosthesis")
-    pr = Domain("PR", pack_parameters(prosthesis, human, hip_mass), PR, codes, coeffs,
-                ctrl(v_hip, kp, kd, alpha), "prosthesis", "human")
+    hu = Domain(
+        "HU",
+        pack_parameters(human, prosthesis, hip_mass),
+        hu_mode,
+        codes,
+        coeffs,
+        ctrl(ctl.hip_velocity_scale * v_hip, kp, kd),
+        "human",
+        "prosthesis",
+    )
+    pr = Domain(
+        "PR",
+        pack_parameters(prosthesis, human, hip_mass),
+        PR,
+        codes,
+        coeffs,
+        ctrl(v_hip, kp, kd, alpha),
+        "prosthesis",
+        "human",
+    )
     return HybridSystem((hu, pr), (Transition(0, 1), Transition(1, 0)), "prosthetic")

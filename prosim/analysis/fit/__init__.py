@@ -19,5 +19,14 @@ from prosim.analysis.fit.output import fit_document, subject_document, write_fit
 from prosim.analysis.fit.pipeline import FitOptions, FitResult, fit_data, parse_forms
 from prosim.analysis.fit.trial import parse_marker_map
 
-__all__ = ["FitOptions", "FitResult", "fit_data", "fit_document", "parse_forms", "parse_marker_map",
-           "parse_segment_masses", "subject_document", "write_fit"]
+__all__ = [
+    "FitOptions",
+    "FitResult",
+    "fit_data",
+    "fit_document",
+    "parse_forms",
+    "parse_marker_map",
+    "parse_segment_masses",
+    "subject_document",
+    "write_fit",
+]

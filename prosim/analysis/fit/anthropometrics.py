@@ -44,8 +44,10 @@ def parse_segment_masses(text: str | None) -> dict[str, float] | None:
         except ValueError:
             number = float("nan")
         if not sep or name not in ("hip", "thigh", "shank") or not number > 0:
-            message = (f"--segment-masses: {entry.strip()!r} is not name=kg with a name among hip, thigh, shank "
-                       "and a mass > 0; e.g. --segment-masses hip=47.5,thigh=7.0,shank=4.27")
+            message = (
+                f"--segment-masses: {entry.strip()!r} is not name=kg with a name among hip, thigh, shank "
+                "and a mass > 0; e.g. --segment-masses hip=47.5,thigh=7.0,shank=4.27"
+            )
             raise DesignError(message, [("segment_masses", message)])
         out[name] = number
     if set(out) != {"hip", "thigh", "shank"}:

@@ -100,19 +100,24 @@ def check_heel_strikes(heel_strikes: tuple[FileEvent, ...]) -> list[str]:
     hs = sorted(heel_strikes, key=lambda e: e.time)
     for a, b in zip(hs[:-1], hs[1:], strict=True):
         if a.side == b.side:
-            problems.append(f"two {a.side} heel strikes in a row at {a.time:.3f} and {b.time:.3f} s "
-                            "(events must alternate between the legs)")
+            problems.append(
+                f"two {a.side} heel strikes in a row at {a.time:.3f} and {b.time:.3f} s "
+                "(events must alternate between the legs)"
+            )
     durations = [b.time - a.time for a, b in zip(hs[:-1], hs[1:], strict=True) if a.side != b.side]
     if durations:
         median = float(np.median(durations))
-        for (a, _), d in zip([(a, b) for a, b in zip(hs[:-1], hs[1:], strict=True) if a.side != b.side],
-                             durations, strict=True):
+        for (a, _), d in zip(
+            [(a, b) for a, b in zip(hs[:-1], hs[1:], strict=True) if a.side != b.side], durations, strict=True
+        ):
             if not STEP_RANGE[0] <= d <= STEP_RANGE[1]:
-                problems.append(f"the step from {a.time:.3f} s lasts {d:.3f} s, outside "
-                                f"{STEP_RANGE[0]}-{STEP_RANGE[1]} s")
+                problems.append(
+                    f"the step from {a.time:.3f} s lasts {d:.3f} s, outside {STEP_RANGE[0]}-{STEP_RANGE[1]} s"
+                )
             elif abs(d - median) > STEP_SPREAD * median:
-                problems.append(f"the step from {a.time:.3f} s lasts {d:.3f} s, far from the median step "
-                                f"({median:.3f} s)")
+                problems.append(
+                    f"the step from {a.time:.3f} s lasts {d:.3f} s, far from the median step ({median:.3f} s)"
+                )
     return problems
 
 
@@ -142,11 +147,17 @@ def gait_events(trial: Trial, method: str = "auto") -> Events:
             if not problems and len(file_hs) >= 2:
                 chosen = Events(file_hs, file_to, "file")
             elif method == "file":
-                raise bad_file(trial.path, "the file's events are implausible: " + "; ".join(problems),
-                               "use --events zeni (or heel-height) to take them from the markers")
+                raise bad_file(
+                    trial.path,
+                    "the file's events are implausible: " + "; ".join(problems),
+                    "use --events zeni (or heel-height) to take them from the markers",
+                )
             else:
-                notes.append("the file's events were not used (" + "; ".join(problems or ["fewer than two"])
-                             + "); events from the markers instead")
+                notes.append(
+                    "the file's events were not used ("
+                    + "; ".join(problems or ["fewer than two"])
+                    + "); events from the markers instead"
+                )
         elif method == "file":
             raise bad_file(trial.path, "the file records no heel strikes", "use --events zeni or heel-height")
         else:
@@ -155,11 +166,18 @@ def gait_events(trial: Trial, method: str = "auto") -> Events:
         chosen = heel_height_events(trial) if method == "heel-height" else zeni_events(trial)
         problems = check_heel_strikes(chosen.heel_strikes)
         if problems:
-            raise bad_file(trial.path, f"the gait events found by {chosen.method} are implausible: "
-                           + "; ".join(problems) + f" ({_describe(chosen)})",
-                           "check the heel and toe markers, try --events heel-height, or cut the trial")
+            raise bad_file(
+                trial.path,
+                f"the gait events found by {chosen.method} are implausible: "
+                + "; ".join(problems)
+                + f" ({_describe(chosen)})",
+                "check the heel and toe markers, try --events heel-height, or cut the trial",
+            )
     if not chosen.steps():
-        raise bad_file(trial.path, f"no steps: a step runs from one leg's heel strike to the other's, and the "
-                       f"trial has {len(chosen.heel_strikes)} heel strike(s) ({_describe(chosen)})",
-                       "give a trial with at least two heel strikes of alternating legs (better: several steps)")
+        raise bad_file(
+            trial.path,
+            f"no steps: a step runs from one leg's heel strike to the other's, and the "
+            f"trial has {len(chosen.heel_strikes)} heel strike(s) ({_describe(chosen)})",
+            "give a trial with at least two heel strikes of alternating legs (better: several steps)",
+        )
     return Events(chosen.heel_strikes, chosen.toe_offs, chosen.method, tuple(notes))

@@ -22,8 +22,16 @@ from scipy.optimize import least_squares
 from prosim.control.forms import FORMS
 from prosim.errors import DesignError
 
-__all__ = ["CANDIDATES", "PARAMETER_PENALTY", "FormFit", "FunctionFit", "bounds", "fit_form", "fit_function",
-           "form_values"]
+__all__ = [
+    "CANDIDATES",
+    "PARAMETER_PENALTY",
+    "FormFit",
+    "FunctionFit",
+    "bounds",
+    "fit_form",
+    "fit_function",
+    "form_values",
+]
 
 PARAMETER_PENALTY = 0.001
 """COR each coefficient must buy (the selection criterion above)."""
@@ -97,21 +105,33 @@ def _grid(form: str, duration: float) -> list[tuple[tuple[float, ...], Callable[
     elif form == "gaussian":
         for mu in np.linspace(lo[1] / 2, hi[1] * 0.75, 19):
             for sigma in np.geomspace(0.04 * duration, 1.5 * duration, 14):
-                out.append(((mu, sigma), lambda t, mu=mu, s=sigma: np.column_stack(
-                    (np.exp(-(((t - mu) / s) ** 2)), np.ones_like(t)))))
+                out.append(
+                    (
+                        (mu, sigma),
+                        lambda t, mu=mu, s=sigma: np.column_stack((np.exp(-(((t - mu) / s) ** 2)), np.ones_like(t))),
+                    )
+                )
     elif form == "cwf":
         for w in np.geomspace(lo[2], hi[2], 32):
             for z in np.linspace(-3 / duration, 12 / duration, 16):
-                out.append(((w, z), lambda t, w=w, z=z: np.column_stack(
-                    (np.exp(-z * t) * np.cos(w * t), np.exp(-z * t) * np.sin(w * t), np.ones_like(t)))))
+                out.append(
+                    (
+                        (w, z),
+                        lambda t, w=w, z=z: np.column_stack(
+                            (np.exp(-z * t) * np.cos(w * t), np.exp(-z * t) * np.sin(w * t), np.ones_like(t))
+                        ),
+                    )
+                )
     else:
         harmonics = int(form[-1])
         for w in np.geomspace(lo[-1], hi[-1], 32):
+
             def basis(t, w=w, n=harmonics):
                 cols = [np.ones_like(t)]
                 for k in range(1, n + 1):
                     cols += [np.cos(k * w * t), np.sin(k * w * t)]
                 return np.column_stack(cols)
+
             out.append(((w,), basis))
     return out
 
@@ -199,15 +219,27 @@ def fit_form(form: str, tau: np.ndarray, y: np.ndarray, duration: float | None =
     width = hi - lo
     for _, nonlinear, linear in ranked[:STARTS]:
         start = np.clip(_assemble(form, nonlinear, linear), lo + 1e-9 * width, hi - 1e-9 * width)
-        result = least_squares(lambda c: form_values(form, c, tau) - y, start, bounds=(lo, hi), x_scale="jac",
-                               ftol=1e-12, xtol=1e-12, gtol=1e-12, max_nfev=2000)
+        result = least_squares(
+            lambda c: form_values(form, c, tau) - y,
+            start,
+            bounds=(lo, hi),
+            x_scale="jac",
+            ftol=1e-12,
+            xtol=1e-12,
+            gtol=1e-12,
+            max_nfev=2000,
+        )
         if result.cost < best_cost:
             best_c, best_cost = result.x, result.cost
     c = _canonical(form, best_c)
     fitted = form_values(form, c, tau)
     names = FORMS[form].coefficients
-    return FormFit(form, {k: float(v) for k, v in zip(names, c, strict=True)}, _cor(fitted, y),
-                   float(np.sqrt(np.mean((fitted - y) ** 2))))
+    return FormFit(
+        form,
+        {k: float(v) for k, v in zip(names, c, strict=True)},
+        _cor(fitted, y),
+        float(np.sqrt(np.mean((fitted - y) ** 2))),
+    )
 
 
 def fit_function(name: str, tau: np.ndarray, y: np.ndarray, candidates: Sequence[str] | None = None) -> FunctionFit:

@@ -38,8 +38,16 @@ from prosim.analysis.fit.readers import SIDES
 from prosim.analysis.fit.trial import Trial
 from prosim.errors import DesignError
 
-__all__ = ["BEHAVIOURS", "CUTOFF_HZ", "HIP_POINTS", "AveragedSteps", "Step", "lowpass", "segment_lengths",
-           "step_curves"]
+__all__ = [
+    "BEHAVIOURS",
+    "CUTOFF_HZ",
+    "HIP_POINTS",
+    "AveragedSteps",
+    "Step",
+    "lowpass",
+    "segment_lengths",
+    "step_curves",
+]
 
 BEHAVIOURS = ("hip_position", "swing_slope", "stance_knee", "swing_knee")
 """The human functions, named as in the subject file."""
@@ -67,8 +75,9 @@ def lowpass(trial: Trial, cutoff_hz: float | None = CUTOFF_HZ) -> Trial:
         raise DesignError(message, [("cutoff", message)])
     b, a = butter(2, cutoff_hz / nyquist)
     filtered = {key: filtfilt(b, a, p, axis=0) for key, p in trial.landmarks.items()}
-    return trial.replace_landmarks(filtered, f"low-pass: Butterworth, 2nd order forward and backward (zero lag), "
-                                   f"{cutoff_hz:g} Hz")
+    return trial.replace_landmarks(
+        filtered, f"low-pass: Butterworth, 2nd order forward and backward (zero lag), {cutoff_hz:g} Hz"
+    )
 
 
 def _angle(top: np.ndarray, bottom: np.ndarray) -> np.ndarray:
@@ -134,8 +143,9 @@ class AveragedSteps:
     @property
     def spread(self) -> dict[str, float]:
         """Per behaviour, the rms over the grid of the steps' standard deviation about the average."""
-        return {name: float(np.sqrt(np.mean(np.var([s.curves[name] for s in self.steps], axis=0))))
-                for name in BEHAVIOURS}
+        return {
+            name: float(np.sqrt(np.mean(np.var([s.curves[name] for s in self.steps], axis=0)))) for name in BEHAVIOURS
+        }
 
 
 def step_curves(trial: Trial, events: Events, hip_point: str = "leg") -> AveragedSteps:
@@ -157,8 +167,9 @@ def step_curves(trial: Trial, events: Events, hip_point: str = "leg") -> Average
     for a, b in pairs:
         inside = (trial.time >= a.time - tol) & (trial.time <= b.time + tol)
         if inside.sum() < 4:
-            raise DesignError(f"{trial.path}: the step from {a.time:.3f} s has fewer than 4 samples",
-                              [("data", "step too short")])
+            raise DesignError(
+                f"{trial.path}: the step from {a.time:.3f} s has fewer than 4 samples", [("data", "step too short")]
+            )
         t = a.time + s * (b.time - a.time)
         curves = {name: CubicSpline(trial.time[inside], signals[a.side][name][inside])(t) for name in BEHAVIOURS}
         steps.append(Step(a.side, a.time, b.time, curves))
@@ -176,6 +187,9 @@ def segment_lengths(trial: Trial) -> dict[str, dict[str, float]]:
     for segment, (top, bottom) in {"thigh": ("hip", "knee"), "shank": ("knee", "ankle")}.items():
         per_side = {side: np.hypot(*(trial.point(side, top) - trial.point(side, bottom)).T) for side in SIDES}
         every = np.concatenate(list(per_side.values()))
-        out[segment] = {**{side: float(np.mean(v)) for side, v in per_side.items()},
-                        "mean": float(np.mean([np.mean(v) for v in per_side.values()])), "std": float(np.std(every))}
+        out[segment] = {
+            **{side: float(np.mean(v)) for side, v in per_side.items()},
+            "mean": float(np.mean([np.mean(v) for v in per_side.values()])),
+            "std": float(np.std(every)),
+        }
     return out

@@ -29,25 +29,36 @@ def _function(result: FitResult, name: str) -> dict:
     fit = result.fits[name]
     best = fit.best
     others = ", ".join(f"{f.form} {f.cor:.4f}" for f in fit.tried if f is not best)
-    chosen = (f"chosen by COR - {PARAMETER_PENALTY:g} x coefficients over: {others}" if others
-              else "the only form tried")
-    frame = (" Section 3's frame: the hip's forward position relative to the stance ankle, so c0 differs from "
-             "Table I's offset (spec 7.2); c1 is v_hip." if name == "hip_position" else "")
+    chosen = f"chosen by COR - {PARAMETER_PENALTY:g} x coefficients over: {others}" if others else "the only form tried"
+    frame = (
+        " Section 3's frame: the hip's forward position relative to the stance ankle, so c0 differs from "
+        "Table I's offset (spec 7.2); c1 is v_hip."
+        if name == "hip_position"
+        else ""
+    )
     unit = _UNITS[name]
     formula = forms.FORMS[best.form].formula
-    note = (f"Fitted by prosim fit (least squares, the paper's eq. 8) to the average of {len(result.averaged.steps)} "
-            f"steps over tau in [0, {result.averaged.duration:.3f}] s: form {best.form} ({formula}),"
-            f" COR {best.cor:.4f}, rms residual {best.rms:.3g}{' ' + unit if unit else ''}; {chosen}.{frame}")
-    return {"form": best.form, "coefficients": {k: _round(v) for k, v in best.coefficients.items()},
-            "cor": _round(best.cor, 4), "table_row": None, "note": note}
+    note = (
+        f"Fitted by prosim fit (least squares, the paper's eq. 8) to the average of {len(result.averaged.steps)} "
+        f"steps over tau in [0, {result.averaged.duration:.3f}] s: form {best.form} ({formula}),"
+        f" COR {best.cor:.4f}, rms residual {best.rms:.3g}{' ' + unit if unit else ''}; {chosen}.{frame}"
+    )
+    return {
+        "form": best.form,
+        "coefficients": {k: _round(v) for k, v in best.coefficients.items()},
+        "cor": _round(best.cor, 4),
+        "table_row": None,
+        "note": note,
+    }
 
 
 def subject_document(result: FitResult) -> dict:
     """The subject file's content, validated against prosim's subject schema."""
     src, opts = result.source, result.options
     lengths, masses = result.lengths, result.masses
-    quality = ", ".join(f"{name} {result.fits[name].best.form} COR {result.fits[name].best.cor:.4f}"
-                        for name in BEHAVIOURS)
+    quality = ", ".join(
+        f"{name} {result.fits[name].best.form} COR {result.fits[name].best.cor:.4f}" for name in BEHAVIOURS
+    )
     given = {k: v for k, v in opts.as_dict().items() if v not in (None, {}, 0.0, "") and k != "source"}
     notes = [
         f"Provenance: prosim {result.prosim_version} `prosim fit` on {result.created}; source file {src.path} "
@@ -78,10 +89,18 @@ def subject_document(result: FitResult) -> dict:
         "notes": notes,
         "segments": {
             "hip_mass": _round(float(masses["hip"]), 4),
-            "thigh": {"mass": _round(float(masses["thigh"]), 4), "length": _round(lengths["thigh"]["mean"], 4),
-                      "com": 0.5, "inertia": 0.0},
-            "shank": {"mass": _round(float(masses["shank"]), 4), "length": _round(lengths["shank"]["mean"], 4),
-                      "com": 0.5, "inertia": 0.0},
+            "thigh": {
+                "mass": _round(float(masses["thigh"]), 4),
+                "length": _round(lengths["thigh"]["mean"], 4),
+                "com": 0.5,
+                "inertia": 0.0,
+            },
+            "shank": {
+                "mass": _round(float(masses["shank"]), 4),
+                "length": _round(lengths["shank"]["mean"], 4),
+                "com": 0.5,
+                "inertia": 0.0,
+            },
         },
         "human_functions": {name: _function(result, name) for name in BEHAVIOURS},
     }
@@ -109,8 +128,10 @@ def fit_document(result: FitResult) -> dict:
             "formula": forms.FORMS[fit.best.form].formula,
             "cor": fit.best.cor,
             "rms": fit.best.rms,
-            "candidates": [{"form": f.form, "coefficients": dict(f.coefficients), "cor": f.cor, "rms": f.rms,
-                            "score": f.score} for f in fit.tried],
+            "candidates": [
+                {"form": f.form, "coefficients": dict(f.coefficients), "cor": f.cor, "rms": f.rms, "score": f.score}
+                for f in fit.tried
+            ],
         }
     return {
         "schema": FIT_SCHEMA,
@@ -134,12 +155,20 @@ def fit_document(result: FitResult) -> dict:
             "steps": [{name: s.curves[name].tolist() for name in BEHAVIOURS} for s in av.steps],
             "spread": av.spread,
         },
-        "source": {"path": result.source.path, "sha256": result.source.sha256, "bytes": result.source.bytes,
-                   "format": result.source.format},
+        "source": {
+            "path": result.source.path,
+            "sha256": result.source.sha256,
+            "bytes": result.source.bytes,
+            "format": result.source.format,
+        },
         "options": result.options.as_dict(),
-        "trial": {"rate_hz": result.trial.rate, "axes": list(result.trial.axes), "units": result.trial.units,
-                  "labels": {f"{side}_{lm}": label for (side, lm), label in result.trial.labels.items()},
-                  "notes": list(result.notes)},
+        "trial": {
+            "rate_hz": result.trial.rate,
+            "axes": list(result.trial.axes),
+            "units": result.trial.units,
+            "labels": {f"{side}_{lm}": label for (side, lm), label in result.trial.labels.items()},
+            "notes": list(result.notes),
+        },
         "anthropometrics": {"lengths": result.lengths, "masses": dict(result.masses), "height": result.height},
         "prosim_version": result.prosim_version,
         "created": result.created,
@@ -151,12 +180,15 @@ def write_fit(result: FitResult, out_dir: str | Path) -> dict[str, Path]:
     out = Path(out_dir)
     subject = subject_document(result)
     out.mkdir(parents=True, exist_ok=True)
-    header = (f"# Subject {result.subject_id}, fitted by `prosim fit` (prosim {result.prosim_version}) from "
-              f"{result.source.path}\n# on {result.created}. SI units and radians. The human functions are "
-              "functions of the phase variable tau (s).\n# fit.json beside this file has every candidate form, "
-              "the steps and the curves; fit.png shows them (the paper's Fig. 3).\n")
+    header = (
+        f"# Subject {result.subject_id}, fitted by `prosim fit` (prosim {result.prosim_version}) from "
+        f"{result.source.path}\n# on {result.created}. SI units and radians. The human functions are "
+        "functions of the phase variable tau (s).\n# fit.json beside this file has every candidate form, "
+        "the steps and the curves; fit.png shows them (the paper's Fig. 3).\n"
+    )
     paths = {"subject": out / "subject.yaml", "fit": out / "fit.json"}
-    paths["subject"].write_text(header + yaml.safe_dump(subject, sort_keys=False, allow_unicode=True, width=110),
-                                encoding="utf-8")
+    paths["subject"].write_text(
+        header + yaml.safe_dump(subject, sort_keys=False, allow_unicode=True, width=110), encoding="utf-8"
+    )
     paths["fit"].write_text(json.dumps(fit_document(result), indent=1) + "\n", encoding="utf-8")
     return paths

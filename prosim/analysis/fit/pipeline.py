@@ -74,9 +74,11 @@ def parse_forms(text: str | None) -> dict[str, tuple[str, ...]]:
         choice = tuple(f.strip() for f in forms.split("|") if f.strip())
         bad = [f for f in choice if f not in FORMS or f == "linear" and name != "hip_position"]
         if not sep or name not in BEHAVIOURS or not choice or bad or (name == "hip_position" and choice != ("linear",)):
-            message = (f"--forms: {entry.strip()!r}: give function=form|form with a function among "
-                       f"{', '.join(BEHAVIOURS[1:])} and forms among "
-                       f"{', '.join(f for f in FORMS if f != 'linear')} (the hip position is always linear)")
+            message = (
+                f"--forms: {entry.strip()!r}: give function=form|form with a function among "
+                f"{', '.join(BEHAVIOURS[1:])} and forms among "
+                f"{', '.join(f for f in FORMS if f != 'linear')} (the hip position is always linear)"
+            )
             raise DesignError(message, [("forms", message)])
         out[name] = choice
     return out
@@ -128,10 +130,12 @@ class FitResult:
 
         on = {side: sum(1 for s in steps if s.stance == side) for side in ("L", "R")}
         few = "; with so few steps the average, and so the fit, rests on these alone" if len(steps) < 6 else ""
-        return (f"{count(len(steps), 'step')} averaged ({on['R']} standing on the right leg, {on['L']} on the "
-                f"left), from {count(strides('L'), 'full stride')} of the left leg and {strides('R')} of the right; "
-                f"mean step {self.averaged.duration:.3f} s. The paper averaged about three steps in each of eight "
-                f"trials per subject{few}")
+        return (
+            f"{count(len(steps), 'step')} averaged ({on['R']} standing on the right leg, {on['L']} on the "
+            f"left), from {count(strides('L'), 'full stride')} of the left leg and {strides('R')} of the right; "
+            f"mean step {self.averaged.duration:.3f} s. The paper averaged about three steps in each of eight "
+            f"trials per subject{few}"
+        )
 
 
 def _sha256(path: Path) -> str:
@@ -145,8 +149,10 @@ def _sha256(path: Path) -> str:
 def _subject_id(options: FitOptions, path: Path, out_dir: Path | None) -> str:
     if options.subject_id is not None:
         if not _ID.match(options.subject_id):
-            message = (f"--subject-id {options.subject_id!r}: use letters, digits, '_', '.' and '-', starting with "
-                       "a letter or digit (it names the subject's folder)")
+            message = (
+                f"--subject-id {options.subject_id!r}: use letters, digits, '_', '.' and '-', starting with "
+                "a letter or digit (it names the subject's folder)"
+            )
             raise DesignError(message, [("subject_id", message)])
         return options.subject_id
     for candidate in ((out_dir.resolve().name if out_dir is not None else ""), path.stem):
@@ -161,12 +167,17 @@ def _masses(options: FitOptions, trial: Trial) -> dict[str, float | str]:
         return {**m, "how": "given explicitly (--segment-masses)"}
     mass, where = (options.mass, "--mass") if options.mass is not None else (trial.mass, "the file")
     if mass is None:
-        raise DesignError(f"{trial.path}: no body mass: the data do not record one; pass --mass KG (segment "
-                          "masses then follow Winter's fractions) or --segment-masses hip=..,thigh=..,shank=..",
-                          [("mass", "no body mass")])
-    return {**segment_masses(mass), "how": f"body mass {mass:g} kg from {where}, distributed by Winter's "
-            f"fractions (thigh 10.0 %, shank and foot 6.1 % of body mass per leg, the rest at the hip; "
-            f"{WINTER_SOURCE})"}
+        raise DesignError(
+            f"{trial.path}: no body mass: the data do not record one; pass --mass KG (segment "
+            "masses then follow Winter's fractions) or --segment-masses hip=..,thigh=..,shank=..",
+            [("mass", "no body mass")],
+        )
+    return {
+        **segment_masses(mass),
+        "how": f"body mass {mass:g} kg from {where}, distributed by Winter's "
+        f"fractions (thigh 10.0 %, shank and foot 6.1 % of body mass per leg, the rest at the hip; "
+        f"{WINTER_SOURCE})",
+    }
 
 
 def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str | Path | None = None) -> FitResult:
@@ -204,20 +215,41 @@ def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str |
         message = f"--height {options.height:g}: a body height must be between 0.5 and 2.5 m (metres, not cm)"
         raise DesignError(message, [("height", message)])
     recording = read_recording(path)
-    raw = sagittal_trial(recording, markers=options.markers, forward=options.forward, vertical=options.vertical,
-                         units=options.units, treadmill_speed=options.treadmill_speed, max_gap=options.max_gap)
+    raw = sagittal_trial(
+        recording,
+        markers=options.markers,
+        forward=options.forward,
+        vertical=options.vertical,
+        units=options.units,
+        treadmill_speed=options.treadmill_speed,
+        max_gap=options.max_gap,
+    )
     masses = _masses(options, raw)
     trial = lowpass(raw, options.cutoff_hz)
     events = gait_events(trial, options.events)
     averaged = step_curves(trial, events, options.hip_point)
-    fits = {name: fit_function(name, averaged.tau, averaged.mean[name], options.forms.get(name))
-            for name in BEHAVIOURS}
+    fits = {name: fit_function(name, averaged.tau, averaged.mean[name], options.forms.get(name)) for name in BEHAVIOURS}
     if fits["hip_position"].best.coefficients["c1"] <= 0:
-        raise DesignError(f"{path}: the hip does not move forward over the stance foot (fitted v_hip "
-                          f"{fits['hip_position'].best.coefficients['c1']:.3f} m/s)",
-                          [("data", "hip speed <= 0")])
+        raise DesignError(
+            f"{path}: the hip does not move forward over the stance foot (fitted v_hip "
+            f"{fits['hip_position'].best.coefficients['c1']:.3f} m/s)",
+            [("data", "hip speed <= 0")],
+        )
     height = options.height if options.height is not None else trial.height
     source = SourceFile(str(path), _sha256(path), path.stat().st_size, recording.format)
     notes = (*trial.notes, f"events: {events.method}" + (f" ({'; '.join(events.notes)})" if events.notes else ""))
-    return FitResult(subject_id, source, options, trial, events, averaged, fits, segment_lengths(trial), masses,
-                     height, notes, prosim.__version__, datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"))
+    return FitResult(
+        subject_id,
+        source,
+        options,
+        trial,
+        events,
+        averaged,
+        fits,
+        segment_lengths(trial),
+        masses,
+        height,
+        notes,
+        prosim.__version__,
+        datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+    )

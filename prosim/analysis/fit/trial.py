@@ -36,10 +36,27 @@ LANDMARKS = ("hip", "knee", "ankle", "heel", "toe")
 
 DEFAULT_LABELS: Mapping[str, tuple[str, ...]] = {
     "hip": ("{side}FEP", "{side}HJC", "{side}HIP", "{side}GTR", "{side}TROC", "HIP{side}", "HJC{side}"),
-    "knee": ("{side}FEO", "{side}KJC", "{side}KNEE", "{side}KNE", "{side}KNEELAT", "{side}LEP", "KNEE{side}",
-             "KJC{side}"),
-    "ankle": ("{side}TIO", "{side}AJC", "{side}ANKLE", "{side}ANK", "{side}ANKLELAT", "{side}LMAL",
-              "{side}MAL", "ANKLE{side}", "AJC{side}"),
+    "knee": (
+        "{side}FEO",
+        "{side}KJC",
+        "{side}KNEE",
+        "{side}KNE",
+        "{side}KNEELAT",
+        "{side}LEP",
+        "KNEE{side}",
+        "KJC{side}",
+    ),
+    "ankle": (
+        "{side}TIO",
+        "{side}AJC",
+        "{side}ANKLE",
+        "{side}ANK",
+        "{side}ANKLELAT",
+        "{side}LMAL",
+        "{side}MAL",
+        "ANKLE{side}",
+        "AJC{side}",
+    ),
     "heel": ("{side}HEE", "{side}HEEL", "{side}CAL", "HEEL{side}"),
     "toe": ("{side}TOE", "{side}TOETIP", "{side}MT2", "{side}FM2", "TOE{side}"),
 }
@@ -109,8 +126,19 @@ class Trial:
 
     def replace_landmarks(self, landmarks: Mapping[tuple[str, str], np.ndarray], note: str) -> Trial:
         """A copy with new landmark trajectories (same time base) and one more note."""
-        return Trial(self.path, self.format, self.time, dict(landmarks), self.labels, self.events, self.mass,
-                     self.height, self.axes, self.units, (*self.notes, note))
+        return Trial(
+            self.path,
+            self.format,
+            self.time,
+            dict(landmarks),
+            self.labels,
+            self.events,
+            self.mass,
+            self.height,
+            self.axes,
+            self.units,
+            (*self.notes, note),
+        )
 
 
 def _normal(label: str) -> str:
@@ -132,8 +160,10 @@ def parse_marker_map(text: str | None) -> dict[str, str]:
     for entry in text.split(","):
         name, sep, label = (part.strip() for part in entry.partition("="))
         if not sep or not label or name not in LANDMARKS:
-            message = (f"--markers: {entry.strip()!r} is not landmark=label with a landmark among "
-                       f"{', '.join(LANDMARKS)}; e.g. --markers hip={{side}}FEP,knee={{side}}FEO")
+            message = (
+                f"--markers: {entry.strip()!r} is not landmark=label with a landmark among "
+                f"{', '.join(LANDMARKS)}; e.g. --markers hip={{side}}FEP,knee={{side}}FEO"
+            )
             raise DesignError(message, [("markers", message)])
         out[name] = label
     return out
@@ -154,20 +184,23 @@ def _find_labels(recording: Recording, markers: Mapping[str, str]) -> dict[tuple
             else:
                 found[(side, landmark)] = match
     if missing:
-        lines = [f"{'left' if s == 'L' else 'right'} {lm} (tried {', '.join(names[:6])})"
-                 for s, lm, names in missing]
+        lines = [f"{'left' if s == 'L' else 'right'} {lm} (tried {', '.join(names[:6])})" for s, lm, names in missing]
         available = ", ".join(list(recording.points)[:40]) or "none"
-        raise bad_file(recording.path, "missing landmark(s): " + "; ".join(lines) + f". Labels in the file: "
-                       f"{available}", "map each landmark to a label with --markers, e.g. "
-                       "--markers hip={side}FEP,knee={side}FEO,ankle={side}TIO,heel={side}HEE,toe={side}TOE")
+        raise bad_file(
+            recording.path,
+            "missing landmark(s): " + "; ".join(lines) + f". Labels in the file: {available}",
+            "map each landmark to a label with --markers, e.g. "
+            "--markers hip={side}FEP,knee={side}FEO,ankle={side}TIO,heel={side}HEE,toe={side}TOE",
+        )
     return found
 
 
 def _parse_axis(text: str, axes: tuple[str, ...], what: str) -> tuple[int, float, str]:
     match = _AXIS.match(text.strip())
     if not match or match.group(2).lower() not in axes:
-        message = (f"--{what} {text!r}: not one of the file's axes {', '.join(axes)} (optionally signed, "
-                   f"e.g. -{axes[0]})")
+        message = (
+            f"--{what} {text!r}: not one of the file's axes {', '.join(axes)} (optionally signed, e.g. -{axes[0]})"
+        )
         raise DesignError(message, [(what, message)])
     sign = -1.0 if match.group(1) == "-" else 1.0
     name = match.group(2).lower()
@@ -187,22 +220,29 @@ def _choose_axes(recording: Recording, labels, forward: str | None, vertical: st
         forward = recording.layout_axes[0]
     detected = []
     if vertical is None:
-        lift = [np.mean([_nanmean(pts[(s, "hip")][:, k] - pts[(s, "ankle")][:, k]) for s in SIDES])
-                for k in range(len(axes))]
+        lift = [
+            np.mean([_nanmean(pts[(s, "hip")][:, k] - pts[(s, "ankle")][:, k]) for s in SIDES])
+            for k in range(len(axes))
+        ]
         k = int(np.argmax(np.abs(lift)))
         vertical = ("-" if lift[k] < 0 else "") + axes[k]
         detected.append("vertical")
     kv, sv, vname = _parse_axis(vertical, axes, "vertical")
     if forward is None:
-        ahead = [np.mean([_nanmean(pts[(s, "toe")][:, k] - pts[(s, "heel")][:, k]) for s in SIDES])
-                 if k != kv else 0.0 for k in range(len(axes))]
+        ahead = [
+            np.mean([_nanmean(pts[(s, "toe")][:, k] - pts[(s, "heel")][:, k]) for s in SIDES]) if k != kv else 0.0
+            for k in range(len(axes))
+        ]
         order = np.argsort(np.abs(ahead))[::-1]
         k = int(order[0])
         second = abs(ahead[int(order[1])]) if len(axes) > 2 else 0.0
         if abs(ahead[k]) <= 2.0 * second:
-            raise bad_file(recording.path, "cannot tell the walking direction from the feet (toe ahead of heel "
-                           f"by {ahead[k]:.3g} along {axes[k]} but {second:.3g} along another axis)",
-                           "give it with --forward, e.g. --forward x or --forward -x")
+            raise bad_file(
+                recording.path,
+                "cannot tell the walking direction from the feet (toe ahead of heel "
+                f"by {ahead[k]:.3g} along {axes[k]} but {second:.3g} along another axis)",
+                "give it with --forward, e.g. --forward x or --forward -x",
+            )
         forward = ("-" if ahead[k] < 0 else "") + axes[k]
         detected.append("forward")
     kf, sf, fname = _parse_axis(forward, axes, "forward")
@@ -226,21 +266,29 @@ def _check_units(recording: Recording, pts, declared: str | None, given: str | N
     plausible = [u for u, scale in UNIT_SCALE.items() if PLAUSIBLE_THIGH[0] <= thigh * scale <= PLAUSIBLE_THIGH[1]]
     if unit is None:
         if not plausible:
-            raise bad_file(recording.path, f"the file declares no unit and a thigh of {thigh:.4g} units fits "
-                           "none of m, cm, mm", "check the data, or give --units")
+            raise bad_file(
+                recording.path,
+                f"the file declares no unit and a thigh of {thigh:.4g} units fits none of m, cm, mm",
+                "check the data, or give --units",
+            )
         unit = plausible[0]
         notes.append(f"units: the file declares none; {unit} from the thigh length ({thigh:.4g} {unit})")
         return unit
     if unit not in UNIT_SCALE:
-        raise bad_file(recording.path, f"unknown length unit {unit!r} in the file",
-                       f"give --units, one of {', '.join(UNIT_SCALE)}")
+        raise bad_file(
+            recording.path, f"unknown length unit {unit!r} in the file", f"give --units, one of {', '.join(UNIT_SCALE)}"
+        )
     if unit not in plausible:
         source = "given with --units" if given else "declared by the file"
-        hint = (f"; the numbers look like {plausible[0]}: pass --units {plausible[0]}" if plausible
-                else "; check the data")
-        raise bad_file(recording.path, f"wrong unit: with {unit} ({source}) the thigh (hip to knee) is "
-                       f"{thigh * UNIT_SCALE[unit]:.4g} m, outside {PLAUSIBLE_THIGH[0]}-{PLAUSIBLE_THIGH[1]} m",
-                       "convert the file to the unit it says" + hint)
+        hint = (
+            f"; the numbers look like {plausible[0]}: pass --units {plausible[0]}" if plausible else "; check the data"
+        )
+        raise bad_file(
+            recording.path,
+            f"wrong unit: with {unit} ({source}) the thigh (hip to knee) is "
+            f"{thigh * UNIT_SCALE[unit]:.4g} m, outside {PLAUSIBLE_THIGH[0]}-{PLAUSIBLE_THIGH[1]} m",
+            "convert the file to the unit it says" + hint,
+        )
     return unit
 
 
@@ -255,15 +303,21 @@ def _fill_gaps(path: Path, time: np.ndarray, pts, labels, max_gap: float, notes:
     missing = {key: ~np.all(np.isfinite(p), axis=1) for key, p in pts.items()}
     for key, m in missing.items():
         if m.all():
-            raise bad_file(path, f"missing marker: {labels[key]} ({key[0]} {key[1]}) has no valid sample",
-                           "give a label with data via --markers, or fix the file")
+            raise bad_file(
+                path,
+                f"missing marker: {labels[key]} ({key[0]} {key[1]}) has no valid sample",
+                "give a label with data via --markers, or fix the file",
+            )
     # The interior: from the first frame at which every landmark has started to exist to the last one.
     starts = [int(np.argmax(~m)) for m in missing.values()]
     stops = [int(m.size - 1 - np.argmax(~m[::-1])) for m in missing.values()]
     first, last = max(starts), min(stops)
     if last - first < 10:
-        raise bad_file(path, "fewer than 10 frames in which all landmarks are present",
-                       "check the landmark labels (--markers) and the gaps")
+        raise bad_file(
+            path,
+            "fewer than 10 frames in which all landmarks are present",
+            "check the landmark labels (--markers) and the gaps",
+        )
     if first > 0 or last < time.size - 1:
         notes.append(f"trimmed to {time[first]:.3f}-{time[last]:.3f} s, where every landmark has data")
     rate = (time.size - 1) / (time[-1] - time[0])
@@ -283,9 +337,11 @@ def _fill_gaps(path: Path, time: np.ndarray, pts, labels, max_gap: float, notes:
                 p[m, k] = CubicSpline(t[good], p[good, k])(t[m])
         out[key] = p
     if long_gaps:
-        raise bad_file(path, "NaN gap(s) longer than the longest gap filled (--max-gap "
-                       f"{max_gap:g} s): " + "; ".join(long_gaps),
-                       "fill them in the motion-capture software, cut the trial, or raise --max-gap")
+        raise bad_file(
+            path,
+            f"NaN gap(s) longer than the longest gap filled (--max-gap {max_gap:g} s): " + "; ".join(long_gaps),
+            "fill them in the motion-capture software, cut the trial, or raise --max-gap",
+        )
     if filled:
         notes.append("gaps filled by cubic-spline interpolation: " + "; ".join(filled))
     return time[first : last + 1], out
@@ -324,12 +380,29 @@ def sagittal_trial(
     hip = 0.5 * (sagittal[("L", "hip")] + sagittal[("R", "hip")])
     speed = (hip[-1, 0] - hip[0, 0]) / (time[-1] - time[0])
     if speed < MIN_SPEED:
-        raise bad_file(recording.path, f"the hip does not move forward along {fname} (mean speed {speed:+.3f} m/s)",
-                       "for treadmill data give the belt speed with --treadmill-speed; otherwise give --forward "
-                       "with the walking direction")
+        raise bad_file(
+            recording.path,
+            f"the hip does not move forward along {fname} (mean speed {speed:+.3f} m/s)",
+            "for treadmill data give the belt speed with --treadmill-speed; otherwise give --forward "
+            "with the walking direction",
+        )
     if np.any(hip[:, 1] <= np.maximum(sagittal[("L", "ankle")][:, 1], sagittal[("R", "ankle")][:, 1])):
-        raise bad_file(recording.path, f"the hip is not above the ankles along {vname}",
-                       "give --vertical with the upward axis (e.g. --vertical z)")
+        raise bad_file(
+            recording.path,
+            f"the hip is not above the ankles along {vname}",
+            "give --vertical with the upward axis (e.g. --vertical z)",
+        )
     events = tuple(e for e in recording.events if time[0] <= e.time <= time[-1])
-    return Trial(recording.path, recording.format, time, sagittal, labels, events, recording.mass,
-                 recording.height, (fname, vname), unit, tuple(notes))
+    return Trial(
+        recording.path,
+        recording.format,
+        time,
+        sagittal,
+        labels,
+        events,
+        recording.mass,
+        recording.height,
+        (fname, vname),
+        unit,
+        tuple(notes),
+    )

@@ -155,13 +155,25 @@ def _orbit_fields(run) -> dict[str, Any]:
     names = [d.name for d in run.system.domains]
     steps = []
     if orbit.trajectory is not None and orbit.verdict in ("stable", "unstable"):
-        steps = [{"domain": s.domain, "duration": s.duration, "length": s.length,
-                  "stance_leg": run.system.domains[names.index(s.domain)].stance_leg}
-                 for s in orbit.trajectory.segments]
-    return {"verdict": orbit.verdict, "reason": orbit.reason, "explanation": single.explain(run.system, orbit),
-            "spectral_radius": orbit.spectral_radius,
-            "eigenvalues": [[float(e.real), float(e.imag)] for e in orbit.eigenvalues],
-            "fixed_point": None if orbit.x_star is None else _state(orbit.x_star), "steps": steps, "metrics": None}
+        steps = [
+            {
+                "domain": s.domain,
+                "duration": s.duration,
+                "length": s.length,
+                "stance_leg": run.system.domains[names.index(s.domain)].stance_leg,
+            }
+            for s in orbit.trajectory.segments
+        ]
+    return {
+        "verdict": orbit.verdict,
+        "reason": orbit.reason,
+        "explanation": single.explain(run.system, orbit),
+        "spectral_radius": orbit.spectral_radius,
+        "eigenvalues": [[float(e.real), float(e.imag)] for e in orbit.eigenvalues],
+        "fixed_point": None if orbit.x_star is None else _state(orbit.x_star),
+        "steps": steps,
+        "metrics": None,
+    }
 
 
 def compute_design(item: Item, engine: str, metrics: bool) -> dict[str, Any]:
@@ -189,22 +201,49 @@ def compute_design(item: Item, engine: str, metrics: bool) -> dict[str, Any]:
         guess = run.guess_source
         if metrics:
             doc = single.result_document(run)
-            fields = {name: doc[name] for name in ("verdict", "reason", "explanation", "spectral_radius",
-                                                   "eigenvalues", "fixed_point", "steps", "metrics")}
+            fields = {
+                name: doc[name]
+                for name in (
+                    "verdict",
+                    "reason",
+                    "explanation",
+                    "spectral_radius",
+                    "eigenvalues",
+                    "fixed_point",
+                    "steps",
+                    "metrics",
+                )
+            }
         else:
             fields = _orbit_fields(run)
     except Exception as exc:  # noqa: BLE001 - one failing design never stops the sweep: it is stored as such
         if _INTERRUPT.requested or isinstance(exc.__cause__ or exc.__context__, KeyboardInterrupt):
             # Ctrl-C inside compiled code comes out as a SystemError: the design was cut short, not failed
             raise KeyboardInterrupt from exc
-        fields = {"verdict": "error", "reason": f"{type(exc).__name__}: {exc}",
-                  "explanation": f"prosim raised {type(exc).__name__} on this design (a bug; please report it): "
-                                 f"{exc}", "spectral_radius": None, "eigenvalues": [], "fixed_point": None,
-                  "steps": [], "metrics": None}
-    return {"key": key, "idx": index, "design_hash": digest, "params": params, **fields, "initial_guess": guess,
-            "duration_s": time.perf_counter() - start, "computed_at": utc_now(),
-            "worker": f"{socket.gethostname()}:{os.getpid()}", "session": None,
-            "prosim_version": prosim.__version__, "engine": engine}
+        fields = {
+            "verdict": "error",
+            "reason": f"{type(exc).__name__}: {exc}",
+            "explanation": f"prosim raised {type(exc).__name__} on this design (a bug; please report it): {exc}",
+            "spectral_radius": None,
+            "eigenvalues": [],
+            "fixed_point": None,
+            "steps": [],
+            "metrics": None,
+        }
+    return {
+        "key": key,
+        "idx": index,
+        "design_hash": digest,
+        "params": params,
+        **fields,
+        "initial_guess": guess,
+        "duration_s": time.perf_counter() - start,
+        "computed_at": utc_now(),
+        "worker": f"{socket.gethostname()}:{os.getpid()}",
+        "session": None,
+        "prosim_version": prosim.__version__,
+        "engine": engine,
+    }
 
 
 def run_chunk(items: Sequence[Item], engine: str, metrics: bool) -> list[dict[str, Any]]:
@@ -247,8 +286,9 @@ def solve_base_guess(plan: SweepPlan) -> tuple[dict[str, list[float]] | None, st
     _ensure_engine(plan.engine)
     run = single.simulate_design(plan.base, plan.engine)
     if run.orbit.x_star is None:
-        return None, (f"each design's own rule: the base {base_name} has no orbit ({run.orbit.verdict}, "
-                      f"{run.orbit.reason})")
+        return None, (
+            f"each design's own rule: the base {base_name} has no orbit ({run.orbit.verdict}, {run.orbit.reason})"
+        )
     return _state(run.orbit.x_star), f"the fixed point of the base {base_name} ({run.orbit.verdict})"
 
 
@@ -260,8 +300,7 @@ def _guess_for(plan: SweepPlan, store: SweepStore) -> tuple[dict[str, list[float
     if meta.get("base_hash") == base_hash and meta.get("guess_mode") == wanted and "base_guess" in meta:
         return json.loads(meta["base_guess"]), meta.get("guess_note", "")
     guess, note = solve_base_guess(plan)
-    store.set_meta({"base_hash": base_hash, "guess_mode": wanted, "base_guess": json.dumps(guess),
-                    "guess_note": note})
+    store.set_meta({"base_hash": base_hash, "guess_mode": wanted, "base_guess": json.dumps(guess), "guess_note": note})
     return guess, note
 
 
@@ -273,7 +312,7 @@ def _chunks(todo: list[PlannedDesign], workers: int, size: int | None) -> list[l
     if size is None:
         size = max(1, min(MAX_CHUNK, math.ceil(len(todo) / (workers * CHUNKS_PER_WORKER))))
     items = [(p.index, p.key, p.design_hash, p.params, p.resolved) for p in todo]
-    return [items[i:i + size] for i in range(0, len(items), size)]
+    return [items[i : i + size] for i in range(0, len(items), size)]
 
 
 def default_workers() -> int:
@@ -339,8 +378,9 @@ def _terminate(executor: ProcessPoolExecutor) -> None:
 
 def _run_processes(chunks, plan, store, session, tally, workers: int) -> None:
     context = multiprocessing.get_context("spawn")
-    executor = ProcessPoolExecutor(max_workers=workers, mp_context=context, initializer=_worker_init,
-                                   initargs=(plan.engine,))
+    executor = ProcessPoolExecutor(
+        max_workers=workers, mp_context=context, initializer=_worker_init, initargs=(plan.engine,)
+    )
     try:
         pending: set[Future] = {executor.submit(run_chunk, chunk, plan.engine, plan.spec.metrics) for chunk in chunks}
         while pending:
@@ -357,8 +397,10 @@ def _run_dask(chunks, plan, store, session, tally, address: str, workers: int) -
     try:
         from dask.distributed import Client, LocalCluster, as_completed
     except ImportError as exc:
-        raise DesignError("--dask needs dask.distributed: pip install 'prosim[dask]' (or 'dask[distributed]')",
-                          [("--dask", "dask.distributed is not installed")]) from exc
+        raise DesignError(
+            "--dask needs dask.distributed: pip install 'prosim[dask]' (or 'dask[distributed]')",
+            [("--dask", "dask.distributed is not installed")],
+        ) from exc
     cluster = None
     if address == "local":
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
@@ -367,8 +409,9 @@ def _run_dask(chunks, plan, store, session, tally, address: str, workers: int) -
         try:
             client = Client(address, timeout=10)
         except OSError as exc:
-            raise DesignError(f"--dask {address}: cannot reach a Dask scheduler there ({exc})",
-                              [("--dask", str(exc))]) from exc
+            raise DesignError(
+                f"--dask {address}: cannot reach a Dask scheduler there ({exc})", [("--dask", str(exc))]
+            ) from exc
     try:
         futures = client.map(run_chunk, chunks, engine=plan.engine, metrics=plan.spec.metrics, pure=False)
         try:
@@ -383,8 +426,14 @@ def _run_dask(chunks, plan, store, session, tally, address: str, workers: int) -
             cluster.close()
 
 
-def run_sweep(plan: SweepPlan, folder: str | Path, workers: int | None = None, dask: str | None = None,
-              progress: Progress | None = None, chunk_size: int | None = None) -> SweepRun:
+def run_sweep(
+    plan: SweepPlan,
+    folder: str | Path,
+    workers: int | None = None,
+    dask: str | None = None,
+    progress: Progress | None = None,
+    chunk_size: int | None = None,
+) -> SweepRun:
     """Run every design of ``plan`` not yet in ``folder``'s store, in parallel, committing each chunk's rows.
 
     Parameters
@@ -427,9 +476,15 @@ def run_sweep(plan: SweepPlan, folder: str | Path, workers: int | None = None, d
             try:
                 guess, note = _guess_for(plan, store)
                 plan = plan.with_guess(guess, note)
-                store.set_meta({"spec": _json(spec_json), "spec_path": plan.source,
-                                "base_path": str(plan.spec.base_path(plan.spec_path)),
-                                "prosim_version": prosim.__version__, "engine": plan.engine})
+                store.set_meta(
+                    {
+                        "spec": _json(spec_json),
+                        "spec_path": plan.source,
+                        "base_path": str(plan.spec.base_path(plan.spec_path)),
+                        "prosim_version": prosim.__version__,
+                        "engine": plan.engine,
+                    }
+                )
                 session = store.begin_session(backend, n_workers, spec_json)
                 unique = plan.unique()
                 stored = store.verdicts(p.key for p in unique)
@@ -455,9 +510,19 @@ def run_sweep(plan: SweepPlan, folder: str | Path, workers: int | None = None, d
             store.end_session(session, computed, interrupted)
     finally:
         store.close()
-    return SweepRun(plan, folder, folder / STORE_FILE, computed, skipped, interrupted,
-                    time.perf_counter() - started, backend, n_workers, session,
-                    dict(tally.counts) if tally is not None else {})
+    return SweepRun(
+        plan,
+        folder,
+        folder / STORE_FILE,
+        computed,
+        skipped,
+        interrupted,
+        time.perf_counter() - started,
+        backend,
+        n_workers,
+        session,
+        dict(tally.counts) if tally is not None else {},
+    )
 
 
 def _json(value: Any) -> str:

@@ -143,8 +143,14 @@ class SweepPlan:
             data["initial_guess"] = guess
             resolved = replace(planned.resolved, design=parse_design(data, f"{self.source}: design #{planned.index}"))
             digest = design_hash(resolved)
-            designs.append(replace(planned, resolved=resolved, design_hash=digest,
-                                   key=store_key(digest, self.engine, self.spec.metrics)))
+            designs.append(
+                replace(
+                    planned,
+                    resolved=resolved,
+                    design_hash=digest,
+                    key=store_key(digest, self.engine, self.spec.metrics),
+                )
+            )
         return replace(self, designs=tuple(designs), base_guess=guess, guess_note=note)
 
 
@@ -230,8 +236,9 @@ def plan_sweep(spec: SweepSpec, spec_path: str | Path | None = None) -> SweepPla
     try:
         base = resolve_design(base_path)
     except DesignError as exc:
-        raise DesignError(f"{source}: base = {spec.base!r}: the base design does not load:\n{exc}",
-                          [("base", str(exc))]) from exc
+        raise DesignError(
+            f"{source}: base = {spec.base!r}: the base design does not load:\n{exc}", [("base", str(exc))]
+        ) from exc
     axes = tuple(axis_field(name) for name in spec.axes)
     rows, shape = _axis_values(spec)
     base_data = base.design.model_dump(mode="json")
@@ -260,10 +267,12 @@ def plan_sweep(spec: SweepSpec, spec_path: str | Path | None = None) -> SweepPla
         more = len(failures) - SHOWN_ERRORS
         rest = ""
         if more > 0:
-            numbers = ", ".join(f"#{i}" for i, _ in failures[SHOWN_ERRORS:SHOWN_ERRORS + 10])
+            numbers = ", ".join(f"#{i}" for i, _ in failures[SHOWN_ERRORS : SHOWN_ERRORS + 10])
             rest = f"\n{source}: and {more} more invalid designs ({numbers}{', ...' if more > 10 else ''})"
-        message = (f"{source}: {len(failures)} of {len(rows)} generated designs are invalid; narrow the axes "
-                   f"so that every design validates:\n{shown}{rest}")
+        message = (
+            f"{source}: {len(failures)} of {len(rows)} generated designs are invalid; narrow the axes "
+            f"so that every design validates:\n{shown}{rest}"
+        )
         problems = [(field, what) for _, exc in failures for field, what in exc.problems]
         raise DesignError(message, problems)
     return SweepPlan(spec, path, base, axes, shape, tuple(designs))
@@ -281,4 +290,3 @@ def _copy(data: Any) -> Any:
     if isinstance(data, list):
         return [_copy(v) for v in data]
     return data
-

@@ -100,15 +100,20 @@ class SweepStore:
                 self._db.execute(
                     "CREATE TABLE IF NOT EXISTS sessions (id INTEGER PRIMARY KEY AUTOINCREMENT, started TEXT NOT "
                     "NULL, ended TEXT, backend TEXT, workers INTEGER, computed INTEGER NOT NULL DEFAULT 0, "
-                    "interrupted INTEGER NOT NULL DEFAULT 0, spec TEXT)")
+                    "interrupted INTEGER NOT NULL DEFAULT 0, spec TEXT)"
+                )
                 self._db.execute("INSERT OR IGNORE INTO sweep VALUES ('store_schema', ?)", (SCHEMA_VERSION,))
         except sqlite3.DatabaseError as exc:
-            raise DesignError(f"{self.path}: not a prosim sweep store ({exc}); use another --out folder, or "
-                              "delete the file", [("", str(exc))]) from exc
+            raise DesignError(
+                f"{self.path}: not a prosim sweep store ({exc}); use another --out folder, or delete the file",
+                [("", str(exc))],
+            ) from exc
         found = self.meta().get("store_schema")
         if found != SCHEMA_VERSION:
-            raise DesignError(f"{self.path}: sweep store schema {found}, this prosim writes {SCHEMA_VERSION}; "
-                              "use another --out folder")
+            raise DesignError(
+                f"{self.path}: sweep store schema {found}, this prosim writes {SCHEMA_VERSION}; "
+                "use another --out folder"
+            )
 
     # -- the sweep's description ----------------------------------------------------------------------------
 
@@ -126,14 +131,18 @@ class SweepStore:
     def begin_session(self, backend: str, workers: int, spec: dict[str, Any]) -> int:
         """Record the start of a run; returns its id (stored in each row it computes)."""
         with self._db:
-            cursor = self._db.execute("INSERT INTO sessions (started, backend, workers, spec) VALUES (?, ?, ?, ?)",
-                                      (utc_now(), backend, workers, _dumps(spec)))
+            cursor = self._db.execute(
+                "INSERT INTO sessions (started, backend, workers, spec) VALUES (?, ?, ?, ?)",
+                (utc_now(), backend, workers, _dumps(spec)),
+            )
         return int(cursor.lastrowid)
 
     def end_session(self, session: int, computed: int, interrupted: bool) -> None:
         with self._db:
-            self._db.execute("UPDATE sessions SET ended = ?, computed = ?, interrupted = ? WHERE id = ?",
-                             (utc_now(), computed, int(interrupted), session))
+            self._db.execute(
+                "UPDATE sessions SET ended = ?, computed = ?, interrupted = ? WHERE id = ?",
+                (utc_now(), computed, int(interrupted), session),
+            )
 
     def sessions(self) -> list[dict[str, Any]]:
         cursor = self._db.execute("SELECT * FROM sessions ORDER BY id")
@@ -154,11 +163,13 @@ class SweepStore:
         names = list(RESULT_COLUMNS)
         records = []
         for row in rows:
-            records.append(tuple(_dumps(row[n]) if n in _JSON_COLUMNS and row[n] is not None else row[n]
-                                 for n in names))
+            records.append(
+                tuple(_dumps(row[n]) if n in _JSON_COLUMNS and row[n] is not None else row[n] for n in names)
+            )
         with self._db:
-            self._db.executemany(f"INSERT INTO results ({', '.join(names)}) VALUES ({', '.join('?' * len(names))})",
-                                 records)
+            self._db.executemany(
+                f"INSERT INTO results ({', '.join(names)}) VALUES ({', '.join('?' * len(names))})", records
+            )
         return len(records)
 
     def rows(self, keys: Iterable[str] | None = None) -> dict[str, dict[str, Any]]:
@@ -180,8 +191,7 @@ class SweepStore:
     def verdicts(self, keys: Iterable[str]) -> dict[str, str]:
         """The stored verdict of each of ``keys`` that is stored."""
         wanted = set(keys)
-        return {key: verdict for key, verdict in self._db.execute("SELECT key, verdict FROM results")
-                if key in wanted}
+        return {key: verdict for key, verdict in self._db.execute("SELECT key, verdict FROM results") if key in wanted}
 
     def close(self) -> None:
         self._db.close()

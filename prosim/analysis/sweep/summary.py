@@ -58,9 +58,13 @@ def load_records(plan: SweepPlan, folder: str | Path) -> list[dict[str, Any]]:
         row = rows.get(planned.key)
         if row is None:
             continue
-        record: dict[str, Any] = {"index": planned.index, "design_hash": planned.design_hash,
-                                  "verdict": row["verdict"], "reason": row["reason"],
-                                  "spectral_radius": row["spectral_radius"]}
+        record: dict[str, Any] = {
+            "index": planned.index,
+            "design_hash": planned.design_hash,
+            "verdict": row["verdict"],
+            "reason": row["reason"],
+            "spectral_radius": row["spectral_radius"],
+        }
         record.update(planned.params)
         record.update(_step_columns(row["steps"]))
         if row["metrics"] is not None:
@@ -165,8 +169,12 @@ def resolve_column(name: str, records: Sequence[dict[str, Any]], plan: SweepPlan
         raise DesignError(f"--best {name}: the order after ':' must be asc or desc")
     descending = order == "desc"
     available = _columns(plan, records)
-    numeric = [c for c in available if c not in ("design_hash", "verdict", "reason")
-               and any(isinstance(r.get(c), int | float) and not isinstance(r.get(c), bool) for r in records)]
+    numeric = [
+        c
+        for c in available
+        if c not in ("design_hash", "verdict", "reason")
+        and any(isinstance(r.get(c), int | float) and not isinstance(r.get(c), bool) for r in records)
+    ]
     for candidate in (text, f"metrics.{text}"):
         if candidate in numeric:
             return candidate, descending
@@ -176,8 +184,10 @@ def resolve_column(name: str, records: Sequence[dict[str, Any]], plan: SweepPlan
     if not records:
         return text, descending
     hint = f"; matches several: {', '.join(ends)}" if ends else ""
-    raise DesignError(f"--best {text}: no such numeric column{hint}; choose one of: {', '.join(numeric)}",
-                      [("--best", "unknown column")])
+    raise DesignError(
+        f"--best {text}: no such numeric column{hint}; choose one of: {', '.join(numeric)}",
+        [("--best", "unknown column")],
+    )
 
 
 def _range(plan: SweepPlan, position: int, records: Sequence[dict[str, Any]]) -> StableRange:
@@ -192,8 +202,9 @@ def _range(plan: SweepPlan, position: int, records: Sequence[dict[str, Any]]) ->
     return StableRange(field.path, field.units, None, None, tuple(order), len(stable), len(tried))
 
 
-def summarize(plan: SweepPlan, records: Sequence[dict[str, Any]], best: str = "spectral_radius",
-              n_best: int = 5) -> SweepSummary:
+def summarize(
+    plan: SweepPlan, records: Sequence[dict[str, Any]], best: str = "spectral_radius", n_best: int = 5
+) -> SweepSummary:
     """Counts per verdict, the stable range per axis, and the ``n_best`` best designs by ``best``.
 
     The best are the stable designs ranked by the column (ascending unless ``best`` ends in ``:desc``);
@@ -212,5 +223,6 @@ def summarize(plan: SweepPlan, records: Sequence[dict[str, Any]], best: str = "s
 
     ranked = tuple(sorted(pool, key=rank)[:n_best])
     ranges = tuple(_range(plan, i, records) for i in range(len(plan.axes)))
-    return SweepSummary(len(plan.designs), len(records), dict(counts), ranges, column, descending, ranked,
-                        plan.guess_note)
+    return SweepSummary(
+        len(plan.designs), len(records), dict(counts), ranges, column, descending, ranked, plan.guess_note
+    )

@@ -30,8 +30,11 @@ def read_recording(path: str | Path) -> Recording:
         raise bad_file(path, "no such file", "check the path")
     reader = READERS.get(path.suffix.lower())
     if reader is None:
-        raise bad_file(path, f"unknown data format {path.suffix!r}",
-                       f"give one of {', '.join(READERS)} (prosim's sagittal CSV, C3D, OpenSim TRC)")
+        raise bad_file(
+            path,
+            f"unknown data format {path.suffix!r}",
+            f"give one of {', '.join(READERS)} (prosim's sagittal CSV, C3D, OpenSim TRC)",
+        )
     return reader(path)
 
 

@@ -89,13 +89,19 @@ def check_time(path: Path, time: np.ndarray) -> np.ndarray:
     if time.size < 10:
         raise bad_file(path, f"only {time.size} samples", "a trial needs at least one full step of samples")
     if not np.all(np.isfinite(time)) or np.any(np.diff(time) <= 0):
-        raise bad_file(path, "the time column is not finite and increasing",
-                       "give one time per sample, in seconds, in increasing order")
+        raise bad_file(
+            path,
+            "the time column is not finite and increasing",
+            "give one time per sample, in seconds, in increasing order",
+        )
     rate = (time.size - 1) / (time[-1] - time[0])
     uniform = time[0] + np.arange(time.size) / rate
     if np.max(np.abs(time - uniform)) > 0.25 / rate:
-        raise bad_file(path, "the samples are not evenly spaced in time",
-                       "resample the trial to a constant rate (the low-pass filter needs one)")
+        raise bad_file(
+            path,
+            "the samples are not evenly spaced in time",
+            "resample the trial to a constant rate (the low-pass filter needs one)",
+        )
     return time
 
 

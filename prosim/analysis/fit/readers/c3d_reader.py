@@ -16,8 +16,7 @@ import numpy as np
 
 from prosim.analysis.fit.readers.base import FileEvent, Recording, bad_file, check_time
 
-_EVENT_KINDS = {"footstrike": "heel_strike", "heelstrike": "heel_strike", "footoff": "toe_off",
-                "toeoff": "toe_off"}
+_EVENT_KINDS = {"footstrike": "heel_strike", "heelstrike": "heel_strike", "footoff": "toe_off", "toeoff": "toe_off"}
 
 
 def _strings(reader, key: str) -> list[str]:
@@ -71,8 +70,11 @@ def read_c3d(path: Path) -> Recording:
             mass = _number(reader, "PROCESSING:BODYMASS")
             height_mm = _number(reader, "PROCESSING:HEIGHT")
     except (OSError, ValueError, KeyError, AssertionError, EOFError) as exc:
-        raise bad_file(path, f"cannot read it as C3D ({type(exc).__name__}: {exc})",
-                       "give a valid .c3d file (or export the trial as .trc)") from exc
+        raise bad_file(
+            path,
+            f"cannot read it as C3D ({type(exc).__name__}: {exc})",
+            "give a valid .c3d file (or export the trial as .trc)",
+        ) from exc
     if not frames or not labels:
         raise bad_file(path, "the C3D file has no point data", "export the markers (or joint centres) too")
     data = np.stack(frames)  # (n, points, 4): x, y, z, residual

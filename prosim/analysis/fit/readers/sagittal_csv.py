@@ -24,13 +24,15 @@ def read_sagittal_csv(path: Path) -> Recording:
         raise bad_file(path, "the file is empty", "give a header line and one line per sample")
     header = [cell.strip() for cell in rows[0]]
     if header[0] != "time_s":
-        raise bad_file(path, f"the first column is {header[0]!r}, not 'time_s'",
-                       "use prosim's sagittal CSV layout: time_s, then <label>_x, <label>_y columns in metres")
+        raise bad_file(
+            path,
+            f"the first column is {header[0]!r}, not 'time_s'",
+            "use prosim's sagittal CSV layout: time_s, then <label>_x, <label>_y columns in metres",
+        )
     try:
         data = np.array([[float(cell) if cell.strip() else np.nan for cell in row] for row in rows[1:]])
     except ValueError as exc:
-        raise bad_file(path, f"a cell is not a number ({exc})", "keep only numbers (or empty cells for gaps)") \
-            from exc
+        raise bad_file(path, f"a cell is not a number ({exc})", "keep only numbers (or empty cells for gaps)") from exc
     if data.ndim != 2 or data.shape[1] != len(header):
         raise bad_file(path, "the lines do not all have one cell per header column", "fix the ragged lines")
     columns = {name: data[:, i] for i, name in enumerate(header)}
@@ -38,8 +40,11 @@ def read_sagittal_csv(path: Path) -> Recording:
     for name in header[1:]:
         stem, _, axis = name.rpartition("_")
         if axis not in ("x", "y") or not stem:
-            raise bad_file(path, f"column {name!r} is not <label>_x or <label>_y",
-                           "name each coordinate column <label>_x (forward) or <label>_y (up)")
+            raise bad_file(
+                path,
+                f"column {name!r} is not <label>_x or <label>_y",
+                "name each coordinate column <label>_x (forward) or <label>_y (up)",
+            )
         if stem not in labels:
             labels.append(stem)
     points = {}

@@ -30,8 +30,11 @@ def read_trc(path: Path) -> Recording:
     """Read an OpenSim TRC file (see the module docstring)."""
     lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
     if len(lines) < 6 or not lines[0].startswith("PathFileType"):
-        raise bad_file(path, "not a TRC file (its first line is not 'PathFileType ...')",
-                       "give an OpenSim .trc file, a .c3d file or prosim's sagittal .csv")
+        raise bad_file(
+            path,
+            "not a TRC file (its first line is not 'PathFileType ...')",
+            "give an OpenSim .trc file, a .c3d file or prosim's sagittal .csv",
+        )
     keys, values = _cells(lines[1]), _cells(lines[2])
     header = dict(zip(keys, values, strict=False))
     units = header.get("Units", "").strip().lower() or None
