@@ -231,14 +231,15 @@ def body_mass(system: HybridSystem) -> float:
     return float(p[0] + p[1] + p[5] + p[9] + p[13])
 
 
-def result_document(run: RunResult) -> dict:
-    """The ``result.json`` document (schema 1 of the architecture)."""
+def _state(x) -> dict[str, list[float]]:
+    return {"q": [float(v) for v in x[:4]], "dq": [float(v) for v in x[4:]]}
+
+
+def orbit_fields(run: RunResult) -> dict:
+    """The orbit's part of the result document: verdict, reason, explanation, spectral radius, eigenvalues,
+    fixed point and steps (shared by ``result.json`` and the sweep store)."""
     orbit = run.orbit
-    fall = orbit.fall
-
-    def state(x):
-        return {"q": [float(v) for v in x[:4]], "dq": [float(v) for v in x[4:]]}
-
+    names = [d.name for d in run.system.domains]
     steps = []
     if orbit.trajectory is not None and orbit.verdict in ("stable", "unstable"):
         steps = [
@@ -246,10 +247,27 @@ def result_document(run: RunResult) -> dict:
                 "domain": s.domain,
                 "duration": s.duration,
                 "length": s.length,
-                "stance_leg": run.system.domains[[d.name for d in run.system.domains].index(s.domain)].stance_leg,
+                "stance_leg": run.system.domains[names.index(s.domain)].stance_leg,
             }
             for s in orbit.trajectory.segments
         ]
+    return {
+        "verdict": orbit.verdict,
+        "reason": orbit.reason,
+        "explanation": explain(run.system, orbit),
+        "spectral_radius": orbit.spectral_radius,
+        "eigenvalues": [[float(e.real), float(e.imag)] for e in orbit.eigenvalues],
+        "fixed_point": None if orbit.x_star is None else _state(orbit.x_star),
+        "steps": steps,
+    }
+
+
+def result_document(run: RunResult) -> dict:
+    """The ``result.json`` document (schema 1 of the architecture)."""
+    orbit = run.orbit
+    fall = orbit.fall
+    fields = orbit_fields(run)
+    steps = fields["steps"]
     s = run.settings
     metrics = None
     if steps and orbit.trajectory is not None:
@@ -258,15 +276,15 @@ def result_document(run: RunResult) -> dict:
             metrics["robustness"] = run.robustness
     return {
         "schema": RESULT_SCHEMA,
-        "verdict": orbit.verdict,
-        "reason": orbit.reason,
-        "explanation": explain(run.system, orbit),
+        "verdict": fields["verdict"],
+        "reason": fields["reason"],
+        "explanation": fields["explanation"],
         "fall": None
         if fall is None
-        else {"domain": fall.domain, "time": fall.time, "state": state(fall.state), "explanation": fall.explanation},
-        "spectral_radius": orbit.spectral_radius,
-        "eigenvalues": [[float(e.real), float(e.imag)] for e in orbit.eigenvalues],
-        "fixed_point": None if orbit.x_star is None else state(orbit.x_star),
+        else {"domain": fall.domain, "time": fall.time, "state": _state(fall.state), "explanation": fall.explanation},
+        "spectral_radius": fields["spectral_radius"],
+        "eigenvalues": fields["eigenvalues"],
+        "fixed_point": fields["fixed_point"],
         "newton": {
             "forward_maps": orbit.newton.forward_maps,
             "iterations": orbit.newton.iterations,
@@ -290,4 +308,4 @@ def result_document(run: RunResult) -> dict:
     }
 
 
-__all__ = ["RunResult", "expand_state", "result_document", "simulate_design", "trajectory_arrays"]
+__all__ = ["RunResult", "orbit_fields", "result_document", "simulate_design", "trajectory_arrays"]

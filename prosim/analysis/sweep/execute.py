@@ -145,35 +145,9 @@ def _ensure_engine(engine: str) -> None:
         _WARM.add(engine)
 
 
-def _state(x) -> dict[str, list[float]]:
-    return {"q": [float(v) for v in x[:4]], "dq": [float(v) for v in x[4:]]}
-
-
 def _orbit_fields(run) -> dict[str, Any]:
-    """The result fields of a run without the metrics (the same values as ``result_document``)."""
-    orbit = run.orbit
-    names = [d.name for d in run.system.domains]
-    steps = []
-    if orbit.trajectory is not None and orbit.verdict in ("stable", "unstable"):
-        steps = [
-            {
-                "domain": s.domain,
-                "duration": s.duration,
-                "length": s.length,
-                "stance_leg": run.system.domains[names.index(s.domain)].stance_leg,
-            }
-            for s in orbit.trajectory.segments
-        ]
-    return {
-        "verdict": orbit.verdict,
-        "reason": orbit.reason,
-        "explanation": single.explain(run.system, orbit),
-        "spectral_radius": orbit.spectral_radius,
-        "eigenvalues": [[float(e.real), float(e.imag)] for e in orbit.eigenvalues],
-        "fixed_point": None if orbit.x_star is None else _state(orbit.x_star),
-        "steps": steps,
-        "metrics": None,
-    }
+    """The result fields of a run without the metrics (``result_document``'s own)."""
+    return {**single.orbit_fields(run), "metrics": None}
 
 
 def compute_design(item: Item, engine: str, metrics: bool) -> dict[str, Any]:
@@ -289,7 +263,7 @@ def solve_base_guess(plan: SweepPlan) -> tuple[dict[str, list[float]] | None, st
         return None, (
             f"each design's own rule: the base {base_name} has no orbit ({run.orbit.verdict}, {run.orbit.reason})"
         )
-    return _state(run.orbit.x_star), f"the fixed point of the base {base_name} ({run.orbit.verdict})"
+    return single.orbit_fields(run)["fixed_point"], f"the fixed point of the base {base_name} ({run.orbit.verdict})"
 
 
 def _guess_for(plan: SweepPlan, store: SweepStore) -> tuple[dict[str, list[float]] | None, str]:
