@@ -67,13 +67,8 @@ def _dot(a, b):
 @overload(matvec, jit_options={"cache": True, **JIT_OPTIONS})
 def _matvec(A, x):
     def impl(A, x):
-        n, m = A.shape
-        out = np.empty(n)
-        for i in range(n):
-            acc = 0.0
-            for j in range(m):
-                acc += A[i, j] * x[j]
-            out[i] = acc
+        out = np.empty(A.shape[0])
+        matvec_into(A, x, out)
         return out
 
     return impl

@@ -203,10 +203,8 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws):
         u[j] = 0.0
     Minv = ws.Minv
     inv_into(M, Minv, ws.gj)
-    cond = 0.0
-    if mode == PASSIVE:
-        pass
-    elif mode == HEALTHY or mode == HU_OVERRIDE:
+    cond = 0.0  # PASSIVE: no torque, no decoupling matrix
+    if mode == HEALTHY or mode == HU_OVERRIDE:
         _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
         cond = _linearize(R, Minv, F, ALL4, ALL4, ws, u)
         if mode == HU_OVERRIDE:  # the prosthetic swing knee's FL torque is replaced by its PD
@@ -217,7 +215,7 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws):
         F[3] += u[3]
         cond = _linearize(R, Minv, F, HIP_STK_NSL, HIP_STK_NSL, ws, u[0:3])
         F[3] -= u[3]
-    else:  # PR: prosthetic stance knee by PD; ankle passive or powered; FL of [y_nsl, y_nsk] by hip, swing knee
+    elif mode == PR:  # prosthetic stance knee by PD; ankle passive or powered; FL of [y_nsl, y_nsk] by hip, swing knee
         u[1] = _knee_pd(T, q, dq, codes, coeffs, ctrl, p0, 1, Y_STK)
         _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
         cond_h = 0.0

@@ -67,9 +67,14 @@ def _rhs(x, p, mode, codes, coeffs, ctrl, p0, ws, out):
 
 
 @njit(cache=True, **JIT_OPTIONS)
-def _grow(ts, xs):
-    """The recording buffers, twice as long."""
-    return np.concatenate((ts, np.empty(ts.size))), np.concatenate((xs, np.empty(xs.shape)))
+def _append(ts, xs, count, t, x):
+    """Record (t, x) at position ``count`` (doubling the buffers when full); returns (ts, xs, count + 1)."""
+    if count >= ts.size:
+        ts = np.concatenate((ts, np.empty(ts.size)))
+        xs = np.concatenate((xs, np.empty(xs.shape)))
+    ts[count] = t
+    xs[count] = x
+    return ts, xs, count + 1
 
 
 @njit(cache=True, **JIT_OPTIONS)
@@ -385,33 +390,17 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
         if best_k >= 0:
             x_end = np.empty(n)
             _dense_eval(method, best_t, t_old, h, y_old, F, x_end)
-            if count >= ts.size:
-                ts, xs = _grow(ts, xs)
-            if not record:
-                count = 1
-            ts[count] = best_t
-            xs[count] = x_end
-            count += 1
+            ts, xs, count = _append(ts, xs, count if record else 1, best_t, x_end)
             if best_k == STRIKE:
                 q_plus, dq_plus = impact_map(x_end[:4], x_end[4:], p)
                 x_plus[:4] = q_plus
                 x_plus[4:] = dq_plus
             return best_k, best_t, x_end, x_plus, nfev, ts[:count], xs[:count], p0, 0.0
         if t == t_bound:
-            if count >= ts.size:
-                ts, xs = _grow(ts, xs)
-            if not record:
-                count = 1
-            ts[count] = t
-            xs[count] = y
-            count += 1
+            ts, xs, count = _append(ts, xs, count if record else 1, t, y)
             return NO_STRIKE, t, y.copy(), x_plus, nfev, ts[:count], xs[:count], p0, 0.0
         if record:
-            if count >= ts.size:
-                ts, xs = _grow(ts, xs)
-            ts[count] = t
-            xs[count] = y
-            count += 1
+            ts, xs, count = _append(ts, xs, count, t, y)
 
 
 def integrate_domain(domain, x0, settings, record: bool = True, drop: float = 0.0):
