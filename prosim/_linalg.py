@@ -35,6 +35,16 @@ def inv_into(A, out, work):
     out[:, :] = inv(A)
 
 
+def solve_into(A, b, out, work):
+    """x with A[:n, :n] x = b into ``out`` (n = b's size; NaN where that block is singular); ``work`` (n, n + 1)
+    or larger is scratch for the compiled version."""
+    n = b.shape[0]
+    try:
+        out[:] = np.linalg.solve(A[:n, :n], b)
+    except np.linalg.LinAlgError:
+        out[:] = np.nan
+
+
 def matvec_into(A, x, out):
     """A x into ``out``."""
     out[:] = A @ x
@@ -111,6 +121,42 @@ def _matvec_into(A, x, out):
             for j in range(m):
                 acc += A[i, j] * x[j]
             out[i] = acc
+
+    return impl
+
+
+@overload(solve_into, jit_options={"cache": True, **JIT_OPTIONS})
+def _solve_into(A, b, out, work):
+    def impl(A, b, out, work):
+        n = b.shape[0]
+        w = work
+        for i in range(n):  # [A | b] by Gaussian elimination with partial pivoting, then back substitution
+            for j in range(n):
+                w[i, j] = A[i, j]
+            w[i, n] = b[i]
+        for c in range(n):
+            piv = c
+            big = abs(w[c, c])
+            for r in range(c + 1, n):
+                if abs(w[r, c]) > big:
+                    big, piv = abs(w[r, c]), r
+            if big == 0.0:
+                for i in range(n):
+                    out[i] = np.nan
+                return
+            if piv != c:
+                for j in range(c, n + 1):
+                    w[c, j], w[piv, j] = w[piv, j], w[c, j]
+            d = 1.0 / w[c, c]
+            for r in range(c + 1, n):
+                m = w[r, c] * d
+                for j in range(c + 1, n + 1):
+                    w[r, j] -= m * w[c, j]
+        for i in range(n - 1, -1, -1):
+            acc = w[i, n]
+            for j in range(i + 1, n):
+                acc -= w[i, j] * out[j]
+            out[i] = acc / w[i, i]
 
     return impl
 

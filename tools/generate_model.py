@@ -164,6 +164,11 @@ def derive():
         "hip_z": (("q", "p"), hip_z, "Hip height (m)."),
         "hip_x_jacobian": (("q", "p"), sp.Matrix([hip_x]).jacobian(q).T, "dp_hip/dq, shape (4,)."),
         "hip_x_curvature": (("q", "dq", "p"), curvature(hip_x, q, dq), "dq^T Hess(p_hip) dq (m/s^2)."),
+        "hip_x_rate": (
+            ("q", "dq", "p"),
+            (sp.Matrix([hip_x]).jacobian(q) * sp.Matrix(dq))[0, 0],
+            "The hip's forward speed dp_hip/dt (m/s); a scalar, so the compiled engine's monitors allocate nothing.",
+        ),
         "slope": (("q", "p"), slope, "Non-stance slope m_nsl(q) = (x_hip - x_nfoot) / (z_hip - z_nfoot)."),
         "slope_jacobian": (("q", "p"), sp.Matrix([slope]).jacobian(q).T, "dm_nsl/dq, shape (4,)."),
         "slope_curvature": (("q", "dq", "p"), curvature(slope, q, dq), "dq^T Hess(m_nsl) dq (1/s^2)."),

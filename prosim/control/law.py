@@ -21,7 +21,7 @@ from collections import namedtuple
 import numpy as np
 
 from prosim._jit import jitable
-from prosim._linalg import dot, inv_into, matvec_into, norm1
+from prosim._linalg import dot, inv_into, matvec_into, norm1, solve_into
 from prosim.control.forms import evaluate
 from prosim.model._generated import closed_loop_terms, closed_loop_terms_into, hip_x, hip_x_jacobian, slope
 
@@ -148,14 +148,34 @@ def knee_pd(q, dq, p, codes, coeffs, ctrl, p0, joint, function):
 
 
 @jitable
-def _linearize(R, Minv, F0, outputs, inputs, ws, us):
-    """Torques ``us`` on ``inputs`` making ``outputs`` follow their targets (paper eq. 11); returns cond(A).
+def _condition(R, Minv, outputs, inputs, ws):
+    """The decoupling matrix A = (J M^-1)[outputs, inputs] and its 1-norm condition number ||A||_1 ||A^-1||_1
+    (NaN for a singular A); A is left in ``ws.A`` (leading block)."""
+    n = outputs.shape[0]
+    A = ws.A
+    for r in range(n):
+        o = outputs[r]
+        for i in range(n):
+            c = inputs[i]
+            jm = 0.0
+            for k in range(4):
+                jm += R[o, k] * Minv[k, c]
+            A[r, i] = jm
+    Ainv = ws.Ainv[:n, :n]
+    inv_into(A[:n, :n], Ainv, ws.gj[:n, : 2 * n])
+    return norm1(A[:n, :n]) * norm1(Ainv)
 
-    ``R`` are the packed output rows of ``_rows``; ``ws`` a ``Workspace`` for the scratch; ``us`` receives the
-    torques. The condition number is the 1-norm one, ||A||_1 ||A^-1||_1 (NaN for a singular A).
+
+@jitable
+def _linearize(R, Minv, F0, outputs, inputs, ws, us, check):
+    """Torques ``us`` on ``inputs`` making ``outputs`` follow their targets (paper eq. 11): the solution of
+    A us = v - extra - J M^-1 F0 with the decoupling matrix A = (J M^-1)[outputs, inputs].
+
+    ``R`` are the packed output rows of ``_rows``; ``ws`` a ``Workspace`` for the scratch. Returns A's
+    condition number (``_condition``) if ``check``, else 0.
     """
     n = outputs.shape[0]
-    A, Ainv, rhs = ws.A[:n, :n], ws.Ainv[:n, :n], ws.rhs[:n]
+    A, rhs = ws.A, ws.rhs
     for r in range(n):
         o = outputs[r]
         acc_b = R[o, 4]
@@ -168,15 +188,32 @@ def _linearize(R, Minv, F0, outputs, inputs, ws, us):
                 if inputs[i] == c:
                     A[r, i] = jm
         rhs[r] = R[o, 5] - acc_b
-    inv_into(A, Ainv, ws.gj[:n, : 2 * n])
-    matvec_into(Ainv, rhs, us)
-    return norm1(A) * norm1(Ainv)
+    solve_into(A, rhs[:n], us, ws.gj)
+    return _condition(R, Minv, outputs, inputs, ws) if check else 0.0
+
+
+@jitable
+def _fully_actuated(T, R, ws):
+    """All four outputs by all four joints: J ddq + extra = v gives ddq = J^-1 (v - extra), and the torques
+    u = M ddq + bias (into ``ws.ddq``, ``ws.u``). One 4x4 solve, no inverse: the closed loop's hot path."""
+    A, rhs, ddq, u = ws.A, ws.rhs, ws.ddq, ws.u
+    for i in range(4):
+        for j in range(4):
+            A[i, j] = R[i, j]
+        rhs[i] = R[i, 5] - R[i, 4]
+    solve_into(A, rhs, ddq, ws.gj)
+    for i in range(4):
+        acc = T[16 + i]
+        for j in range(4):
+            acc += T[4 * i + j] * ddq[j]
+        u[i] = acc
 
 
 ALL4 = np.array([0, 1, 2, 3])
 HIP_STK_NSL = np.array([0, 1, 2])
 NSL_NSK = np.array([2, 3])
 HIP_SWK = np.array([2, 3])
+E3 = np.array([0.0, 0.0, 0.0, 1.0])
 
 
 @jitable
@@ -187,33 +224,45 @@ def control_law(q, dq, p, mode, codes, coeffs, ctrl, p0):
     of the decoupling matrix (0 where none is inverted).
     """
     ws = new_workspace()
-    cond = control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws)
+    cond = control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, True)
     return ws.u.copy(), ws.ddq.copy(), cond
 
 
 @jitable
-def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws):
-    """``control_law`` into the workspace ``ws`` (``ws.u``, ``ws.ddq``); returns the condition number."""
+def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, check):
+    """``control_law`` into the workspace ``ws`` (``ws.u``, ``ws.ddq``).
+
+    Returns the decoupling matrix's condition number if ``check``, else 0 (the engines check it at every
+    accepted integrator step, not at every stage: a stage is not a state of the walker).
+    """
     T = ws.T
     closed_loop_terms_into(q, dq, p, T)
     M = T[0:16].reshape((4, 4))
-    F, u, R = ws.F, ws.u, ws.R
-    for j in range(4):
-        F[j] = -T[16 + j]  # -bias
-        u[j] = 0.0
-    Minv = ws.Minv
-    inv_into(M, Minv, ws.gj)
+    F, u, R, Minv = ws.F, ws.u, ws.R, ws.Minv
     cond = 0.0  # PASSIVE: no torque, no decoupling matrix
     if mode == HEALTHY or mode == HU_OVERRIDE:
         _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
-        cond = _linearize(R, Minv, F, ALL4, ALL4, ws, u)
+        _fully_actuated(T, R, ws)
+        if check:
+            inv_into(M, Minv, ws.gj)
+            cond = _condition(R, Minv, ALL4, ALL4, ws)
         if mode == HU_OVERRIDE:  # the prosthetic swing knee's FL torque is replaced by its PD
-            u[3] = _knee_pd(T, q, dq, codes, coeffs, ctrl, p0, 3, Y_NSK)
-    elif mode == HU_LITERAL:  # the paper's wording: u_p into the drift, FL of [y1, y_stk, y_nsl]
+            u_p = _knee_pd(T, q, dq, codes, coeffs, ctrl, p0, 3, Y_NSK)
+            col = ws.F_h
+            solve_into(M, E3, col, ws.gj)  # M^-1 e3: the accelerations a unit knee torque adds
+            for j in range(4):
+                ws.ddq[j] += col[j] * (u_p - u[3])
+            u[3] = u_p
+        return cond
+    for j in range(4):
+        F[j] = -T[16 + j]  # -bias
+        u[j] = 0.0
+    inv_into(M, Minv, ws.gj)
+    if mode == HU_LITERAL:  # the paper's wording: u_p into the drift, FL of [y1, y_stk, y_nsl]
         u[3] = _knee_pd(T, q, dq, codes, coeffs, ctrl, p0, 3, Y_NSK)
         _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
         F[3] += u[3]
-        cond = _linearize(R, Minv, F, HIP_STK_NSL, HIP_STK_NSL, ws, u[0:3])
+        cond = _linearize(R, Minv, F, HIP_STK_NSL, HIP_STK_NSL, ws, u[0:3], check)
         F[3] -= u[3]
     elif mode == PR:  # prosthetic stance knee by PD; ankle passive or powered; FL of [y_nsl, y_nsk] by hip, swing knee
         u[1] = _knee_pd(T, q, dq, codes, coeffs, ctrl, p0, 1, Y_STK)
@@ -222,15 +271,17 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws):
         if ctrl[ALPHA] != 0.0:
             # the healthy 4-output FL torque at this state, with the Table I hip speed (spec 8.3)
             R_h = ws.R_h
-            R_h[:, :] = R
+            for i in range(4):
+                for j in range(8):
+                    R_h[i, j] = R[i, j]
             R_h[0, 6] = dot(T[21:25], dq) - ctrl[V_HIP]
             R_h[0, 5] = -R_h[0, 6] / ctrl[EPS]
-            cond_h = _linearize(R_h, Minv, F, ALL4, ALL4, ws, ws.F_h)  # F_h receives u_H
+            cond_h = _linearize(R_h, Minv, F, ALL4, ALL4, ws, ws.F_h, check)  # F_h receives u_H
             u[0] = ctrl[ALPHA] * ws.F_h[0]
         for j in range(2):
             ws.F_h[j] = F[j] + u[j]  # the drift with the known ankle and knee torques
         ws.F_h[2], ws.F_h[3] = F[2], F[3]
-        cond = _linearize(R, Minv, ws.F_h, NSL_NSK, HIP_SWK, ws, u[2:4])
+        cond = _linearize(R, Minv, ws.F_h, NSL_NSK, HIP_SWK, ws, u[2:4], check)
         if ctrl[ALPHA] != 0.0 and not cond_h <= cond:  # NaN-safe: a singular healthy matrix counts
             cond = cond_h
     for j in range(4):

@@ -540,6 +540,16 @@ def hip_x_curvature(q, dq, p):
 
 
 @jitable
+def hip_x_rate(q, dq, p):
+    """The hip's forward speed dp_hip/dt (m/s); a scalar, so the compiled engine's monitors allocate nothing."""
+    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
+    dq0, dq1, dq2, dq3 = dq[0], dq[1], dq[2], dq[3]
+    p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11, p12, p13, p14, p15, p16, p17 = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17]
+    t0 = p6*math.cos(q0 + q1)
+    return dq0*(p2*math.cos(q0) + t0) + dq1*t0
+
+
+@jitable
 def slope(q, p):
     """Non-stance slope m_nsl(q) = (x_hip - x_nfoot) / (z_hip - z_nfoot)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -777,4 +787,4 @@ CLOSED_LOOP_LAYOUT = {"M": (0, 16), "bias": (16, 20), "hip_x": 20, "hip_x_jacobi
 """Where each term sits in ``closed_loop_terms``' output (32,): slices as (start, stop), scalars as an index."""
 
 
-GENERATED = ("mass_matrix", "bias", "gravity", "kinetic_energy", "potential_energy", "joint_points", "closed_loop_terms", "swing_foot_height", "swing_foot_height_jacobian", "swing_foot_x", "hip_x", "hip_z", "hip_x_jacobian", "hip_x_curvature", "slope", "slope_jacobian", "slope_curvature", "extended_mass_matrix", "swing_foot_jacobian_ext", "angular_momentum_about_swing_foot",)
+GENERATED = ("mass_matrix", "bias", "gravity", "kinetic_energy", "potential_energy", "joint_points", "closed_loop_terms", "swing_foot_height", "swing_foot_height_jacobian", "swing_foot_x", "hip_x", "hip_z", "hip_x_jacobian", "hip_x_curvature", "hip_x_rate", "slope", "slope_jacobian", "slope_curvature", "extended_mass_matrix", "swing_foot_jacobian_ext", "angular_momentum_about_swing_foot",)

@@ -7,6 +7,15 @@ checks located on the step's dense output by Brent's method (scipy's ``brentq`` 
 precision in time), then the impact and the relabeling. Nothing raises inside compiled code: one call per
 domain returns a status code (``STATUS``).
 
+The integration loop (``_integrate_core``) is compiled with numba's runtime off (``_nrt=False``): it allocates
+nothing and, above all, does no reference counting. With the runtime on, every array view and every array
+passed between the inlined helpers costs an atomic increment and decrement; profiled with ``perf``, those two
+instructions took about two thirds of the loop's time. ``integrate`` allocates the scratch once per call and
+applies the impact (which needs a linear solve) outside the loop.
+
+The decoupling matrix's condition number is checked at the walker's states (the start and every accepted
+step), not at the Runge-Kutta stages, in both engines.
+
 Every function is a module-level ``@njit(cache=True)``: the first process compiles (about 25 s) and writes
 numba's cache into ``prosim._jit.engine_cache_dir()`` (a folder keyed on the engine's sources); later
 processes load it.
@@ -23,13 +32,13 @@ from scipy.integrate._ivp.rk import RK45 as _RK45
 
 from prosim._jit import JIT_OPTIONS, use_engine_cache
 from prosim.control.law import control_law_into, new_workspace
-from prosim.model._generated import hip_x, hip_x_jacobian, hip_z, swing_foot_height, swing_foot_x
+from prosim.model._generated import hip_x, hip_x_rate, hip_z, swing_foot_height, swing_foot_x
 from prosim.model.impact import impact_map
 from prosim.simulate.system import FOOT_AHEAD, MAX_JOINT_SPEED, SINGULAR_CONDITION
 
 CACHE_DIR = use_engine_cache()  # before any @njit(cache=True, **JIT_OPTIONS) below
 
-STRIKE, FELL_BACK, HIP_TOO_LOW, DIVERGED, NO_STRIKE, SINGULAR = 0, 1, 2, 3, 4, 5
+STRIKE, FELL_BACK, HIP_TOO_LOW, DIVERGED, NO_STRIKE, SINGULAR, _FULL = 0, 1, 2, 3, 4, 5, 6
 STATUS = ("strike", "fell_back", "hip_too_low", "diverged", "no_strike", "singular_control")
 """Status codes of ``integrate``, by index; the monitors' order is the first four."""
 
@@ -42,7 +51,6 @@ SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
 _DOP_NS = _dop.N_STAGES
 _DOP_A = np.ascontiguousarray(_dop.A)
 _DOP_B = np.ascontiguousarray(_dop.B)
-_DOP_C = np.ascontiguousarray(_dop.C)
 _DOP_E3 = np.ascontiguousarray(_dop.E3)
 _DOP_E5 = np.ascontiguousarray(_dop.E5)
 _DOP_D = np.ascontiguousarray(_dop.D)
@@ -51,51 +59,55 @@ _DOP_NEXT = _dop.N_STAGES_EXTENDED
 _RK_NS = _RK45.n_stages
 _RK_A = np.ascontiguousarray(_RK45.A)
 _RK_B = np.ascontiguousarray(_RK45.B)
-_RK_C = np.ascontiguousarray(_RK45.C)
 _RK_E = np.ascontiguousarray(_RK45.E)
 _RK_P = np.ascontiguousarray(_RK45.P)
 
 
-@njit(cache=True, **JIT_OPTIONS)
-def _rhs(x, p, mode, codes, coeffs, ctrl, p0, ws, out):
-    """dx/dt into ``out`` (``ws`` the closed loop's workspace); returns the decoupling matrix's condition number."""
-    cond = control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, p0, ws)
+@njit(cache=True, _nrt=False, **JIT_OPTIONS)
+def _rhs(x, p, mode, codes, coeffs, ctrl, p0, ws, out, check):
+    """dx/dt into ``out`` (``ws`` the closed loop's workspace); returns the decoupling matrix's condition number
+    if ``check`` (at states of the walker), else 0 (at the Runge-Kutta stages)."""
+    cond = control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, p0, ws, check)
     for j in range(4):
         out[j] = x[4 + j]
         out[4 + j] = ws.ddq[j]
     return cond
 
 
-@njit(cache=True, **JIT_OPTIONS)
-def _append(ts, xs, count, t, x):
-    """Record (t, x) at position ``count`` (doubling the buffers when full); returns (ts, xs, count + 1)."""
-    if count >= ts.size:
-        ts = np.concatenate((ts, np.empty(ts.size)))
-        xs = np.concatenate((xs, np.empty(xs.shape)))
-    ts[count] = t
-    xs[count] = x
-    return ts, xs, count + 1
-
-
-@njit(cache=True, **JIT_OPTIONS)
-def _rms(v):
-    return math.sqrt(np.sum(v * v) / v.size)
-
-
-@njit(cache=True, **JIT_OPTIONS)
+@njit(cache=True, _nrt=False, **JIT_OPTIONS)
 def _monitor(k, x, p, half_leg, drop):
     """The k-th signed monitor: its downward zero ends the step (spec section 5); the ground is ``drop``
     below the stance foot."""
     if k == STRIKE:
         return swing_foot_height(x[:4], p) + drop
     if k == FELL_BACK:
-        return np.dot(hip_x_jacobian(x[:4], p), x[4:])
+        return hip_x_rate(x[:4], x[4:], p)
     if k == HIP_TOO_LOW:
         return hip_z(x[:4], p) - half_leg
-    return MAX_JOINT_SPEED - np.max(np.abs(x[4:]))
+    fastest = 0.0
+    for j in range(4, 8):
+        fastest = max(fastest, abs(x[j]))
+    return MAX_JOINT_SPEED - fastest
 
 
-@njit(cache=True, **JIT_OPTIONS)
+@njit(cache=True, _nrt=False, **JIT_OPTIONS)
+def _rms_scaled(v, scale):
+    """rms(v / scale) (scipy's norm in select_initial_step)."""
+    acc = 0.0
+    for j in range(v.size):
+        acc += (v[j] / scale[j]) ** 2
+    return math.sqrt(acc / v.size)
+
+
+@njit(cache=True, _nrt=False, **JIT_OPTIONS)
+def _finite(v):
+    for j in range(v.size):
+        if not np.isfinite(v[j]):
+            return False
+    return True
+
+
+@njit(cache=True, _nrt=False, **JIT_OPTIONS)
 def _dense_eval(method, t, t_old, h, y_old, F, out):
     """The step's interpolant at t (scipy's Dop853DenseOutput / RkDenseOutput)."""
     x = (t - t_old) / h
@@ -122,7 +134,7 @@ def _dense_eval(method, t, t_old, h, y_old, F, out):
             out[j] = h * acc + y_old[j]
 
 
-@njit(cache=True, **JIT_OPTIONS)
+@njit(cache=True, _nrt=False, **JIT_OPTIONS)
 def _brent(k, t_a, t_b, method, t_old, h, y_old, F, p, half_leg, drop, buf):
     """Zero of the k-th monitor on the interpolant in [t_a, t_b] (scipy's brentq, xtol 1e-15, rtol 8.9e-16)."""
     xtol, rtol = 1e-15, 8.9e-16
@@ -170,87 +182,81 @@ def _brent(k, t_a, t_b, method, t_old, h, y_old, F, p, half_leg, drop, buf):
     return xcur
 
 
-@njit(cache=True, **JIT_OPTIONS)
-def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop):
-    """Integrate one domain from its post-impact state to its guard or a fall, and apply the impact.
+# rows of the core's vector scratch V (N_VECTORS, 8)
+_Y, _F, _F1, _Y_NEW, _F_NEW, _STAGE, _BUF, _Y_OLD, _F_OLD, _X_END, _SCALE, _VALUES, _NEW_VALUES = range(13)
+N_VECTORS = 13
+_T_END, _NFEV, _COUNT, _COND = range(4)
 
-    Parameters
-    ----------
-    x0 : (8,) post-impact state; p, mode, codes, coeffs, ctrl : the domain's arrays (prosim.control.law)
-    method : DOP853 or RK45; rtol, atol : tolerances; t_bound : the step's time limit (s)
-    max_step : the largest integrator step (s); record : keep the accepted steps (else only the ends)
-    drop : how far below the stance foot the ground is for this step (m; 0 on level ground)
 
-    Returns
-    -------
-    status : int (STATUS); t_end : float; x_end : (8,) state at the event; x_plus : (8,) post-impact,
-    relabeled state (strike only); nfev : int; ts : (N,), xs : (N, 8) the accepted steps, event included;
-    p0 : float; info : float (the condition number for ``singular_control``, else 0)
+@njit(cache=True, _nrt=False, **JIT_OPTIONS)
+def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, p0, bufs):
+    """The integration loop of ``integrate``, compiled without numba's reference counting (no allocation, no
+    array reference counts in the hot path: about 3x faster than the same code with them).
+
+    ``bufs`` holds every array it writes: (ws, K, F, V, ts, xs, info), allocated by ``integrate``. Returns the
+    status (``STATUS``, or ``_FULL`` when the recording buffers ``ts``/``xs`` ran out: the caller grows them and
+    runs again); ``info`` receives (t_end, nfev, count, cond) and ``V[_X_END]`` the state at the end.
     """
+    ws, K, F, V, ts, xs, info = bufs
     n = 8
     half_leg = 0.5 * (p[2] + p[6])
-    p0 = hip_x(x0[:4], p)
-    cap = 256 if record else 2
-    ts = np.empty(cap)
-    xs = np.empty((cap, n))
+    cap = ts.size
     ts[0] = 0.0
-    xs[0] = x0
+    for j in range(n):
+        xs[0, j] = x0[j]
+        V[_X_END, j] = x0[j]
     count = 1
-    x_plus = np.full(n, np.nan)
     nfev = 0
+    info[_T_END], info[_NFEV], info[_COUNT], info[_COND] = 0.0, 0.0, 1.0, 0.0
 
     for k in range(1, 4):
         if _monitor(k, x0, p, half_leg, drop) < 0.0:
-            return k, 0.0, x0.copy(), x_plus, nfev, ts[:1], xs[:1], p0, 0.0
+            return k
 
     if method == DOP853:
-        ns, A, B, C = _DOP_NS, _DOP_A, _DOP_B, _DOP_C
+        ns, A, B = _DOP_NS, _DOP_A, _DOP_B
         err_exp = -1.0 / 8.0
         order = 7
-        K = np.empty((_DOP_NEXT, n))
-        F = np.empty((_dop.INTERPOLATOR_POWER, n))
     else:
-        ns, A, B, C = _RK_NS, _RK_A, _RK_B, _RK_C
+        ns, A, B = _RK_NS, _RK_A, _RK_B
         err_exp = -1.0 / 5.0
         order = 4
-        K = np.empty((ns + 1, n))
-        F = np.empty((n, _RK_P.shape[1]))
 
-    ws = new_workspace()
-    y = x0.copy()
-    f = np.empty(n)
-    cond = _rhs(y, p, mode, codes, coeffs, ctrl, p0, ws, f)
+    y, f, f1, y_new, f_new = V[_Y], V[_F], V[_F1], V[_Y_NEW], V[_F_NEW]
+    stage, buf, y_old, f_old, scale = V[_STAGE], V[_BUF], V[_Y_OLD], V[_F_OLD], V[_SCALE]
+    values, new_values = V[_VALUES], V[_NEW_VALUES]
+    for j in range(n):
+        y[j] = x0[j]
+    cond = _rhs(y, p, mode, codes, coeffs, ctrl, p0, ws, f, True)
     nfev += 1
+    info[_NFEV] = nfev
     if not cond < SINGULAR_CONDITION:
-        return SINGULAR, 0.0, y, x_plus, nfev, ts[:1], xs[:1], p0, cond
+        info[_COND] = cond
+        return SINGULAR
 
     # scipy's select_initial_step
     t = 0.0
-    scale = atol + np.abs(y) * rtol
-    d0 = _rms(y / scale)
-    d1 = _rms(f / scale)
+    for j in range(n):
+        scale[j] = atol + abs(y[j]) * rtol
+    d0 = _rms_scaled(y, scale)
+    d1 = _rms_scaled(f, scale)
     h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
     h0 = min(h0, t_bound)
-    f1 = np.empty(n)
-    cond = _rhs(y + h0 * f, p, mode, codes, coeffs, ctrl, p0, ws, f1)
+    for j in range(n):
+        stage[j] = y[j] + h0 * f[j]
+    _rhs(stage, p, mode, codes, coeffs, ctrl, p0, ws, f1, False)
     nfev += 1
-    if not cond < SINGULAR_CONDITION:
-        return SINGULAR, 0.0, y, x_plus, nfev, ts[:1], xs[:1], p0, cond
-    d2 = _rms((f1 - f) / scale) / h0
+    for j in range(n):
+        buf[j] = f1[j] - f[j]
+    d2 = _rms_scaled(buf, scale) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
         h1 = max(1e-6, h0 * 1e-3)
     else:
         h1 = (0.01 / max(d1, d2)) ** (1.0 / (order + 1))
     h_abs = min(100.0 * h0, h1, t_bound, max_step)
 
-    values = np.empty(4)
-    new_values = np.empty(4)
     for k in range(4):
         values[k] = _monitor(k, y, p, half_leg, drop)
-    y_new = np.empty(n)
-    f_new = np.empty(n)
-    stage = np.empty(n)
-    buf = np.empty(n)
 
     while True:
         # one accepted step of scipy's RungeKutta._step_impl
@@ -265,33 +271,34 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
         t_new = t
         while not accepted:
             if h_abs < min_step:
-                return DIVERGED, t, y, x_plus, nfev, ts[:count], xs[:count], p0, 0.0
+                info[_T_END], info[_NFEV], info[_COUNT] = t, nfev, count
+                for j in range(n):
+                    V[_X_END, j] = y[j]
+                return DIVERGED
             t_new = t + h_abs
             if t_new - t_bound > 0.0:
                 t_new = t_bound
             h = t_new - t
             h_abs = abs(h)
-            K[0] = f
+            for j in range(n):
+                K[0, j] = f[j]
             for s in range(1, ns):
                 for j in range(n):
                     acc = 0.0
                     for r in range(s):
                         acc += K[r, j] * A[s, r]
                     stage[j] = y[j] + acc * h
-                cond = _rhs(stage, p, mode, codes, coeffs, ctrl, p0, ws, K[s])
+                _rhs(stage, p, mode, codes, coeffs, ctrl, p0, ws, K[s], False)
                 nfev += 1
-                if not cond < SINGULAR_CONDITION:
-                    return SINGULAR, t + C[s] * h, stage.copy(), x_plus, nfev, ts[:count], xs[:count], p0, cond
             for j in range(n):
                 acc = 0.0
                 for r in range(ns):
                     acc += K[r, j] * B[r]
                 y_new[j] = y[j] + h * acc
-            cond = _rhs(y_new, p, mode, codes, coeffs, ctrl, p0, ws, f_new)
+            cond = _rhs(y_new, p, mode, codes, coeffs, ctrl, p0, ws, f_new, True)  # checked if accepted
             nfev += 1
-            if not cond < SINGULAR_CONDITION:
-                return SINGULAR, t_new, y_new.copy(), x_plus, nfev, ts[:count], xs[:count], p0, cond
-            K[ns] = f_new
+            for j in range(n):
+                K[ns, j] = f_new[j]
             # scipy's error norms
             if method == DOP853:
                 e5 = 0.0
@@ -319,7 +326,10 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
                     acc2 += (a * h / sc) ** 2
                 error_norm = math.sqrt(acc2 / n)
             if not np.isfinite(error_norm):
-                return DIVERGED, t, y, x_plus, nfev, ts[:count], xs[:count], p0, 0.0
+                info[_T_END], info[_NFEV], info[_COUNT] = t, nfev, count
+                for j in range(n):
+                    V[_X_END, j] = y[j]
+                return DIVERGED
             if error_norm < 1.0:
                 if error_norm == 0.0:
                     factor = MAX_FACTOR
@@ -333,14 +343,24 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
                 h_abs *= max(MIN_FACTOR, SAFETY * error_norm**err_exp)
                 rejected = True
 
+        info[_NFEV] = nfev
+        if not cond < SINGULAR_CONDITION:
+            info[_T_END], info[_COUNT], info[_COND] = t_new, count, cond
+            for j in range(n):
+                V[_X_END, j] = y_new[j]
+            return SINGULAR
         t_old = t
-        y_old = y.copy()
-        f_old = f.copy()
+        for j in range(n):
+            y_old[j] = y[j]
+            f_old[j] = f[j]
+            y[j] = y_new[j]
+            f[j] = f_new[j]
         t = t_new
-        y[:] = y_new
-        f[:] = f_new
-        if not np.all(np.isfinite(y)):
-            return DIVERGED, t, y.copy(), x_plus, nfev, ts[:count], xs[:count], p0, 0.0
+        if not _finite(y):
+            info[_T_END], info[_COUNT] = t, count
+            for j in range(n):
+                V[_X_END, j] = y[j]
+            return DIVERGED
 
         for k in range(4):
             new_values[k] = _monitor(k, y, p, half_leg, drop)
@@ -357,7 +377,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
                                 for r in range(s):
                                     acc += K[r, j] * A[s, r]
                                 stage[j] = y_old[j] + acc * h
-                            _rhs(stage, p, mode, codes, coeffs, ctrl, p0, ws, K[s])
+                            _rhs(stage, p, mode, codes, coeffs, ctrl, p0, ws, K[s], False)
                             nfev += 1
                         for j in range(n):
                             dy = y[j] - y_old[j]
@@ -372,7 +392,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
                                 F[3 + i, j] = h * acc
                     else:
                         for j in range(n):
-                            for i in range(F.shape[1]):
+                            for i in range(_RK_P.shape[1]):
                                 acc = 0.0
                                 for r in range(ns + 1):
                                     acc += K[r, j] * _RK_P[r, i]
@@ -387,20 +407,81 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
                     best_t, best_k = t_ev, k
         for k in range(4):
             values[k] = new_values[k]
+        info[_NFEV] = nfev
+        end = -1
         if best_k >= 0:
-            x_end = np.empty(n)
-            _dense_eval(method, best_t, t_old, h, y_old, F, x_end)
-            ts, xs, count = _append(ts, xs, count if record else 1, best_t, x_end)
-            if best_k == STRIKE:
-                q_plus, dq_plus = impact_map(x_end[:4], x_end[4:], p)
-                x_plus[:4] = q_plus
-                x_plus[4:] = dq_plus
-            return best_k, best_t, x_end, x_plus, nfev, ts[:count], xs[:count], p0, 0.0
-        if t == t_bound:
-            ts, xs, count = _append(ts, xs, count if record else 1, t, y)
-            return NO_STRIKE, t, y.copy(), x_plus, nfev, ts[:count], xs[:count], p0, 0.0
-        if record:
-            ts, xs, count = _append(ts, xs, count, t, y)
+            _dense_eval(method, best_t, t_old, h, y_old, F, V[_X_END])
+            end = best_k
+        elif t == t_bound:
+            best_t = t
+            for j in range(n):
+                V[_X_END, j] = y[j]
+            end = NO_STRIKE
+        if end >= 0 or record:
+            if not record:
+                count = 1  # keep only the ends
+            if count >= cap:
+                return _FULL
+            ts[count] = best_t if end >= 0 else t
+            for j in range(n):
+                xs[count, j] = V[_X_END, j] if end >= 0 else y[j]
+            count += 1
+            info[_COUNT] = count
+        if end >= 0:
+            info[_T_END] = best_t
+            return end
+
+
+def _buffers(method, capacity):
+    """Fresh scratch for ``_integrate_core``: (ws, K, F, V, ts, xs, info)."""
+    n = 8
+    if method == DOP853:
+        K = np.empty((_DOP_NEXT, n))
+        F = np.empty((_dop.INTERPOLATOR_POWER, n))
+    else:
+        K = np.empty((_RK_NS + 1, n))
+        F = np.empty((n, _RK_P.shape[1]))
+    return (new_workspace(), K, F, np.zeros((N_VECTORS, n)), np.empty(capacity), np.empty((capacity, n)), np.zeros(4))
+
+
+@njit(cache=True, **JIT_OPTIONS)
+def _impact(x_end, p):
+    q_plus, dq_plus = impact_map(x_end[:4], x_end[4:], p)
+    return np.concatenate((q_plus, dq_plus))
+
+
+def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop):
+    """Integrate one domain from its post-impact state to its guard or a fall, and apply the impact.
+
+    Parameters
+    ----------
+    x0 : (8,) post-impact state; p, mode, codes, coeffs, ctrl : the domain's arrays (prosim.control.law)
+    method : DOP853 or RK45; rtol, atol : tolerances; t_bound : the step's time limit (s)
+    max_step : the largest integrator step (s); record : keep the accepted steps (else only the ends)
+    drop : how far below the stance foot the ground is for this step (m; 0 on level ground)
+
+    Returns
+    -------
+    status : int (STATUS); t_end : float; x_end : (8,) state at the event; x_plus : (8,) post-impact,
+    relabeled state (strike only); nfev : int; ts : (N,), xs : (N, 8) the accepted steps, event included;
+    p0 : float; info : float (the condition number for ``singular_control``, else 0)
+    """
+    x0 = np.ascontiguousarray(x0, dtype=np.float64)
+    p0 = float(hip_x(x0[:4], p))
+    capacity = int(4 * t_bound / max_step) + 64 if record else 2
+    while True:
+        bufs = _buffers(method, capacity)
+        status = _integrate_core(
+            x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, p0, bufs
+        )
+        if status != _FULL:
+            break
+        capacity *= 2  # rare: more accepted steps than expected; run again with room (same result)
+    _, _, _, V, ts, xs, info = bufs
+    count = int(info[_COUNT])
+    x_end = V[_X_END].copy()
+    x_plus = _impact(x_end, p) if status == STRIKE else np.full(8, np.nan)
+    return status, info[_T_END], x_end, x_plus, int(info[_NFEV]), ts[:count], xs[:count], p0, info[_COND]
 
 
 def integrate_domain(domain, x0, settings, record: bool = True, drop: float = 0.0):
@@ -456,7 +537,7 @@ def closed_loop_many(xs, p, mode, codes, coeffs, ctrl, p0):
     ddq = np.empty((n, 4))
     ws = new_workspace()
     for i in range(n):
-        control_law_into(xs[i, :4], xs[i, 4:], p, mode, codes, coeffs, ctrl, p0, ws)
+        control_law_into(xs[i, :4], xs[i, 4:], p, mode, codes, coeffs, ctrl, p0, ws, False)
         u[i] = ws.u
         ddq[i] = ws.ddq
     return u, ddq

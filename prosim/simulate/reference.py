@@ -31,18 +31,22 @@ class _SingularControl(Exception):
 
 def _closed_loop(domain: Domain, p0: float):
     p, mode, codes, coeffs, ctrl = domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl
-    counter = [0, 1]  # evaluations; whether to check the decoupling matrix (not on dense-output stages)
+    counter = [0]  # evaluations
     ws = new_workspace()
 
     def rhs(t, x):
         counter[0] += 1
-        q, dq = x[:4], x[4:]
-        cond = control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws)
-        if counter[1] and not cond < SINGULAR_CONDITION:
-            raise _SingularControl(t, x.copy(), cond)
-        return np.concatenate((dq, ws.ddq))
+        control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, p0, ws, False)
+        return np.concatenate((x[4:], ws.ddq))
 
-    return rhs, counter
+    def check(t, x):
+        """Raise _SingularControl if the decoupling matrix at the walker's state x is singular (the engines
+        check every accepted step's state, not the Runge-Kutta stages)."""
+        cond = control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, p0, ws, True)
+        if not cond < SINGULAR_CONDITION:
+            raise _SingularControl(t, x.copy(), cond)
+
+    return rhs, check, counter
 
 
 def _monitors(domain: Domain, drop: float):
@@ -74,7 +78,7 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, d
     x0 = np.asarray(x0, dtype=float)
     p = domain.p
     p0 = float(hip_x(x0[:4], p))
-    rhs, counter = _closed_loop(domain, p0)
+    rhs, check, counter = _closed_loop(domain, p0)
     monitors = _monitors(domain, drop)
     ts, xs = [0.0], [x0.copy()]
 
@@ -98,6 +102,7 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, d
             return finish(reason, 0.0, x0.copy(), "already at the step's start")
 
     try:
+        check(0.0, x0)
         solver = SOLVERS[settings.method](
             rhs, 0.0, x0, settings.max_step_time, rtol=settings.rtol, atol=settings.atol, max_step=settings.max_step
         )
@@ -108,6 +113,8 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, d
         t_old = solver.t
         try:
             message = solver.step()
+            if solver.status != "failed":
+                check(solver.t, solver.y)
         except _SingularControl as exc:
             return finish("singular_control", exc.t, exc.x, f"condition number {exc.cond:.3g}")
         except (FloatingPointError, np.linalg.LinAlgError) as exc:
@@ -123,9 +130,7 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, d
         for k in monitors:
             if values[k] > 0.0 and new_values[k] <= 0.0:
                 if sol is None:
-                    counter[1] = 0  # the interpolant's extra stages are not states of the walker (as compiled)
                     sol = solver.dense_output()
-                    counter[1] = 1
                 try:
                     t_event = _locate(monitors[k], sol, t_old, solver.t)
                 except ValueError:  # no sign change on the interpolant after all (rounding): not an event
