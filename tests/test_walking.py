@@ -70,7 +70,7 @@ def test_h1_swing_foot_scuffs_and_the_strike_is_ahead(h1):
 def test_p1_reproduces_the_spec(p1):
     orbit = p1.orbit
     assert orbit.verdict == "stable"
-    assert p1.guess_source == "healthy fixed point"
+    assert p1.guess_source == "healthy gait"
     assert_allclose(orbit.x_star, P1_REF, rtol=0, atol=tol.SPEC_FIXED_POINT, err_msg="P1 fixed point")
     assert_allclose(abs(orbit.eigenvalues[0]), 0.1448, rtol=0, atol=tol.SPEC_EIGENVALUE)
     hu, pr = orbit.trajectory.segments

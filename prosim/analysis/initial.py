@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import fsolve
+from scipy.optimize import fsolve, minimize_scalar
 
 from prosim.control.forms import evaluate
 from prosim.control.law import V_HIP, Y_NSK, Y_NSL, Y_STK
@@ -21,8 +21,9 @@ from prosim.model._generated import hip_x_jacobian, slope, slope_jacobian, swing
 from prosim.model.impact import impact_map
 from prosim.simulate.system import Domain
 
-STRIKE_SEARCH = (0.05, 1.5, 2901)
-"""Where the human's foot strike is looked for: (first, last, samples) in tau (s)."""
+STRIKE_SEARCH = (0.05, 1.5, 291)
+"""Where the human's foot strike is looked for: (first, last, samples) in tau (s); a local minimum found on
+this 5 ms grid is then refined to 1e-12 s."""
 
 _SEEDS = ((0.3, -3.5), (0.2, -3.3), (0.4, -3.8), (0.1, -3.1), (0.5, -4.0))
 
@@ -30,11 +31,19 @@ _SEEDS = ((0.3, -3.5), (0.2, -3.3), (0.4, -3.8), (0.1, -3.1), (0.5, -4.0))
 def human_strike_time(domain: Domain) -> float:
     """The human's foot strike: the first instant in ``STRIKE_SEARCH`` at which the swing-slope function is
     most forward, i.e. its first local minimum (a periodic fit has equal minima one period apart; the global
-    minimum on the grid would pick between them by rounding); the grid's minimum if it has no interior one."""
+    minimum on the grid would pick between them by rounding), refined between its grid neighbours; the grid's
+    minimum if it has no interior one."""
+    code, c = domain.codes[Y_NSL], domain.coeffs[Y_NSL]
     ts = np.linspace(*STRIKE_SEARCH)
-    values = np.array([evaluate(domain.codes[Y_NSL], domain.coeffs[Y_NSL], t)[0] for t in ts])
+    values = np.array([evaluate(code, c, t)[0] for t in ts])
     interior = np.flatnonzero((values[1:-1] < values[:-2]) & (values[1:-1] <= values[2:])) + 1
-    return float(ts[interior[0]] if interior.size else ts[int(np.argmin(values))])
+    if not interior.size:
+        return float(ts[int(np.argmin(values))])
+    i = interior[0]
+    found = minimize_scalar(
+        lambda t: evaluate(code, c, t)[0], bounds=(ts[i - 1], ts[i + 1]), method="bounded", options={"xatol": 1e-12}
+    )
+    return float(found.x) if found.fun <= values[i] else float(ts[i])
 
 
 def zero_dynamics_strike_state(domain: Domain, tau: float) -> np.ndarray:

@@ -20,6 +20,9 @@ from prosim.simulate.system import HybridSystem, SolverSettings
 
 FORWARD_MAPS = 50
 FORWARD_TOL = 1e-6
+SETTLE_TOL = 1e-3
+"""``settle``'s tolerance: a healthy gait settled this far seeds the prosthetic search (whose own fixed point
+lies ~0.1 away), so converging it further would buy nothing."""
 NEWTON_TOL = 1e-9
 NEWTON_ITERATIONS = 20
 FD_STEP = 1e-6
@@ -150,19 +153,34 @@ def _sorted_eigenvalues(Jac: np.ndarray) -> np.ndarray:
     return ev[order]
 
 
+def settle(
+    system: HybridSystem, z0: np.ndarray, settings: SolverSettings, step: StepFunction, tol: float = SETTLE_TOL
+) -> np.ndarray | None:
+    """Forward-iterate P from ``z0`` until max|P(z) - z| < ``tol`` (at most ``FORWARD_MAPS`` maps); the last
+    section point, or None if the walker falls. No Jacobian: a cheap starting point for another search."""
+    z = np.asarray(z0, dtype=float)
+    for _ in range(FORWARD_MAPS):
+        z_next = poincare_map(system, z, settings, step).z_next
+        if z_next is None:
+            return None
+        done = float(np.max(np.abs(z_next - z))) < tol
+        z = z_next
+        if done:
+            break
+    return z
+
+
 def find_periodic_orbit(
     system: HybridSystem,
     z0: np.ndarray,
     settings: SolverSettings,
     step: StepFunction,
     progress: Callable[[str], None] | None = None,
-    stability: bool = True,
 ) -> PeriodicOrbit:
     """Fixed point of P by forward iteration then Newton with backtracking, its eigenvalues and verdict.
 
     Every run is bounded: at most ``FORWARD_MAPS`` forward maps and ``NEWTON_ITERATIONS`` Newton steps, each
-    domain integration at most ``settings.max_step_time`` of simulated time. ``stability=False`` stops at the
-    fixed point (verdict ``unknown``, no eigenvalues): enough for an initial guess.
+    domain integration at most ``settings.max_step_time`` of simulated time.
     """
     say = progress or (lambda _msg: None)
     z = np.asarray(z0, dtype=float)
@@ -240,19 +258,6 @@ def find_periodic_orbit(
         )
         return PeriodicOrbit(
             "no_orbit", "newton_failed", None, empty, None, report, current.trajectory, None, text, x_last
-        )
-    if not stability:
-        return PeriodicOrbit(
-            "unknown",
-            None,
-            x_last,
-            empty,
-            None,
-            report,
-            current.trajectory,
-            None,
-            "fixed point found; stability not computed",
-            x_last,
         )
     # 3. stability: eigenvalues of dP/dz at (or within JACOBIAN_REUSE of) the fixed point
     try:

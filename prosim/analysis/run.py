@@ -11,7 +11,7 @@ import numpy as np
 import prosim
 from prosim.analysis.initial import human_strike_guess
 from prosim.analysis.metrics import gait_metrics
-from prosim.analysis.orbit import PeriodicOrbit, expand_state, find_periodic_orbit, reduce_state
+from prosim.analysis.orbit import PeriodicOrbit, expand_state, find_periodic_orbit, reduce_state, settle
 from prosim.analysis.robustness import robustness_margins
 from prosim.config import ResolvedDesign, design_hash
 from prosim.control.law import ALPHA, HU_LITERAL, PR, outputs
@@ -43,7 +43,7 @@ RESULT_SCHEMA = 1
 GUESS_Q0_TOL = 0.01
 """How far a design's initial_guess q0 may be from the section's (rad): it is recomputed from h(q) = 0."""
 
-GUESS_SOURCES = ("design", "healthy fixed point", "human strike")
+GUESS_SOURCES = ("design", "healthy gait", "human strike")
 
 
 @dataclass(frozen=True)
@@ -78,7 +78,8 @@ def initial_guess(
     resolved: ResolvedDesign, system: HybridSystem, settings: SolverSettings, step, say: Callable[[str], None]
 ) -> tuple[np.ndarray, str]:
     """z0 (7,) and where it came from: the design's guess; for a prosthetic design the same subject's
-    healthy fixed point; else the human-strike state of prosim.analysis.initial."""
+    healthy gait (forward-iterated to ``SETTLE_TOL`` from the human strike); else the human-strike state of
+    prosim.analysis.initial."""
     guess = resolved.design.initial_guess
     if guess is not None:
         x = np.concatenate((np.asarray(guess.q, float), np.asarray(guess.dq, float)))
@@ -95,15 +96,15 @@ def initial_guess(
         return z, "design"
     if system.kind == "prosthetic":
         healthy = build_system(_healthy_counterpart(resolved))
-        say("initial guess: the healthy fixed point of the same subject")
+        say("initial guess: the healthy gait of the same subject")
         try:
             z_h = reduce_state(human_strike_guess(healthy.domains[0]))
         except (ValueError, np.linalg.LinAlgError):
             z_h = None
         if z_h is not None:
-            orbit = find_periodic_orbit(healthy, z_h, settings, step, stability=False)
-            if orbit.x_star is not None:
-                return reduce_state(orbit.x_star), "healthy fixed point"
+            z_settled = settle(healthy, z_h, settings, step)
+            if z_settled is not None:
+                return z_settled, "healthy gait"
     try:
         return reduce_state(human_strike_guess(system.domains[0])), "human strike"
     except (ValueError, np.linalg.LinAlgError) as exc:

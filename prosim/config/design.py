@@ -165,8 +165,8 @@ class Design(FrozenModel):
         default=None,
         description=(
             "Post-impact state (q, dq) on the section to start the orbit search from; q0 must put the swing foot "
-            "on the ground (it is checked). null: for a prosthetic design the same subject's healthy fixed point, "
-            "else the zero-dynamics state at the human's foot strike carried through the impact"
+            "on the ground (it is checked). null: for a prosthetic design the same subject's healthy gait (settled "
+            "by forward iteration), else the zero-dynamics state at the human's foot strike carried through the impact"
         ),
     )
 
