@@ -9,7 +9,7 @@ and the caller reports ``singular_control``) instead of raising.
 from __future__ import annotations
 
 import numpy as np
-from numba.extending import overload
+from numba.extending import overload, register_jitable
 
 from prosim._jit import JIT_OPTIONS
 
@@ -125,38 +125,49 @@ def _matvec_into(A, x, out):
     return impl
 
 
+@register_jitable(**JIT_OPTIONS)
+def _gauss(A, b, out, w, n):
+    """Gaussian elimination with partial pivoting on [A[:n, :n] | b] in ``w``, then back substitution."""
+    for i in range(n):
+        for j in range(n):
+            w[i, j] = A[i, j]
+        w[i, n] = b[i]
+    for c in range(n):
+        piv = c
+        big = abs(w[c, c])
+        for r in range(c + 1, n):
+            if abs(w[r, c]) > big:
+                big, piv = abs(w[r, c]), r
+        if big == 0.0:
+            for i in range(n):
+                out[i] = np.nan
+            return
+        if piv != c:
+            for j in range(c, n + 1):
+                w[c, j], w[piv, j] = w[piv, j], w[c, j]
+        d = 1.0 / w[c, c]
+        w[c, c] = d  # kept for the back substitution: one division per pivot
+        for r in range(c + 1, n):
+            m = w[r, c] * d
+            for j in range(c + 1, n + 1):
+                w[r, j] -= m * w[c, j]
+    for i in range(n - 1, -1, -1):
+        acc = w[i, n]
+        for j in range(i + 1, n):
+            acc -= w[i, j] * out[j]
+        out[i] = acc * w[i, i]
+
+
 @overload(solve_into, jit_options={"cache": True, **JIT_OPTIONS})
 def _solve_into(A, b, out, work):
     def impl(A, b, out, work):
         n = b.shape[0]
-        w = work
-        for i in range(n):  # [A | b] by Gaussian elimination with partial pivoting, then back substitution
-            for j in range(n):
-                w[i, j] = A[i, j]
-            w[i, n] = b[i]
-        for c in range(n):
-            piv = c
-            big = abs(w[c, c])
-            for r in range(c + 1, n):
-                if abs(w[r, c]) > big:
-                    big, piv = abs(w[r, c]), r
-            if big == 0.0:
-                for i in range(n):
-                    out[i] = np.nan
-                return
-            if piv != c:
-                for j in range(c, n + 1):
-                    w[c, j], w[piv, j] = w[piv, j], w[c, j]
-            d = 1.0 / w[c, c]
-            for r in range(c + 1, n):
-                m = w[r, c] * d
-                for j in range(c + 1, n + 1):
-                    w[r, j] -= m * w[c, j]
-        for i in range(n - 1, -1, -1):
-            acc = w[i, n]
-            for j in range(i + 1, n):
-                acc -= w[i, j] * out[j]
-            out[i] = acc / w[i, i]
+        if n == 4:  # the sizes of this model's systems as constants, so the compiler unrolls the loops
+            _gauss(A, b, out, work, 4)
+        elif n == 2:
+            _gauss(A, b, out, work, 2)
+        else:
+            _gauss(A, b, out, work, n)
 
     return impl
 

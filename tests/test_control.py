@@ -126,7 +126,7 @@ def test_prosthetic_constructions_put_the_pd_torque_on_the_prosthetic_knee(q, dq
     for mode, joint, function in ((HU_OVERRIDE, 3, 3), (HU_LITERAL, 3, 3), (PR, 1, 1)):
         u, ddq, cond = control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, CTRL, p0)
         assume(cond < 1e8)
-        u_p = knee_pd(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0, joint, function)
+        u_p = knee_pd(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0, function)
         assert_allclose(u[joint], u_p, rtol=tol.ALGEBRA, atol=tol.ALGEBRA)
         J, extra, v, _, _ = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0)
         held = {HU_OVERRIDE: [0, 1, 2], HU_LITERAL: [0, 1, 2], PR: [2, 3]}[mode]
@@ -147,7 +147,7 @@ def test_knee_pd_rate_includes_the_phase_rate():
     dtau = gen.hip_x_jacobian(q, p) @ dq / CTRL[0]
     yd, yd1, _ = forms.evaluate(S1_CODES[3], S1_COEFFS[3], tau)
     expected = -1000.0 * (q[3] - yd) - 50.0 * (dq[3] - yd1 * dtau)
-    assert_allclose(knee_pd(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0, 3, 3), expected, rtol=1e-13, atol=1e-10)
+    assert_allclose(knee_pd(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0, 3), expected, rtol=1e-13, atol=1e-10)
 
 
 def test_outputs_report_the_hip_target_of_the_domain():

@@ -82,10 +82,11 @@ def evaluate(code: int, c: np.ndarray, t: float) -> tuple[float, float, float]:
         return A * s + off, A * w * co, -A * w * w * s
     if code == 2:
         A, mu, sigma, off = c[0], c[1], c[2], c[3]
-        r = (t - mu) / sigma
+        per_sigma = 1.0 / sigma
+        r = (t - mu) * per_sigma
         e = A * math.exp(-r * r)
-        d1 = -2.0 * r / sigma * e
-        d2 = (4.0 * r * r - 2.0) / (sigma * sigma) * e
+        d1 = -2.0 * r * per_sigma * e
+        d2 = (4.0 * r * r - 2.0) * per_sigma * per_sigma * e
         return e + off, d1, d2
     if code == 3:
         # canonical walking function: e^(-z t) g(t) + c, g = A cos(w t) + B sin(w t)

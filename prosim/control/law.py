@@ -35,7 +35,7 @@ N_CTRL = 6
 # output order: hip velocity, stance knee, swing slope, swing knee
 Y_HIP, Y_STK, Y_NSL, Y_NSK = 0, 1, 2, 3
 
-Workspace = namedtuple("Workspace", ("T", "R", "R_h", "Minv", "A", "Ainv", "gj", "rhs", "u", "F", "F_h", "ddq"))
+Workspace = namedtuple("Workspace", ("T", "M", "R", "R_h", "Minv", "A", "Ainv", "gj", "rhs", "u", "F", "F_h", "ddq"))
 """Scratch arrays of one closed-loop evaluation, allocated once per integration (``new_workspace``): the
 compiled engine then evaluates the closed loop without touching the heap. ``u`` and ``ddq`` hold the result."""
 
@@ -45,6 +45,7 @@ def new_workspace():
     """A fresh ``Workspace``."""
     return Workspace(
         np.empty(32),
+        np.empty((4, 4)),
         np.zeros((4, 8)),
         np.zeros((4, 8)),
         np.empty((4, 4)),
@@ -78,12 +79,14 @@ def _rows(T, q, dq, codes, coeffs, ctrl, p0):
 @jitable
 def _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R):
     """``_rows`` into the (4, 8) array ``R``."""
-    v_hip, v_target, eps = ctrl[V_HIP], ctrl[V_TARGET], ctrl[EPS]
+    v_target = ctrl[V_TARGET]
+    per_v = 1.0 / ctrl[V_HIP]  # reciprocals once: divisions are the closed loop's slowest instructions
+    per_eps = 1.0 / ctrl[EPS]
     Jp = T[21:25]
     cp = T[25]
     dp = dot(Jp, dq)
-    tau = (T[20] - p0) / v_hip
-    dtau = dp / v_hip
+    tau = (T[20] - p0) * per_v
+    dtau = dp * per_v
     for i in range(4):
         for j in range(8):
             R[i, j] = 0.0
@@ -93,11 +96,11 @@ def _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R):
         R[0, j] = Jp[j]
     R[0, 4] = cp
     R[0, 6] = dp - v_target
-    R[0, 5] = -R[0, 6] / eps
+    R[0, 5] = -R[0, 6] * per_eps
 
     for i in range(1, 4):
         yd, yd1, yd2 = evaluate(codes[i], coeffs[i], tau)
-        g = yd1 / v_hip
+        g = yd1 * per_v
         for j in range(4):  # spec 7.4: J_psi = dh_a/dq - y_d'(tau) dp_hip/dq / v_hip
             R[i, j] = -g * Jp[j]
         if i == Y_NSL:
@@ -114,8 +117,8 @@ def _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R):
         dpsi = 0.0
         for j in range(4):
             dpsi += R[i, j] * dq[j]
-        R[i, 4] = ch - yd2 * dtau * dtau - yd1 * cp / v_hip
-        R[i, 5] = -2.0 / eps * dpsi - psi / (eps * eps)
+        R[i, 4] = ch - yd2 * dtau * dtau - g * cp
+        R[i, 5] = -2.0 * per_eps * dpsi - psi * per_eps * per_eps
         R[i, 6] = psi
         R[i, 7] = dpsi
 
@@ -134,17 +137,17 @@ def output_rows(q, dq, p, codes, coeffs, ctrl, p0):
 
 
 @jitable
-def _knee_pd(T, q, dq, codes, coeffs, ctrl, p0, joint, function):
-    tau = (T[20] - p0) / ctrl[V_HIP]
-    dtau = dot(T[21:25], dq) / ctrl[V_HIP]
-    yd, yd1, _ = evaluate(codes[function], coeffs[function], tau)
-    return -ctrl[KP] * (q[joint] - yd) - ctrl[KD] * (dq[joint] - yd1 * dtau)
+def _knee_pd(R, ctrl, output):
+    """The PD torque on a knee from its output row of ``_rows``: y_p = q_knee - y_d(tau) is the row's error
+    and y_p' = dq_knee - y_d'(tau) tau' its rate."""
+    return -ctrl[KP] * R[output, 6] - ctrl[KD] * R[output, 7]
 
 
 @jitable
-def knee_pd(q, dq, p, codes, coeffs, ctrl, p0, joint, function):
-    """PD torque toward a human knee function: u_p = -kp y_p - kd y_p' (spec 8.3), y_p' with the tau' term."""
-    return _knee_pd(closed_loop_terms(q, dq, p), q, dq, codes, coeffs, ctrl, p0, joint, function)
+def knee_pd(q, dq, p, codes, coeffs, ctrl, p0, output):
+    """PD torque toward a human knee function: u_p = -kp y_p - kd y_p' (spec 8.3), y_p' with the tau' term;
+    ``output`` is the knee's output (``Y_STK`` or ``Y_NSK``)."""
+    return _knee_pd(_rows(closed_loop_terms(q, dq, p), q, dq, codes, coeffs, ctrl, p0), ctrl, output)
 
 
 @jitable
@@ -237,7 +240,10 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, check):
     """
     T = ws.T
     closed_loop_terms_into(q, dq, p, T)
-    M = T[0:16].reshape((4, 4))
+    M = ws.M
+    for i in range(4):
+        for j in range(4):
+            M[i, j] = T[4 * i + j]
     F, u, R, Minv = ws.F, ws.u, ws.R, ws.Minv
     cond = 0.0  # PASSIVE: no torque, no decoupling matrix
     if mode == HEALTHY or mode == HU_OVERRIDE:
@@ -247,7 +253,7 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, check):
             inv_into(M, Minv, ws.gj)
             cond = _condition(R, Minv, ALL4, ALL4, ws)
         if mode == HU_OVERRIDE:  # the prosthetic swing knee's FL torque is replaced by its PD
-            u_p = _knee_pd(T, q, dq, codes, coeffs, ctrl, p0, 3, Y_NSK)
+            u_p = _knee_pd(R, ctrl, Y_NSK)
             col = ws.F_h
             solve_into(M, E3, col, ws.gj)  # M^-1 e3: the accelerations a unit knee torque adds
             for j in range(4):
@@ -259,14 +265,14 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, check):
         u[j] = 0.0
     inv_into(M, Minv, ws.gj)
     if mode == HU_LITERAL:  # the paper's wording: u_p into the drift, FL of [y1, y_stk, y_nsl]
-        u[3] = _knee_pd(T, q, dq, codes, coeffs, ctrl, p0, 3, Y_NSK)
         _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
+        u[3] = _knee_pd(R, ctrl, Y_NSK)
         F[3] += u[3]
         cond = _linearize(R, Minv, F, HIP_STK_NSL, HIP_STK_NSL, ws, u[0:3], check)
         F[3] -= u[3]
     elif mode == PR:  # prosthetic stance knee by PD; ankle passive or powered; FL of [y_nsl, y_nsk] by hip, swing knee
-        u[1] = _knee_pd(T, q, dq, codes, coeffs, ctrl, p0, 1, Y_STK)
         _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
+        u[1] = _knee_pd(R, ctrl, Y_STK)
         cond_h = 0.0
         if ctrl[ALPHA] != 0.0:
             # the healthy 4-output FL torque at this state, with the Table I hip speed (spec 8.3)

@@ -304,14 +304,14 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
                 e5 = 0.0
                 e3 = 0.0
                 for j in range(n):
-                    sc = atol + max(abs(y[j]), abs(y_new[j])) * rtol
+                    per_sc = 1.0 / (atol + max(abs(y[j]), abs(y_new[j])) * rtol)
                     a5 = 0.0
                     a3 = 0.0
                     for r in range(ns + 1):
                         a5 += K[r, j] * _DOP_E5[r]
                         a3 += K[r, j] * _DOP_E3[r]
-                    e5 += (a5 / sc) ** 2
-                    e3 += (a3 / sc) ** 2
+                    e5 += (a5 * per_sc) ** 2
+                    e3 += (a3 * per_sc) ** 2
                 if e5 == 0.0 and e3 == 0.0:
                     error_norm = 0.0
                 else:
