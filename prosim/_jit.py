@@ -52,11 +52,45 @@ def engine_cache_dir() -> Path:
     return base / f"engine-{numba.__version__}-{digest.hexdigest()[:16]}"
 
 
+STALE_DAYS = 30
+"""An engine cache folder unused this long (another prosim or numba version's) is removed."""
+
+
+def prune_engine_caches(folder: Path, now: float | None = None) -> list[Path]:
+    """Mark ``folder`` used (its mtime) and remove its sibling ``engine-*`` folders unused for ``STALE_DAYS``.
+
+    Every engine version (a change of prosim's engine sources, numba or scipy) gets its own folder of about
+    10 MB; without pruning they would pile up. Returns the folders removed. Errors (a folder in use elsewhere,
+    no permission) leave that folder in place: pruning is housekeeping, never a reason to fail.
+    """
+    import shutil
+    import time
+
+    now = time.time() if now is None else now
+    removed = []
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        os.utime(folder, (now, now))
+        siblings = [f for f in folder.parent.glob("engine-*") if f.is_dir() and f != folder]
+    except OSError:
+        return removed
+    for old in siblings:
+        try:
+            if now - old.stat().st_mtime > STALE_DAYS * 86400:
+                shutil.rmtree(old)
+                removed.append(old)
+        except OSError:
+            continue
+    return removed
+
+
 def use_engine_cache() -> Path:
-    """Point numba's cache at ``engine_cache_dir()`` (call before the engine's functions are decorated)."""
+    """Point numba's cache at ``engine_cache_dir()`` (call before the engine's functions are decorated), and
+    prune stale engine caches beside it."""
     folder = engine_cache_dir()
     numba.config.CACHE_DIR = str(folder)
+    prune_engine_caches(folder)
     return folder
 
 
-__all__ = ["engine_cache_dir", "jitable", "use_engine_cache"]
+__all__ = ["engine_cache_dir", "jitable", "prune_engine_caches", "use_engine_cache"]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from dataclasses import replace
 from functools import cache
 from pathlib import Path
@@ -88,3 +89,19 @@ def test_engines_agree_on_the_literal_constructions_runaway():
     _, _, x = _orbit("P1")
     seg = _compare(system.domains[0], x, settings)
     assert seg.status == "diverged"
+
+
+def test_stale_engine_caches_are_pruned_and_the_current_one_marked_used(tmp_path):
+    from prosim._jit import STALE_DAYS, prune_engine_caches
+
+    now = 2_000_000_000.0
+    current, recent, stale, other = (tmp_path / n for n in ("engine-a", "engine-b", "engine-c", "keep-me"))
+    for folder, age_days in ((current, 90), (recent, STALE_DAYS - 1), (stale, STALE_DAYS + 1), (other, 400)):
+        folder.mkdir()
+        (folder / "index.nbi").write_bytes(b"x")
+        t = now - age_days * 86400
+        os.utime(folder, (t, t))
+    removed = prune_engine_caches(current, now=now)
+    assert removed == [stale]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["engine-a", "engine-b", "keep-me"]
+    assert current.stat().st_mtime == now  # marked used: it is never the stale one
