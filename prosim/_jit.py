@@ -60,7 +60,7 @@ def prune_engine_caches(folder: Path, now: float | None = None) -> list[Path]:
     """Mark ``folder`` used (its mtime) and remove its sibling ``engine-*`` folders unused for ``STALE_DAYS``.
 
     Every engine version (a change of prosim's engine sources, numba or scipy) gets its own folder of about
-    10 MB; without pruning they would pile up. Returns the folders removed. Errors (a folder in use elsewhere,
+    2 MB; without pruning they would pile up. Returns the folders removed. Errors (a folder in use elsewhere,
     no permission) leave that folder in place: pruning is housekeeping, never a reason to fail.
     """
     import shutil
