@@ -128,6 +128,9 @@ def test_prosthetic_constructions_put_the_pd_torque_on_the_prosthetic_knee(q, dq
         assume(cond < 1e8)
         u_p = knee_pd(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0, function)
         assert_allclose(u[joint], u_p, rtol=tol.ALGEBRA, atol=tol.ALGEBRA)
+        # the accelerations are the ones these torques produce (the override corrects the FL ones by M^-1 e3)
+        scale = 1 + np.abs(u).max()
+        assert_allclose(gen.mass_matrix(q, p) @ ddq + gen.bias(q, dq, p), u, rtol=0, atol=1e-9 * scale)
         J, extra, v, _, _ = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0)
         held = {HU_OVERRIDE: [0, 1, 2], HU_LITERAL: [0, 1, 2], PR: [2, 3]}[mode]
         if mode == HU_OVERRIDE:
