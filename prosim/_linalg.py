@@ -45,6 +45,14 @@ def solve_into(A, b, out, work):
         out[:] = np.nan
 
 
+def spd_solve_into(M, B, X, k, work):
+    """X[:k] = (M^-1 B[:k]^T)^T for a symmetric positive definite M (n, n): k right-hand sides as rows.
+
+    Compiled: one LDL^T factorization (no pivoting, no square roots) serves all k; NaN where M is not
+    numerically positive definite. ``work`` (n, n + 2) or larger is scratch for the compiled version."""
+    X[:k] = np.linalg.solve(M, B[:k].T).T
+
+
 def matvec_into(A, x, out):
     """A x into ``out``."""
     out[:] = A @ x
@@ -168,6 +176,52 @@ def _solve_into(A, b, out, work):
             _gauss(A, b, out, work, 2)
         else:
             _gauss(A, b, out, work, n)
+
+    return impl
+
+
+@register_jitable(**JIT_OPTIONS)
+def _ldl_solve(M, B, X, k, L, n):
+    """LDL^T of M in L (L strictly below the diagonal, D in column n, 1/D in column n + 1), then k solves."""
+    for j in range(n):
+        d = M[j, j]
+        for m in range(j):
+            d -= L[j, m] * L[j, m] * L[m, n]
+        if not d > 0.0:
+            for r in range(k):
+                for i in range(n):
+                    X[r, i] = np.nan
+            return
+        L[j, n] = d
+        L[j, n + 1] = 1.0 / d
+        for i in range(j + 1, n):
+            acc = M[i, j]
+            for m in range(j):
+                acc -= L[i, m] * L[j, m] * L[m, n]
+            L[i, j] = acc * L[j, n + 1]
+    for r in range(k):
+        for i in range(n):  # L y = b
+            acc = B[r, i]
+            for m in range(i):
+                acc -= L[i, m] * X[r, m]
+            X[r, i] = acc
+        for i in range(n):  # D z = y
+            X[r, i] *= L[i, n + 1]
+        for i in range(n - 1, -1, -1):  # L^T x = z
+            acc = X[r, i]
+            for m in range(i + 1, n):
+                acc -= L[m, i] * X[r, m]
+            X[r, i] = acc
+
+
+@overload(spd_solve_into, jit_options={"cache": True, **JIT_OPTIONS})
+def _spd_solve_into(M, B, X, k, work):
+    def impl(M, B, X, k, work):
+        n = M.shape[0]
+        if n == 4:  # this model's size as a constant, so the compiler unrolls the loops
+            _ldl_solve(M, B, X, k, work, 4)
+        else:
+            _ldl_solve(M, B, X, k, work, n)
 
     return impl
 

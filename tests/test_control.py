@@ -106,6 +106,16 @@ def test_output_rows_give_the_outputs_second_derivatives(q, dq, ddq, p):
 
 
 @given(q=angles, dq=rates, p=params)
+def test_the_output_jacobian_is_block_triangular(q, dq, p):
+    """The structure the closed loop's solve relies on: the hip speed and the stance knee involve only the stance
+    leg's joints, the swing knee adds its own; exactly, for any legs."""
+    p0 = gen.hip_x(q, p) - 0.1
+    J = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0)[0]
+    assert J[0, 2] == J[0, 3] == J[1, 2] == J[1, 3] == J[3, 2] == 0.0
+    assert J[3, 3] == 1.0
+
+
+@given(q=angles, dq=rates, p=params)
 def test_feedback_linearization_imposes_the_error_dynamics(q, dq, p):
     """With the healthy FL torque, y1' = -y1/eps and psi'' = -2/eps psi' - psi/eps^2 (paper eq. 11)."""
     assume(gen.hip_z(q, p) - gen.joint_points(q, p)[3, 1] > 0.4)

@@ -21,7 +21,7 @@ from collections import namedtuple
 import numpy as np
 
 from prosim._jit import jitable
-from prosim._linalg import dot, inv_into, matvec_into, norm1, solve_into
+from prosim._linalg import dot, inv_into, matvec_into, norm1, solve_into, spd_solve_into
 from prosim.control.forms import evaluate
 from prosim.model._generated import closed_loop_terms, closed_loop_terms_into, hip_x, hip_x_jacobian, slope
 
@@ -35,7 +35,9 @@ N_CTRL = 6
 # output order: hip velocity, stance knee, swing slope, swing knee
 Y_HIP, Y_STK, Y_NSL, Y_NSK = 0, 1, 2, 3
 
-Workspace = namedtuple("Workspace", ("T", "M", "R", "R_h", "Minv", "A", "Ainv", "gj", "rhs", "u", "F", "F_h", "ddq"))
+Workspace = namedtuple(
+    "Workspace", ("T", "M", "R", "R_h", "Minv", "A", "Ainv", "gj", "rhs", "u", "F", "F_h", "ddq", "X", "B")
+)
 """Scratch arrays of one closed-loop evaluation, allocated once per integration (``new_workspace``): the
 compiled engine then evaluates the closed loop without touching the heap. ``u`` and ``ddq`` hold the result."""
 
@@ -57,6 +59,8 @@ def new_workspace():
         np.empty(4),
         np.empty(4),
         np.empty(4),
+        np.empty((3, 4)),
+        np.empty((3, 4)),
     )
 
 
@@ -196,15 +200,26 @@ def _linearize(R, Minv, F0, outputs, inputs, ws, us, check):
 
 
 @jitable
-def _fully_actuated(T, R, ws):
-    """All four outputs by all four joints: J ddq + extra = v gives ddq = J^-1 (v - extra), and the torques
-    u = M ddq + bias (into ``ws.ddq``, ``ws.u``). One 4x4 solve, no inverse: the closed loop's hot path."""
-    A, rhs, ddq, u = ws.A, ws.rhs, ws.ddq, ws.u
-    for i in range(4):
-        for j in range(4):
-            A[i, j] = R[i, j]
-        rhs[i] = R[i, 5] - R[i, 4]
-    solve_into(A, rhs, ddq, ws.gj)
+def _solve_outputs(R, ddq):
+    """ddq with J ddq = v - extra for all four outputs (J = R[:, :4]), by J's block-triangular structure.
+
+    The hip's forward position depends on the stance leg alone (dp_hip/dq2 = dp_hip/dq3 = 0), so the rows of
+    the hip speed and the stance knee involve ddq0 and ddq1 only, the swing knee's adds ddq3 and the swing
+    slope's ddq2: a 2x2 solve and two substitutions instead of a pivoted 4x4 elimination (tests check J's
+    sparsity). A singular J gives inf or NaN, which the engines report.
+    """
+    r0, r1 = R[0, 5] - R[0, 4], R[1, 5] - R[1, 4]
+    per_det = 1.0 / (R[0, 0] * R[1, 1] - R[0, 1] * R[1, 0])
+    a0 = (r0 * R[1, 1] - R[0, 1] * r1) * per_det
+    a1 = (R[0, 0] * r1 - R[1, 0] * r0) * per_det
+    a3 = (R[3, 5] - R[3, 4] - R[3, 0] * a0 - R[3, 1] * a1) / R[3, 3]
+    a2 = (R[2, 5] - R[2, 4] - R[2, 0] * a0 - R[2, 1] * a1 - R[2, 3] * a3) / R[2, 2]
+    ddq[0], ddq[1], ddq[2], ddq[3] = a0, a1, a2, a3
+
+
+@jitable
+def _torques(T, ddq, u):
+    """u = M ddq + bias: the torques that produce the accelerations ``ddq``."""
     for i in range(4):
         acc = T[16 + i]
         for j in range(4):
@@ -217,6 +232,7 @@ HIP_STK_NSL = np.array([0, 1, 2])
 NSL_NSK = np.array([2, 3])
 HIP_SWK = np.array([2, 3])
 E3 = np.array([0.0, 0.0, 0.0, 1.0])
+E2 = np.array([0.0, 0.0, 1.0, 0.0])
 
 
 @jitable
@@ -248,17 +264,74 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, check):
     cond = 0.0  # PASSIVE: no torque, no decoupling matrix
     if mode == HEALTHY or mode == HU_OVERRIDE:
         _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
-        _fully_actuated(T, R, ws)
+        _solve_outputs(R, ws.ddq)
+        _torques(T, ws.ddq, u)
         if check:
             inv_into(M, Minv, ws.gj)
             cond = _condition(R, Minv, ALL4, ALL4, ws)
         if mode == HU_OVERRIDE:  # the prosthetic swing knee's FL torque is replaced by its PD
             u_p = _knee_pd(R, ctrl, Y_NSK)
-            col = ws.F_h
-            solve_into(M, E3, col, ws.gj)  # M^-1 e3: the accelerations a unit knee torque adds
+            X, B = ws.X, ws.B
             for j in range(4):
-                ws.ddq[j] += col[j] * (u_p - u[3])
+                B[0, j] = E3[j]
+            spd_solve_into(M, B, X, 1, ws.gj)  # M^-1 e3: the accelerations a unit knee torque adds
+            for j in range(4):
+                ws.ddq[j] += X[0, j] * (u_p - u[3])
             u[3] = u_p
+        return cond
+    if mode == PR:  # prosthetic stance knee by PD; ankle passive or powered; FL of [y_nsl, y_nsk] by hip, swing knee
+        _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
+        u[1] = _knee_pd(R, ctrl, Y_STK)
+        u[0] = 0.0
+        cond_h = 0.0
+        if check:
+            inv_into(M, Minv, ws.gj)
+        if ctrl[ALPHA] != 0.0:
+            # the healthy 4-output FL torque at this state, with the Table I hip speed (spec 8.3)
+            R_h = ws.R_h
+            for i in range(4):
+                for j in range(8):
+                    R_h[i, j] = R[i, j]
+            R_h[0, 6] = dot(T[21:25], dq) - ctrl[V_HIP]
+            R_h[0, 5] = -R_h[0, 6] / ctrl[EPS]
+            _solve_outputs(R_h, ws.F_h)  # the healthy accelerations
+            u_h = T[16]
+            for j in range(4):
+                u_h += T[j] * ws.F_h[j]
+            u[0] = ctrl[ALPHA] * u_h
+            if check:
+                cond_h = _condition(R_h, Minv, ALL4, ALL4, ws)
+        # M^-1 of the drift (-bias with the known ankle and knee torques) and of unit hip and swing-knee torques
+        X, B = ws.X, ws.B
+        for j in range(4):
+            B[0, j] = -T[16 + j]
+            B[1, j] = E2[j]
+            B[2, j] = E3[j]
+        B[0, 0] += u[0]
+        B[0, 1] += u[1]
+        spd_solve_into(M, B, X, 3, ws.gj)
+        # the swing slope and swing knee follow their targets: a 2x2 system for the hip and swing-knee torques
+        a = ws.A
+        for r in range(2):
+            o = 2 + r
+            b = R[o, 5] - R[o, 4]
+            for k in range(4):
+                b -= R[o, k] * X[0, k]
+            a00 = 0.0
+            a01 = 0.0
+            for k in range(4):
+                a00 += R[o, k] * X[1, k]
+                a01 += R[o, k] * X[2, k]
+            a[r, 0], a[r, 1], ws.rhs[r] = a00, a01, b
+        per_det = 1.0 / (a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0])
+        u[2] = (ws.rhs[0] * a[1, 1] - a[0, 1] * ws.rhs[1]) * per_det
+        u[3] = (a[0, 0] * ws.rhs[1] - a[1, 0] * ws.rhs[0]) * per_det
+        for j in range(4):
+            ws.ddq[j] = X[0, j] + X[1, j] * u[2] + X[2, j] * u[3]
+        if check:
+            cond = _condition(R, Minv, NSL_NSK, HIP_SWK, ws)
+            if ctrl[ALPHA] != 0.0 and not cond_h <= cond:  # NaN-safe: a singular healthy matrix counts
+                cond = cond_h
         return cond
     for j in range(4):
         F[j] = -T[16 + j]  # -bias
@@ -270,26 +343,6 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, check):
         F[3] += u[3]
         cond = _linearize(R, Minv, F, HIP_STK_NSL, HIP_STK_NSL, ws, u[0:3], check)
         F[3] -= u[3]
-    elif mode == PR:  # prosthetic stance knee by PD; ankle passive or powered; FL of [y_nsl, y_nsk] by hip, swing knee
-        _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
-        u[1] = _knee_pd(R, ctrl, Y_STK)
-        cond_h = 0.0
-        if ctrl[ALPHA] != 0.0:
-            # the healthy 4-output FL torque at this state, with the Table I hip speed (spec 8.3)
-            R_h = ws.R_h
-            for i in range(4):
-                for j in range(8):
-                    R_h[i, j] = R[i, j]
-            R_h[0, 6] = dot(T[21:25], dq) - ctrl[V_HIP]
-            R_h[0, 5] = -R_h[0, 6] / ctrl[EPS]
-            cond_h = _linearize(R_h, Minv, F, ALL4, ALL4, ws, ws.F_h, check)  # F_h receives u_H
-            u[0] = ctrl[ALPHA] * ws.F_h[0]
-        for j in range(2):
-            ws.F_h[j] = F[j] + u[j]  # the drift with the known ankle and knee torques
-        ws.F_h[2], ws.F_h[3] = F[2], F[3]
-        cond = _linearize(R, Minv, ws.F_h, NSL_NSK, HIP_SWK, ws, u[2:4], check)
-        if ctrl[ALPHA] != 0.0 and not cond_h <= cond:  # NaN-safe: a singular healthy matrix counts
-            cond = cond_h
     for j in range(4):
         F[j] += u[j]  # the generalized forces -bias + u
     matvec_into(Minv, F, ws.ddq)
