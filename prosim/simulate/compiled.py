@@ -282,19 +282,27 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
             h_abs = abs(h)
             for j in range(n):
                 K[0, j] = f[j]
-            for s in range(1, ns):
+            for s in range(1, ns):  # stage s: y + h sum_r A[s, r] K[r] (state-wise inner loops vectorize)
                 for j in range(n):
-                    acc = 0.0
-                    for r in range(s):
-                        acc += K[r, j] * A[s, r]
-                    stage[j] = y[j] + acc * h
+                    buf[j] = 0.0
+                for r in range(s):
+                    a = A[s, r]
+                    if a != 0.0:  # about a quarter of DOP853's coefficients are zero
+                        for j in range(n):
+                            buf[j] += a * K[r, j]
+                for j in range(n):
+                    stage[j] = y[j] + buf[j] * h
                 _rhs(stage, p, mode, codes, coeffs, ctrl, p0, ws, K[s], False)
                 nfev += 1
             for j in range(n):
-                acc = 0.0
-                for r in range(ns):
-                    acc += K[r, j] * B[r]
-                y_new[j] = y[j] + h * acc
+                buf[j] = 0.0
+            for r in range(ns):
+                b = B[r]
+                if b != 0.0:
+                    for j in range(n):
+                        buf[j] += b * K[r, j]
+            for j in range(n):
+                y_new[j] = y[j] + h * buf[j]
             cond = _rhs(y_new, p, mode, codes, coeffs, ctrl, p0, ws, f_new, True)  # checked if accepted
             nfev += 1
             for j in range(n):
