@@ -8,7 +8,7 @@ A spec file, every field with its meaning::
       prosthesis.knee.kd: {values: [5, 10, 20, 50]}
     samples: {n: 500, method: lhs, seed: 1}   # optional: Latin-hypercube samples of the axes' ranges
     initial_guess: base               # base (default): every design starts from the base's fixed point
-    metrics: true                     # compute the gait and device metrics of each orbit (about 3x the cost)
+    metrics: true                     # compute the gait and device metrics of each orbit (about 1 ms more)
     engine: compiled                  # compiled (default) or reference
 
 Only the spec's own shape is checked here, and that each axis names a single-valued field of
@@ -133,12 +133,12 @@ class SweepSpec(FrozenModel):
         description="Where each design's orbit search starts: 'base', the base design's fixed point, solved "
         "once and written into every generated design's initial_guess (fast; part of each design and so of "
         "its hash); 'own', each design's own rule (the base's initial_guess if it has one, else the healthy "
-        "fixed point of the subject, about 70 ms more per design)",
+        "gait of the subject, a few ms more per design)",
     )
     metrics: bool = Field(
         default=True,
         description="Compute the gait and device metrics of each orbit (peak torques, work, cost of transport); "
-        "about three times the cost of finding the orbit",
+        "about a millisecond per design",
     )
     engine: Literal["compiled", "reference"] = Field(
         default="compiled", description="compiled (numba, default) or reference (scipy, the oracle; slow)"

@@ -16,7 +16,7 @@ applies the impact (which needs a linear solve) outside the loop.
 The decoupling matrix's condition number is checked at the walker's states (the start and every accepted
 step), not at the Runge-Kutta stages, in both engines.
 
-Every function is a module-level ``@njit(cache=True)``: the first process compiles (about 13 s) and writes
+Every function is a module-level ``@njit(cache=True)``: the first process compiles (about 14 s) and writes
 numba's cache into ``prosim._jit.engine_cache_dir()`` (a folder keyed on the engine's sources); later
 processes load it.
 """
@@ -526,7 +526,8 @@ def integrate_domain(domain, x0, settings, record: bool = True, drop: float = 0.
 
 
 def warm_up() -> None:
-    """Compile (or load from the cache) the engine by integrating a short stretch of a toy domain."""
+    """Compile (or load from the cache) the engine by integrating a short stretch of a toy domain and
+    evaluating the closed loop along it."""
     p = np.array([60.0, 5.0, 0.4, 0.5, 0.0, 9.0, 0.4, 0.5, 0.0, 9.0, 0.4, 0.5, 0.0, 5.0, 0.4, 0.5, 0.0, 9.81])
     codes = np.array([0, 1, 1, 2], dtype=np.int64)
     coeffs = np.array(
@@ -535,19 +536,25 @@ def warm_up() -> None:
     ctrl = np.array([1.0, 1.0, 0.02, 1000.0, 50.0, 0.0])
     x0 = np.array([-0.37, -0.15, -2.33, -0.27, 6.0, -11.0, 3.9, -4.4])
     integrate(x0, p, 0, codes, coeffs, ctrl, DOP853, 1e-6, 1e-8, 0.01, 0.02, True, 0.0)
+    closed_loop_many(x0.reshape(1, 8), p, 0, codes, coeffs, ctrl, 0.0)  # the torques along a trajectory
 
 
-@njit(cache=True, **JIT_OPTIONS)
+@njit(cache=True, _nrt=False, **JIT_OPTIONS)
+def _closed_loop_many_into(xs, p, mode, codes, coeffs, ctrl, p0, ws, u, ddq):
+    """Torques ``u`` (N, 4) and accelerations ``ddq`` (N, 4) of the closed loop at the states ``xs`` (N, 8);
+    compiled like the integration loop (no reference counting), so it shares its compiled control law."""
+    for i in range(xs.shape[0]):
+        control_law_into(xs[i, :4], xs[i, 4:], p, mode, codes, coeffs, ctrl, p0, ws, False)
+        for j in range(4):
+            u[i, j] = ws.u[j]
+            ddq[i, j] = ws.ddq[j]
+
+
 def closed_loop_many(xs, p, mode, codes, coeffs, ctrl, p0):
     """Torques (N, 4) and accelerations (N, 4) of the closed loop at the states ``xs`` (N, 8)."""
     n = xs.shape[0]
-    u = np.empty((n, 4))
-    ddq = np.empty((n, 4))
-    ws = new_workspace()
-    for i in range(n):
-        control_law_into(xs[i, :4], xs[i, 4:], p, mode, codes, coeffs, ctrl, p0, ws, False)
-        u[i] = ws.u
-        ddq[i] = ws.ddq
+    u, ddq = np.empty((n, 4)), np.empty((n, 4))
+    _closed_loop_many_into(xs, p, mode, codes, coeffs, ctrl, p0, new_workspace(), u, ddq)
     return u, ddq
 
 
