@@ -49,8 +49,12 @@ def spd_solve_into(M, B, X, k, work):
     """X[:k] = (M^-1 B[:k]^T)^T for a symmetric positive definite M (n, n): k right-hand sides as rows.
 
     Compiled: one LDL^T factorization (no pivoting, no square roots) serves all k; NaN where M is not
-    numerically positive definite. ``work`` (n, n + 2) or larger is scratch for the compiled version."""
-    X[:k] = np.linalg.solve(M, B[:k].T).T
+    numerically positive definite (NaN where it is singular in Python). ``work`` (n, n + 2) or larger is scratch
+    for the compiled version."""
+    try:
+        X[:k] = np.linalg.solve(M, B[:k].T).T
+    except np.linalg.LinAlgError:
+        X[:k] = np.nan
 
 
 def matvec_into(A, x, out):

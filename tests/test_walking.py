@@ -182,3 +182,21 @@ def test_joint_work_over_a_period_equals_the_energy_lost_at_impacts(fixture, req
         rtol=tol.ALGEBRA,
         atol=0,
     )
+
+
+def test_settle_seeds_only_with_a_settled_gait(monkeypatch):
+    """``settle`` returns the point where forward iteration settled; a gait that keeps moving (here a period-2
+    flip) or falls is no seed, so the prosthetic search falls back to the human strike."""
+    from prosim.analysis import orbit
+
+    class Flip:
+        def __init__(self, z_next):
+            self.z_next = z_next
+
+    monkeypatch.setattr(orbit, "poincare_map", lambda system, z, settings, step: Flip(-z))
+    assert orbit.settle(None, np.ones(7), None, None) is None
+    monkeypatch.setattr(orbit, "poincare_map", lambda system, z, settings, step: Flip(None))
+    assert orbit.settle(None, np.ones(7), None, None) is None
+    monkeypatch.setattr(orbit, "poincare_map", lambda system, z, settings, step: Flip(0.5 * z))
+    z = orbit.settle(None, np.ones(7), None, None)
+    assert z is not None and np.max(np.abs(z)) < 2 * orbit.SETTLE_TOL

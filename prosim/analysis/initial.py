@@ -23,7 +23,7 @@ from prosim.simulate.system import Domain
 
 STRIKE_SEARCH = (0.05, 1.5, 291)
 """Where the human's foot strike is looked for: (first, last, samples) in tau (s); a local minimum found on
-this 5 ms grid is then refined to 1e-12 s."""
+this 5 ms grid is then refined by scipy's bounded minimizer (to about 1e-8 s)."""
 
 _SEEDS = ((0.3, -3.5), (0.2, -3.3), (0.4, -3.8), (0.1, -3.1), (0.5, -4.0))
 
@@ -41,7 +41,7 @@ def human_strike_time(domain: Domain) -> float:
         return float(ts[int(np.argmin(values))])
     i = interior[0]
     found = minimize_scalar(
-        lambda t: evaluate(code, c, t)[0], bounds=(ts[i - 1], ts[i + 1]), method="bounded", options={"xatol": 1e-12}
+        lambda t: evaluate(code, c, t)[0], bounds=(ts[i - 1], ts[i + 1]), method="bounded", options={"xatol": 1e-9}
     )
     return float(found.x) if found.fun <= values[i] else float(ts[i])
 

@@ -156,18 +156,19 @@ def _sorted_eigenvalues(Jac: np.ndarray) -> np.ndarray:
 def settle(
     system: HybridSystem, z0: np.ndarray, settings: SolverSettings, step: StepFunction, tol: float = SETTLE_TOL
 ) -> np.ndarray | None:
-    """Forward-iterate P from ``z0`` until max|P(z) - z| < ``tol`` (at most ``FORWARD_MAPS`` maps); the last
-    section point, or None if the walker falls. No Jacobian: a cheap starting point for another search."""
+    """Forward-iterate P from ``z0`` until max|P(z) - z| < ``tol`` (at most ``FORWARD_MAPS`` maps): that section
+    point, or None if the walker falls or does not settle (an unstable or non-periodic gait is no seed). No
+    Jacobian: a cheap starting point for another search."""
     z = np.asarray(z0, dtype=float)
     for _ in range(FORWARD_MAPS):
         z_next = poincare_map(system, z, settings, step).z_next
         if z_next is None:
             return None
-        done = float(np.max(np.abs(z_next - z))) < tol
+        settled = float(np.max(np.abs(z_next - z))) < tol
         z = z_next
-        if done:
-            break
-    return z
+        if settled:
+            return z
+    return None
 
 
 def find_periodic_orbit(

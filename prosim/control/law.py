@@ -206,7 +206,8 @@ def _solve_outputs(R, ddq):
     The hip's forward position depends on the stance leg alone (dp_hip/dq2 = dp_hip/dq3 = 0), so the rows of
     the hip speed and the stance knee involve ddq0 and ddq1 only, the swing knee's adds ddq3 and the swing
     slope's ddq2: a 2x2 solve and two substitutions instead of a pivoted 4x4 elimination (tests check J's
-    sparsity). A singular J gives inf or NaN, which the engines report.
+    sparsity). A singular J gives inf or NaN: at a Runge-Kutta stage the engines reject and shrink the step, as
+    scipy does; at an accepted state the condition check reports ``singular_control``.
     """
     r0, r1 = R[0, 5] - R[0, 4], R[1, 5] - R[1, 4]
     per_det = 1.0 / (R[0, 0] * R[1, 1] - R[0, 1] * R[1, 0])
@@ -293,7 +294,7 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, check):
                 for j in range(8):
                     R_h[i, j] = R[i, j]
             R_h[0, 6] = dot(T[21:25], dq) - ctrl[V_HIP]
-            R_h[0, 5] = -R_h[0, 6] / ctrl[EPS]
+            R_h[0, 5] = -R_h[0, 6] * (1.0 / ctrl[EPS])  # as _rows_into
             _solve_outputs(R_h, ws.F_h)  # the healthy accelerations
             u_h = T[16]
             for j in range(4):

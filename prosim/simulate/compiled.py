@@ -333,12 +333,10 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
                         a += K[r, j] * _RK_E[r]
                     acc2 += (a * h / sc) ** 2
                 error_norm = math.sqrt(acc2 / n)
-            if not np.isfinite(error_norm):
-                info[_T_END], info[_NFEV], info[_COUNT] = t, nfev, count
-                for j in range(n):
-                    V[_X_END, j] = y[j]
-                return DIVERGED
-            if error_norm < 1.0:
+            if not np.isfinite(error_norm):  # as scipy: a NaN or inf stage rejects the step, which shrinks by
+                h_abs *= MIN_FACTOR  # MIN_FACTOR (max(0.2, nan) is 0.2 in Python) until min_step ends it
+                rejected = True
+            elif error_norm < 1.0:
                 if error_norm == 0.0:
                     factor = MAX_FACTOR
                 else:
