@@ -138,6 +138,23 @@ def _matvec_into(A, x, out):
 
 
 @register_jitable(**JIT_OPTIONS)
+def _pivot(w, c, n, width):
+    """Partial pivoting at column c of the n-row tableau ``w``: swap the row with the largest |w[r, c]|, r >= c,
+    into row c (columns c..width-1; the earlier ones are zero in both rows). False if the column is all zero."""
+    piv = c
+    big = abs(w[c, c])
+    for r in range(c + 1, n):
+        if abs(w[r, c]) > big:
+            big, piv = abs(w[r, c]), r
+    if big == 0.0:
+        return False
+    if piv != c:
+        for j in range(c, width):
+            w[c, j], w[piv, j] = w[piv, j], w[c, j]
+    return True
+
+
+@register_jitable(**JIT_OPTIONS)
 def _gauss(A, b, out, w, n):
     """Gaussian elimination with partial pivoting on [A[:n, :n] | b] in ``w``, then back substitution."""
     for i in range(n):
@@ -145,18 +162,10 @@ def _gauss(A, b, out, w, n):
             w[i, j] = A[i, j]
         w[i, n] = b[i]
     for c in range(n):
-        piv = c
-        big = abs(w[c, c])
-        for r in range(c + 1, n):
-            if abs(w[r, c]) > big:
-                big, piv = abs(w[r, c]), r
-        if big == 0.0:
+        if not _pivot(w, c, n, n + 1):
             for i in range(n):
                 out[i] = np.nan
             return
-        if piv != c:
-            for j in range(c, n + 1):
-                w[c, j], w[piv, j] = w[piv, j], w[c, j]
         d = 1.0 / w[c, c]
         w[c, c] = d  # kept for the back substitution: one division per pivot
         for r in range(c + 1, n):
@@ -240,19 +249,11 @@ def _inv_into(A, out, work):
                 w[i, j] = A[i, j]
                 w[i, n + j] = 1.0 if i == j else 0.0
         for c in range(n):
-            piv = c
-            big = abs(w[c, c])
-            for r in range(c + 1, n):
-                if abs(w[r, c]) > big:
-                    big, piv = abs(w[r, c]), r
-            if big == 0.0:
+            if not _pivot(w, c, n, 2 * n):
                 for i in range(n):
                     for j in range(n):
                         out[i, j] = np.nan
                 return
-            if piv != c:
-                for j in range(2 * n):
-                    w[c, j], w[piv, j] = w[piv, j], w[c, j]
             d = 1.0 / w[c, c]
             for j in range(c, 2 * n):
                 w[c, j] *= d

@@ -533,3 +533,14 @@ def test_one_axis_figure_plots_radius_against_the_parameter(tmp_path):
 def test_load_sweep_spec_reads_a_file(tmp_path):
     spec = write_spec(tmp_path, KD4)
     assert load_sweep_spec(spec).axes["prosthesis.knee.kd"].values == [5.0, 20.0, 80.0, 200.0]
+
+
+def test_the_stable_boundary_is_skipped_for_samples_that_cannot_be_triangulated():
+    from prosim.render.sweep_figures import _boundary_triangulation
+
+    line = np.linspace(1.0, 2.0, 12)
+    assert _boundary_triangulation(line, line, True, False) is None  # collinear: no triangle
+    assert _boundary_triangulation(np.ones(12), line, False, False) is None  # one repeated x
+    rng = np.random.default_rng(0)
+    tri = _boundary_triangulation(1 + rng.random(12), 1 + rng.random(12), True, True)
+    assert tri is not None and tri.get_masked_triangles().shape[1] == 3

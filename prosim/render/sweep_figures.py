@@ -353,18 +353,26 @@ def _scatter_map(ax: Axes, plan: SweepPlan, records: Sequence[dict[str, Any]]) -
     if y_log:
         ax.set_yscale("log")
     if 0 < good.sum() < good.size and good.size >= 10:
-        try:  # triangulated in the axes' scale (log where log), without the flat slivers along the hull
-            scaled = Triangulation(np.log(x) if x_log else x, np.log(y) if y_log else y)
-            flat = TriAnalyzer(scaled).get_flat_tri_mask(min_circle_ratio=0.1)
-            tri = Triangulation(x, y, triangles=scaled.triangles, mask=flat)
+        tri = _boundary_triangulation(x, y, x_log, y_log)
+        if tri is not None:  # None for degenerate point sets (collinear samples): no boundary is drawn
             ax.tricontour(tri, good.astype(float), levels=[0.5], colors="black", linewidths=0.8, linestyles="dashed")
-        except (ValueError, RuntimeError):  # degenerate point sets (collinear samples): no boundary
-            pass
     if not x_num:
         ax.set_xticks(range(len(x_labels)), [str(v) for v in x_labels])
     if not y_num:
         ax.set_yticks(range(len(y_labels)), [str(v) for v in y_labels])
     return mesh, present
+
+
+def _boundary_triangulation(x, y, x_log: bool, y_log: bool) -> Triangulation | None:
+    """The samples triangulated in the axes' scale (log where log), without the flat slivers along the hull;
+    None where they cannot be triangulated (collinear or repeated points)."""
+    try:
+        scaled = Triangulation(np.log(x) if x_log else x, np.log(y) if y_log else y)
+        flat = TriAnalyzer(scaled).get_flat_tri_mask(min_circle_ratio=0.1)
+        tri = Triangulation(x, y, triangles=scaled.triangles, mask=flat)
+    except (ValueError, RuntimeError):
+        return None
+    return tri if tri.get_masked_triangles().size else None
 
 
 def stability_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figure:
