@@ -227,12 +227,49 @@ def _ldl_solve(M, B, X, k, L, n):
             X[r, i] = acc
 
 
+@register_jitable(**JIT_OPTIONS)
+def _ldl4_solve(M, B, X, k):
+    """``_ldl_solve`` for this model's n = 4, in local scalars: the factor never goes through memory, so the
+    compiler keeps it in registers (an array's stores would force reloads, as it cannot rule out aliasing)."""
+    m00, m10, m20, m30 = M[0, 0], M[1, 0], M[2, 0], M[3, 0]
+    m11, m21, m31, m22, m32, m33 = M[1, 1], M[2, 1], M[3, 1], M[2, 2], M[3, 2], M[3, 3]
+    # M = L D L^T; v_ij = l_ij d_j
+    d0 = m00
+    e0 = 1.0 / d0
+    l10, l20, l30 = m10 * e0, m20 * e0, m30 * e0
+    d1 = m11 - l10 * m10
+    e1 = 1.0 / d1
+    v21, v31 = m21 - l20 * m10, m31 - l30 * m10
+    l21, l31 = v21 * e1, v31 * e1
+    d2 = m22 - l20 * m20 - l21 * v21
+    e2 = 1.0 / d2
+    v32 = m32 - l30 * m20 - l31 * v21
+    l32 = v32 * e2
+    d3 = m33 - l30 * m30 - l31 * v31 - l32 * v32
+    e3 = 1.0 / d3
+    if not (d0 > 0.0 and d1 > 0.0 and d2 > 0.0 and d3 > 0.0):
+        for r in range(k):
+            for i in range(4):
+                X[r, i] = np.nan
+        return
+    for r in range(k):
+        y0 = B[r, 0]
+        y1 = B[r, 1] - l10 * y0
+        y2 = B[r, 2] - l20 * y0 - l21 * y1
+        y3 = B[r, 3] - l30 * y0 - l31 * y1 - l32 * y2
+        x3 = y3 * e3
+        x2 = y2 * e2 - l32 * x3
+        x1 = y1 * e1 - l21 * x2 - l31 * x3
+        x0 = y0 * e0 - l10 * x1 - l20 * x2 - l30 * x3
+        X[r, 0], X[r, 1], X[r, 2], X[r, 3] = x0, x1, x2, x3
+
+
 @overload(spd_solve_into, jit_options={"cache": True, **JIT_OPTIONS})
 def _spd_solve_into(M, B, X, k, work):
     def impl(M, B, X, k, work):
         n = M.shape[0]
-        if n == 4:  # this model's size as a constant, so the compiler unrolls the loops
-            _ldl_solve(M, B, X, k, work, 4)
+        if n == 4:
+            _ldl4_solve(M, B, X, k)
         else:
             _ldl_solve(M, B, X, k, work, n)
 

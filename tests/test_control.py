@@ -6,12 +6,14 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
+from numba import njit
 from numpy.testing import assert_allclose
 
 from prosim.control import forms
 from prosim.control.law import (
+    ALPHA,
     HEALTHY,
     HU_LITERAL,
     HU_OVERRIDE,
@@ -150,6 +152,36 @@ def test_prosthetic_constructions_put_the_pd_torque_on_the_prosthetic_knee(q, dq
     # PR with a passive ankle applies no ankle torque
     u, _, _ = control_law(q, dq, p, PR, S1_CODES, S1_COEFFS, CTRL, p0)
     assert u[0] == 0.0
+
+
+_compiled_control_law = njit(control_law)
+
+
+@settings(max_examples=60, deadline=None)  # the first example compiles the law
+@given(q=angles, dq=rates, p=params, alpha=st.sampled_from([0.0, 0.6]))
+def test_compiled_closed_loop_and_condition_number_match_numpy(q, dq, p, alpha):
+    """The compiled closed loop (scalar LDL^T solves, J^-1 by its block form) against the same law run with numpy
+    (LAPACK solves); the condition number against numpy's 1-norm condition number of A = (J M^-1)[outputs,
+    inputs] (spec 8.1: the decoupling matrix; PR with a powered ankle also checks the healthy 4x4 one)."""
+    assume(gen.hip_z(q, p) - gen.joint_points(q, p)[3, 1] > 0.4)
+    p0 = gen.hip_x(q, p) - 0.1
+    ctrl = CTRL.copy()
+    ctrl[ALPHA] = alpha
+    M = gen.mass_matrix(q, p)
+    for mode, rows in ((HEALTHY, [0, 1, 2, 3]), (HU_OVERRIDE, [0, 1, 2, 3]), (PR, [2, 3])):
+        u, ddq, cond = control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, ctrl, p0)
+        u_c, ddq_c, cond_c = _compiled_control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, ctrl, p0)
+        J = output_rows(q, dq, p, S1_CODES, S1_COEFFS, ctrl, p0)[0]
+        A = (J @ np.linalg.inv(M))[np.ix_(rows, rows)]
+        expected = np.linalg.cond(A, 1)
+        if mode == PR and alpha != 0.0:
+            expected = max(expected, np.linalg.cond(J @ np.linalg.inv(M), 1))
+        assume(expected < 1e8)
+        assert_allclose(cond, expected, rtol=1e-7, err_msg=f"mode {mode}: Python")
+        assert_allclose(cond_c, expected, rtol=1e-7, err_msg=f"mode {mode}: compiled")
+        scale = 1 + np.abs(u).max()
+        assert_allclose(u_c, u, rtol=0, atol=1e-10 * scale, err_msg=f"mode {mode}: torques")
+        assert_allclose(ddq_c, ddq, rtol=0, atol=1e-10 * (1 + np.abs(ddq).max()), err_msg=f"mode {mode}: ddq")
 
 
 def test_knee_pd_rate_includes_the_phase_rate():

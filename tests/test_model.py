@@ -158,6 +158,29 @@ def test_analytic_jacobians_and_curvatures_match_finite_differences(q, dq, p):
             )
 
 
+@given(q=angles, dq=rates, p=params)
+def test_closed_loop_terms_in_link_angles_match_the_terms_derived_in_q(q, dq, p):
+    """closed_loop_terms is derived in the links' absolute angles (M = S^T M_phi S), every other function in q:
+    two derivations of the same Lagrangian and kinematics."""
+    assume(gen.hip_z(q, p) - gen.joint_points(q, p)[3, 1] > 0.4)  # the slope is singular at hip height
+    T = gen.closed_loop_terms(q, dq, p)
+    L = gen.CLOSED_LOOP_LAYOUT
+    expected = {
+        "M": gen.mass_matrix(q, p).ravel(),
+        "bias": gen.bias(q, dq, p),
+        "hip_x": gen.hip_x(q, p),
+        "hip_x_jacobian": gen.hip_x_jacobian(q, p),
+        "hip_x_curvature": gen.hip_x_curvature(q, dq, p),
+        "slope": gen.slope(q, p),
+        "slope_jacobian": gen.slope_jacobian(q, p),
+        "slope_curvature": gen.slope_curvature(q, dq, p),
+    }
+    for name, value in expected.items():
+        where = L[name] if isinstance(L[name], int) else slice(*L[name])
+        scale = 1.0 + np.max(np.abs(value))
+        assert_allclose(T[where], value, rtol=0, atol=tol.ALGEBRA * 10 * scale, err_msg=name)
+
+
 def test_generated_module_matches_a_fresh_derivation():
     sympy = pytest.importorskip("sympy", reason="sympy is a development dependency")
     del sympy

@@ -97,6 +97,95 @@ def curvature(f, coords, speeds):
     return sum(sp.diff(grad[i], coords[j]) * speeds[i] * speeds[j] for i in range(n) for j in range(n))
 
 
+# The closed loop's terms in the links' absolute angles phi = S q (the swing links' angles less their pi) and
+# rates omega = S dq. There the inertia matrix is M_phi[a, b] = K_ab cos(phi_a - phi_b) with constant K, and the
+# bias is sum_b K_ab sin(phi_a - phi_b) omega_b^2 + dV/dphi_a: written with the links' sines and cosines s_k, c_k
+# (four sincos in all), then M = S^T M_phi S and bias = S^T bias_phi, as sums. The same Lagrangian as
+# ``mass_matrix`` and ``bias`` (derived in q), in about a third of the operations.
+S = sp.Matrix([[1, 0, 0, 0], [1, 1, 0, 0], [1, 1, 1, 0], [1, 1, 1, -1]])
+PHI = sp.symbols("f0:4", real=True)
+OMEGA = sp.symbols("w0:4", real=True)
+SIN = sp.symbols("s0:4", real=True)
+COS = sp.symbols("c0:4", real=True)
+LINK_ANGLES = (
+    "    f0 = q0",
+    "    f1 = f0 + q1",
+    "    f2 = f1 + q2",
+    "    f3 = f2 - q3",
+    "    s0, c0, s1, c1 = math.sin(f0), math.cos(f0), math.sin(f1), math.cos(f1)",
+    "    s2, c2, s3, c3 = math.sin(f2), math.cos(f2), math.sin(f3), math.cos(f3)",
+    "    w0 = dq0",
+    "    w1 = w0 + dq1",
+    "    w2 = w1 + dq2",
+    "    w3 = w2 - dq3",
+)
+"""The generated code's link angles, sines, cosines and rates (the symbols PHI, SIN, COS, OMEGA)."""
+
+
+def _in_sines(e):
+    """An expression in PHI as a polynomial (or ratio) in the links' SIN and COS, its coefficients factored."""
+    sines = {sp.sin(f): s for f, s in zip(PHI, SIN, strict=True)}
+    cosines = {sp.cos(f): c for f, c in zip(PHI, COS, strict=True)}
+    e = sp.expand_trig(e).subs({**sines, **cosines})
+    num, den = sp.fraction(sp.together(e))
+    if den != 1:
+        return e
+    terms = sp.collect(sp.expand(num), [*SIN, *COS, *OMEGA], evaluate=False, exact=False)
+    return sp.Add(*(sp.factor(coef) * mono for mono, coef in terms.items()))
+
+
+def closed_loop_in_link_angles():
+    """(level one: name -> expression in SIN, COS, OMEGA, p; level two: the 32 outputs in level one's names)."""
+    s_inv = S.inv()
+    to_phi = dict(zip(q, s_inv * sp.Matrix(PHI), strict=True))
+    to_omega = dict(zip(dq, s_inv * sp.Matrix(OMEGA), strict=True))
+    ch = chain(sp.Matrix([0, 0]))
+    T, V = energies(ch, q, dq)
+    T = sp.expand(T.subs({**to_phi, **to_omega}))
+    V = sp.expand(V.subs(to_phi))
+    M = sp.Matrix(4, 4, lambda a, b: sp.trigsimp(sp.diff(T, OMEGA[a], OMEGA[b])))
+    dT = [sp.diff(T, w) for w in OMEGA]
+    bias = []  # Lagrange in phi: d/dt(dT/domega) - M phi'' - dT/dphi + dV/dphi
+    for a in range(4):
+        coriolis = sum(sp.diff(dT[a], PHI[b]) * OMEGA[b] for b in range(4)) - sp.diff(T, PHI[a])
+        bias.append(sp.trigsimp(sp.expand(coriolis + sp.diff(V, PHI[a]))))
+    hip_x = ch["hip"][0].subs(to_phi)
+    leg = (ch["hip"] - ch["nfoot"]).subs(to_phi)
+    slope = sp.simplify(leg[0] / leg[1])
+
+    def grad(e):
+        return [sp.diff(e, f) for f in PHI]
+
+    def curv(e):
+        g = grad(e)
+        return sum(sp.diff(g[a], PHI[b]) * OMEGA[a] * OMEGA[b] for a in range(4) for b in range(4))
+
+    first = {}
+    A = sp.Matrix(4, 4, lambda a, b: sp.Symbol(f"M{min(a, b)}{max(a, b)}"))
+    for a in range(4):
+        for b in range(a, 4):
+            first[A[a, b]] = M[a, b]
+    B = sp.Matrix(sp.symbols("b0:4"))
+    GH = sp.Matrix(sp.symbols("gh0:4"))
+    GS = sp.Matrix(sp.symbols("gs0:4"))
+    for a in range(4):
+        first[B[a]], first[GH[a]], first[GS[a]] = bias[a], grad(hip_x)[a], grad(slope)[a]
+    first = {k: _in_sines(v) for k, v in first.items()}
+    trivial = {k: v for k, v in first.items() if v.is_Number}
+    first = {k: v for k, v in first.items() if k not in trivial}
+    second = [
+        *(S.T * A * S),
+        *(S.T * B),
+        _in_sines(hip_x),
+        *(S.T * GH),
+        _in_sines(curv(hip_x)),
+        _in_sines(slope),
+        *(S.T * GS),
+        _in_sines(curv(slope)),
+    ]
+    return first, [sp.sympify(e).subs(trivial) for e in second]
+
+
 def derive():
     """All expressions, by generated function name: (arguments, expression or matrix, docstring)."""
     origin = sp.Matrix([0, 0])
@@ -137,14 +226,6 @@ def derive():
         w = (sp.Matrix([che["angle"][k]]).jacobian(qe) * sp.Matrix(dqe))[0]
         H += -link[k]["I"] * w  # angles grow clockwise in the x-z plane, angular momentum counter-clockwise
     points = sp.Matrix([[ch[k][0], ch[k][1]] for k in ("knee", "hip", "nknee", "nfoot")])
-    hip_jac = sp.Matrix([hip_x]).jacobian(q)
-    slope_jac = sp.Matrix([slope]).jacobian(q)
-    # everything the closed loop needs at one state, in one function so that its subexpressions (the links'
-    # sines and cosines above all) are computed once: see CLOSED_LOOP_LAYOUT
-    closed_loop = sp.Matrix(
-        [*M, *bias, hip_x, *hip_jac, curvature(hip_x, q, dq), slope, *slope_jac, curvature(slope, q, dq)]
-    )
-
     return {
         "mass_matrix": (("q", "p"), M, "Inertia matrix M(q) (the paper's D(q)), shape (4, 4)."),
         "bias": (("q", "dq", "p"), bias, "Bias vector C(q, dq) dq + G(q) (the paper's H), shape (4,)."),
@@ -154,7 +235,7 @@ def derive():
         "joint_points": (("q", "p"), points, "Stance knee, hip, swing knee, swing foot (x, z), shape (4, 2), m."),
         "closed_loop_terms": (
             ("q", "dq", "p"),
-            closed_loop,
+            closed_loop_in_link_angles(),
             "M (16, row-major), bias (4), p_hip, dp_hip/dq (4), its curvature, m_nsl, dm_nsl/dq (4), its curvature.",
         ),
         "swing_foot_height": (("q", "p"), foot_z, "Swing-foot height h(q) (m): the guard."),
@@ -209,9 +290,20 @@ def emit(name, args, expr, doc):
     for a in args:
         syms = argmap[a]
         lines.append(f"    {', '.join(str(s) for s in syms)} = {', '.join(f'{a}[{i}]' for i in range(len(syms)))}")
+    if isinstance(expr, tuple):  # two levels (closed_loop_in_link_angles), in the link angles
+        first, second = expr
+        lines.extend(LINK_ANGLES)
+        reps, reduced = sp.cse(list(first.values()), symbols=sp.numbered_symbols("t"), optimizations="basic")
+        for s, e in reps:
+            lines.append(f"    {s} = {printer.doprint(e)}")
+        for s, e in zip(first, reduced, strict=True):
+            lines.append(f"    {s} = {printer.doprint(e)}")
+        expr, prefix = sp.Matrix(second), "u"
+    else:
+        prefix = "t"
     is_matrix = isinstance(expr, sp.MatrixBase)
     exprs = list(expr) if is_matrix else [expr]
-    reps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("t"), optimizations="basic")
+    reps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols(prefix), optimizations="basic")
     for s, e in reps:
         lines.append(f"    {s} = {printer.doprint(e)}")
     if is_matrix:

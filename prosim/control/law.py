@@ -59,8 +59,8 @@ def new_workspace():
         np.empty(4),
         np.empty(4),
         np.empty(4),
-        np.empty((3, 4)),
-        np.empty((3, 4)),
+        np.empty((4, 4)),
+        np.empty((4, 4)),
     )
 
 
@@ -155,26 +155,56 @@ def knee_pd(q, dq, p, codes, coeffs, ctrl, p0, output):
 
 
 @jitable
-def _condition(R, Minv, outputs, inputs, ws):
+def _condition(R, M, outputs, inputs, ws):
     """The decoupling matrix A = (J M^-1)[outputs, inputs] and its 1-norm condition number ||A||_1 ||A^-1||_1
-    (NaN for a singular A); A is left in ``ws.A`` (leading block)."""
+    (NaN for a singular A or an M that is not positive definite); A is left in ``ws.A`` (leading block).
+
+    M is symmetric, so row r of J M^-1 solves M a = J[outputs[r]]: one LDL^T factorization, no inverse of M.
+    """
     n = outputs.shape[0]
-    A = ws.A
+    A, B, X = ws.A, ws.B, ws.X
     for r in range(n):
         o = outputs[r]
+        for k in range(4):
+            B[r, k] = R[o, k]
+    spd_solve_into(M, B, X, n, ws.gj)
+    for r in range(n):
         for i in range(n):
-            c = inputs[i]
-            jm = 0.0
-            for k in range(4):
-                jm += R[o, k] * Minv[k, c]
-            A[r, i] = jm
+            A[r, i] = X[r, inputs[i]]
     Ainv = ws.Ainv[:n, :n]
-    inv_into(A[:n, :n], Ainv, ws.gj[:n, : 2 * n])
+    if n == 4:  # all four outputs by all four torques: A^-1 = M J^-1, J^-1 by J's block-triangular form
+        _inverse_outputs(R, X)
+        for i in range(4):
+            for j in range(4):
+                acc = 0.0
+                for k in range(4):
+                    acc += M[i, k] * X[k, j]
+                Ainv[i, j] = acc
+    elif n == 2:
+        per_det = 1.0 / (A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0])
+        Ainv[0, 0], Ainv[0, 1] = A[1, 1] * per_det, -A[0, 1] * per_det
+        Ainv[1, 0], Ainv[1, 1] = -A[1, 0] * per_det, A[0, 0] * per_det
+    else:
+        inv_into(A[:n, :n], Ainv, ws.gj[:n, : 2 * n])
     return norm1(A[:n, :n]) * norm1(Ainv)
 
 
 @jitable
-def _linearize(R, Minv, F0, outputs, inputs, ws, us, check):
+def _inverse_outputs(R, X):
+    """J^-1 into ``X`` (4, 4) for the output Jacobian J = R[:, :4], by its block-triangular form (see
+    ``_solve_outputs``); inf or NaN where J is singular."""
+    per_det = 1.0 / (R[0, 0] * R[1, 1] - R[0, 1] * R[1, 0])
+    per_33, per_22 = 1.0 / R[3, 3], 1.0 / R[2, 2]
+    for c in range(4):
+        x0 = (R[1, 1] * (c == 0) - R[0, 1] * (c == 1)) * per_det
+        x1 = (R[0, 0] * (c == 1) - R[1, 0] * (c == 0)) * per_det
+        x3 = ((c == 3) - R[3, 0] * x0 - R[3, 1] * x1) * per_33
+        x2 = ((c == 2) - R[2, 0] * x0 - R[2, 1] * x1 - R[2, 3] * x3) * per_22
+        X[0, c], X[1, c], X[2, c], X[3, c] = x0, x1, x2, x3
+
+
+@jitable
+def _linearize(R, M, Minv, F0, outputs, inputs, ws, us, check):
     """Torques ``us`` on ``inputs`` making ``outputs`` follow their targets (paper eq. 11): the solution of
     A us = v - extra - J M^-1 F0 with the decoupling matrix A = (J M^-1)[outputs, inputs].
 
@@ -196,7 +226,7 @@ def _linearize(R, Minv, F0, outputs, inputs, ws, us, check):
                     A[r, i] = jm
         rhs[r] = R[o, 5] - acc_b
     solve_into(A, rhs[:n], us, ws.gj)
-    return _condition(R, Minv, outputs, inputs, ws) if check else 0.0
+    return _condition(R, M, outputs, inputs, ws) if check else 0.0
 
 
 @jitable
@@ -268,8 +298,7 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, check):
         _solve_outputs(R, ws.ddq)
         _torques(T, ws.ddq, u)
         if check:
-            inv_into(M, Minv, ws.gj)
-            cond = _condition(R, Minv, ALL4, ALL4, ws)
+            cond = _condition(R, M, ALL4, ALL4, ws)
         if mode == HU_OVERRIDE:  # the prosthetic swing knee's FL torque is replaced by its PD
             u_p = _knee_pd(R, ctrl, Y_NSK)
             X, B = ws.X, ws.B
@@ -285,8 +314,6 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, check):
         u[1] = _knee_pd(R, ctrl, Y_STK)
         u[0] = 0.0
         cond_h = 0.0
-        if check:
-            inv_into(M, Minv, ws.gj)
         if ctrl[ALPHA] != 0.0:
             # the healthy 4-output FL torque at this state, with the Table I hip speed (spec 8.3)
             R_h = ws.R_h
@@ -301,7 +328,7 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, check):
                 u_h += T[j] * ws.F_h[j]
             u[0] = ctrl[ALPHA] * u_h
             if check:
-                cond_h = _condition(R_h, Minv, ALL4, ALL4, ws)
+                cond_h = _condition(R_h, M, ALL4, ALL4, ws)
         # M^-1 of the drift (-bias with the known ankle and knee torques) and of unit hip and swing-knee torques
         X, B = ws.X, ws.B
         for j in range(4):
@@ -330,7 +357,7 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, check):
         for j in range(4):
             ws.ddq[j] = X[0, j] + X[1, j] * u[2] + X[2, j] * u[3]
         if check:
-            cond = _condition(R, Minv, NSL_NSK, HIP_SWK, ws)
+            cond = _condition(R, M, NSL_NSK, HIP_SWK, ws)
             if ctrl[ALPHA] != 0.0 and not cond_h <= cond:  # NaN-safe: a singular healthy matrix counts
                 cond = cond_h
         return cond
@@ -342,7 +369,7 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, check):
         _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
         u[3] = _knee_pd(R, ctrl, Y_NSK)
         F[3] += u[3]
-        cond = _linearize(R, Minv, F, HIP_STK_NSL, HIP_STK_NSL, ws, u[0:3], check)
+        cond = _linearize(R, M, Minv, F, HIP_STK_NSL, HIP_STK_NSL, ws, u[0:3], check)
         F[3] -= u[3]
     for j in range(4):
         F[j] += u[j]  # the generalized forces -bias + u
