@@ -107,19 +107,14 @@ def test_stale_engine_caches_are_pruned_and_the_current_one_marked_used(tmp_path
     assert current.stat().st_mtime == now  # marked used: it is never the stale one
 
 
-def test_a_recording_that_outgrows_its_buffers_is_run_again_with_the_same_result(monkeypatch):
-    """The compiled loop cannot allocate: when the recorded steps overflow, integrate doubles and reruns."""
+def test_a_recording_that_outgrows_its_buffers_is_run_again_with_the_same_result():
+    """The compiled loop cannot allocate: when the recorded steps overflow, the engine doubles and reruns."""
     system, settings, x = _orbit("H1")
-    domain = system.domains[0]
-    full = compiled.integrate_domain(domain, x, settings)
-    real, calls = compiled._buffers, []
-
-    def tiny_first(method, capacity):
-        calls.append(capacity)
-        return real(method, 4 if len(calls) == 1 else capacity)
-
-    monkeypatch.setattr(compiled, "_buffers", tiny_first)
-    grown = compiled.integrate_domain(domain, x, settings)
-    assert len(calls) >= 2 and full.t.size > 4
-    assert np.array_equal(grown.t, full.t) and np.array_equal(grown.x, full.x)
-    assert np.array_equal(grown.x_plus, full.x_plus) and grown.rhs_evaluations == full.rhs_evaluations
+    d = system.domains[0]
+    args = (x, d.p, d.mode, d.codes, d.coeffs, d.ctrl, compiled.DOP853, settings.rtol, settings.atol)
+    args += (settings.max_step_time, settings.max_step, True, 0.0)
+    full = compiled.integrate(*args)
+    grown = compiled._integrate(*args, 4)  # room for 4 steps at first
+    assert full[5].size > 4
+    for a, b in zip(full, grown, strict=True):
+        assert np.array_equal(a, b)

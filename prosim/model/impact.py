@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from prosim._jit import jitable
+from prosim._linalg import dot, solve_into, spd_solve_into
 from prosim.model._generated import (
     extended_mass_matrix,
     swing_foot_height,
@@ -33,14 +34,23 @@ def impact_velocity(q: np.ndarray, dq_minus: np.ndarray, p: np.ndarray) -> np.nd
     """Extended post-impact velocities (6,) from the pre-impact shape velocities (paper eq. 6).
 
     The swing foot strikes plastically: ``dqe+ = (I - Me^-1 J^T (J Me^-1 J^T)^-1 J) dqe-`` with
-    ``dqe- = (0, 0, dq-)``; positions do not change.
+    ``dqe- = (0, 0, dq-)``; positions do not change. Me is symmetric positive definite, so the rows of
+    (Me^-1 J^T)^T solve Me x = J[r] (``spd_solve_into``); the impulse solves a 2x2 system.
     """
     Me, J = extended_mass_matrix(q, p), swing_foot_jacobian_ext(q, p)  # shorthand: D_e, J
     dqe_minus = np.zeros(6)
     dqe_minus[2:] = dq_minus
-    MeinvJT = np.linalg.solve(Me, J.T)
-    impulse_gain = np.linalg.solve(J @ MeinvJT, J @ dqe_minus)
-    return dqe_minus - MeinvJT @ impulse_gain
+    X = np.empty((2, 6))  # X = (Me^-1 J^T)^T
+    spd_solve_into(Me, J, X, 2, np.empty((6, 8)))
+    G = np.empty((2, 2))  # J Me^-1 J^T
+    b = np.empty(2)  # J dqe-
+    for r in range(2):
+        b[r] = dot(J[r], dqe_minus)
+        for c in range(2):
+            G[r, c] = dot(J[r], X[c])
+    impulse = np.empty(2)
+    solve_into(G, b, impulse, np.empty((2, 3)))
+    return dqe_minus - (X[0] * impulse[0] + X[1] * impulse[1])
 
 
 @jitable

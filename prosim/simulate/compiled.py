@@ -10,8 +10,8 @@ domain returns a status code (``STATUS``).
 The integration loop (``_integrate_core``) is compiled with numba's runtime off (``_nrt=False``): it allocates
 nothing and, above all, does no reference counting. With the runtime on, every array view and every array
 passed between the inlined helpers costs an atomic increment and decrement; profiled with ``perf``, those two
-instructions took about two thirds of the loop's time. ``integrate`` allocates the scratch once per call and
-applies the impact (which needs a linear solve) outside the loop.
+instructions took about two thirds of the loop's time. ``_integrate``, compiled with the runtime, allocates
+the scratch once per call, runs the loop and applies the impact: one compiled call per domain.
 
 The decoupling matrix's condition number is checked at the walker's states (the start and every accepted
 step), not at the Runge-Kutta stages, in both engines.
@@ -55,6 +55,7 @@ _DOP_E3 = np.ascontiguousarray(_dop.E3)
 _DOP_E5 = np.ascontiguousarray(_dop.E5)
 _DOP_D = np.ascontiguousarray(_dop.D)
 _DOP_NEXT = _dop.N_STAGES_EXTENDED
+_DOP_POWER = _dop.INTERPOLATOR_POWER
 # Dormand-Prince 5(4) (scipy's RK45)
 _RK_NS = _RK45.n_stages
 _RK_A = np.ascontiguousarray(_RK45.A)
@@ -438,12 +439,13 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
             return end
 
 
+@njit(cache=True, **JIT_OPTIONS)
 def _buffers(method, capacity):
     """Fresh scratch for ``_integrate_core``: (ws, K, F, V, ts, xs, info)."""
     n = 8
     if method == DOP853:
         K = np.empty((_DOP_NEXT, n))
-        F = np.empty((_dop.INTERPOLATOR_POWER, n))
+        F = np.empty((_DOP_POWER, n))
     else:
         K = np.empty((_RK_NS + 1, n))
         F = np.empty((n, _RK_P.shape[1]))
@@ -451,9 +453,26 @@ def _buffers(method, capacity):
 
 
 @njit(cache=True, **JIT_OPTIONS)
-def _impact(x_end, p):
-    q_plus, dq_plus = impact_map(x_end[:4], x_end[4:], p)
-    return np.concatenate((q_plus, dq_plus))
+def _integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, capacity):
+    """``integrate`` in one compiled call (with numba's runtime: it allocates): the scratch, the loop, the impact."""
+    p0 = hip_x(x0[:4], p)
+    while True:
+        bufs = _buffers(method, capacity)
+        status = _integrate_core(
+            x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, p0, bufs
+        )
+        if status != _FULL:
+            break
+        capacity *= 2  # rare: more accepted steps than expected; run again with room (same result)
+    V, ts, xs, info = bufs[3], bufs[4], bufs[5], bufs[6]
+    count = int(info[_COUNT])
+    x_end = V[_X_END].copy()
+    x_plus = np.full(8, np.nan)
+    if status == STRIKE:
+        q_plus, dq_plus = impact_map(x_end[:4], x_end[4:], p)
+        x_plus[:4] = q_plus
+        x_plus[4:] = dq_plus
+    return status, info[_T_END], x_end, x_plus, int(info[_NFEV]), ts[:count], xs[:count], p0, info[_COND]
 
 
 def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop):
@@ -473,21 +492,8 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
     p0 : float; info : float (the condition number for ``singular_control``, else 0)
     """
     x0 = np.ascontiguousarray(x0, dtype=np.float64)
-    p0 = float(hip_x(x0[:4], p))
     capacity = int(4 * t_bound / max_step) + 64 if record else 2
-    while True:
-        bufs = _buffers(method, capacity)
-        status = _integrate_core(
-            x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, p0, bufs
-        )
-        if status != _FULL:
-            break
-        capacity *= 2  # rare: more accepted steps than expected; run again with room (same result)
-    _, _, _, V, ts, xs, info = bufs
-    count = int(info[_COUNT])
-    x_end = V[_X_END].copy()
-    x_plus = _impact(x_end, p) if status == STRIKE else np.full(8, np.nan)
-    return status, info[_T_END], x_end, x_plus, int(info[_NFEV]), ts[:count], xs[:count], p0, info[_COND]
+    return _integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, capacity)
 
 
 def integrate_domain(domain, x0, settings, record: bool = True, drop: float = 0.0):
