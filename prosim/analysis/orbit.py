@@ -20,9 +20,10 @@ from prosim.simulate.system import HybridSystem, SolverSettings
 
 FORWARD_MAPS = 50
 FORWARD_TOL = 1e-6
-SETTLE_TOL = 1e-3
+SETTLE_TOL = 1e-2
 """``settle``'s tolerance: a healthy gait settled this far seeds the prosthetic search (whose own fixed point
-lies ~0.1 away), so converging it further would buy nothing."""
+lies ~0.1 away), so converging it further buys nothing: at 1e-3 the paper's P1-P4 took the same prosthetic
+forward maps and 1-3 more healthy ones."""
 NEWTON_TOL = 1e-9
 NEWTON_ITERATIONS = 20
 FD_STEP = 1e-6
