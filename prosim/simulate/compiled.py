@@ -10,8 +10,8 @@ domain returns a status code (``STATUS``).
 The integration loop (``_integrate_core``) is compiled with numba's runtime off (``_nrt=False``): it allocates
 nothing and, above all, does no reference counting. With the runtime on, every array view and every array
 passed between the inlined helpers costs an atomic increment and decrement; profiled with ``perf``, those two
-instructions took about two thirds of the loop's time. ``_integrate``, compiled with the runtime, allocates
-the scratch once per call, runs the loop and applies the impact: one compiled call per domain.
+instructions took about two thirds of the loop's time. ``integrate`` allocates the scratch once per call and
+applies the impact (compiled apart, with the runtime) after the loop.
 
 The decoupling matrix's condition number is checked at the walker's states (the start and every accepted
 step), not at the Runge-Kutta stages, in both engines.
@@ -439,7 +439,6 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
             return end
 
 
-@njit(cache=True, **JIT_OPTIONS)
 def _buffers(method, capacity):
     """Fresh scratch for ``_integrate_core``: (ws, K, F, V, ts, xs, info)."""
     n = 8
@@ -453,9 +452,20 @@ def _buffers(method, capacity):
 
 
 @njit(cache=True, **JIT_OPTIONS)
+def _impact(x_end, p):
+    """The post-impact, relabeled state (8,) from the state at the strike."""
+    x_plus = np.empty(8)
+    q_plus, dq_plus = impact_map(x_end[:4], x_end[4:], p)
+    x_plus[:4] = q_plus
+    x_plus[4:] = dq_plus
+    return x_plus
+
+
 def _integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, capacity):
-    """``integrate`` in one compiled call (with numba's runtime: it allocates): the scratch, the loop, the impact."""
-    p0 = hip_x(x0[:4], p)
+    """``integrate`` with the recording's first capacity: the scratch, the loop (rerun with room when the
+    recording fills), the impact. (A compiled wrapper would save about 5 us a domain but, with the loop inlined
+    into it, doubles the first compile.)"""
+    p0 = float(hip_x(x0[:4], p))
     while True:
         bufs = _buffers(method, capacity)
         status = _integrate_core(
@@ -467,11 +477,7 @@ def _integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, ma
     V, ts, xs, info = bufs[3], bufs[4], bufs[5], bufs[6]
     count = int(info[_COUNT])
     x_end = V[_X_END].copy()
-    x_plus = np.full(8, np.nan)
-    if status == STRIKE:
-        q_plus, dq_plus = impact_map(x_end[:4], x_end[4:], p)
-        x_plus[:4] = q_plus
-        x_plus[4:] = dq_plus
+    x_plus = _impact(x_end, p) if status == STRIKE else np.full(8, np.nan)
     return status, info[_T_END], x_end, x_plus, int(info[_NFEV]), ts[:count], xs[:count], p0, info[_COND]
 
 
