@@ -91,16 +91,14 @@ def _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R):
     dp = dot(Jp, dq)
     tau = (T[20] - p0) * per_v
     dtau = dp * per_v
-    for i in range(4):
-        for j in range(8):
-            R[i, j] = 0.0
-
+    # every entry is written below, none accumulated: no zeroing
     # y1 = dp_hip/dt - v_target (relative degree 1)
     for j in range(4):
         R[0, j] = Jp[j]
     R[0, 4] = cp
     R[0, 6] = dp - v_target
     R[0, 5] = -R[0, 6] * per_eps
+    R[0, 7] = 0.0  # unused: the hip output has relative degree one
 
     for i in range(1, 4):
         yd, yd1, yd2 = evaluate(codes[i], coeffs[i], tau)
