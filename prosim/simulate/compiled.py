@@ -16,7 +16,7 @@ applies the impact (compiled apart, with the runtime) after the loop.
 The decoupling matrix's condition number is checked at the walker's states (the start and every accepted
 step), not at the Runge-Kutta stages, in both engines.
 
-Every function is a module-level ``@njit(cache=True)``: the first process compiles (about 14 s) and writes
+Every function is a module-level ``@njit(cache=True)``: the first process compiles (about 16 s) and writes
 numba's cache into ``prosim._jit.engine_cache_dir()`` (a folder keyed on the engine's sources); later
 processes load it.
 """
