@@ -2,8 +2,8 @@
 
 Each function is plain numpy when called from Python (the reference path: what a careful user writes) and has
 a numba implementation for compiled callers: explicit loops for the 2x2 to 6x6 systems of this model, where
-LAPACK's call overhead would dominate. A singular matrix gives a NaN inverse (so its condition number is NaN
-and the caller reports ``singular_control``) instead of raising.
+LAPACK's call overhead would dominate. A singular matrix gives a NaN (or inf) inverse, so its condition number
+is NaN or inf and the caller reports ``singular_control``, instead of raising.
 """
 
 from __future__ import annotations
@@ -315,7 +315,9 @@ def _norm1(A):
             s = 0.0
             for i in range(n):
                 s += abs(A[i, j])
-            if not s <= best:  # NaN propagates
+            if s != s:  # a NaN column makes the norm NaN, as numpy's
+                return s
+            if s > best:
                 best = s
         return best
 

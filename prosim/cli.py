@@ -70,7 +70,7 @@ def simulate(
         folder = out if out is not None else default_run_dir(design)
         folder.mkdir(parents=True, exist_ok=True)  # fail on an unwritable folder before the work, not after
         if engine == "compiled" and not engine_is_compiled():
-            err_console.print("compiling the engine, first run only (about 15 s)")
+            err_console.print("compiling the engine, first run only (about 16 s)")
         with err_console.status("finding the periodic orbit") as status:
             run = simulate_design(resolved, engine, lambda msg: status.update(msg), robustness=robustness)
         doc = write_run(run, folder, keep_figures=figures)

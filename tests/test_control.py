@@ -13,18 +13,24 @@ from numpy.testing import assert_allclose
 
 from prosim.control import forms
 from prosim.control.law import (
+    ALL4,
     ALPHA,
     HEALTHY,
+    HIP_STK_NSL,
     HU_LITERAL,
     HU_OVERRIDE,
+    NSL_NSK,
     PR,
     V_TARGET,
+    _condition,
     control_law,
     knee_pd,
+    new_workspace,
     output_rows,
     outputs,
 )
 from prosim.model import _generated as gen
+from prosim.simulate.system import SINGULAR_CONDITION
 from tests import tolerances as tol
 from tests.physics import ASYMMETRIC, SYMMETRIC, angles, params, rates
 
@@ -168,7 +174,7 @@ def test_compiled_closed_loop_and_condition_number_match_numpy(q, dq, p, alpha):
     ctrl = CTRL.copy()
     ctrl[ALPHA] = alpha
     M = gen.mass_matrix(q, p)
-    for mode, rows in ((HEALTHY, [0, 1, 2, 3]), (HU_OVERRIDE, [0, 1, 2, 3]), (PR, [2, 3])):
+    for mode, rows in ((HEALTHY, [0, 1, 2, 3]), (HU_OVERRIDE, [0, 1, 2, 3]), (HU_LITERAL, [0, 1, 2]), (PR, [2, 3])):
         u, ddq, cond = control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, ctrl, p0)
         u_c, ddq_c, cond_c = _compiled_control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, ctrl, p0)
         J = output_rows(q, dq, p, S1_CODES, S1_COEFFS, ctrl, p0)[0]
@@ -182,6 +188,45 @@ def test_compiled_closed_loop_and_condition_number_match_numpy(q, dq, p, alpha):
         scale = 1 + np.abs(u).max()
         assert_allclose(u_c, u, rtol=0, atol=1e-10 * scale, err_msg=f"mode {mode}: torques")
         assert_allclose(ddq_c, ddq, rtol=0, atol=1e-10 * (1 + np.abs(ddq).max()), err_msg=f"mode {mode}: ddq")
+
+
+_compiled_condition = njit(lambda R, M, outputs, inputs: _condition(R, M, outputs, inputs, new_workspace()))
+
+
+@pytest.mark.parametrize(
+    "defect, outputs",
+    [
+        ("hip speed and stance knee rows dependent", ALL4),
+        ("swing slope independent of the swing hip", ALL4),
+        ("swing knee row zero", ALL4),
+        ("swing slope and swing knee rows equal", NSL_NSK),
+        ("hip, stance knee, swing slope: stance knee row zero", HIP_STK_NSL),
+    ],
+)
+def test_a_singular_decoupling_matrix_is_never_a_finite_condition(defect, outputs):
+    """Exactly singular output Jacobians give NaN or inf (so ``singular_control``) in both paths, never a finite
+    number below the threshold; an M that is not positive definite gives NaN compiled."""
+    q = np.array([-0.37, -0.15, -2.33, -0.27])
+    dq = np.array([6.2, -11.4, 3.9, -4.4])
+    p = SYMMETRIC
+    R = np.zeros((4, 8))
+    R[:, :4] = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, gen.hip_x(q, p) - 0.05)[0]
+    if defect.startswith("hip speed"):
+        R[1, :2] = 2.0 * R[0, :2]
+    elif defect.startswith("swing slope independent"):
+        R[2, 2] = 0.0
+    elif defect.startswith("swing knee"):
+        R[3, :] = 0.0
+    elif defect.startswith("swing slope and"):
+        R[3, :4] = R[2, :4]
+    else:
+        R[1, :] = 0.0
+    M = gen.mass_matrix(q, p)
+    with np.errstate(divide="ignore", invalid="ignore"):  # as the reference engine's check
+        python = _condition(R, M, outputs, outputs, new_workspace())
+    for cond in (python, _compiled_condition(R, M, outputs, outputs)):
+        assert not cond < SINGULAR_CONDITION, f"{defect}: condition {cond}"
+    assert np.isnan(_compiled_condition(R, -M, outputs, outputs)), "an indefinite M must give NaN"
 
 
 def test_knee_pd_rate_includes_the_phase_rate():

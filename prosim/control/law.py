@@ -155,9 +155,11 @@ def knee_pd(q, dq, p, codes, coeffs, ctrl, p0, output):
 @jitable
 def _condition(R, M, outputs, inputs, ws):
     """The decoupling matrix A = (J M^-1)[outputs, inputs] and its 1-norm condition number ||A||_1 ||A^-1||_1
-    (NaN for a singular A or an M that is not positive definite); A is left in ``ws.A`` (leading block).
+    (NaN or inf for a singular A; NaN, compiled, for an M that is not numerically positive definite, which a
+    mass matrix with positive masses never is); A is left in ``ws.A`` (leading block).
 
     M is symmetric, so row r of J M^-1 solves M a = J[outputs[r]]: one LDL^T factorization, no inverse of M.
+    Four outputs are always all four by all four torques (``ALL4``, in order): then A^-1 = M J^-1.
     """
     n = outputs.shape[0]
     A, B, X = ws.A, ws.B, ws.X

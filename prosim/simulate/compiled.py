@@ -1,17 +1,19 @@
-"""The compiled engine: a whole step in one numba call.
+"""The compiled engine: a whole step in compiled code, one integration call per domain.
 
 The same generated model terms and the same control law as the reference path (they are ``jitable``), an
 explicit adaptive Runge-Kutta integrator that mirrors scipy's ``DOP853`` and ``RK45`` (the same tableaux, the
 same error norms, the same step-size control and initial step), the guard with the scuffing rule and the fall
 checks located on the step's dense output by Brent's method (scipy's ``brentq`` algorithm, to about machine
-precision in time), then the impact and the relabeling. Nothing raises inside compiled code: one call per
-domain returns a status code (``STATUS``).
+precision in time), then the impact and the relabeling (a second, small compiled call). Nothing raises
+inside compiled code: the integration call returns a status code (``STATUS``).
 
 The integration loop (``_integrate_core``) is compiled with numba's runtime off (``_nrt=False``): it allocates
 nothing and, above all, does no reference counting. With the runtime on, every array view and every array
 passed between the inlined helpers costs an atomic increment and decrement; profiled with ``perf``, those two
-instructions took about two thirds of the loop's time. ``integrate`` allocates the scratch once per call and
-applies the impact (compiled apart, with the runtime) after the loop.
+instructions took about two thirds of the loop's time. ``_integrate`` (Python) allocates the scratch once per
+domain and applies the impact (compiled apart, with the runtime) after the loop. A compiled wrapper was tried:
+it saved about 10 us a domain (0.5 ms a P1 design) but the first compile grew from 15 s to 23 s (numba
+optimizes the loop again as part of its caller).
 
 The decoupling matrix's condition number is checked at the walker's states (the start and every accepted
 step), not at the Runge-Kutta stages, in both engines.
@@ -194,7 +196,7 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
     """The integration loop of ``integrate``, compiled without numba's reference counting (no allocation, no
     array reference counts in the hot path: about 3x faster than the same code with them).
 
-    ``bufs`` holds every array it writes: (ws, K, F, V, ts, xs, info), allocated by ``integrate``. Returns the
+    ``bufs`` holds every array it writes: (ws, K, F, V, ts, xs, info), allocated by ``_integrate``. Returns the
     status (``STATUS``, or ``_FULL`` when the recording buffers ``ts``/``xs`` ran out: the caller grows them and
     runs again); ``info`` receives (t_end, nfev, count, cond) and ``V[_X_END]`` the state at the end.
     """
@@ -463,8 +465,7 @@ def _impact(x_end, p):
 
 def _integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, capacity):
     """``integrate`` with the recording's first capacity: the scratch, the loop (rerun with room when the
-    recording fills), the impact. (A compiled wrapper would save about 5 us a domain but, with the loop inlined
-    into it, doubles the first compile.)"""
+    recording fills), the impact (see the module's docstring for why this is Python)."""
     p0 = float(hip_x(x0[:4], p))
     while True:
         bufs = _buffers(method, capacity)

@@ -42,7 +42,8 @@ def _closed_loop(domain: Domain, p0: float):
     def check(t, x):
         """Raise _SingularControl if the decoupling matrix at the walker's state x is singular (the engines
         check every accepted step's state, not the Runge-Kutta stages)."""
-        cond = control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, p0, ws, True)
+        with np.errstate(divide="ignore", invalid="ignore"):  # a singular matrix's inf and NaN are the answer
+            cond = control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, p0, ws, True)
         if not cond < SINGULAR_CONDITION:
             raise _SingularControl(t, x.copy(), cond)
 
