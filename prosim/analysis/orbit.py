@@ -23,7 +23,8 @@ FORWARD_TOL = 1e-6
 SETTLE_TOL = 1e-2
 """``settle``'s tolerance: a healthy gait settled this far seeds the prosthetic search (whose own fixed point
 lies ~0.1 away), so converging it further buys nothing: at 1e-3 the paper's P1-P4 took the same prosthetic
-forward maps and 1-3 more healthy ones."""
+forward maps and 1-3 more healthy ones. A healthy gait still changing by less than this from step to step (a
+slow drift, a small period-2 flip) also passes: it is only the prosthetic search's starting point."""
 NEWTON_TOL = 1e-9
 NEWTON_ITERATIONS = 20
 FD_STEP = 1e-6
