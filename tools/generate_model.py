@@ -101,7 +101,7 @@ def curvature(f, coords, speeds):
 # rates omega = S dq. There the inertia matrix is M_phi[a, b] = K_ab cos(phi_a - phi_b) with constant K, and the
 # bias is sum_b K_ab sin(phi_a - phi_b) omega_b^2 + dV/dphi_a: written with the links' sines and cosines s_k, c_k
 # (four sincos in all), then M = S^T M_phi S and bias = S^T bias_phi, as sums. The same Lagrangian as
-# ``mass_matrix`` and ``bias`` (derived in q), in about a third of the operations.
+# ``mass_matrix`` and ``bias`` (derived in q), in about half the arithmetic (312 operators against 581).
 S = sp.Matrix([[1, 0, 0, 0], [1, 1, 0, 0], [1, 1, 1, 0], [1, 1, 1, -1]])
 PHI = sp.symbols("f0:4", real=True)
 OMEGA = sp.symbols("w0:4", real=True)
