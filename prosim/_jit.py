@@ -10,14 +10,22 @@ from __future__ import annotations
 import hashlib
 import os
 from pathlib import Path
+from typing import Any
 
 import numba
 import scipy
 from numba.extending import register_jitable
 
-JIT_OPTIONS = {"error_model": "numpy"}
+JIT_OPTIONS: dict[str, Any] = {"error_model": "numpy"}
 """Compiled code follows IEEE arithmetic (a division by zero gives inf or NaN, which the engine checks for)
 instead of raising: no branch per division. No fastmath: results stay reproducible bit for bit."""
+
+NO_RUNTIME: dict[str, Any] = {**JIT_OPTIONS, "_nrt": False}
+"""``JIT_OPTIONS`` for code that must run without numba's runtime (no allocation, no reference counting)."""
+
+OVERLOAD_OPTIONS: Any = {"cache": True, **JIT_OPTIONS}
+"""The ``jit_options`` of the numba implementations behind numpy-facing functions (typed ``Any``: numba's
+type stubs do not list ``cache``, which numba accepts)."""
 
 jitable = register_jitable(**JIT_OPTIONS)
 
@@ -67,7 +75,7 @@ def prune_engine_caches(folder: Path, now: float | None = None) -> list[Path]:
     import time
 
     now = time.time() if now is None else now
-    removed = []
+    removed: list[Path] = []
     try:
         folder.mkdir(parents=True, exist_ok=True)
         os.utime(folder, (now, now))
@@ -88,7 +96,7 @@ def use_engine_cache() -> Path:
     """Point numba's cache at ``engine_cache_dir()`` (call before the engine's functions are decorated), and
     prune stale engine caches beside it."""
     folder = engine_cache_dir()
-    numba.config.CACHE_DIR = str(folder)
+    numba.config.CACHE_DIR = str(folder)  # type: ignore[attr-defined]  # set at runtime, not in the stubs
     prune_engine_caches(folder)
     return folder
 

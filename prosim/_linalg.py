@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numba.extending import overload, register_jitable
 
-from prosim._jit import JIT_OPTIONS
+from prosim._jit import JIT_OPTIONS, OVERLOAD_OPTIONS
 
 
 def dot(a, b):
@@ -75,7 +75,7 @@ def norm1(A):
     return float(np.abs(A).sum(axis=0).max())
 
 
-@overload(dot, jit_options={"cache": True, **JIT_OPTIONS})
+@overload(dot, jit_options=OVERLOAD_OPTIONS)
 def _dot(a, b):
     def impl(a, b):
         acc = 0.0
@@ -86,7 +86,7 @@ def _dot(a, b):
     return impl
 
 
-@overload(matvec, jit_options={"cache": True, **JIT_OPTIONS})
+@overload(matvec, jit_options=OVERLOAD_OPTIONS)
 def _matvec(A, x):
     def impl(A, x):
         out = np.empty(A.shape[0])
@@ -96,7 +96,7 @@ def _matvec(A, x):
     return impl
 
 
-@overload(rows_times, jit_options={"cache": True, **JIT_OPTIONS})
+@overload(rows_times, jit_options=OVERLOAD_OPTIONS)
 def _rows_times(R, rows, A):
     def impl(R, rows, A):
         k = A.shape[0]
@@ -113,7 +113,7 @@ def _rows_times(R, rows, A):
     return impl
 
 
-@overload(inv, jit_options={"cache": True, **JIT_OPTIONS})
+@overload(inv, jit_options=OVERLOAD_OPTIONS)
 def _inv(A):
     def impl(A):
         n = A.shape[0]
@@ -124,7 +124,7 @@ def _inv(A):
     return impl
 
 
-@overload(matvec_into, jit_options={"cache": True, **JIT_OPTIONS})
+@overload(matvec_into, jit_options=OVERLOAD_OPTIONS)
 def _matvec_into(A, x, out):
     def impl(A, x, out):
         n, m = A.shape
@@ -179,7 +179,7 @@ def _gauss(A, b, out, w, n):
         out[i] = acc * w[i, i]
 
 
-@overload(solve_into, jit_options={"cache": True, **JIT_OPTIONS})
+@overload(solve_into, jit_options=OVERLOAD_OPTIONS)
 def _solve_into(A, b, out, work):
     def impl(A, b, out, work):
         n = b.shape[0]
@@ -264,7 +264,7 @@ def _ldl4_solve(M, B, X, k):
         X[r, 0], X[r, 1], X[r, 2], X[r, 3] = x0, x1, x2, x3
 
 
-@overload(spd_solve_into, jit_options={"cache": True, **JIT_OPTIONS})
+@overload(spd_solve_into, jit_options=OVERLOAD_OPTIONS)
 def _spd_solve_into(M, B, X, k, work):
     def impl(M, B, X, k, work):
         n = M.shape[0]
@@ -276,7 +276,7 @@ def _spd_solve_into(M, B, X, k, work):
     return impl
 
 
-@overload(inv_into, jit_options={"cache": True, **JIT_OPTIONS})
+@overload(inv_into, jit_options=OVERLOAD_OPTIONS)
 def _inv_into(A, out, work):
     def impl(A, out, work):
         n = A.shape[0]
@@ -306,7 +306,7 @@ def _inv_into(A, out, work):
     return impl
 
 
-@overload(norm1, jit_options={"cache": True, **JIT_OPTIONS})
+@overload(norm1, jit_options=OVERLOAD_OPTIONS)
 def _norm1(A):
     def impl(A):
         n, m = A.shape

@@ -59,7 +59,7 @@ def _dense(domain: Domain, seg: DomainSegment) -> _Dense:
     return _Dense(ts, u, xs[:, 4:], xs[:, :4])
 
 
-def _actuator(torque: np.ndarray, rate: np.ndarray, t: np.ndarray, period: float) -> dict:
+def _actuator(torque: list[np.ndarray], rate: list[np.ndarray], t: list[np.ndarray], period: float) -> dict:
     """Requirements of one actuated joint over a period (pieces of (torque, rate, time) per segment; the
     joint's torque is zero outside them, e.g. a prosthetic ankle while the prosthesis swings)."""
     power = [u * w for u, w in zip(torque, rate, strict=True)]
@@ -92,6 +92,7 @@ def impact_energy_loss(system: HybridSystem, traj: HybridTrajectory) -> float:
     for seg in traj.segments:
         p = next(d for d in system.domains if d.name == seg.domain).p
         x_m, x_p = seg.x_minus, seg.x_plus
+        assert x_m is not None and x_p is not None  # a period's steps all end in a strike
         lost += kinetic_energy(x_m[:4], x_m[4:], p) - kinetic_energy(x_p[:4], x_p[4:], swap_legs(p))
     return float(lost)
 
@@ -108,8 +109,8 @@ def gait_metrics(system: HybridSystem, traj: HybridTrajectory, total_mass: float
     # who owns each joint in each domain: the prosthesis or the human
     human_abs = prosthesis_abs = 0.0
     net = 0.0
-    knee = {"torque": [], "rate": [], "t": []}
-    ankle = {"torque": [], "rate": [], "t": []}
+    knee: dict[str, list[np.ndarray]] = {"torque": [], "rate": [], "t": []}
+    ankle: dict[str, list[np.ndarray]] = {"torque": [], "rate": [], "t": []}
     for dom, _, d in dense:
         power = d.u * d.dq
         net += float(np.trapezoid(power.sum(axis=1), d.t))

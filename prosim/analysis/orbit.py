@@ -72,6 +72,7 @@ def run_cycle(
         segments.append(seg)
         if not seg.struck:
             break
+        assert seg.x_plus is not None  # a strike has its post-impact state
         x, d = seg.x_plus, system.next_domain(d)
     return HybridTrajectory(tuple(segments))
 
@@ -82,6 +83,7 @@ def poincare_map(system: HybridSystem, z: np.ndarray, settings: SolverSettings, 
     last = traj.segments[-1]
     if not last.struck:
         return MapResult(None, traj)
+    assert last.x_plus is not None  # a strike has its post-impact state
     return MapResult(reduce_state(last.x_plus), traj)
 
 
@@ -128,6 +130,12 @@ class PeriodicOrbit:
         return float(sum(s.duration for s in self.trajectory.segments))
 
 
+def _reason(result: MapResult) -> str:
+    """The fall code of a map that fell."""
+    assert result.fall is not None
+    return result.fall.reason
+
+
 class _Fell(Exception):
     def __init__(self, result: MapResult):
         super().__init__(result.fall)
@@ -142,9 +150,8 @@ def map_jacobian(system, z, settings, step, h=FD_STEP) -> np.ndarray:
         e = np.zeros(n)
         e[j] = h
         plus, minus = poincare_map(system, z + e, settings, step), poincare_map(system, z - e, settings, step)
-        for r in (plus, minus):
-            if r.z_next is None:
-                raise _Fell(r)
+        if plus.z_next is None or minus.z_next is None:
+            raise _Fell(plus if plus.z_next is None else minus)
         Jac[:, j] = (plus.z_next - minus.z_next) / (2 * h)
     return Jac
 
@@ -191,6 +198,7 @@ def find_periodic_orbit(
 
     def fell(result: MapResult, maps: int, its: int, res: float) -> PeriodicOrbit:
         f = result.fall
+        assert f is not None  # called for maps that fell
         return PeriodicOrbit(
             "falls",
             f.reason,
@@ -228,7 +236,7 @@ def find_periodic_orbit(
         try:
             Jac = map_jacobian(system, z, settings, step)
         except _Fell as exc:
-            message = f"a perturbed map fell ({exc.result.fall.reason}) near z; Newton stopped"
+            message = f"a perturbed map fell ({_reason(exc.result)}) near z; Newton stopped"
             break
         try:
             dz = np.linalg.solve(Jac - np.eye(z.size), -F)
@@ -268,6 +276,7 @@ def find_periodic_orbit(
             Jac = map_jacobian(system, z, settings, step)
     except _Fell as exc:
         f = exc.result.fall
+        assert f is not None  # _Fell carries a map that fell
         text = (
             f"an orbit exists but a perturbation of {FD_STEP:g} makes the walker fall ({f.reason}): treated as unstable"
         )

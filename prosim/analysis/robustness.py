@@ -70,6 +70,7 @@ def _bisect(survives: Callable[[float], bool], limit: float) -> Margin:
 
 def robustness_margins(system: HybridSystem, orbit: PeriodicOrbit, settings: SolverSettings, step) -> dict:
     """The margins of ``orbit`` (stable or not) as a JSON-ready dict; see the module's docstring."""
+    assert orbit.x_star is not None and orbit.jacobian is not None  # called for an orbit that exists
     z_star = reduce_state(orbit.x_star)
 
     def perturbed(delta):
@@ -80,9 +81,11 @@ def robustness_margins(system: HybridSystem, orbit: PeriodicOrbit, settings: Sol
     v = np.real(vecs[:, np.argmax(np.abs(ev))])
     v = v / np.max(np.abs(v))
     for sign, name in ((1.0, "plus"), (-1.0, "minus")):
-        m = _bisect(
-            lambda a, s=sign: _returns(system, z_star, perturbed(s * a * v), settings, step), LIMITS["eigenvector"]
-        )
+
+        def along(a: float, s: float = sign) -> bool:
+            return _returns(system, z_star, perturbed(s * a * v), settings, step)
+
+        m = _bisect(along, LIMITS["eigenvector"])
         out[f"eigenvector_{name}"] = m.as_dict()  # max-norm on z (rad and rad/s)
     for j in range(4):
         for sign, name in ((1.0, "plus"), (-1.0, "minus")):

@@ -123,6 +123,7 @@ def explain(system: HybridSystem, orbit: PeriodicOrbit) -> str:
     text = f"The walker falls in {fall.domain} at t = {fall.time:.3f} s: {fall.explanation}."
     domain = next(d for d in system.domains if d.name == fall.domain)
     if fall.reason == "fell_back" and domain.mode == PR and domain.ctrl[ALPHA] == 0.0:
+        assert orbit.trajectory is not None  # a fall keeps the run up to it
         seg = orbit.trajectory.segments[-1]
         x0 = seg.x[0]
         speed = float(hip_x_jacobian(x0[:4], domain.p) @ x0[4:])

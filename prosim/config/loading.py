@@ -257,12 +257,12 @@ def _problems(error: Mapping[str, Any], root: type[BaseModel]) -> Iterator[tuple
     elif kind in ("union_tag_invalid", "union_tag_not_found"):
         discriminator = str(ctx.get("discriminator", "mode")).strip("'\"")
         tags = [tag for tag in map(_tag, _union_members(where.annotation)) if tag is not None]
-        choices = ", ".join(f"'{tag}'" for tag in tags) or ctx.get("expected_tags", "")
+        listed = ", ".join(f"'{tag}'" for tag in tags) or ctx.get("expected_tags", "")
         full = f"{path}.{discriminator}" if path else discriminator
         if kind == "union_tag_invalid":
-            yield full, f"must be one of {choices}", _show(ctx.get("tag"))
+            yield full, f"must be one of {listed}", _show(ctx.get("tag"))
         else:
-            yield full, f"required field is missing; one of {choices}", None
+            yield full, f"required field is missing; one of {listed}", None
     elif kind == "literal_error":
         yield path, f"must be {ctx.get('expected', 'one of the allowed values')}", _show(value)
     elif kind in _NUMBERS:

@@ -20,6 +20,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
+from typing import Any
 
 import numpy as np
 from matplotlib.animation import PillowWriter
@@ -302,7 +303,7 @@ def tiles_figure(run: RunData) -> Figure:
         span = TILES_PER_ROW * spacing + (_FALL_ROOM if run.fell else 0.0)  # m of x in a row
         row_height = 0.98 * PAGE_WIDTH * (_TILE_TOP - _TILE_BOTTOM) / span + 0.22  # in: drawing, title
         fig = new_figure(PAGE_WIDTH, row_height * len(segs) + (0.3 if run.prosthetic else 0.05))
-        rows = np.atleast_1d(fig.subfigures(len(segs), 1))
+        rows = fig.subfigures(len(segs), 1, squeeze=False)[:, 0]  # an array: not squeezed
         for k, (sub, seg, at) in enumerate(zip(rows, segs, instants, strict=True)):
             _tile_row(sub, traj, seg, at, spacing, last=k == len(segs) - 1 and run.fell, label=fall_label(run))
         if run.prosthetic:
@@ -432,7 +433,7 @@ def outputs_figure(run: RunData) -> Figure:
     segs = _segments(traj)
     with figure_style():
         fig = new_figure(PAGE_WIDTH, 0.45 + 1.55 * len(segs))
-        rows = np.atleast_1d(fig.subfigures(len(segs), 1))
+        rows = fig.subfigures(len(segs), 1, squeeze=False)[:, 0]  # an array: not squeezed
         for k, (sub, seg) in enumerate(zip(rows, segs, strict=True)):
             fell_here = run.fell and k == len(segs) - 1
             _outputs_row(sub, run, traj, seg, fell_here)
@@ -628,7 +629,7 @@ def _frames(run: RunData) -> list[tuple[_Segment, float, np.ndarray]]:
     pts, time = traj["points"], traj["time"]
     shift = np.array([float(pts[-1, 4, 0] - pts[0, 0, 0]), 0.0])
     period = float(time[-1] - time[0])
-    frames = []
+    frames: list[tuple[Any, float, np.ndarray]] = []
     for k in range(periods):
         for seg in segs:
             t = time[seg.rows]

@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
+from rich.console import JustifyMethod
 from rich.table import Table
 
 from prosim.analysis.fit import FitResult
@@ -47,13 +48,14 @@ def fit_tables(result: FitResult) -> list[Table]:
         f"{len(result.averaged.steps)} steps averaged, mean step {result.averaged.duration:.3f} s"
     )
     main = Table(title=title, title_justify="left", caption=result.step_summary, caption_justify="left")
-    for name, justify in (
+    columns: tuple[tuple[str, JustifyMethod], ...] = (
         ("function", "left"),
         ("form", "left"),
         ("coefficients (t in s)", "left"),
         ("COR", "right"),
         ("rms", "right"),
-    ):
+    )
+    for name, justify in columns:
         main.add_column(name, justify=justify, overflow="fold", no_wrap=name != "coefficients (t in s)")
     for name in BEHAVIOURS:
         best = result.fits[name].best
@@ -76,7 +78,12 @@ def fit_tables(result: FitResult) -> list[Table]:
         tried.add_row(name, *(cells.get(form, "") for form in forms))
 
     seg = Table(title="segments (each leg)", title_justify="left")
-    for name, justify in (("segment", "left"), ("length (m)", "right"), ("mass (kg)", "right")):
+    seg_columns: tuple[tuple[str, JustifyMethod], ...] = (
+        ("segment", "left"),
+        ("length (m)", "right"),
+        ("mass (kg)", "right"),
+    )
+    for name, justify in seg_columns:
         seg.add_column(name, justify=justify)
     seg.add_row("thigh (hip to knee)", f"{result.lengths['thigh']['mean']:.4f}", f"{result.masses['thigh']:.2f}")
     seg.add_row("shank (knee to ankle)", f"{result.lengths['shank']['mean']:.4f}", f"{result.masses['shank']:.2f}")

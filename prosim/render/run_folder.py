@@ -37,5 +37,5 @@ def write_run(run: RunResult, out: Path, keep_figures: bool = True) -> dict:
     (out / "design.yaml").write_text(dump_yaml(run.resolved.design.model_copy(update={"subject": "subject.yaml"})))
     (out / "subject.yaml").write_text(dump_yaml(run.resolved.subject))
     if arrays is not None:
-        np.savez_compressed(out / "trajectory.npz", **arrays)
+        np.savez_compressed(out / "trajectory.npz", **arrays)  # type: ignore[arg-type]  # numpy's stub: allow_pickle
     return doc

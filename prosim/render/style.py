@@ -92,7 +92,7 @@ def domain_color(name: str, names: tuple[str, ...] | list[str] = ()) -> str:
 @contextmanager
 def figure_style() -> Iterator[None]:
     """Apply :data:`RC` for the duration of a ``with`` block (and restore the previous settings after it)."""
-    with matplotlib.rc_context(dict(RC)):
+    with matplotlib.rc_context(dict(RC)):  # type: ignore[arg-type]  # matplotlib's stub types the keys as Literal
         yield
 
 

@@ -338,7 +338,7 @@ def _scatter_map(ax: Axes, plan: SweepPlan, records: Sequence[dict[str, Any]]) -
         x[good], y[good], c=radius[good], cmap=_colormap(), norm=Normalize(0.0, 1.0), s=10, edgecolors="none"
     )
     present = {k for k in kinds if k is not None}
-    styles = {
+    styles: dict[str, dict[str, Any]] = {
         "unstable": {"marker": "o", "color": UNSTABLE_COLOR},
         "falls": {"marker": "x", "color": "#404040"},
         "no_orbit": {"marker": "o", "markerfacecolor": "none", "color": "#404040"},
@@ -393,7 +393,7 @@ def stability_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figu
         bar.set_label("spectral radius (stable < 1)")
         handles = _legend_handles(present)
         if 0 < n_stable < len(records):
-            style = (
+            style: dict[str, Any] = (
                 {"linestyle": "solid", "linewidth": 0.8}
                 if plan.grid_shape is not None
                 else {"linestyle": "dashed", "linewidth": 0.8}
@@ -437,10 +437,11 @@ def radius_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figure:
         top = max([1.1, *(1.05 * v for v in radii if math.isfinite(v))])
         ax.axhline(1.0, color=UNSTABLE_COLOR, linewidth=0.8, linestyle="dashed", label="stability limit (radius 1)")
         strip = blended_transform_factory(ax.transAxes, ax.transData)  # x along the axes, y in data
-        for verdict, style in (
+        with_radius_styles: tuple[tuple[str, dict[str, Any]], ...] = (
             ("stable", {"marker": "o", "color": STABLE_COLOR}),
             ("unstable", {"marker": "o", "color": UNSTABLE_COLOR}),
-        ):
+        )
+        for verdict, style in with_radius_styles:
             pts = [r for r in with_radius if r["verdict"] == verdict]
             if pts:
                 ax.plot(
@@ -451,12 +452,13 @@ def radius_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figure:
                     label=verdict,
                     **style,
                 )
-        for verdict, style in (
+        without_radius_styles: tuple[tuple[str, dict[str, Any]], ...] = (
             ("unstable", {"marker": "o", "color": UNSTABLE_COLOR, "markerfacecolor": "none"}),
             ("falls", {"marker": "x", "color": "#404040"}),
             ("no_orbit", {"marker": "o", "color": "#404040", "markerfacecolor": "none"}),
             ("error", {"marker": "s", "color": ERROR_COLOR}),
-        ):
+        )
+        for verdict, style in without_radius_styles:
             pts = [r for r in order if r["verdict"] == verdict and r.get("spectral_radius") is None]
             if pts:
                 label = {

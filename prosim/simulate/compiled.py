@@ -32,13 +32,13 @@ from numba import njit
 from scipy.integrate._ivp import dop853_coefficients as _dop
 from scipy.integrate._ivp.rk import RK45 as _RK45
 
-from prosim._jit import JIT_OPTIONS, use_engine_cache
+from prosim._jit import JIT_OPTIONS, NO_RUNTIME, use_engine_cache
 from prosim.control.law import control_law_into, new_workspace
 from prosim.model._generated import hip_x, hip_x_rate, hip_z, swing_foot_height, swing_foot_x
 from prosim.model.impact import impact_map
 from prosim.simulate.system import FOOT_AHEAD, MAX_JOINT_SPEED, SINGULAR_CONDITION
 
-CACHE_DIR = use_engine_cache()  # before any @njit(cache=True, **JIT_OPTIONS) below
+CACHE_DIR = use_engine_cache()  # before any @njit(cache=True, ...) below
 
 STRIKE, FELL_BACK, HIP_TOO_LOW, DIVERGED, NO_STRIKE, SINGULAR, _FULL = 0, 1, 2, 3, 4, 5, 6
 STATUS = ("strike", "fell_back", "hip_too_low", "diverged", "no_strike", "singular_control")
@@ -66,7 +66,7 @@ _RK_E = np.ascontiguousarray(_RK45.E)
 _RK_P = np.ascontiguousarray(_RK45.P)
 
 
-@njit(cache=True, _nrt=False, **JIT_OPTIONS)
+@njit(cache=True, **NO_RUNTIME)
 def _rhs(x, p, mode, codes, coeffs, ctrl, p0, ws, out, check):
     """dx/dt into ``out`` (``ws`` the closed loop's workspace); returns the decoupling matrix's condition number
     if ``check`` (at states of the walker), else 0 (at the Runge-Kutta stages)."""
@@ -77,7 +77,7 @@ def _rhs(x, p, mode, codes, coeffs, ctrl, p0, ws, out, check):
     return cond
 
 
-@njit(cache=True, _nrt=False, **JIT_OPTIONS)
+@njit(cache=True, **NO_RUNTIME)
 def _monitor(k, x, p, half_leg, drop):
     """The k-th signed monitor: its downward zero ends the step (spec section 5); the ground is ``drop``
     below the stance foot."""
@@ -93,7 +93,7 @@ def _monitor(k, x, p, half_leg, drop):
     return MAX_JOINT_SPEED - fastest
 
 
-@njit(cache=True, _nrt=False, **JIT_OPTIONS)
+@njit(cache=True, **NO_RUNTIME)
 def _rms_scaled(v, scale):
     """rms(v / scale) (scipy's norm in select_initial_step)."""
     acc = 0.0
@@ -102,7 +102,7 @@ def _rms_scaled(v, scale):
     return math.sqrt(acc / v.size)
 
 
-@njit(cache=True, _nrt=False, **JIT_OPTIONS)
+@njit(cache=True, **NO_RUNTIME)
 def _finite(v):
     for j in range(v.size):
         if not np.isfinite(v[j]):
@@ -110,7 +110,7 @@ def _finite(v):
     return True
 
 
-@njit(cache=True, _nrt=False, **JIT_OPTIONS)
+@njit(cache=True, **NO_RUNTIME)
 def _dense_eval(method, t, t_old, h, y_old, F, out):
     """The step's interpolant at t (scipy's Dop853DenseOutput / RkDenseOutput)."""
     x = (t - t_old) / h
@@ -137,7 +137,7 @@ def _dense_eval(method, t, t_old, h, y_old, F, out):
             out[j] = h * acc + y_old[j]
 
 
-@njit(cache=True, _nrt=False, **JIT_OPTIONS)
+@njit(cache=True, **NO_RUNTIME)
 def _brent(k, t_a, t_b, method, t_old, h, y_old, F, p, half_leg, drop, buf):
     """Zero of the k-th monitor on the interpolant in [t_a, t_b] (scipy's brentq, xtol 1e-15, rtol 8.9e-16)."""
     xtol, rtol = 1e-15, 8.9e-16
@@ -191,7 +191,7 @@ N_VECTORS = 13
 _T_END, _NFEV, _COUNT, _COND = range(4)
 
 
-@njit(cache=True, _nrt=False, **JIT_OPTIONS)
+@njit(cache=True, **NO_RUNTIME)
 def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, p0, bufs):
     """The integration loop of ``integrate``, compiled without numba's reference counting (no allocation, no
     array reference counts in the hot path: about 3x faster than the same code with them).
@@ -550,7 +550,7 @@ def warm_up() -> None:
     closed_loop_many(x0.reshape(1, 8), p, 0, codes, coeffs, ctrl, 0.0)  # the torques along a trajectory
 
 
-@njit(cache=True, _nrt=False, **JIT_OPTIONS)
+@njit(cache=True, **NO_RUNTIME)
 def _closed_loop_many_into(xs, p, mode, codes, coeffs, ctrl, p0, ws, u, ddq):
     """Torques ``u`` (N, 4) and accelerations ``ddq`` (N, 4) of the closed loop at the states ``xs`` (N, 8);
     compiled like the integration loop (no reference counting), so it shares its compiled control law."""

@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from prosim.config.design import PoweredAnkle
 from prosim.control import forms
 from prosim.control.law import HEALTHY, HU_LITERAL, HU_OVERRIDE, N_CTRL, PR
 from prosim.errors import DesignError
@@ -162,9 +163,10 @@ def build_system(resolved: ResolvedDesign) -> HybridSystem:
         return HybridSystem((dom,), (Transition(0, 0),), "healthy")
 
     pros = design.effective_prosthesis()
+    assert pros is not None  # a prosthetic design always has one in effect
     prosthesis = prosthetic_leg(resolved)
     kp, kd = pros.knee.kp, pros.knee.kd
-    alpha = pros.ankle.alpha if pros.ankle.mode == "powered" else 0.0
+    alpha = pros.ankle.alpha if isinstance(pros.ankle, PoweredAnkle) else 0.0
     hu_mode = HU_OVERRIDE if ctl.construction == "override" else HU_LITERAL
     hu = Domain(
         "HU",

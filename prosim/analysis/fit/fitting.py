@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -68,7 +69,7 @@ _VALUES: Mapping[str, Callable[[np.ndarray, np.ndarray], np.ndarray]] = {
 }
 
 
-def form_values(form: str, coefficients: Sequence[float], t: np.ndarray) -> np.ndarray:
+def form_values(form: str, coefficients: Sequence[float] | np.ndarray, t: np.ndarray) -> np.ndarray:
     """y(t) of a form, vectorised over ``t``, coefficients in the registry's order (prosim.control.forms)."""
     return _VALUES[form](np.asarray(coefficients, dtype=float), np.asarray(t, dtype=float))
 
@@ -96,44 +97,44 @@ def bounds(form: str, duration: float) -> tuple[np.ndarray, np.ndarray]:
 def _grid(form: str, duration: float) -> list[tuple[tuple[float, ...], Callable[[np.ndarray], np.ndarray]]]:
     """Grid points of a form's nonlinear coefficients, each with its linear basis (columns over t)."""
     lo, hi = bounds(form, duration)
-    out = []
+    out: list[tuple[tuple[float, ...], Callable[[np.ndarray], np.ndarray]]] = []
     if form == "linear":
         out.append(((), lambda t: np.column_stack((np.ones_like(t), t))))
     elif form == "sinusoid":
         for w in np.geomspace(lo[1], hi[1], 48):
-            out.append(((w,), lambda t, w=w: np.column_stack((np.sin(w * t), np.cos(w * t), np.ones_like(t)))))
+            out.append(((w,), partial(_sinusoid_basis, w=w)))
     elif form == "gaussian":
         for mu in np.linspace(lo[1] / 2, hi[1] * 0.75, 19):
             for sigma in np.geomspace(0.04 * duration, 1.5 * duration, 14):
-                out.append(
-                    (
-                        (mu, sigma),
-                        lambda t, mu=mu, s=sigma: np.column_stack((np.exp(-(((t - mu) / s) ** 2)), np.ones_like(t))),
-                    )
-                )
+                out.append(((mu, sigma), partial(_gaussian_basis, mu=mu, s=sigma)))
     elif form == "cwf":
         for w in np.geomspace(lo[2], hi[2], 32):
             for z in np.linspace(-3 / duration, 12 / duration, 16):
-                out.append(
-                    (
-                        (w, z),
-                        lambda t, w=w, z=z: np.column_stack(
-                            (np.exp(-z * t) * np.cos(w * t), np.exp(-z * t) * np.sin(w * t), np.ones_like(t))
-                        ),
-                    )
-                )
+                out.append(((w, z), partial(_cwf_basis, w=w, z=z)))
     else:
         harmonics = int(form[-1])
         for w in np.geomspace(lo[-1], hi[-1], 32):
-
-            def basis(t, w=w, n=harmonics):
-                cols = [np.ones_like(t)]
-                for k in range(1, n + 1):
-                    cols += [np.cos(k * w * t), np.sin(k * w * t)]
-                return np.column_stack(cols)
-
-            out.append(((w,), basis))
+            out.append(((w,), partial(_fourier_basis, w=w, n=harmonics)))
     return out
+
+
+def _sinusoid_basis(t: np.ndarray, w: float) -> np.ndarray:
+    return np.column_stack((np.sin(w * t), np.cos(w * t), np.ones_like(t)))
+
+
+def _gaussian_basis(t: np.ndarray, mu: float, s: float) -> np.ndarray:
+    return np.column_stack((np.exp(-(((t - mu) / s) ** 2)), np.ones_like(t)))
+
+
+def _cwf_basis(t: np.ndarray, w: float, z: float) -> np.ndarray:
+    return np.column_stack((np.exp(-z * t) * np.cos(w * t), np.exp(-z * t) * np.sin(w * t), np.ones_like(t)))
+
+
+def _fourier_basis(t: np.ndarray, w: float, n: int) -> np.ndarray:
+    cols = [np.ones_like(t)]
+    for k in range(1, n + 1):
+        cols += [np.cos(k * w * t), np.sin(k * w * t)]
+    return np.column_stack(cols)
 
 
 def _assemble(form: str, nonlinear: tuple[float, ...], linear: np.ndarray) -> np.ndarray:
@@ -215,7 +216,8 @@ def fit_form(form: str, tau: np.ndarray, y: np.ndarray, duration: float | None =
         linear, *_ = np.linalg.lstsq(X, y, rcond=None)
         ranked.append((float(np.sum((X @ linear - y) ** 2)), nonlinear, linear))
     ranked.sort(key=lambda r: r[0])
-    best_c, best_cost = None, np.inf
+    best_c: np.ndarray | None = None
+    best_cost = np.inf
     width = hi - lo
     for _, nonlinear, linear in ranked[:STARTS]:
         start = np.clip(_assemble(form, nonlinear, linear), lo + 1e-9 * width, hi - 1e-9 * width)
@@ -231,6 +233,7 @@ def fit_form(form: str, tau: np.ndarray, y: np.ndarray, duration: float | None =
         )
         if result.cost < best_cost:
             best_c, best_cost = result.x, result.cost
+    assert best_c is not None, f"no finite least-squares cost fitting {form!r}"
     c = _canonical(form, best_c)
     fitted = form_values(form, c, tau)
     names = FORMS[form].coefficients

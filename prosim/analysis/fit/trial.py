@@ -230,7 +230,9 @@ def _choose_axes(recording: Recording, labels, forward: str | None, vertical: st
     kv, sv, vname = _parse_axis(vertical, axes, "vertical")
     if forward is None:
         ahead = [
-            np.mean([_nanmean(pts[(s, "toe")][:, k] - pts[(s, "heel")][:, k]) for s in SIDES]) if k != kv else 0.0
+            float(np.mean([_nanmean(pts[(s, "toe")][:, k] - pts[(s, "heel")][:, k]) for s in SIDES]))
+            if k != kv
+            else 0.0
             for k in range(len(axes))
         ]
         order = np.argsort(np.abs(ahead))[::-1]
@@ -321,7 +323,8 @@ def _fill_gaps(path: Path, time: np.ndarray, pts, labels, max_gap: float, notes:
     if first > 0 or last < time.size - 1:
         notes.append(f"trimmed to {time[first]:.3f}-{time[last]:.3f} s, where every landmark has data")
     rate = (time.size - 1) / (time[-1] - time[0])
-    long_gaps, filled = [], []
+    long_gaps: list[str] = []
+    filled: list[str] = []
     out = {}
     for key, p in pts.items():
         p = p[first : last + 1].copy()

@@ -135,6 +135,7 @@ class SweepStore:
                 "INSERT INTO sessions (started, backend, workers, spec) VALUES (?, ?, ?, ?)",
                 (utc_now(), backend, workers, _dumps(spec)),
             )
+        assert cursor.lastrowid is not None  # set by the INSERT
         return int(cursor.lastrowid)
 
     def end_session(self, session: int, computed: int, interrupted: bool) -> None:

@@ -79,7 +79,7 @@ def read_c3d(path: Path) -> Recording:
         raise bad_file(path, "the C3D file has no point data", "export the markers (or joint centres) too")
     data = np.stack(frames)  # (n, points, 4): x, y, z, residual
     xyz = np.where(data[:, :, 3:4] < 0, np.nan, data[:, :, :3]).astype(float)
-    points = {}
+    points: dict[str, np.ndarray] = {}
     for i, label in enumerate(labels[: xyz.shape[1]]):
         points.setdefault(label, xyz[:, i, :])
     time = check_time(path, (first - 1 + np.arange(xyz.shape[0])) / rate)
