@@ -187,9 +187,9 @@ def fit(
         _fail(exc)
     for table in fit_tables(result):
         out_console.print(table)
-    for note in result.notes:
-        out_console.print(f"note: {note}", highlight=False)
-    out_console.print("wrote " + ", ".join(str(p) for p in paths.values()), highlight=False)
+    for note in result.notes:  # notes and paths hold the user's file names and labels: no markup
+        out_console.print(f"note: {note}", highlight=False, markup=False)
+    out_console.print("wrote " + ", ".join(str(p) for p in paths.values()), highlight=False, markup=False)
 
 
 @app.command()

@@ -48,6 +48,17 @@ def test_fit_prints_the_table_and_writes_subject_fit_json_and_figure(tmp_path):
     assert (width, height) == (1400, 1085)
 
 
+def test_fit_prints_file_names_with_brackets_as_they_are(tmp_path):
+    """The user's file names are not rich markup: ``walk[left].csv`` and ``[bold]x.csv`` print whole."""
+    for name in ("walk[left].csv", "[bold]x.csv"):
+        data = tmp_path / name
+        data.write_bytes(CSV.read_bytes())
+        out = tmp_path / "me"
+        result = runner.invoke(app, ["fit", str(data), "--mass", "70", "--out", str(out)])
+        assert result.exit_code == 0, result.output
+        assert name in result.output.replace("\n", ""), name
+
+
 @pytest.mark.parametrize(
     "case, match",
     [

@@ -13,6 +13,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from rich.console import JustifyMethod
+from rich.markup import escape
 from rich.table import Table
 
 from prosim.analysis.fit import FitResult
@@ -47,7 +48,8 @@ def fit_tables(result: FitResult) -> list[Table]:
         f"prosim fit: {result.subject_id} from {Path(result.source.path).name} - "
         f"{len(result.averaged.steps)} steps averaged, mean step {result.averaged.duration:.3f} s"
     )
-    main = Table(title=title, title_justify="left", caption=result.step_summary, caption_justify="left")
+    # file names and marker labels are the user's: never rich markup ("walk[left].csv" must print as it is)
+    main = Table(title=escape(title), title_justify="left", caption=escape(result.step_summary), caption_justify="left")
     columns: tuple[tuple[str, JustifyMethod], ...] = (
         ("function", "left"),
         ("form", "left"),
