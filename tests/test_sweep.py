@@ -292,7 +292,28 @@ def test_a_failing_design_is_stored_and_the_sweep_goes_on(tmp_path, monkeypatch)
     assert run.counts["error"] == 1 and run.counts["stable"] == 2
     rows = {r["idx"]: r for r in result_rows(run.folder).values()}
     assert rows[1]["verdict"] == "error" and rows[1]["reason"] == "ZeroDivisionError: a planted bug"
+    assert "a bug; please report it" in rows[1]["explanation"]
     assert rows[0]["metrics"] is None and rows[0]["verdict"] == "stable"
+
+
+def test_a_length_axis_gets_the_base_guess_on_each_designs_own_section(tmp_path):
+    """Longer or shorter legs have another section: each design's guess keeps the base's q1..q3 and velocities
+    with its own stance angle q0, so the search starts (spec 9) instead of rejecting the guess."""
+    from prosim.model.impact import section_stance_angle
+    from prosim.simulate.system import build_system
+
+    spec = write_spec(tmp_path, {"prosthesis.shank.length": {"values": [0.436, 0.458]}}, metrics=False)
+    run = run_sweep(load_sweep(spec), tmp_path / "out", workers=1)
+    rows = {r["idx"]: r for r in result_rows(run.folder).values()}
+    assert [rows[i]["verdict"] for i in (0, 1)] == ["stable", "stable"], [rows[i]["explanation"] for i in (0, 1)]
+    base_q = run.plan.base_guess["q"]
+    for planned in run.plan.designs:
+        q = list(planned.resolved.design.initial_guess.q)
+        assert q[1:] == base_q[1:]
+        p = build_system(planned.resolved).domains[0].p
+        assert q[0] == pytest.approx(float(section_stance_angle(np.asarray(q[1:]), p)), abs=1e-12)
+    longer = run.plan.designs[1].resolved.design.initial_guess.q[0]
+    assert abs(longer - base_q[0]) > 1e-3, "the longer shank's section has another stance angle"
 
 
 def test_metrics_off_stores_the_same_orbit_fields(serial_sweep, tmp_path):

@@ -36,7 +36,7 @@ import prosim.analysis.run as single
 from prosim.analysis.sweep.plan import PlannedDesign, SweepPlan
 from prosim.analysis.sweep.store import STORE_FILE, SweepStore, utc_now
 from prosim.config import ResolvedDesign, design_hash
-from prosim.errors import DesignError
+from prosim.errors import DesignError, ProsimError
 
 __all__ = ["VERDICTS", "SweepRun", "compute_design", "run_chunk", "run_sweep", "solve_base_guess"]
 
@@ -194,10 +194,13 @@ def compute_design(item: Item, engine: str, metrics: bool) -> dict[str, Any]:
         if _INTERRUPT.requested or isinstance(exc.__cause__ or exc.__context__, KeyboardInterrupt):
             # Ctrl-C inside compiled code comes out as a SystemError: the design was cut short, not failed
             raise KeyboardInterrupt from exc
+        known = isinstance(exc, ProsimError)  # bad input or a failed run, said with its fix; anything else is a bug
         fields = {
             "verdict": "error",
             "reason": f"{type(exc).__name__}: {exc}",
-            "explanation": f"prosim raised {type(exc).__name__} on this design (a bug; please report it): {exc}",
+            "explanation": str(exc)
+            if known
+            else f"prosim raised {type(exc).__name__} on this design (a bug; please report it): {exc}",
             "spectral_radius": None,
             "eigenvalues": [],
             "fixed_point": None,

@@ -37,6 +37,7 @@ from prosim.config import (
 from prosim.config.loading import _is_model, _strip_none
 from prosim.config.sweep import AxisField, axis_field
 from prosim.errors import DesignError
+from prosim.model.impact import section_stance_angle
 from prosim.simulate.system import build_system
 
 __all__ = ["PlannedDesign", "SweepPlan", "load_sweep", "plan_sweep", "store_key"]
@@ -133,14 +134,26 @@ class SweepPlan:
         return out
 
     def with_guess(self, guess: dict[str, list[float]] | None, note: str) -> SweepPlan:
-        """The plan with ``guess`` written into every design's ``initial_guess`` (``None``: left as it is)."""
+        """The plan with ``guess`` written into every design's ``initial_guess`` (``None``: left as it is).
+
+        The guess is a section point of the base; a design whose legs differ (a length or subject axis) has
+        another section, so each design gets the guess's q1..q3 and velocities with its own stance angle q0
+        (spec 9: q0 follows from h(q) = 0). A design whose swing foot cannot reach the ground from there keeps
+        its own rule.
+        """
         if guess is None:
             return replace(self, base_guess=None, guess_note=note)
         designs = []
         for planned in self.designs:
+            q = list(guess["q"])
+            q0 = section_stance_angle(np.asarray(q[1:4], float), build_system(planned.resolved).domains[0].p)
+            if not np.isfinite(q0):
+                designs.append(planned)
+                continue
+            q[0] = float(q0)
             design = planned.resolved.design.model_copy(update={"initial_guess": None})
             data = design.model_dump(mode="json")
-            data["initial_guess"] = guess
+            data["initial_guess"] = {"q": q, "dq": list(guess["dq"])}
             resolved = replace(planned.resolved, design=parse_design(data, f"{self.source}: design #{planned.index}"))
             digest = design_hash(resolved)
             designs.append(
