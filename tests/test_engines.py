@@ -83,6 +83,20 @@ def test_engines_give_the_same_eigenvalues(name):
     assert_allclose(dominant(ev_c), dominant(ev_r), rtol=0, atol=tol.ENGINE_EIGENVALUE)
 
 
+@pytest.mark.parametrize("name", ["H1", "P1"])
+def test_engines_give_the_same_torques_along_a_step(name):
+    """The metrics' and figures' closed loop along a trajectory: each engine's own (the reference path never
+    runs numba), the same torques and accelerations."""
+    system, settings, x = _orbit(name)
+    for domain in system.domains:
+        seg = compiled.integrate_domain(domain, x, settings)
+        u_c, a_c = compiled.closed_loop_along(domain, seg.x, seg.p0)
+        u_r, a_r = reference.closed_loop_along(domain, seg.x, seg.p0)
+        assert_allclose(u_c, u_r, rtol=tol.ENGINE_CLOSED_LOOP, atol=1e-8, err_msg="torques (N m)")
+        assert_allclose(a_c, a_r, rtol=tol.ENGINE_CLOSED_LOOP, atol=1e-8, err_msg="accelerations (rad/s^2)")
+        x = seg.x_plus
+
+
 def test_engines_agree_on_the_literal_constructions_runaway():
     resolved = resolve_design(DESIGNS / "examples" / "literal_S1.yaml")
     system, settings = build_system(resolved), solver_settings(resolved)

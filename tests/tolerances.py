@@ -28,3 +28,6 @@ ENGINE_EIGENVALUE = 1e-6
 WORK_BALANCE = 2e-3
 """Net joint work over a period against the kinetic energy the impacts remove: the metrics' quadrature
 (Hermite-interpolated sub-steps, trapezoid) is accurate to about 1e-3 on H1 and 1e-4 on P1."""
+ENGINE_CLOSED_LOOP = 1e-10
+"""Torques and accelerations along a step between the engines' closed loops (relative; 1e-8 absolute in N m
+and rad/s^2): the same control law, compiled or with numpy and LAPACK solves."""

@@ -12,6 +12,7 @@ impact, where the velocities jump).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,9 +20,11 @@ import numpy as np
 from prosim.control.law import ALPHA
 from prosim.model.dynamics import kinetic_energy
 from prosim.model.parameters import GRAVITY, swap_legs
-from prosim.simulate.compiled import closed_loop_along
 from prosim.simulate.results import DomainSegment, HybridTrajectory
 from prosim.simulate.system import Domain, HybridSystem
+
+ClosedLoop = Callable[[Domain, np.ndarray, float], tuple[np.ndarray, np.ndarray]]
+"""Torques and accelerations along states: an engine's ``closed_loop_along`` (see ``run.closed_loop_for``)."""
 
 JOINTS = ("ankle", "stance_knee", "hip", "swing_knee")
 SUBDIVISIONS = 8
@@ -38,7 +41,7 @@ class _Dense:
     q: np.ndarray
 
 
-def _dense(domain: Domain, seg: DomainSegment) -> _Dense:
+def _dense(domain: Domain, seg: DomainSegment, closed_loop_along: ClosedLoop) -> _Dense:
     x, t = seg.x, seg.t
     keep = np.flatnonzero(np.diff(t) > 0.0)  # intervals of positive length
     _, ddq = closed_loop_along(domain, x, seg.p0)
@@ -97,11 +100,11 @@ def impact_energy_loss(system: HybridSystem, traj: HybridTrajectory) -> float:
     return float(lost)
 
 
-def gait_metrics(system: HybridSystem, traj: HybridTrajectory, total_mass: float) -> dict:
+def gait_metrics(system: HybridSystem, traj: HybridTrajectory, total_mass: float, closed_loop: ClosedLoop) -> dict:
     """The metrics of one period of a periodic orbit (``docs/metrics.md``)."""
     names = [d.name for d in system.domains]
     segments = [(system.domains[names.index(s.domain)], s) for s in traj.segments]
-    dense = [(dom, seg, _dense(dom, seg)) for dom, seg in segments]
+    dense = [(dom, seg, _dense(dom, seg, closed_loop)) for dom, seg in segments]
     period = sum(seg.duration for _, seg in segments)
     distance = sum(seg.length for _, seg in segments)
     weight_distance = total_mass * GRAVITY * distance

@@ -10,7 +10,7 @@ import numpy as np
 
 import prosim
 from prosim.analysis.initial import human_strike_guess
-from prosim.analysis.metrics import gait_metrics
+from prosim.analysis.metrics import ClosedLoop, gait_metrics
 from prosim.analysis.orbit import PeriodicOrbit, expand_state, find_periodic_orbit, reduce_state, settle
 from prosim.analysis.robustness import robustness_margins
 from prosim.config import ResolvedDesign, design_hash
@@ -18,7 +18,6 @@ from prosim.control.law import ALPHA, HU_LITERAL, PR, outputs
 from prosim.errors import DesignError
 from prosim.model._generated import hip_x, hip_x_jacobian, joint_points
 from prosim.simulate import reference
-from prosim.simulate.compiled import closed_loop_along
 from prosim.simulate.results import HybridTrajectory
 from prosim.simulate.system import HybridSystem, SolverSettings, build_system, solver_settings
 
@@ -27,6 +26,16 @@ def _compiled_step(domain, x0, settings, drop=0.0):
     from prosim.simulate import compiled  # imported on first use: numba loads or compiles the engine
 
     return compiled.integrate_domain(domain, x0, settings, drop=drop)
+
+
+def closed_loop_for(engine: str) -> ClosedLoop:
+    """The closed loop along a trajectory (torques for the metrics and figures) of ``engine``: each engine's
+    own, so the reference path stays the oracle and never runs numba."""
+    if engine == "compiled":
+        from prosim.simulate import compiled
+
+        return compiled.closed_loop_along
+    return reference.closed_loop_along
 
 
 def engine_is_compiled() -> bool:
@@ -167,7 +176,7 @@ def simulate_design(
     return RunResult(resolved, system, orbit, engine, settings, source, created, margins)
 
 
-def trajectory_arrays(system: HybridSystem, traj: HybridTrajectory) -> dict[str, np.ndarray]:
+def trajectory_arrays(system: HybridSystem, traj: HybridTrajectory, engine: str) -> dict[str, np.ndarray]:
     """One period (or the run up to the fall) as arrays, N samples at the integrator's steps.
 
     ``time`` (N,) s from the period's start (an impact repeats its instant: the last sample of a segment is
@@ -176,8 +185,10 @@ def trajectory_arrays(system: HybridSystem, traj: HybridTrajectory) -> dict[str,
     swing knee); ``prosthetic_knee_torque`` (N,) N m (NaN for a healthy walker); ``y_actual``, ``y_desired``
     (N, 4) (hip speed m/s, stance knee rad, swing slope, swing knee rad) and ``tau`` (N,) s; ``points``
     (N, 5, 2) the stance foot, stance knee, hip, swing knee and swing foot in the world (m), each step's stance
-    foot where the previous step put it; ``stance_is_prosthesis`` (N,) bool.
+    foot where the previous step put it; ``stance_is_prosthesis`` (N,) bool. The torques come from
+    ``engine``'s closed loop (``closed_loop_for``).
     """
+    closed_loop_along = closed_loop_for(engine)
     names = [d.name for d in system.domains]
     cols: dict[str, list] = {
         k: [] for k in ("time", "segment", "domain", "state", "torque", "pk", "ya", "yd", "tau", "points", "pros")
@@ -273,7 +284,7 @@ def result_document(run: RunResult) -> dict:
     s = run.settings
     metrics = None
     if steps and orbit.trajectory is not None:
-        metrics = gait_metrics(run.system, orbit.trajectory, body_mass(run.system))
+        metrics = gait_metrics(run.system, orbit.trajectory, body_mass(run.system), closed_loop_for(run.engine))
         if run.robustness is not None:
             metrics["robustness"] = run.robustness
     return {

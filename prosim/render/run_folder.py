@@ -31,7 +31,7 @@ def write_run(run: RunResult, out: Path, keep_figures: bool = True) -> dict:
     if not keep_figures and (out / "figures").is_dir():
         shutil.rmtree(out / "figures")
     traj = run.orbit.trajectory
-    arrays = trajectory_arrays(run.system, traj) if traj is not None else None
+    arrays = trajectory_arrays(run.system, traj, run.engine) if traj is not None else None
     doc = result_document(run)
     (out / "result.json").write_text(json.dumps(doc, indent=2) + "\n")
     (out / "design.yaml").write_text(dump_yaml(run.resolved.design.model_copy(update={"subject": "subject.yaml"})))

@@ -23,6 +23,17 @@ from prosim.simulate.system import FOOT_AHEAD, MAX_JOINT_SPEED, SINGULAR_CONDITI
 SOLVERS = {"DOP853": DOP853, "RK45": RK45}
 
 
+def closed_loop_along(domain: Domain, xs: np.ndarray, p0: float) -> tuple[np.ndarray, np.ndarray]:
+    """Torques (N, 4) N m and accelerations (N, 4) rad/s^2 of the closed loop at the states ``xs`` (N, 8), with
+    numpy: the reference path's counterpart of ``compiled.closed_loop_along``."""
+    ws = new_workspace()
+    u, ddq = np.empty((len(xs), 4)), np.empty((len(xs), 4))
+    for i, x in enumerate(np.asarray(xs, dtype=float)):
+        control_law_into(x[:4], x[4:], domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl, p0, ws, False)
+        u[i], ddq[i] = ws.u, ws.ddq
+    return u, ddq
+
+
 class _SingularControl(Exception):
     def __init__(self, t, x, cond):
         super().__init__(t, x, cond)
