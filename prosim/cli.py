@@ -86,7 +86,7 @@ def simulate(
     else:
         for table in result_tables(run, doc):
             out_console.print(table)
-        out_console.print(f"run folder: {folder}")
+        out_console.print(f"run folder: {folder}", highlight=False, markup=False)  # the user's path, as it is
     raise typer.Exit(0 if doc["verdict"] == "stable" else 1)
 
 
@@ -102,7 +102,7 @@ def report(
         path = write_report(run_dirs, out)
     except Exception as exc:  # noqa: BLE001
         _fail(exc)
-    out_console.print(f"report: {path}", highlight=False)
+    out_console.print(f"report: {path}", highlight=False, markup=False)
 
 
 @app.command()
@@ -117,10 +117,13 @@ def sweep(
 ) -> None:
     """Run a design sweep in parallel into a resumable store; write results.csv, a stability map, a summary."""
     from prosim.analysis.sweep import export_csv, load_records, load_sweep, run_sweep, summarize
+    from prosim.analysis.sweep.summary import resolve_column
     from prosim.render.sweep_figures import SweepProgress, summary_tables, write_sweep_figure
 
+    run = None
     try:
         plan = load_sweep(spec)
+        resolve_column(best, [], plan)  # a bad ':asc'/':desc' fails now; a column name needs the results
         folder = out if out is not None else Path("runs") / "sweeps" / spec.stem
         with SweepProgress(err_console) as bar:
             run = run_sweep(plan, folder, workers or None, dask, bar.update)
@@ -128,10 +131,13 @@ def sweep(
         paths = [export_csv(run.plan, records, folder / "results.csv"), write_sweep_figure(run.plan, records, folder)]
         summary = summarize(run.plan, records, best)  # after the exports: a bad --best loses nothing
     except Exception as exc:  # noqa: BLE001
+        if run is not None and run.interrupted:
+            err_console.print("interrupted: every stored design stays; run the same command again to resume")
         _fail(exc)
     for part in summary_tables(summary, run):
         out_console.print(part, highlight=False)
-    out_console.print(f"sweep folder: {folder} ({', '.join(p.name for p in [run.store_path, *paths] if p)})")
+    names = ", ".join(p.name for p in [run.store_path, *paths] if p)
+    out_console.print(f"sweep folder: {folder} ({names})", highlight=False, markup=False)
     if run.interrupted:
         err_console.print("interrupted: every stored design stays; run the same command again to resume")
     raise typer.Exit(1 if run.interrupted else 0)
@@ -207,6 +213,7 @@ def validate(design: DesignArg) -> None:
     out_console.print(
         f"{design}: valid ({resolved.design.model}, subject {resolved.subject.id} from {resolved.subject_path})",
         highlight=False,
+        markup=False,
     )
 
 

@@ -146,8 +146,25 @@ def test_an_initial_guess_off_the_section_is_a_design_error(tmp_path):
     assert result.exit_code == 2 and "initial_guess.q[0]" in result.output, result.output
 
 
-def test_an_unwritable_run_folder_fails_before_the_work(tmp_path):
+def test_an_unwritable_run_folder_fails_before_the_work(tmp_path, monkeypatch):
+    import prosim.analysis.run as run_module
+
+    def never(*args, **kwargs):
+        raise AssertionError("simulated before checking the run folder")
+
+    monkeypatch.setattr(run_module, "simulate_design", never)
     blocker = tmp_path / "file"
     blocker.write_text("not a folder")
     result = invoke("simulate", ROOT / "designs" / "paper" / "H1.yaml", "--out", blocker / "run")
     assert result.exit_code == 2 and "Traceback" not in result.output, result.output
+
+
+def test_a_run_folder_with_brackets_is_printed_as_it_is(tmp_path):
+    """Paths are the user's, not rich markup: a stable run into ``[/x]`` or ``[bold]b`` reports that folder."""
+    for name in ("[/x]", "[bold]b"):
+        out = tmp_path / name
+        result = invoke("simulate", ROOT / "designs" / "paper" / "H1.yaml", "--out", out, "--no-figures")
+        assert result.exit_code == 0, result.output
+        assert f"run folder: {out}" in result.output.replace("\n", ""), result.output
+        check = invoke("validate", out / "design.yaml")
+        assert check.exit_code == 0 and str(out / "design.yaml") in check.output.replace("\n", ""), check.output

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from rich.markup import escape
 from rich.table import Table
 
 from prosim.analysis.run import RunResult
@@ -23,7 +24,7 @@ def result_tables(run: RunResult, doc: dict) -> list[Table]:
     head.add_column("value")
     style = VERDICT_STYLE.get(doc["verdict"], "bold")
     head.add_row("verdict", f"[{style}]{doc['verdict']}[/]" + (f" ({doc['reason']})" if doc["reason"] else ""))
-    head.add_row("why", doc["explanation"])
+    head.add_row("why", escape(doc["explanation"]))  # may quote a file name: not markup
     if doc["spectral_radius"] is not None:
         head.add_row("spectral radius", f"{doc['spectral_radius']:.6f}")
     nw = doc["newton"]
