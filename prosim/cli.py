@@ -6,7 +6,7 @@ import json
 import sys
 import traceback
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, NoReturn
 
 import typer
 from rich.console import Console
@@ -27,7 +27,7 @@ err_console = Console(stderr=True)
 DesignArg = Annotated[Path, typer.Argument(help="A design YAML file (see `prosim schema`).")]
 
 
-def _fail(exc: BaseException) -> None:
+def _fail(exc: BaseException) -> NoReturn:
     """Print the error without a traceback (its text is never read as markup) and exit with its code."""
     if isinstance(exc, OSError) and not isinstance(exc, ProsimError):  # a file we could not write or read
         exc = DesignError(f"{getattr(exc, 'filename', '') or ''}: {exc.strerror or exc}; check the path")
