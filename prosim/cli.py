@@ -73,7 +73,7 @@ def simulate(
             err_console.print("compiling the engine, first run only (about 16 s)")
         with err_console.status("finding the periodic orbit") as status:
             run = simulate_design(resolved, engine, lambda msg: status.update(msg), robustness=robustness)
-        doc = write_run(run, folder, keep_figures=figures)
+        doc = write_run(run, folder)
         if figures:
             from prosim.render.figures import write_figures
 

@@ -168,3 +168,19 @@ def test_a_run_folder_with_brackets_is_printed_as_it_is(tmp_path):
         assert f"run folder: {out}" in result.output.replace("\n", ""), result.output
         check = invoke("validate", out / "design.yaml")
         assert check.exit_code == 0 and str(out / "design.yaml") in check.output.replace("\n", ""), check.output
+
+
+def test_a_run_folder_written_again_keeps_nothing_of_the_earlier_run(tmp_path):
+    """An animation from an earlier ``--gif`` run, or its trajectory, never survives into the next run's folder
+    (the report embeds whatever figures the folder holds)."""
+    from prosim.analysis.run import simulate_design
+    from prosim.config import resolve_design
+    from prosim.render.run_folder import write_run
+
+    out = tmp_path / "run"
+    (out / "figures").mkdir(parents=True)
+    (out / "figures" / "walking.gif").write_bytes(b"GIF89a stale")
+    (out / "trajectory.npz").write_bytes(b"stale")
+    write_run(simulate_design(resolve_design(ROOT / "designs" / "paper" / "H1.yaml")), out)
+    assert not (out / "figures").exists()
+    assert (out / "trajectory.npz").read_bytes() != b"stale"

@@ -21,15 +21,17 @@ def default_run_dir(design_path: Path) -> Path:
     return Path("runs", design_path.stem)
 
 
-def write_run(run: RunResult, out: Path, keep_figures: bool = True) -> dict:
+def write_run(run: RunResult, out: Path) -> dict:
     """Write the run folder ``out`` and return the result document.
 
-    The folder stands alone: its ``design.yaml`` names the ``subject.yaml`` beside it. Figures of an earlier
-    run are removed unless ``keep_figures`` (the caller draws new ones).
+    The folder stands alone: its ``design.yaml`` names the ``subject.yaml`` beside it. What an earlier run
+    wrote there and this one may not (its ``figures/``, an animation among them, and ``trajectory.npz``) is
+    removed first, so the folder never mixes two runs.
     """
     out.mkdir(parents=True, exist_ok=True)
-    if not keep_figures and (out / "figures").is_dir():
+    if (out / "figures").is_dir():
         shutil.rmtree(out / "figures")
+    (out / "trajectory.npz").unlink(missing_ok=True)
     traj = run.orbit.trajectory
     arrays = trajectory_arrays(run.system, traj, run.engine) if traj is not None else None
     doc = result_document(run)
