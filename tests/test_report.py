@@ -269,3 +269,30 @@ def test_report_shows_a_sweep_folder(tmp_path):
     assert "Sweep: sweep" in text and "Designs per verdict" in text and "prosthesis.knee.kp" in text
     assert text.count("data:image/png;base64,") == len(list((tmp_path / "sweep").glob("*.png"))) >= 1
     assert "http://" not in text and "https://" not in text
+
+
+def test_a_sweep_folder_reused_by_another_spec_reports_only_the_last_sweep(tmp_path):
+    """The store keeps every design it computed (for resuming); the report and the figures show the last
+    spec's designs only, whatever axes the earlier one had."""
+    import yaml
+    from typer.testing import CliRunner
+
+    from prosim import cli
+
+    p1 = Path(__file__).resolve().parents[1] / "designs" / "paper" / "P1.yaml"
+    runner = CliRunner()
+    folder = tmp_path / "sweep"
+    for name, axes in (
+        ("gains", {"prosthesis.knee.kd": {"values": [20.0, 50.0]}, "prosthesis.knee.kp": {"values": [1000.0]}}),
+        ("mass", {"prosthesis.shank.mass": {"values": [2.5, 3.0, 3.5]}}),
+    ):
+        spec = tmp_path / f"{name}.yaml"
+        spec.write_text(yaml.safe_dump({"base": str(p1), "axes": axes, "metrics": False}))
+        done = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(folder), "--workers", "1"])
+        assert done.exit_code == 0, done.output
+    assert [p.name for p in folder.glob("*.png")] == ["spectral_radius.png"], "the two-axis map is gone"
+    report = runner.invoke(cli.app, ["report", str(folder), "--out", str(tmp_path / "r.html")])
+    assert report.exit_code == 0, report.output
+    text = (tmp_path / "r.html").read_text()
+    assert "3 designs over prosthesis.shank.mass" in text and "prosthesis.knee.kp" not in text
+    assert text.count("data:image/png;base64,") == 1

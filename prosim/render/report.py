@@ -20,9 +20,11 @@ from types import MappingProxyType
 import numpy as np
 
 import prosim
+from prosim.analysis.sweep.store import last_sweep
 from prosim.config import load_subject
 from prosim.errors import DesignError, ProsimError
 from prosim.render.figures import FIGURE_NAMES, JOINTS, RunData, load_run, write_figures
+from prosim.render.sweep_figures import sweep_figure_paths
 
 __all__ = ["FIGURE_CAPTIONS", "SECTIONS", "build_report", "write_report"]
 
@@ -586,16 +588,8 @@ def is_sweep_folder(folder: Path) -> bool:
 
 def _sweep_section(folder: Path, anchor: str) -> str:
     """A sweep folder: designs per verdict, the ten best stable ones, the stability map (read-only)."""
-    import json
-    import sqlite3
-
-    try:
-        with sqlite3.connect(f"file:{folder / 'results.sqlite'}?mode=ro", uri=True) as db:
-            rows = db.execute("SELECT idx, params, verdict, reason, spectral_radius FROM results ORDER BY idx")
-            records = [(i, json.loads(p), v, r, sr) for i, p, v, r, sr in rows]
-    except sqlite3.Error as exc:
-        raise DesignError(f"{folder}: results.sqlite is not a prosim sweep store ({exc})") from exc
-    axes = list(records[0][1]) if records else []
+    axes, rows = last_sweep(folder)
+    records = [(r["idx"], r["params"], r["verdict"], r["reason"], r["spectral_radius"]) for r in rows]
     counts: dict[str, int] = {}
     for _, _, verdict, reason, _ in records:
         key = verdict + (f" ({reason})" if reason else "")
@@ -622,7 +616,7 @@ def _sweep_section(folder: Path, anchor: str) -> str:
                 (True, *(True,) * len(axes), True),
             )
         )
-    for png in sorted(folder.glob("*.png")):
+    for png in sweep_figure_paths(folder):
         parts.append(
             f'<figure><img alt="{_text(png.stem)}" src="{_data_uri(png)}">'
             f"<figcaption>{_text(png.stem.replace('_', ' '))}</figcaption></figure>"

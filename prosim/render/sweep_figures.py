@@ -495,10 +495,21 @@ def radius_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figure:
     return fig
 
 
+SWEEP_FIGURES = ("stability_map.png", "spectral_radius.png")
+"""The figures ``write_sweep_figure`` may write into a sweep folder (one, by the number of axes)."""
+
+
+def sweep_figure_paths(folder: Path) -> list[Path]:
+    """The sweep figures present in ``folder``."""
+    return [folder / name for name in SWEEP_FIGURES if (folder / name).is_file()]
+
+
 def write_sweep_figure(plan: SweepPlan, records: Sequence[dict[str, Any]], folder: str | Path) -> Path | None:
     """``folder/stability_map.png`` (two axes) or ``folder/spectral_radius.png`` (one axis); ``None`` for
     more axes or no stored design."""
     folder = Path(folder)
+    for stale in sweep_figure_paths(folder):  # an earlier spec's figure must not stand beside this one's
+        stale.unlink()
     if not records:
         return None
     if len(plan.axes) == 2:

@@ -12,7 +12,7 @@ Progress is reported through ``progress(done, total, counts)``; nothing here pri
 
 from prosim.analysis.sweep.execute import VERDICTS, SweepRun, compute_design, run_chunk, run_sweep, solve_base_guess
 from prosim.analysis.sweep.plan import PlannedDesign, SweepPlan, load_sweep, plan_sweep, store_key
-from prosim.analysis.sweep.store import STORE_FILE, SweepStore
+from prosim.analysis.sweep.store import STORE_FILE, SweepStore, last_sweep
 from prosim.analysis.sweep.summary import StableRange, SweepSummary, export_csv, load_records, summarize
 
 __all__ = [
@@ -26,6 +26,7 @@ __all__ = [
     "SweepSummary",
     "compute_design",
     "export_csv",
+    "last_sweep",
     "load_records",
     "load_sweep",
     "plan_sweep",

@@ -456,6 +456,7 @@ def run_sweep(
                 store.set_meta(
                     {
                         "spec": _json(spec_json),
+                        "keys": _json([p.key for p in plan.designs]),  # the designs of this spec, for readers
                         "spec_path": plan.source,
                         "base_path": str(plan.spec.base_path(plan.spec_path)),
                         "prosim_version": prosim.__version__,

@@ -11,7 +11,8 @@ Tables:
   search started), ``duration_s`` (wall time of the design in its worker), ``computed_at`` (UTC),
   ``worker`` (host:pid), ``session`` (the ``sessions.id`` of the run that computed it), ``prosim_version``,
   ``engine``.
-- ``sweep``: name/value pairs describing the sweep last run into this folder: ``spec`` (JSON), ``spec_path``,
+- ``sweep``: name/value pairs describing the sweep last run into this folder: ``store_schema``, ``spec``
+  (JSON), ``keys`` (JSON: the keys of its designs; the table may hold earlier specs' rows too), ``spec_path``,
   ``base_path``, ``base_hash``, ``base_guess`` (JSON), ``guess_note``, ``prosim_version``, ``engine``.
 - ``sessions``: one row per run (``id``, ``started``, ``ended``, ``backend``, ``workers``, ``computed``,
   ``interrupted``, ``spec`` JSON).
@@ -32,7 +33,7 @@ from typing import Any
 
 from prosim.errors import DesignError
 
-__all__ = ["RESULT_COLUMNS", "STORE_FILE", "SweepStore", "utc_now"]
+__all__ = ["RESULT_COLUMNS", "STORE_FILE", "SweepStore", "last_sweep", "utc_now"]
 
 STORE_FILE = "results.sqlite"
 SCHEMA_VERSION = "1"
@@ -202,3 +203,37 @@ class SweepStore:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def last_sweep(folder: str | Path) -> tuple[list[str], list[dict[str, Any]]]:
+    """The axes and the stored rows (by index) of the last sweep run into ``folder``, read without writing.
+
+    A folder may hold rows of earlier specs (the store keeps every design it computed, for resuming); the
+    ``keys`` entry that ``run_sweep`` writes names the last plan's designs, so only those are returned.
+
+    Raises
+    ------
+    DesignError
+        If ``folder`` holds no readable prosim sweep store.
+    """
+    path = Path(folder) / STORE_FILE
+    try:
+        with sqlite3.connect(f"file:{path}?mode=ro", uri=True) as db:
+            meta = dict(db.execute("SELECT name, value FROM sweep").fetchall())
+            cursor = db.execute("SELECT * FROM results ORDER BY idx")
+            names = [d[0] for d in cursor.description]
+            rows = [dict(zip(names, record, strict=True)) for record in cursor]
+    except sqlite3.Error as exc:
+        raise DesignError(
+            f"{path}: not a readable prosim sweep store ({exc}); run `prosim sweep SPEC --out {folder}`"
+        ) from exc
+    axes = list(json.loads(meta.get("spec", "{}")).get("axes", {}))
+    keys = set(json.loads(meta["keys"])) if "keys" in meta else None
+    out = []
+    for row in rows:
+        for name in _JSON_COLUMNS:
+            if row[name] is not None:
+                row[name] = json.loads(row[name])
+        if (row["key"] in keys) if keys is not None else (sorted(row["params"]) == sorted(axes)):
+            out.append(row)
+    return axes, out
