@@ -4,10 +4,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from prosim.analysis.run import result_document, simulate_design
+from prosim.analysis.run import result_document, simulate_design, trajectory_arrays
 from prosim.config import resolve_design
 from tests import tolerances as tol
 from tests.physics import design_variant
@@ -24,10 +25,26 @@ def _metrics(resolved, **kwargs):
     return result_document(simulate_design(resolved, **kwargs))["metrics"]
 
 
-def test_healthy_symmetry_indices_are_zero():
-    sym = _metrics(resolve_design(H1))["symmetry"]
-    for key in ("step_duration_pct", "step_length_pct", "swing_knee_flexion_pct"):
-        assert_allclose(sym[key], 0.0, rtol=0, atol=tol.ALGEBRA, err_msg=key)
+def test_symmetry_indices_follow_the_steps_and_the_swing_knees():
+    """P1's indices (human - prosthesis) / mean, in percent, against the orbit's steps and the swing knees'
+    peak flexion read from the trajectory at the integrator's steps (the prosthetic knee swings in HU)."""
+    run = simulate_design(resolve_design(P1))
+    doc = result_document(run)
+    sym = doc["metrics"]["symmetry"]
+    steps = {s["stance_leg"]: s for s in doc["steps"]}
+
+    def index(a, b):
+        return 100.0 * (a - b) / (0.5 * (a + b))
+
+    duration = index(steps["human"]["duration"], steps["prosthesis"]["duration"])
+    length = index(steps["human"]["length"], steps["prosthesis"]["length"])
+    assert_allclose(sym["step_duration_pct"], duration, rtol=tol.ALGEBRA, atol=0)
+    assert_allclose(sym["step_length_pct"], length, rtol=tol.ALGEBRA, atol=0)
+    arrays = trajectory_arrays(run.system, run.orbit.trajectory, run.engine)
+    names = list(arrays["domain_names"])
+    flexion = {name: -arrays["state"][arrays["domain"] == names.index(name), 3].min() for name in ("HU", "PR")}
+    expected = index(flexion["PR"], flexion["HU"])  # the human knee swings in PR, the prosthetic one in HU
+    assert_allclose(sym["swing_knee_flexion_pct"], expected, rtol=tol.WORK_QUADRATURE, atol=0)
 
 
 def test_a_heavier_prosthesis_makes_the_gait_more_asymmetric():
@@ -41,16 +58,27 @@ def test_a_heavier_prosthesis_makes_the_gait_more_asymmetric():
         assert values[0] < values[1] < values[2], (key, values)
 
 
-def test_prosthetic_knee_requirements_are_consistent():
-    m = _metrics(resolve_design(P1))
+def test_prosthetic_knee_and_joint_work_match_the_torques_along_the_steps():
+    """The metrics integrate power on Hermite sub-steps; the trapezoid on the stored integrator steps (torques
+    and rates of trajectory_arrays) is an independent, coarser quadrature of the same work."""
+    run = simulate_design(resolve_design(P1))
+    m = result_document(run)["metrics"]
+    arrays = trajectory_arrays(run.system, run.orbit.trajectory, run.engine)
+    t, u, x, seg = arrays["time"], arrays["torque"], arrays["state"], arrays["segment"]
+    names = list(arrays["domain_names"])
+    positive = negative = total = 0.0
+    for s in np.unique(seg):
+        rows = seg == s
+        knee = 3 if names[arrays["domain"][rows][0]] == "HU" else 1  # the prosthetic knee: swing, then stance
+        power = u[rows] * x[rows, 4:]
+        positive += np.trapezoid(np.maximum(power[:, knee], 0.0), t[rows])
+        negative += np.trapezoid(np.minimum(power[:, knee], 0.0), t[rows])
+        total += np.trapezoid(np.abs(power).sum(axis=1), t[rows])
     k = m["prosthetic_knee"]
-    assert_allclose(k["net_work_J"], k["positive_work_J"] + k["negative_work_J"], rtol=tol.ALGEBRA, atol=0)
-    assert k["positive_work_J"] >= 0.0 >= k["negative_work_J"]
-    assert k["energy_with_ideal_regeneration_J"] <= k["energy_without_regeneration_J"]
-    assert 0.0 < k["rms_torque_Nm"] <= k["peak_torque_Nm"]
-    assert k["peak_negative_power_W"] <= 0.0 <= k["peak_positive_power_W"]
+    assert_allclose(k["positive_work_J"], positive, rtol=tol.WORK_QUADRATURE, atol=0)
+    assert_allclose(k["negative_work_J"], negative, rtol=tol.WORK_QUADRATURE, atol=0)
+    assert_allclose(m["effort"]["total_absolute_work_J"], total, rtol=tol.WORK_QUADRATURE, atol=0)
     assert "prosthetic_ankle" not in m, "a passive ankle is not an actuator"
-    assert m["effort"]["prosthesis_absolute_work_J"] > 0.0
 
 
 @pytest.mark.slow

@@ -475,7 +475,6 @@ def test_cli_sweep_writes_store_csv_figure_and_summary(serial_sweep, tmp_path):
     for words in (
         "4 designs, 4 stored",
         "0 computed now",
-        "stable",
         "prosthesis.knee.kd: stable from 5 to 200",
         "best stable designs by spectral_radius",
     ):
@@ -483,6 +482,9 @@ def test_cli_sweep_writes_store_csv_figure_and_summary(serial_sweep, tmp_path):
     assert (out / "results.csv").is_file() and (out / "spectral_radius.png").stat().st_size > 10_000
     bad = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(out), "--best", "nope"])
     assert bad.exit_code == 2 and "no such numeric column" in bad.output
+    fresh = tmp_path / "never"  # a malformed order is refused before anything runs or is written
+    order = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(fresh), "--best", "spectral_radius:up"])
+    assert order.exit_code == 2 and "asc or desc" in order.output and not fresh.exists(), order.output
 
 
 # ------------------------------------------------------------------------------------------------------------

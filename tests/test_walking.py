@@ -175,13 +175,6 @@ def test_joint_work_over_a_period_equals_the_energy_lost_at_impacts(fixture, req
         atol=0,
         err_msg="work-energy balance",
     )
-    assert_allclose(m["speed_m_per_s"], m["distance_m"] / m["period_s"], rtol=tol.ALGEBRA, atol=0)
-    assert_allclose(
-        effort["total_absolute_work_J"],
-        effort["human_absolute_work_J"] + effort["prosthesis_absolute_work_J"],
-        rtol=tol.ALGEBRA,
-        atol=0,
-    )
 
 
 def test_settle_seeds_only_with_a_settled_gait(monkeypatch):

@@ -31,3 +31,6 @@ WORK_BALANCE = 2e-3
 ENGINE_CLOSED_LOOP = 1e-10
 """Torques and accelerations along a step between the engines' closed loops (relative; 1e-8 absolute in N m
 and rad/s^2): the same control law, compiled or with numpy and LAPACK solves."""
+WORK_QUADRATURE = 3e-2
+"""Work and peak knee flexion from the metrics' Hermite sub-steps against the trapezoid on the integrator's
+steps (relative): on P1 the negative prosthetic-knee work differs by 1.8 %, the total absolute work by 0.1 %."""
