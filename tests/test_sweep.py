@@ -92,6 +92,8 @@ def test_knee_gain_example_has_at_least_400_designs():
         ({"prosthesis.knee.kd": {"values": ["soft"]}}, {}, "values", "is a number"),
         ({"prosthesis.knee.kd": {"values": [1.0]}}, {"sample": {"n": 3}}, "sample", "unknown key"),
         ({"prosthesis.knee.kd": {"values": [1.0]}}, {"samples": {"n": 0}}, "samples.n", ">= 1"),
+        ({"prosthesis.knee.kd": {"start": 1, "stop": 10, "num": 7}}, {"samples": {"n": 3}}, "num", "remove num"),
+        ({"prosthesis.knee.kd": {"start": 1, "stop": 10, "num": 1}}, {}, "num", "stop = start"),
     ],
 )
 def test_bad_specs_are_rejected_naming_the_field(axes, extra, field, words):

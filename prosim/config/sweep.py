@@ -81,6 +81,8 @@ class Axis(FrozenModel):
                     value = getattr(self, name)
                     if value is not None and value <= 0:
                         problems.append((name, "must be > 0 on a log scale"))
+            if self.num == 1 and self.start is not None and self.stop is not None and self.start != self.stop:
+                problems.append(("num", "num: 1 is the single value start; give stop = start, or num >= 2"))
         if problems:
             raise rule_error(problems)
         return self
@@ -203,6 +205,12 @@ class SweepSpec(FrozenModel):
                 problems.append(
                     ("axes", f"the grid has {count} designs, more than {MAX_DESIGNS}; use fewer values or samples")
                 )
+        else:
+            for path, axis in self.axes.items():
+                if axis.num is not None:
+                    problems.append(
+                        (f"axes.{path}.num", "samples draw from start..stop: remove num (or remove samples for a grid)")
+                    )
         if problems:
             raise rule_error(problems)
         return self
