@@ -30,7 +30,7 @@ from prosim.control.law import (
     outputs,
 )
 from prosim.model import _generated as gen
-from prosim.simulate.system import SINGULAR_CONDITION
+from prosim.simulate.limits import SINGULAR_CONDITION
 from tests import tolerances as tol
 from tests.physics import ASYMMETRIC, SYMMETRIC, angles, params, rates
 

@@ -36,7 +36,7 @@ from prosim._jit import JIT_OPTIONS, NO_RUNTIME, use_engine_cache
 from prosim.control.law import control_law_into, new_workspace
 from prosim.model._generated import hip_x, hip_x_rate, hip_z, swing_foot_height, swing_foot_x
 from prosim.model.impact import impact_map
-from prosim.simulate.system import FOOT_AHEAD, MAX_JOINT_SPEED, SINGULAR_CONDITION
+from prosim.simulate.limits import FOOT_AHEAD, MAX_JOINT_SPEED, SINGULAR_CONDITION
 
 CACHE_DIR = use_engine_cache()  # before any @njit(cache=True, ...) below
 

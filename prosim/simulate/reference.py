@@ -17,8 +17,9 @@ from prosim.control.law import control_law_into, new_workspace
 from prosim.model._generated import hip_x, hip_x_jacobian, hip_z, swing_foot_height, swing_foot_x
 from prosim.model.impact import impact_map
 from prosim.model.parameters import stance_leg_length
+from prosim.simulate.limits import FOOT_AHEAD, MAX_JOINT_SPEED, SINGULAR_CONDITION
 from prosim.simulate.results import STRIKE, DomainSegment, Fall
-from prosim.simulate.system import FOOT_AHEAD, MAX_JOINT_SPEED, SINGULAR_CONDITION, Domain, SolverSettings
+from prosim.simulate.system import Domain, SolverSettings
 
 SOLVERS = {"DOP853": DOP853, "RK45": RK45}
 

@@ -19,16 +19,11 @@ from prosim.control.law import HEALTHY, HU_LITERAL, HU_OVERRIDE, N_CTRL, PR
 from prosim.errors import DesignError
 from prosim.model._generated import swing_foot_height, swing_foot_x
 from prosim.model.parameters import LegParameters, SegmentParameters, pack_parameters
+from prosim.simulate.limits import FOOT_AHEAD
 
 if TYPE_CHECKING:
     from prosim.config import ResolvedDesign
 
-FOOT_AHEAD = 0.05
-"""The guard is armed once the swing foot is this far ahead of the stance foot (m, spec section 5)."""
-MAX_JOINT_SPEED = 100.0
-"""A joint faster than this (rad/s) means the closed loop ran away (fall reason ``diverged``, spec 5)."""
-SINGULAR_CONDITION = 1e12
-"""A decoupling matrix with a larger condition number is singular (fall reason ``singular_control``)."""
 
 FUNCTION_ORDER = ("hip_position", "stance_knee", "swing_slope", "swing_knee")
 """Human functions in output order (hip velocity, stance knee, swing slope, swing knee)."""
