@@ -19,17 +19,6 @@ def dot(a, b):
     return float(a @ b)
 
 
-def matvec(A, x):
-    """A x."""
-    return A @ x
-
-
-def rows_times(R, rows, A):
-    """R[rows, :k] A for a square A of size k: selected rows of a (packed) matrix times A."""
-    k = A.shape[0]
-    return R[rows, :k] @ A
-
-
 def inv_into(A, out, work):
     """A^-1 into ``out`` (NaN where A is singular); ``work`` (n, 2n) is scratch for the compiled version."""
     out[:, :] = inv(A)
@@ -82,44 +71,6 @@ def _dot(a, b):
         for i in range(a.shape[0]):
             acc += a[i] * b[i]
         return acc
-
-    return impl
-
-
-@overload(matvec, jit_options=OVERLOAD_OPTIONS)
-def _matvec(A, x):
-    def impl(A, x):
-        out = np.empty(A.shape[0])
-        matvec_into(A, x, out)
-        return out
-
-    return impl
-
-
-@overload(rows_times, jit_options=OVERLOAD_OPTIONS)
-def _rows_times(R, rows, A):
-    def impl(R, rows, A):
-        k = A.shape[0]
-        n = rows.shape[0]
-        out = np.zeros((n, k))
-        for r in range(n):
-            i = rows[r]
-            for m in range(k):
-                a = R[i, m]
-                for j in range(k):
-                    out[r, j] += a * A[m, j]
-        return out
-
-    return impl
-
-
-@overload(inv, jit_options=OVERLOAD_OPTIONS)
-def _inv(A):
-    def impl(A):
-        n = A.shape[0]
-        out = np.empty((n, n))
-        inv_into(A, out, np.empty((n, 2 * n)))
-        return out
 
     return impl
 

@@ -65,6 +65,9 @@ def test_h1_swing_foot_scuffs_and_the_strike_is_ahead(h1):
     assert h[behind].min() < -0.01, "expected the swing foot to dip below the ground while behind"
     assert swing_foot_x(seg.x_minus[:4], p) > 0.05
     assert abs(swing_foot_height(seg.x_minus[:4], p)) < 1e-12, "strike not located on the guard"
+    guard, domain = h1.system.transitions[0].guard, h1.system.domains[0]  # the edge describes what was found
+    assert abs(guard.value(seg.x_minus, domain)) < 1e-12 and guard.armed(seg.x_minus, domain)
+    assert not all(guard.armed(x, domain) for x in seg.x[h < 0]), "the dip below ground is not armed"
 
 
 def test_p1_reproduces_the_spec(p1):

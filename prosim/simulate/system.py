@@ -31,10 +31,18 @@ FUNCTION_ORDER = ("hip_position", "stance_knee", "swing_slope", "swing_knee")
 
 @dataclass(frozen=True)
 class Guard:
-    """Foot strike: the swing-foot height crossing zero downward with the foot ahead (paper eqs. 2-3)."""
+    """Foot strike: the swing-foot height crossing zero downward with the foot ahead (paper eqs. 2-3).
 
-    armed_ahead: float = FOOT_AHEAD
+    This is the rule both engines locate (with ``FOOT_AHEAD``, ``prosim.simulate.limits``); it describes the
+    edge, it is not a setting (the engines compile the rule in).
+    """
+
     direction: int = -1
+
+    @property
+    def armed_ahead(self) -> float:
+        """How far ahead of the stance foot the swing foot must be for a strike (m)."""
+        return FOOT_AHEAD
 
     def value(self, x: np.ndarray, domain: Domain) -> float:
         """The swing-foot height h(q) (m): the guard is its downward zero."""
