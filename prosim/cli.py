@@ -157,9 +157,11 @@ def fit(
     vertical: Annotated[str | None, typer.Option(help="Vertical axis of the file, e.g. z.")] = None,
     units: Annotated[str | None, typer.Option(help="Length unit of the file: m, cm or mm.")] = None,
     treadmill_speed: Annotated[float, typer.Option(help="Belt speed (m/s) added to treadmill data.")] = 0.0,
-    cutoff: Annotated[float, typer.Option(help="Low-pass cutoff (Hz); 0 = unfiltered.")] = 6.0,
+    cutoff: Annotated[float | None, typer.Option(help="Low-pass cutoff (Hz; default 6); 0 = unfiltered.")] = None,
     events: Annotated[str, typer.Option(help="auto, file, zeni or heel-height.")] = "auto",
-    max_gap: Annotated[float, typer.Option(help="Longest gap (s) filled by interpolation.")] = 0.1,
+    max_gap: Annotated[
+        float | None, typer.Option(min=0.0, help="Longest gap (s) filled by interpolation (default 0.1).")
+    ] = None,
     forms: Annotated[str | None, typer.Option(help="Forms to try, e.g. stance_knee=cwf|fourier3.")] = None,
     hip_point: Annotated[str, typer.Option(help="leg (each leg's own hip) or midpoint.")] = "leg",
 ) -> None:
@@ -168,7 +170,9 @@ def fit(
     from prosim.render.fit_figure import fit_tables, write_fit_figure
 
     try:
+        defaults = {"cutoff_hz": cutoff, "max_gap": max_gap}  # given, or FitOptions' own (one source)
         options = fitting.FitOptions(
+            **{name: value for name, value in defaults.items() if value is not None},
             mass=mass,
             height=height,
             segment_masses=fitting.parse_segment_masses(segment_masses),
@@ -179,9 +183,7 @@ def fit(
             vertical=vertical,
             units=units,
             treadmill_speed=treadmill_speed,
-            cutoff_hz=cutoff,
             events=events,
-            max_gap=max_gap,
             forms=fitting.parse_forms(forms),
             hip_point=hip_point,
         )

@@ -636,7 +636,7 @@ def test_a_wrong_unit_is_an_error_that_says_which(tmp_path, coefficients_of_the_
     _same_fit(fit_data(path, FitOptions(mass=70.0, units="mm")), coefficients_of_the_csv, atol=1e-3)
 
 
-def test_missing_mass_and_bad_options_are_errors():
+def test_missing_mass_and_bad_options_are_errors(tmp_path):
     with pytest.raises(DesignError, match="no body mass.*--mass"):
         fit_data(CSV, FitOptions())
     with pytest.raises(DesignError, match="--markers"):
@@ -651,9 +651,13 @@ def test_missing_mass_and_bad_options_are_errors():
         (FitOptions(mass=70.0, cutoff_hz=100.0), "Nyquist"),
         (FitOptions(mass=70.0, vertical="q"), "--vertical"),
         (FitOptions(mass=70.0, subject_id="a b"), "--subject-id"),
+        (FitOptions(mass=70.0, segment_masses={"hip": 47.5, "thigh": 7.0, "shank": 4.3}), "give one"),
+        (FitOptions(forms={"knee": ("cwf",)}), "the functions are"),
     ):
         with pytest.raises(DesignError, match=match):
             fit_data(CSV, options)
+    with pytest.raises(DesignError, match="not a subject id.*--subject-id"):  # the folder would name it
+        fit_data(CSV, FitOptions(mass=70.0), out_dir=tmp_path / "my subject")
 
 
 def test_unreadable_files_are_errors(tmp_path):
@@ -665,6 +669,11 @@ def test_unreadable_files_are_errors(tmp_path):
     (tmp_path / "bad.csv").write_text("t,L_hip_x\n0,1\n")
     with pytest.raises(DesignError, match="not 'time_s'"):
         read_recording(tmp_path / "bad.csv")
+    lines = (DATA / "tiny.trc").read_text().splitlines()
+    lines[6] += "\t1.0\t2.0\t3.0"  # a seventh line with a marker more than line 4 names
+    (tmp_path / "extra.trc").write_text("\n".join(lines) + "\n")
+    with pytest.raises(DesignError, match="line 7: .* more than"):
+        read_recording(tmp_path / "extra.trc")
     (tmp_path / "bad.c3d").write_bytes(b"not a c3d file at all" * 40)
     with pytest.raises(DesignError, match="cannot read it as C3D"):
         read_recording(tmp_path / "bad.c3d")

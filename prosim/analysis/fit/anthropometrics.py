@@ -23,10 +23,13 @@ MASS_RANGE = (20.0, 300.0)
 """Plausible body masses (kg)."""
 
 
-def segment_masses(mass: float) -> dict[str, float]:
-    """``{"hip": ..., "thigh": ..., "shank": ...}`` (kg, thigh and shank each leg) from the body mass (kg)."""
+def segment_masses(mass: float, where: str = "--mass") -> dict[str, float]:
+    """``{"hip": ..., "thigh": ..., "shank": ...}`` (kg, thigh and shank each leg) from the body mass (kg);
+    ``where`` names the mass's origin in an error (the option, or the data file's field)."""
     if not MASS_RANGE[0] <= mass <= MASS_RANGE[1]:
-        message = f"--mass {mass:g}: a body mass must be between {MASS_RANGE[0]:g} and {MASS_RANGE[1]:g} kg"
+        message = f"{where} {mass:g}: a body mass must be between {MASS_RANGE[0]:g} and {MASS_RANGE[1]:g} kg"
+        if where != "--mass":
+            message += "; pass --mass KG to override it"
         raise DesignError(message, [("mass", message)])
     thigh, shank = WINTER_FRACTIONS["thigh"] * mass, WINTER_FRACTIONS["shank"] * mass
     return {"hip": mass - 2.0 * (thigh + shank), "thigh": thigh, "shank": shank}

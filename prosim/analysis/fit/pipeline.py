@@ -155,17 +155,21 @@ def _subject_id(options: FitOptions, path: Path, out_dir: Path | None) -> str:
             )
             raise DesignError(message, [("subject_id", message)])
         return options.subject_id
-    for candidate in ((out_dir.resolve().name if out_dir is not None else ""), path.stem):
-        if _ID.match(candidate):
-            return candidate
-    return "fitted"
+    where, candidate = ("the --out folder", out_dir.resolve().name) if out_dir is not None else ("the file", path.stem)
+    if not _ID.match(candidate):
+        message = (
+            f"{where}'s name {candidate!r} is not a subject id (letters, digits, '_', '.' and '-', starting with a "
+            "letter or digit); pass --subject-id ID, or choose a folder named as the subject"
+        )
+        raise DesignError(message, [("subject_id", message)])
+    return candidate
 
 
 def _masses(options: FitOptions, trial: Trial) -> dict[str, float | str]:
     if options.segment_masses:
         m = dict(options.segment_masses)
         return {**m, "how": "given explicitly (--segment-masses)"}
-    mass, where = (options.mass, "--mass") if options.mass is not None else (trial.mass, "the file")
+    mass, where = (options.mass, "--mass") if options.mass is not None else (trial.mass, f"{trial.path}: the body mass")
     if mass is None:
         raise DesignError(
             f"{trial.path}: no body mass: the data do not record one; pass --mass KG (segment "
@@ -173,8 +177,8 @@ def _masses(options: FitOptions, trial: Trial) -> dict[str, float | str]:
             [("mass", "no body mass")],
         )
     return {
-        **segment_masses(mass),
-        "how": f"body mass {mass:g} kg from {where}, distributed by Winter's "
+        **segment_masses(mass, where),
+        "how": f"body mass {mass:g} kg from {'--mass' if where == '--mass' else 'the file'}, distributed by Winter's "
         f"fractions (thigh 10.0 %, shank and foot 6.1 % of body mass per leg, the rest at the hip; "
         f"{WINTER_SOURCE})",
     }
@@ -207,7 +211,13 @@ def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str |
         raise DesignError(message, [("events", message)])
     for name in options.forms:
         if name not in CANDIDATES:
-            raise DesignError(f"--forms: unknown function {name!r}", [("forms", name)])
+            message = f"--forms: unknown function {name!r}; the functions are {', '.join(CANDIDATES)}"
+            raise DesignError(message, [("forms", name)])
+    if options.mass is not None and options.segment_masses:
+        message = (
+            "--mass and --segment-masses: give one (--segment-masses sets every segment; --mass splits a body mass)"
+        )
+        raise DesignError(message, [("mass", message)])
     subject_id = _subject_id(options, path, Path(out_dir) if out_dir is not None else None)
     if options.mass is not None:
         segment_masses(options.mass)  # checks the range

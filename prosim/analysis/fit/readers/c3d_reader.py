@@ -38,15 +38,22 @@ def _number(reader, key: str) -> float | None:
     return value if np.isfinite(value) and value > 0 else None
 
 
-def _events(reader) -> tuple[FileEvent, ...]:
+def _events(reader, path: Path) -> tuple[FileEvent, ...]:
     labels, contexts = _strings(reader, "EVENT:LABELS"), _strings(reader, "EVENT:CONTEXTS")
     times = reader.get("EVENT:TIMES")
     if not labels or times is None or 0 in times.dimensions:
         return ()
     t = np.asarray(times.float_array, dtype=float).reshape(-1, 2)
     seconds = t[:, 0] * 60.0 + t[:, 1]
+    if not len(labels) == len(contexts) == len(seconds):
+        raise bad_file(
+            path,
+            f"EVENT:LABELS, EVENT:CONTEXTS and EVENT:TIMES hold {len(labels)}, {len(contexts)} and "
+            f"{len(seconds)} entries",
+            "fix the events in the motion-capture software, or detect them with --events zeni or heel-height",
+        )
     events = []
-    for label, context, time in zip(labels, contexts, seconds, strict=False):
+    for label, context, time in zip(labels, contexts, seconds, strict=True):
         kind = _EVENT_KINDS.get(label.replace(" ", "").replace("_", "").lower())
         side = {"left": "L", "right": "R"}.get(context.lower())
         if kind and side:
@@ -66,7 +73,7 @@ def read_c3d(path: Path) -> Recording:
             frames = [points[:, :4].copy() for _, points, _ in reader.read_frames()]
             rate, first = float(reader.point_rate), int(reader.first_frame)
             units = (_strings(reader, "POINT:UNITS") or [""])[0].lower() or None
-            events = _events(reader)
+            events = _events(reader, path)
             mass = _number(reader, "PROCESSING:BODYMASS")
             height_mm = _number(reader, "PROCESSING:HEIGHT")
     except (OSError, ValueError, KeyError, AssertionError, EOFError) as exc:

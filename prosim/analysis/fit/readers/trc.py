@@ -51,8 +51,16 @@ def read_trc(path: Path) -> Recording:
             values_ = [float(cell) if cell and cell.lower() != "nan" else np.nan for cell in cells]
         except ValueError as exc:
             raise bad_file(path, f"line {number}: a cell is not a number ({exc})", "keep only numbers") from exc
-        values_ += [np.nan] * (2 + 3 * len(labels) - len(values_))
-        rows.append(values_[: 2 + 3 * len(labels)])
+        width = 2 + 3 * len(labels)
+        if any(np.isfinite(v) for v in values_[width:]):
+            raise bad_file(
+                path,
+                f"line {number}: {len(values_)} cells, more than Frame#, Time and x, y, z of the {len(labels)} "
+                "markers of line 4",
+                "write one x, y, z triple per marker named on line 4",
+            )
+        values_ += [np.nan] * (width - len(values_))  # missing trailing cells are blank: gaps, as OpenSim writes
+        rows.append(values_[:width])
     if not rows:
         raise bad_file(path, "no samples after the header", "the file must contain marker data")
     data = np.array(rows)
