@@ -184,3 +184,15 @@ def test_a_run_folder_written_again_keeps_nothing_of_the_earlier_run(tmp_path):
     write_run(simulate_design(resolve_design(ROOT / "designs" / "paper" / "H1.yaml")), out)
     assert not (out / "figures").exists()
     assert (out / "trajectory.npz").read_bytes() != b"stale"
+
+
+def test_robustness_margins_are_printed(tmp_path):
+    """``--robustness`` costs bisections: what they find reaches the terminal, not only result.json."""
+    result = invoke(
+        "simulate", ROOT / "designs" / "paper" / "H1.yaml", "--robustness", "--no-figures", "--out", tmp_path
+    )
+    assert result.exit_code == 0, result.output
+    doc = json.loads((tmp_path / "result.json").read_text())
+    smallest = doc["metrics"]["robustness"]["smallest_velocity_margin_rad_per_s"]
+    assert "robustness margins" in result.output and "a step down" in result.output
+    assert f"{smallest:.3g} rad/s" in result.output

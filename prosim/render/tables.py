@@ -99,10 +99,13 @@ def result_tables(run: RunResult, doc: dict) -> list[Table]:
                 f" rad ({sym['swing_knee_flexion_pct']:+.1f} %)",
             )
         e = m["effort"]
-        t.add_row(
-            "absolute joint work, human / prosthesis",
-            f"{e['human_absolute_work_J']:.1f} / {e['prosthesis_absolute_work_J']:.1f} J",
-        )
+        if a != "left":
+            t.add_row(
+                "absolute joint work, human / prosthesis",
+                f"{e['human_absolute_work_J']:.1f} / {e['prosthesis_absolute_work_J']:.1f} J",
+            )
+        else:
+            t.add_row("absolute joint work", f"{e['total_absolute_work_J']:.1f} J")
         t.add_row("mechanical cost of transport", f"{e['total_cost_of_transport']:.3f}")
         for key, label in (("prosthetic_knee", "prosthetic knee"), ("prosthetic_ankle", "prosthetic ankle")):
             if key in m:
@@ -121,4 +124,32 @@ def result_tables(run: RunResult, doc: dict) -> list[Table]:
                     f"{k['energy_without_regeneration_J']:.2f} / {k['energy_with_ideal_regeneration_J']:.2f} J",
                 )
         tables.append(t)
+    if m and m.get("robustness"):
+        tables.append(_robustness_table(m["robustness"]))
     return tables
+
+
+def _margin(margin: dict, unit: str) -> str:
+    """``0.734 rad/s (+-0.039)``; ``>= 5`` when the whole bisection range was survived."""
+    unit = f" {unit}" if unit else ""
+    if margin["at_least"]:
+        return f">= {margin['value']:g}{unit}"
+    return f"{margin['value']:.3g}{unit} (+-{margin['resolution']:.2g})"
+
+
+def _robustness_table(r: dict) -> Table:
+    """The ``--robustness`` margins (docs/metrics.md): the largest perturbations the walker survives."""
+    t = Table(
+        title=f"robustness margins (survived: back within {r['return_tol']:g} of the orbit in {r['steps']} maps)",
+        title_justify="left",
+        show_header=False,
+    )
+    t.add_column("perturbation")
+    t.add_column("margin", justify="right")
+    eigen = " / ".join(_margin(r[f"eigenvector_{s}"], "") for s in ("plus", "minus"))
+    t.add_row("least stable eigenvector (max-norm on z), + / -", eigen)
+    for j in range(4):
+        t.add_row(f"dq{j}, + / -", " / ".join(_margin(r[f"dq{j}_{s}_rad_per_s"], "rad/s") for s in ("plus", "minus")))
+    t.add_row("a step down", _margin(r["step_down_m"], "m"))
+    t.add_row("smallest velocity margin", f"{r['smallest_velocity_margin_rad_per_s']:.3g} rad/s")
+    return t
