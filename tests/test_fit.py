@@ -679,14 +679,18 @@ def test_unreadable_files_are_errors(tmp_path):
         read_recording(tmp_path / "bad.c3d")
 
 
-def test_lowpass_has_no_lag(real):
-    """A zero-lag filter: a 1 Hz sine through the 6 Hz Butterworth keeps its phase and amplitude."""
+def test_lowpass_has_no_lag_and_removes_noise(real):
+    """A zero-lag filter: a 1 Hz sine through the 6 Hz Butterworth keeps its phase and amplitude, and a 30 Hz
+    component added to it is cut to a few percent."""
     trial = real.trial
     sine = np.sin(2 * np.pi * 1.0 * trial.time)
-    landmarks = {key: np.column_stack((sine, sine)) for key in trial.landmarks}
+    noise = 0.2 * np.sin(2 * np.pi * 30.0 * trial.time)
+    landmarks = {key: np.column_stack((sine + noise, sine)) for key in trial.landmarks}
     filtered = lowpass(trial.replace_landmarks(landmarks, "test"), 6.0)
     inner = slice(40, -40)
-    assert_allclose(filtered.point("L", "hip")[inner, 0], sine[inner], rtol=0, atol=2e-3)
+    assert_allclose(filtered.point("L", "hip")[inner, 1], sine[inner], rtol=0, atol=2e-3)
+    left = filtered.point("L", "hip")[inner, 0] - sine[inner]  # what remains of the 30 Hz component
+    assert np.abs(left).max() < 0.05 * 0.2, np.abs(left).max()
 
 
 def test_the_default_initial_guess_of_the_fitted_subject_uses_the_first_minimum_of_its_slope():

@@ -116,9 +116,9 @@ def test_the_example_designs_on_the_fitted_subject_walk(design):
 
 
 def test_write_fit_figure_writes_a_png(tmp_path):
-    result = fit_data(
-        CSV,
-        FitOptions(mass=70.0, forms={"swing_slope": ("sinusoid",), "stance_knee": ("cwf",), "swing_knee": ("cwf",)}),
-    )
+    forms = {"swing_slope": ("sinusoid",), "stance_knee": ("cwf", "fourier2"), "swing_knee": ("cwf",)}
+    result = fit_data(CSV, FitOptions(mass=70.0, forms=forms))
+    for name, wanted in forms.items():  # the forms asked for, and only they, were tried
+        assert tuple(f.form for f in result.fits[name].tried) == wanted, name
     path = write_fit_figure(result, tmp_path / "f" / "fit.png")
     assert path.stat().st_size > 20_000

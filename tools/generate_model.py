@@ -350,12 +350,16 @@ INTO = {"closed_loop_terms": 32}
 
 def render():
     parts = [HEADER]
-    for name, (args, expr, doc) in derive().items():
+    derived = derive()
+    for name, (args, expr, doc) in derived.items():
         text = emit(name, args, expr, doc)
         if name in INTO:
             head, body = text.split("\n", 2)[1], text.split("\n", 2)[2]
+            allocation = f"    out = np.empty(({INTO[name]},))\n"
+            # the _into variant writes the caller's array: each rewrite must find what it replaces
+            assert f"def {name}(" in head and allocation in body and body.count("    return out") == 1, name
             into = head.replace(f"def {name}(", f"def {name}_into(").replace("):", ", out):")
-            body = body.replace(f"    out = np.empty(({INTO[name]},))\n", "")
+            body = body.replace(allocation, "")
             body = body.replace("    return out", "    return None")
             args_list = ", ".join(args)
             parts.append(f"\n\n@jitable\n{into}\n{body}\n")
@@ -365,7 +369,7 @@ def render():
             )
             continue
         parts.append("\n\n" + text + "\n")
-    names = ", ".join(f'"{n}"' for n in derive())
+    names = ", ".join(f'"{n}"' for n in derived)
     parts.append(LAYOUT)
     parts.append(f"\n\nGENERATED = ({names},)\n")
     return "".join(parts)
