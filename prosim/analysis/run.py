@@ -17,6 +17,7 @@ from prosim.config import ResolvedDesign, design_hash
 from prosim.control.law import ALPHA, HU_LITERAL, PR, outputs
 from prosim.errors import DesignError
 from prosim.model._generated import hip_x, hip_x_jacobian, joint_points
+from prosim.model.parameters import total_mass
 from prosim.simulate import reference
 from prosim.simulate.results import HybridTrajectory
 from prosim.simulate.system import HybridSystem, SolverSettings, build_system, solver_settings
@@ -240,8 +241,7 @@ def trajectory_arrays(system: HybridSystem, traj: HybridTrajectory, engine: str)
 
 def body_mass(system: HybridSystem) -> float:
     """The walker's mass (kg): the hip, both legs as built (a prosthesis with its own masses included)."""
-    p = system.domains[0].p
-    return float(p[0] + p[1] + p[5] + p[9] + p[13])
+    return total_mass(system.domains[0].p)
 
 
 def _state(x) -> dict[str, list[float]]:

@@ -68,6 +68,11 @@ def swap_legs(p: np.ndarray) -> np.ndarray:
     return out
 
 
+def total_mass(p: np.ndarray) -> float:
+    """The biped's mass (kg): the hip and the four links, as packed."""
+    return float(p[0] + sum(p[i] for i in LINK_OFFSETS.values()))
+
+
 def stance_leg_length(p: np.ndarray) -> float:
     """Straight-knee length of the stance leg (m)."""
     return float(p[2] + p[6])
