@@ -37,6 +37,7 @@ ENGINE_SOURCES = (
     "control/forms.py",
     "control/law.py",
     "simulate/compiled.py",
+    "simulate/events.py",
     "simulate/limits.py",
 )
 """Every file whose code the compiled engine contains."""

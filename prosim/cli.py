@@ -58,36 +58,37 @@ def simulate(
     robustness: Annotated[bool, typer.Option("--robustness", help="Also bisect robustness margins (slower).")] = False,
 ) -> None:
     """Find the design's periodic walking orbit, judge its stability, write the run folder."""
-    from prosim.analysis.run import ENGINES, engine_is_compiled, simulate_design
+    from prosim.analysis.run import simulate_design
     from prosim.config import resolve_design
     from prosim.render.run_folder import default_run_dir, write_run
     from prosim.render.tables import result_tables
+    from prosim.simulate.engines import ENGINE_NAMES, compiled_engine_cached
 
     try:
-        if engine not in ENGINES:
-            raise DesignError(f"--engine {engine}: unknown engine; choose one of {', '.join(ENGINES)}")
+        if engine not in ENGINE_NAMES:
+            raise DesignError(f"--engine {engine}: unknown engine; choose one of {', '.join(ENGINE_NAMES)}")
         resolved = resolve_design(design)
         folder = out if out is not None else default_run_dir(design)
         folder.mkdir(parents=True, exist_ok=True)  # fail on an unwritable folder before the work, not after
-        if engine == "compiled" and not engine_is_compiled():
+        if engine == "compiled" and not compiled_engine_cached():
             err_console.print("compiling the engine, first run only (about 16 s)")
         with err_console.status("finding the periodic orbit") as status:
             run = simulate_design(resolved, engine, lambda msg: status.update(msg), robustness=robustness)
-        doc = write_run(run, folder)
+        written = write_run(run, folder)
         if figures:
             from prosim.render.figures import write_figures
 
             with err_console.status("drawing the figures"):
-                write_figures(folder, gif=gif)
+                write_figures(written, gif=gif)
     except Exception as exc:  # noqa: BLE001 - every failure becomes a message and an exit code
         _fail(exc)
     if as_json:
-        sys.stdout.write(json.dumps(doc, indent=2) + "\n")
+        sys.stdout.write(json.dumps(run.record.to_json(), indent=2) + "\n")
     else:
-        for table in result_tables(run, doc):
+        for table in result_tables(run):
             out_console.print(table)
         out_console.print(f"run folder: {folder}", highlight=False, markup=False)  # the user's path, as it is
-    raise typer.Exit(0 if doc["verdict"] == "stable" else 1)
+    raise typer.Exit(0 if run.record.verdict == "stable" else 1)
 
 
 @app.command()

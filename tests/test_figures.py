@@ -24,13 +24,13 @@ from prosim.render import figures
 from prosim.render.figures import (
     FIGURE_NAMES,
     eigenvalues_figure,
-    load_run,
     outputs_figure,
     phase_figure,
     tiles_figure,
     torques_figure,
     write_figures,
 )
+from prosim.render.run_folder import load_run
 from prosim.render.style import FALL_COLOR, PROSTHESIS_COLOR
 
 pytestmark = pytest.mark.images
@@ -176,7 +176,7 @@ def test_phase_portraits_four_joints_with_units_impacts_and_fixed_point(any_run,
         assert ax.get_xlabel().endswith("(rad)") and f"q_{i}" in ax.get_xlabel()
         assert ax.get_ylabel().endswith("(rad/s)")
     n_segments = len(np.unique(run.trajectory["segment"]))
-    periodic = run.result["fixed_point"] is not None
+    periodic = run.result.fixed_point is not None
     impacts = n_segments - 1 + (1 if periodic else 0)
     for ax in fig.axes:
         dashed = [line for line in ax.lines if line.get_linestyle() not in ("-", "None") and len(line.get_xdata()) == 2]
@@ -190,7 +190,7 @@ def test_phase_portraits_four_joints_with_units_impacts_and_fixed_point(any_run,
 def test_phase_fixed_point_is_the_result_fixed_point(prosthetic_run):
     run = load_run(prosthetic_run)
     fig = phase_figure(run)
-    q, dq = run.result["fixed_point"]["q"], run.result["fixed_point"]["dq"]
+    q, dq = run.result.fixed_point.q, run.result.fixed_point.dq
     for i, ax in enumerate(fig.axes):
         (marker,) = [line for line in ax.lines if line.get_marker() == "o"]
         np.testing.assert_allclose(
@@ -250,7 +250,7 @@ def test_eigenvalues_on_the_unit_circle_dominant_annotated(prosthetic_run):
     np.testing.assert_allclose(
         np.hypot(circle.get_xdata(), circle.get_ydata()), 1.0, rtol=0, atol=1e-12, err_msg="the unit circle"
     )
-    assert any(f"{run.result['spectral_radius']:.3f}" in t for t in all_texts(fig))
+    assert any(f"{run.result.spectral_radius:.3f}" in t for t in all_texts(fig))
     assert "Re" in plane.get_xlabel() and "Im" in plane.get_ylabel()
 
 

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from prosim.analysis.run import result_document, simulate_design, trajectory_arrays
+from prosim.analysis.run import simulate_design
+from prosim.analysis.trajectory import trajectory_arrays
 from prosim.config import resolve_design
 from tests import tolerances as tol
 from tests.physics import design_variant
@@ -22,14 +23,14 @@ def _p1_with(**changes):
 
 
 def _metrics(resolved, **kwargs):
-    return result_document(simulate_design(resolved, **kwargs))["metrics"]
+    return simulate_design(resolved, **kwargs).record.to_json()["metrics"]
 
 
 def test_symmetry_indices_follow_the_steps_and_the_swing_knees():
     """P1's indices (human - prosthesis) / mean, in percent, against the orbit's steps and the swing knees'
     peak flexion read from the trajectory at the integrator's steps (the prosthetic knee swings in HU)."""
     run = simulate_design(resolve_design(P1))
-    doc = result_document(run)
+    doc = run.record.to_json()
     sym = doc["metrics"]["symmetry"]
     steps = {s["stance_leg"]: s for s in doc["steps"]}
 
@@ -62,7 +63,7 @@ def test_prosthetic_knee_and_joint_work_match_the_torques_along_the_steps():
     """The metrics integrate power on Hermite sub-steps; the trapezoid on the stored integrator steps (torques
     and rates of trajectory_arrays) is an independent, coarser quadrature of the same work."""
     run = simulate_design(resolve_design(P1))
-    m = result_document(run)["metrics"]
+    m = run.record.to_json()["metrics"]
     arrays = trajectory_arrays(run.system, run.orbit.trajectory, run.engine)
     t, u, x, seg = arrays["time"], arrays["torque"], arrays["state"], arrays["segment"]
     names = list(arrays["domain_names"])

@@ -15,8 +15,9 @@ import pytest
 import prosim
 from prosim.errors import DesignError
 from prosim.render import report as report_module
-from prosim.render.figures import FIGURE_NAMES, load_run
+from prosim.render.figures import FIGURE_NAMES
 from prosim.render.report import SECTIONS, build_report, write_report
+from prosim.render.run_folder import load_run
 
 VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta", "source", "track", "wbr"}
 DATA_URI = re.compile(r"data:image/(?:png|gif);base64,[A-Za-z0-9+/=]+")
@@ -140,7 +141,7 @@ def test_report_contents_match_the_run_files(report_html, three_runs):
     text = html.unescape(report_html)
     for run_dir in three_runs:
         run = load_run(run_dir)
-        res = run.result
+        res = run.result.to_json()
         assert res["explanation"] in text, "the verdict in plain words"
         assert res["design_hash"] in text and res["created"] in text
         assert f"method {res['solver']['method']}" in text

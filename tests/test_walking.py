@@ -9,11 +9,13 @@ import pytest
 from numpy.testing import assert_allclose
 
 from prosim.analysis.orbit import poincare_map, reduce_state
-from prosim.analysis.run import ENGINES, simulate_design
+from prosim.analysis.run import simulate_design
 from prosim.config import resolve_design
 from prosim.control.law import PASSIVE
 from prosim.model._generated import hip_x_jacobian, swing_foot_height, swing_foot_x
-from prosim.simulate import reference
+from prosim.simulate import events, reference
+from prosim.simulate.engines import get_engine
+from prosim.simulate.limits import STRIKE
 from prosim.simulate.reference import integrate_domain
 from prosim.simulate.system import Domain, SolverSettings, build_system
 from tests import tolerances as tol
@@ -52,7 +54,7 @@ def test_h1_reproduces_the_spec(h1):
 
 def test_h1_is_a_fixed_point_of_the_map(h1):
     z = reduce_state(h1.orbit.x_star)
-    again = poincare_map(h1.system, z, h1.settings, ENGINES["reference"])
+    again = poincare_map(h1.system, z, h1.settings, get_engine("reference").step)
     assert_allclose(again.z_next, z, rtol=0, atol=1e-9, err_msg="P(z*) != z*")
 
 
@@ -65,9 +67,11 @@ def test_h1_swing_foot_scuffs_and_the_strike_is_ahead(h1):
     assert h[behind].min() < -0.01, "expected the swing foot to dip below the ground while behind"
     assert swing_foot_x(seg.x_minus[:4], p) > 0.05
     assert abs(swing_foot_height(seg.x_minus[:4], p)) < 1e-12, "strike not located on the guard"
-    guard, domain = h1.system.transitions[0].guard, h1.system.domains[0]  # the edge describes what was found
-    assert abs(guard.value(seg.x_minus, domain)) < 1e-12 and guard.armed(seg.x_minus, domain)
-    assert not all(guard.armed(x, domain) for x in seg.x[h < 0]), "the dip below ground is not armed"
+    # the edge's own rule (prosim.simulate.events, both engines') describes what was found
+    assert h1.system.transitions[0].guard == events.FOOT_STRIKE
+    assert abs(events.monitor(STRIKE, seg.x_minus, p, events.collapse_height(p), 0.0)) < 1e-12
+    assert events.strike_armed(seg.x_minus, p)
+    assert not all(events.strike_armed(x, p) for x in seg.x[h < 0]), "the dip below ground is not armed"
 
 
 def test_p1_reproduces_the_spec(p1):
@@ -121,7 +125,7 @@ def test_paper_as_printed_falls_back_on_the_prosthesis():
     assert (orbit.verdict, orbit.reason, orbit.fall.domain) == ("falls", "fell_back", "PR")
     x = orbit.fall.state
     assert hip_x_jacobian(x[:4], run.system.domains[1].p) @ x[4:] == pytest.approx(0.0, abs=1e-9)
-    from prosim.analysis.run import explain
+    from prosim.analysis.explain import explain
 
     text = explain(run.system, orbit)
     assert "angular momentum about the prosthetic foot" in text and "hip_velocity_scale" in text
@@ -165,10 +169,8 @@ def test_a_singular_decoupling_matrix_is_a_fall_not_a_crash(monkeypatch):
 @pytest.mark.parametrize("fixture", ["h1", "p1"])
 def test_joint_work_over_a_period_equals_the_energy_lost_at_impacts(fixture, request):
     """On a periodic orbit the total energy returns: what the joints put in, the plastic impacts take out."""
-    from prosim.analysis.run import result_document
-
     run = request.getfixturevalue(fixture)
-    m = result_document(run)["metrics"]
+    m = run.record.to_json()["metrics"]
     effort = m["effort"]
     assert effort["impact_energy_loss_J"] > 1.0
     assert_allclose(

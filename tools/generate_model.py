@@ -183,6 +183,7 @@ def closed_loop_in_link_angles():
         *(S.T * GS),
         _in_sines(curv(slope)),
     ]
+    assert len(second) == sum(size for _, size in CLOSED_LOOP_TERMS)  # the layout emitted below
     return first, [sp.sympify(e).subs(trivial) for e in second]
 
 
@@ -336,15 +337,56 @@ from prosim._jit import jitable
 '''
 
 
-LAYOUT = """
+CLOSED_LOOP_TERMS = (
+    ("M", 16),  # the mass matrix M(q), row-major
+    ("bias", 4),  # bias(q, dq) = C(q, dq) dq + G(q)
+    ("hip_x", 1),  # the hip's forward position p_hip(q) (m)
+    ("hip_x_jacobian", 4),  # dp_hip/dq
+    ("hip_x_curvature", 1),  # dq^T Hess(p_hip) dq
+    ("slope", 1),  # the swing slope m_nsl(q)
+    ("slope_jacobian", 4),  # dm_nsl/dq
+    ("slope_curvature", 1),  # dq^T Hess(m_nsl) dq
+)
+"""The terms of ``closed_loop_terms``' output, in order, with their sizes: the order of ``second`` in
+``closed_loop_in_link_angles``."""
 
-CLOSED_LOOP_LAYOUT = {"M": (0, 16), "bias": (16, 20), "hip_x": 20, "hip_x_jacobian": (21, 25), "hip_x_curvature": 25,
-                      "slope": 26, "slope_jacobian": (27, 31), "slope_curvature": 31}
-\"\"\"Where each term sits in ``closed_loop_terms``' output (32,): slices as (start, stop), scalars as an index.\"\"\"
-"""
+
+def layout_constants():
+    """The packed arrays' layouts as named integers: the parameter vector ``p`` (``P_*``: the hip mass, each
+    link's first entry, gravity; ``LINK_*``: the offsets of mass, length, centre of mass and inertia within a
+    link) and ``closed_loop_terms``' output (``T_*``: each term's first entry)."""
+    out = {"P_HIP_MASS": P.index(m_hip)}
+    for name, long in zip(LINKS, ("STANCE_CALF", "STANCE_THIGH", "SWING_THIGH", "SWING_CALF"), strict=True):
+        out[f"P_{long}"] = P.index(link[name]["m"])
+    out["P_GRAVITY"] = P.index(g)
+    for key, field in (("m", "MASS"), ("L", "LENGTH"), ("c", "COM"), ("I", "INERTIA")):
+        out[f"LINK_{field}"] = P.index(link["sc"][key]) - P.index(link["sc"]["m"])
+    out["N_PARAMS"] = N_PARAMS
+    start = 0
+    for name, size in CLOSED_LOOP_TERMS:
+        out[f"T_{name.upper()}"] = start
+        start += size
+    out["N_TERMS"] = start
+    return out
 
 
-INTO = {"closed_loop_terms": 32}
+def render_layout():
+    consts = layout_constants()
+    lines = ["", "", "# Layouts of the packed arrays (from tools/generate_model.py's definitions; tests check them)."]
+    lines += [f"{k} = {v}" for k, v in consts.items()]
+    spans = []
+    for name, size in CLOSED_LOOP_TERMS:
+        start = consts[f"T_{name.upper()}"]
+        spans.append(f'"{name}": ' + (f"{start}" if size == 1 else f"({start}, {start + size})"))
+    lines.append("CLOSED_LOOP_LAYOUT = {" + ", ".join(spans) + "}")
+    lines.append(
+        '"""Where each term sits in ``closed_loop_terms``\' output (N_TERMS,): slices as (start, stop), scalars'
+        ' as an index."""'
+    )
+    return "\n".join(lines) + "\n"
+
+
+INTO = {"closed_loop_terms": sum(size for _, size in CLOSED_LOOP_TERMS)}
 """Functions also emitted as ``<name>_into(..., out)``, writing into a caller's array (no allocation)."""
 
 
@@ -370,7 +412,7 @@ def render():
             continue
         parts.append("\n\n" + text + "\n")
     names = ", ".join(f'"{n}"' for n in derived)
-    parts.append(LAYOUT)
+    parts.append(render_layout())
     parts.append(f"\n\nGENERATED = ({names},)\n")
     return "".join(parts)
 

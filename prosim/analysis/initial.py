@@ -11,15 +11,22 @@ and the relabeling. From there forward iteration reaches the reference orbit.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 from scipy.optimize import fsolve, minimize_scalar
 
+from prosim.analysis.orbit import expand_state, reduce_state, settle
+from prosim.analysis.record import GuessSource
+from prosim.config import ResolvedDesign
 from prosim.control.forms import evaluate
 from prosim.control.law import V_HIP, Y_NSK, Y_NSL, Y_STK
+from prosim.errors import DesignError
 from prosim.model._generated import hip_x_jacobian, slope, slope_jacobian, swing_foot_height, swing_foot_x
 from prosim.model.impact import impact_map
-from prosim.simulate.system import Domain
+from prosim.simulate.engines import StepFunction
+from prosim.simulate.system import Domain, HybridSystem, SolverSettings, build_system
 
 STRIKE_SEARCH = (0.05, 1.5, 291)
 """Where the human's foot strike is looked for: (first, last, samples) in tau (s); a local minimum found on
@@ -81,3 +88,69 @@ def human_strike_guess(domain: Domain) -> np.ndarray:
     x_minus = zero_dynamics_strike_state(domain, human_strike_time(domain))
     q_plus, dq_plus = impact_map(x_minus[:4], x_minus[4:], domain.p)
     return np.concatenate((q_plus, dq_plus))
+
+
+# ----------------------------------------------------------------------------------------------------
+# The policy: where a design's orbit search starts
+
+GUESS_Q0_TOL = 0.01
+"""How far a design's initial_guess q0 may be from the section's (rad): it is recomputed from h(q) = 0."""
+
+
+def _healthy_counterpart(resolved: ResolvedDesign) -> ResolvedDesign:
+    design = resolved.design.model_copy(
+        update={
+            "model": "healthy",
+            "prosthesis": None,
+            "initial_guess": None,
+            "controller": resolved.design.controller.model_copy(
+                update={"construction": "override", "hip_velocity_scale": 1.0}
+            ),
+        }
+    )
+    return replace(resolved, design=design)
+
+
+def initial_guess(
+    resolved: ResolvedDesign,
+    system: HybridSystem,
+    settings: SolverSettings,
+    step: StepFunction,
+    say: Callable[[str], None],
+) -> tuple[np.ndarray, GuessSource]:
+    """z0 (7,) and where it came from: the design's guess; for a prosthetic design the same subject's
+    healthy gait (forward-iterated to ``SETTLE_TOL`` from the human strike); else the human-strike state
+    (``human_strike_guess``)."""
+    guess = resolved.design.initial_guess
+    if guess is not None:
+        x = np.concatenate((np.asarray(guess.q, float), np.asarray(guess.dq, float)))
+        z = reduce_state(x)
+        q0 = expand_state(z, system)[0]
+        if not abs(q0 - x[0]) < GUESS_Q0_TOL:
+            where = resolved.design_path or "the design"
+            raise DesignError(
+                f"{where}: initial_guess.q[0] = {x[0]:.6f} rad does not put the swing foot on the ground: the "
+                f"section (spec 9) needs q0 = {q0:.6f} rad for these q1..q3; give that value (q0 follows from "
+                "h(q) = 0)",
+                [("initial_guess.q", "q0 off the section")],
+            )
+        return z, "design"
+    if system.kind == "prosthetic":
+        healthy = build_system(_healthy_counterpart(resolved))
+        say("initial guess: the healthy gait of the same subject")
+        try:
+            z_h = reduce_state(human_strike_guess(healthy.domains[0]))
+        except (ValueError, np.linalg.LinAlgError):
+            z_h = None
+        if z_h is not None:
+            z_settled = settle(healthy, z_h, settings, step)
+            if z_settled is not None:
+                return z_settled, "healthy gait"
+    try:
+        return reduce_state(human_strike_guess(system.domains[0])), "human strike"
+    except (ValueError, np.linalg.LinAlgError) as exc:
+        raise DesignError(
+            f"{resolved.subject_path}: no initial guess from the human functions ({exc}); give the design an "
+            "initial_guess (a post-impact state on the section, spec 9)",
+            [("initial_guess", str(exc))],
+        ) from exc

@@ -12,19 +12,17 @@ impact, where the velocities jump).
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
+from prosim.analysis.record import Actuator, Effort, GaitMetrics, PeakTorques, Symmetry
 from prosim.control.law import ALPHA
-from prosim.model.dynamics import kinetic_energy
+from prosim.model._generated import kinetic_energy
 from prosim.model.parameters import GRAVITY, swap_legs
+from prosim.simulate.engines import ClosedLoop
 from prosim.simulate.results import DomainSegment, HybridTrajectory
 from prosim.simulate.system import Domain, HybridSystem
-
-ClosedLoop = Callable[[Domain, np.ndarray, float], tuple[np.ndarray, np.ndarray]]
-"""Torques and accelerations along states: an engine's ``closed_loop_along`` (see ``run.closed_loop_for``)."""
 
 JOINTS = ("ankle", "stance_knee", "hip", "swing_knee")
 SUBDIVISIONS = 8
@@ -44,7 +42,7 @@ class _Dense:
 def _dense(domain: Domain, seg: DomainSegment, closed_loop_along: ClosedLoop) -> _Dense:
     x, t = seg.x, seg.t
     keep = np.flatnonzero(np.diff(t) > 0.0)  # intervals of positive length
-    _, ddq = closed_loop_along(domain, x, seg.p0)
+    _, ddq = closed_loop_along(domain, x, seg.hip_x0)
     f = np.concatenate((x[:, 4:], ddq), axis=1)  # dx/dt at the steps
     s = np.linspace(0.0, 1.0, SUBDIVISIONS + 1)[:-1]
     h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
@@ -58,11 +56,11 @@ def _dense(domain: Domain, seg: DomainSegment, closed_loop_along: ClosedLoop) ->
     ts = t[keep][:, None] + s[None, :] * h[:, :, 0]
     xs = np.concatenate((xs.reshape(-1, 8), x[keep[-1] + 1][None]))
     ts = np.concatenate((ts.ravel(), [t[keep[-1] + 1]]))
-    u, _ = closed_loop_along(domain, xs, seg.p0)
+    u, _ = closed_loop_along(domain, xs, seg.hip_x0)
     return _Dense(ts, u, xs[:, 4:], xs[:, :4])
 
 
-def _actuator(torque: list[np.ndarray], rate: list[np.ndarray], t: list[np.ndarray], period: float) -> dict:
+def _actuator(torque: list[np.ndarray], rate: list[np.ndarray], t: list[np.ndarray], period: float) -> Actuator:
     """Requirements of one actuated joint over a period (pieces of (torque, rate, time) per segment; the
     joint's torque is zero outside them, e.g. a prosthetic ankle while the prosthesis swings)."""
     power = [u * w for u, w in zip(torque, rate, strict=True)]
@@ -70,18 +68,18 @@ def _actuator(torque: list[np.ndarray], rate: list[np.ndarray], t: list[np.ndarr
     u_all, w_all, p_all = np.concatenate(torque), np.concatenate(rate), np.concatenate(power)
     mean_square = sum(np.trapezoid(u * u, tt) for u, tt in zip(torque, t, strict=True)) / period
     positive, negative = integral(lambda p: np.maximum(p, 0.0)), integral(lambda p: np.minimum(p, 0.0))
-    return {
-        "peak_torque_Nm": float(np.abs(u_all).max()),
-        "rms_torque_Nm": float(np.sqrt(mean_square)),
-        "peak_speed_rad_per_s": float(np.abs(w_all).max()),
-        "peak_positive_power_W": float(max(p_all.max(), 0.0)),
-        "peak_negative_power_W": float(min(p_all.min(), 0.0)),
-        "positive_work_J": positive,
-        "negative_work_J": negative,
-        "net_work_J": positive + negative,
-        "energy_without_regeneration_J": positive,
-        "energy_with_ideal_regeneration_J": max(positive + negative, 0.0),
-    }
+    return Actuator(
+        peak_torque_Nm=float(np.abs(u_all).max()),
+        rms_torque_Nm=float(np.sqrt(mean_square)),
+        peak_speed_rad_per_s=float(np.abs(w_all).max()),
+        peak_positive_power_W=float(max(p_all.max(), 0.0)),
+        peak_negative_power_W=float(min(p_all.min(), 0.0)),
+        positive_work_J=positive,
+        negative_work_J=negative,
+        net_work_J=positive + negative,
+        energy_without_regeneration_J=positive,
+        energy_with_ideal_regeneration_J=max(positive + negative, 0.0),
+    )
 
 
 def _index(a: float, b: float) -> float:
@@ -100,7 +98,9 @@ def impact_energy_loss(system: HybridSystem, traj: HybridTrajectory) -> float:
     return float(lost)
 
 
-def gait_metrics(system: HybridSystem, traj: HybridTrajectory, total_mass: float, closed_loop: ClosedLoop) -> dict:
+def gait_metrics(
+    system: HybridSystem, traj: HybridTrajectory, total_mass: float, closed_loop: ClosedLoop
+) -> GaitMetrics:
     """The metrics of one period of a periodic orbit (``docs/metrics.md``)."""
     names = [d.name for d in system.domains]
     segments = [(system.domains[names.index(s.domain)], s) for s in traj.segments]
@@ -133,30 +133,31 @@ def gait_metrics(system: HybridSystem, traj: HybridTrajectory, total_mass: float
                 ankle["rate"].append(d.dq[:, j])
                 ankle["t"].append(d.t)
 
-    out: dict = {
-        "period_s": period,
-        "distance_m": distance,
-        "speed_m_per_s": distance / period,
-        "peak_torque_Nm": {
-            name: float(max(np.abs(d.u[:, i]).max() for _, _, d in dense)) for i, name in enumerate(JOINTS)
-        },
-        "effort": {
-            "net_joint_work_J": net,
-            "impact_energy_loss_J": impact_energy_loss(system, traj),
-            "human_absolute_work_J": human_abs,
-            "prosthesis_absolute_work_J": prosthesis_abs,
-            "total_absolute_work_J": human_abs + prosthesis_abs,
-            "human_cost_of_transport": human_abs / weight_distance,
-            "prosthesis_cost_of_transport": prosthesis_abs / weight_distance,
-            "total_cost_of_transport": (human_abs + prosthesis_abs) / weight_distance,
-        },
-    }
+    knee_needs = ankle_needs = None
     if system.kind == "prosthetic":
-        out["prosthetic_knee"] = _actuator(knee["torque"], knee["rate"], knee["t"], period)
+        knee_needs = _actuator(knee["torque"], knee["rate"], knee["t"], period)
         if any(dom.ctrl[ALPHA] != 0.0 for dom in system.domains):
-            out["prosthetic_ankle"] = _actuator(ankle["torque"], ankle["rate"], ankle["t"], period)
-    out["symmetry"] = _symmetry(system, dense)
-    return out
+            ankle_needs = _actuator(ankle["torque"], ankle["rate"], ankle["t"], period)
+    peaks = [float(max(np.abs(d.u[:, i]).max() for _, _, d in dense)) for i in range(len(JOINTS))]
+    return GaitMetrics(
+        period_s=period,
+        distance_m=distance,
+        speed_m_per_s=distance / period,
+        peak_torque_Nm=PeakTorques(**dict(zip(JOINTS, peaks, strict=True))),
+        effort=Effort(
+            net_joint_work_J=net,
+            impact_energy_loss_J=impact_energy_loss(system, traj),
+            human_absolute_work_J=human_abs,
+            prosthesis_absolute_work_J=prosthesis_abs,
+            total_absolute_work_J=human_abs + prosthesis_abs,
+            human_cost_of_transport=human_abs / weight_distance,
+            prosthesis_cost_of_transport=prosthesis_abs / weight_distance,
+            total_cost_of_transport=(human_abs + prosthesis_abs) / weight_distance,
+        ),
+        prosthetic_knee=knee_needs,
+        prosthetic_ankle=ankle_needs,
+        symmetry=_symmetry(system, dense),
+    )
 
 
 def _owner(system: HybridSystem, dom: Domain, joint: int) -> str:
@@ -170,7 +171,7 @@ def _owner(system: HybridSystem, dom: Domain, joint: int) -> str:
     return "human" if on_prosthesis else "prosthesis"
 
 
-def _symmetry(system: HybridSystem, dense) -> dict:
+def _symmetry(system: HybridSystem, dense) -> Symmetry:
     """Per side (human, prosthesis): the step standing on it (duration, length), its knee's peak flexion in
     swing, and the symmetry indices (human - prosthesis) / mean in percent. Healthy walkers have one domain:
     both legs take the same step, so every index is zero."""
@@ -182,12 +183,12 @@ def _symmetry(system: HybridSystem, dense) -> dict:
     a = by_stance["human"]
     b = by_stance.get("prosthesis", a)
     # the swing knee's flexion is measured while the other leg stands: the prosthetic knee swings in HU
-    return {
-        "sides": ["human", "prosthesis"] if system.kind == "prosthetic" else ["left", "right"],
-        "step_duration_s": [a[0], b[0]],
-        "step_length_m": [a[1], b[1]],
-        "peak_swing_knee_flexion_rad": [b[2], a[2]],
-        "step_duration_pct": _index(a[0], b[0]),
-        "step_length_pct": _index(a[1], b[1]),
-        "swing_knee_flexion_pct": _index(b[2], a[2]),
-    }
+    return Symmetry(
+        sides=("human", "prosthesis") if system.kind == "prosthetic" else ("left", "right"),
+        step_duration_s=(a[0], b[0]),
+        step_length_m=(a[1], b[1]),
+        peak_swing_knee_flexion_rad=(b[2], a[2]),
+        step_duration_pct=_index(a[0], b[0]),
+        step_length_pct=_index(a[1], b[1]),
+        swing_knee_flexion_pct=_index(b[2], a[2]),
+    )

@@ -10,12 +10,14 @@ them are ~exp(-T/eps), below the finite-difference noise; the dominant one decid
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
+from prosim.analysis.record import Reason, Verdict
 from prosim.model.impact import section_stance_angle
-from prosim.simulate.results import DomainSegment, Fall, HybridTrajectory
+from prosim.simulate.engines import StepFunction
+from prosim.simulate.results import Fall, HybridTrajectory
 from prosim.simulate.system import HybridSystem, SolverSettings
 
 FORWARD_MAPS = 50
@@ -34,8 +36,6 @@ JACOBIAN_REUSE = 1e-5
 """If Newton's last accepted step is shorter than this (max-norm), the Jacobian it used, taken that close to
 the fixed point, gives the eigenvalues (their error is of the order of the step, far below what a verdict
 needs); otherwise a fresh Jacobian is taken at the fixed point."""
-
-StepFunction = Callable[..., DomainSegment]
 
 
 def reduce_state(x: np.ndarray) -> np.ndarray:
@@ -98,7 +98,7 @@ class NewtonReport:
     message: str = ""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class PeriodicOrbit:
     """The result of a fixed-point search on one design.
 
@@ -108,8 +108,8 @@ class PeriodicOrbit:
     the run up to the fall.
     """
 
-    verdict: str
-    reason: str | None
+    verdict: Verdict
+    reason: Reason | None
     x_star: np.ndarray | None
     eigenvalues: np.ndarray
     jacobian: np.ndarray | None
@@ -117,7 +117,7 @@ class PeriodicOrbit:
     trajectory: HybridTrajectory | None
     fall: Fall | None = None
     explanation: str = ""
-    last_state: np.ndarray | None = field(default=None)
+    last_state: np.ndarray | None = None
 
     @property
     def spectral_radius(self) -> float | None:
@@ -200,15 +200,15 @@ def find_periodic_orbit(
         f = result.fall
         assert f is not None  # called for maps that fell
         return PeriodicOrbit(
-            "falls",
-            f.reason,
-            None,
-            empty,
-            None,
-            NewtonReport(maps, its, res, False, "the walker fell"),
-            result.trajectory,
-            f,
-            f.explanation,
+            verdict="falls",
+            reason=f.reason,
+            x_star=None,
+            eigenvalues=empty,
+            jacobian=None,
+            newton=NewtonReport(maps, its, res, False, "the walker fell"),
+            trajectory=result.trajectory,
+            fall=f,
+            explanation=f.explanation,
         )
 
     # 1. forward iteration: the walker's own convergence, and where it falls if it does
@@ -268,7 +268,15 @@ def find_periodic_orbit(
             f"max|P(z) - z| is {res:.3g} (needs < {NEWTON_TOL:g})" + (f"; {message}" if message else "")
         )
         return PeriodicOrbit(
-            "no_orbit", "newton_failed", None, empty, None, report, current.trajectory, None, text, x_last
+            verdict="no_orbit",
+            reason="newton_failed",
+            x_star=None,
+            eigenvalues=empty,
+            jacobian=None,
+            newton=report,
+            trajectory=current.trajectory,
+            explanation=text,
+            last_state=x_last,
         )
     # 3. stability: eigenvalues of dP/dz at (or within JACOBIAN_REUSE of) the fixed point
     try:
@@ -280,13 +288,33 @@ def find_periodic_orbit(
         text = (
             f"an orbit exists but a perturbation of {FD_STEP:g} makes the walker fall ({f.reason}): treated as unstable"
         )
-        return PeriodicOrbit("unstable", f.reason, x_last, empty, None, report, current.trajectory, f, text)
+        return PeriodicOrbit(
+            verdict="unstable",
+            reason=f.reason,
+            x_star=x_last,
+            eigenvalues=empty,
+            jacobian=None,
+            newton=report,
+            trajectory=current.trajectory,
+            fall=f,
+            explanation=text,
+        )
     ev = _sorted_eigenvalues(Jac)
     radius = float(np.max(np.abs(ev)))
-    verdict = "stable" if radius < 1.0 else "unstable"
+    verdict: Verdict = "stable" if radius < 1.0 else "unstable"
     text = f"a periodic walking gait with spectral radius {radius:.4f} " + (
         "< 1: perturbations die out step by step"
         if verdict == "stable"
         else ">= 1: perturbations grow, the gait is not self-correcting"
     )
-    return PeriodicOrbit(verdict, None, x_last, ev, Jac, report, current.trajectory, None, text, x_last)
+    return PeriodicOrbit(
+        verdict=verdict,
+        reason=None,
+        x_star=x_last,
+        eigenvalues=ev,
+        jacobian=Jac,
+        newton=report,
+        trajectory=current.trajectory,
+        explanation=text,
+        last_state=x_last,
+    )

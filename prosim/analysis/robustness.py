@@ -13,11 +13,12 @@ survived set along a direction is an interval from zero; it is known to within `
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 
 from prosim.analysis.orbit import PeriodicOrbit, expand_state, reduce_state
+from prosim.analysis.record import Margin, Robustness
+from prosim.simulate.engines import StepFunction
 from prosim.simulate.system import HybridSystem, SolverSettings
 
 STEPS = 15
@@ -26,19 +27,6 @@ RETURN_TOL = 1e-3
 BISECTIONS = 7
 LIMITS = {"eigenvector": 0.5, "velocity": 5.0, "step_down": 0.2}
 """Upper ends of the bisections: max-norm on z for the eigenvector (rad, rad/s), rad/s, m."""
-
-
-@dataclass(frozen=True)
-class Margin:
-    """A bisected margin: survived up to ``value``, known to ``resolution``; ``at_least`` when the whole range
-    up to the bisection's limit was survived."""
-
-    value: float
-    resolution: float
-    at_least: bool
-
-    def as_dict(self) -> dict:
-        return {"value": self.value, "resolution": self.resolution, "at_least": self.at_least}
 
 
 def _returns(system, z_star, x0, settings, step, first_drop=0.0) -> bool:
@@ -58,25 +46,27 @@ def _returns(system, z_star, x0, settings, step, first_drop=0.0) -> bool:
 def _bisect(survives: Callable[[float], bool], limit: float) -> Margin:
     lo, hi = 0.0, limit
     if survives(hi):
-        return Margin(hi, 0.0, True)
+        return Margin(value=hi, resolution=0.0, at_least=True)
     for _ in range(BISECTIONS):
         mid = 0.5 * (lo + hi)
         if survives(mid):
             lo = mid
         else:
             hi = mid
-    return Margin(lo, hi - lo, False)
+    return Margin(value=lo, resolution=hi - lo, at_least=False)
 
 
-def robustness_margins(system: HybridSystem, orbit: PeriodicOrbit, settings: SolverSettings, step) -> dict:
-    """The margins of ``orbit`` (stable or not) as a JSON-ready dict; see the module's docstring."""
+def robustness_margins(
+    system: HybridSystem, orbit: PeriodicOrbit, settings: SolverSettings, step: StepFunction
+) -> Robustness:
+    """The margins of ``orbit`` (stable or not); see the module's docstring."""
     assert orbit.x_star is not None and orbit.jacobian is not None  # called for an orbit that exists
     z_star = reduce_state(orbit.x_star)
 
     def perturbed(delta):
         return expand_state(z_star + delta, system)
 
-    out: dict = {"steps": STEPS, "return_tol": RETURN_TOL, "bisections": BISECTIONS}
+    out: dict[str, Margin] = {}
     ev, vecs = np.linalg.eig(orbit.jacobian)
     v = np.real(vecs[:, np.argmax(np.abs(ev))])
     v = v / np.max(np.abs(v))
@@ -86,7 +76,7 @@ def robustness_margins(system: HybridSystem, orbit: PeriodicOrbit, settings: Sol
             return _returns(system, z_star, perturbed(s * a * v), settings, step)
 
         m = _bisect(along, LIMITS["eigenvector"])
-        out[f"eigenvector_{name}"] = m.as_dict()  # max-norm on z (rad and rad/s)
+        out[f"eigenvector_{name}"] = m  # max-norm on z (rad and rad/s)
     for j in range(4):
         for sign, name in ((1.0, "plus"), (-1.0, "minus")):
             e = np.zeros(7)
@@ -96,10 +86,14 @@ def robustness_margins(system: HybridSystem, orbit: PeriodicOrbit, settings: Sol
                 return _returns(system, z_star, perturbed(a * e), settings, step)
 
             m = _bisect(survives, LIMITS["velocity"])
-            out[f"dq{j}_{name}_rad_per_s"] = m.as_dict()
+            out[f"dq{j}_{name}_rad_per_s"] = m
     m = _bisect(lambda d: _returns(system, z_star, orbit.x_star, settings, step, first_drop=d), LIMITS["step_down"])
-    out["step_down_m"] = m.as_dict()
-    out["smallest_velocity_margin_rad_per_s"] = float(
-        min(out[f"dq{j}_{s}_rad_per_s"]["value"] for j in range(4) for s in ("plus", "minus"))
+    out["step_down_m"] = m
+    smallest = float(min(out[f"dq{j}_{s}_rad_per_s"].value for j in range(4) for s in ("plus", "minus")))
+    return Robustness(
+        steps=STEPS,
+        return_tol=RETURN_TOL,
+        bisections=BISECTIONS,
+        smallest_velocity_margin_rad_per_s=smallest,
+        **out,
     )
-    return out

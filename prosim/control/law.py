@@ -11,7 +11,7 @@ path calls these functions with numpy and the compiled engine compiles the same 
 - ``ctrl`` (6,): ``v_hip`` (Table I hip speed, m/s, for tau), ``v_target`` (the hip-velocity output's target,
   ``hip_velocity_scale * v_hip`` in HU), ``eps`` (s), ``kp`` (N m/rad), ``kd`` (N m s/rad), ``alpha`` (powered
   ankle fraction);
-- ``p0``: the hip position at the step's start (m), so tau = 0 there (spec 7.3).
+- ``hip_x0``: the hip's forward position at the step's start (m), so tau = 0 there (docs/model.md section 7.3).
 """
 
 from __future__ import annotations
@@ -23,7 +23,22 @@ import numpy as np
 from prosim._jit import jitable
 from prosim._linalg import dot, inv_into, matvec_into, norm1, solve_into, spd_solve_into
 from prosim.control.forms import evaluate
-from prosim.model._generated import closed_loop_terms, closed_loop_terms_into, hip_x, hip_x_jacobian, slope
+from prosim.model._generated import (
+    N_TERMS,
+    T_BIAS,
+    T_HIP_X,
+    T_HIP_X_CURVATURE,
+    T_HIP_X_JACOBIAN,
+    T_M,
+    T_SLOPE,
+    T_SLOPE_CURVATURE,
+    T_SLOPE_JACOBIAN,
+    closed_loop_terms,
+    closed_loop_terms_into,
+    hip_x,
+    hip_x_jacobian,
+    slope,
+)
 
 HEALTHY, HU_OVERRIDE, HU_LITERAL, PR, PASSIVE = 0, 1, 2, 3, 4
 MODE_NAMES = ("healthy", "HU override", "HU literal", "PR", "passive")
@@ -34,6 +49,11 @@ N_CTRL = 6
 
 # output order: hip velocity, stance knee, swing slope, swing knee
 Y_HIP, Y_STK, Y_NSL, Y_NSK = 0, 1, 2, 3
+
+# columns of the output rows R (4, N_ROW): the output's Jacobian J (R_J .. R_J + 3), then the rest of its
+# highest derivative (J ddq + R_EXTRA), the feedback-linearizing target R_V, the error R_Y and its rate R_DY
+R_J, R_EXTRA, R_V, R_Y, R_DY = 0, 4, 5, 6, 7
+N_ROW = 8
 
 Workspace = namedtuple(
     "Workspace", ("T", "M", "R", "R_h", "Minv", "A", "Ainv", "gj", "rhs", "u", "F", "F_h", "ddq", "X", "B")
@@ -46,10 +66,10 @@ compiled engine then evaluates the closed loop without touching the heap. ``u`` 
 def new_workspace():
     """A fresh ``Workspace``."""
     return Workspace(
-        np.empty(32),
+        np.empty(N_TERMS),
         np.empty((4, 4)),
-        np.zeros((4, 8)),
-        np.zeros((4, 8)),
+        np.zeros((4, N_ROW)),
+        np.zeros((4, N_ROW)),
         np.empty((4, 4)),
         np.empty((4, 4)),
         np.empty((4, 4)),
@@ -65,68 +85,68 @@ def new_workspace():
 
 
 @jitable
-def phase(q, dq, p, v_hip, p0):
+def phase(q, dq, p, v_hip, hip_x0):
     """tau(q) and dtau/dt (paper eq. 9): the hip's forward travel since the step's start over v_hip."""
     Jp = hip_x_jacobian(q, p)
-    return (hip_x(q, p) - p0) / v_hip, dot(Jp, dq) / v_hip
+    return (hip_x(q, p) - hip_x0) / v_hip, dot(Jp, dq) / v_hip
 
 
 @jitable
-def _rows(T, q, dq, codes, coeffs, ctrl, p0):
+def _rows(T, q, dq, codes, coeffs, ctrl, hip_x0):
     """The output rows from the closed-loop terms ``T`` (see ``output_rows``), packed as (4, 8):
     columns 0-3 J, then extra, v, y, dy."""
     R = np.zeros((4, 8))
-    _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
+    _rows_into(T, q, dq, codes, coeffs, ctrl, hip_x0, R)
     return R
 
 
 @jitable
-def _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R):
+def _rows_into(T, q, dq, codes, coeffs, ctrl, hip_x0, R):
     """``_rows`` into the (4, 8) array ``R``."""
     v_target = ctrl[V_TARGET]
     per_v = 1.0 / ctrl[V_HIP]  # reciprocals once: divisions are the closed loop's slowest instructions
     per_eps = 1.0 / ctrl[EPS]
-    Jp = T[21:25]
-    cp = T[25]
+    Jp = T[T_HIP_X_JACOBIAN : T_HIP_X_JACOBIAN + 4]
+    cp = T[T_HIP_X_CURVATURE]
     dp = dot(Jp, dq)
-    tau = (T[20] - p0) * per_v
+    tau = (T[T_HIP_X] - hip_x0) * per_v
     dtau = dp * per_v
     # every entry is written below, none accumulated: no zeroing
     # y1 = dp_hip/dt - v_target (relative degree 1)
     for j in range(4):
-        R[0, j] = Jp[j]
-    R[0, 4] = cp
-    R[0, 6] = dp - v_target
-    R[0, 5] = -R[0, 6] * per_eps
-    R[0, 7] = 0.0  # unused: the hip output has relative degree one
+        R[Y_HIP, R_J + j] = Jp[j]
+    R[Y_HIP, R_EXTRA] = cp
+    R[Y_HIP, R_Y] = dp - v_target
+    R[Y_HIP, R_V] = -R[Y_HIP, R_Y] * per_eps
+    R[Y_HIP, R_DY] = 0.0  # unused: the hip output has relative degree one
 
     for i in range(1, 4):
         yd, yd1, yd2 = evaluate(codes[i], coeffs[i], tau)
         g = yd1 * per_v
-        for j in range(4):  # spec 7.4: J_psi = dh_a/dq - y_d'(tau) dp_hip/dq / v_hip
-            R[i, j] = -g * Jp[j]
+        for j in range(4):  # docs/model.md section 7.4: J_psi = dh_a/dq - y_d'(tau) dp_hip/dq / v_hip
+            R[i, R_J + j] = -g * Jp[j]
         if i == Y_NSL:
-            h = T[26]
+            h = T[T_SLOPE]
             for j in range(4):
-                R[i, j] += T[27 + j]
-            ch = T[31]
+                R[i, R_J + j] += T[T_SLOPE_JACOBIAN + j]
+            ch = T[T_SLOPE_CURVATURE]
         else:
             k = 1 if i == Y_STK else 3
             h = q[k]
-            R[i, k] += 1.0
+            R[i, R_J + k] += 1.0
             ch = 0.0
         psi = h - yd
         dpsi = 0.0
         for j in range(4):
-            dpsi += R[i, j] * dq[j]
-        R[i, 4] = ch - yd2 * dtau * dtau - g * cp
-        R[i, 5] = -2.0 * per_eps * dpsi - psi * per_eps * per_eps
-        R[i, 6] = psi
-        R[i, 7] = dpsi
+            dpsi += R[i, R_J + j] * dq[j]
+        R[i, R_EXTRA] = ch - yd2 * dtau * dtau - g * cp
+        R[i, R_V] = -2.0 * per_eps * dpsi - psi * per_eps * per_eps
+        R[i, R_Y] = psi
+        R[i, R_DY] = dpsi
 
 
 @jitable
-def output_rows(q, dq, p, codes, coeffs, ctrl, p0):
+def output_rows(q, dq, p, codes, coeffs, ctrl, hip_x0):
     """Rows of the output dynamics for all four outputs.
 
     Returns ``(J, extra, v, y, dy)``: the Jacobians ``J`` (4, 4) such that each output's highest derivative
@@ -134,22 +154,22 @@ def output_rows(q, dq, p, codes, coeffs, ctrl, p0):
     ``y1' = -y1/eps``, ``psi'' = -2/eps psi' - psi/eps^2``); the errors ``y`` and their rates ``dy``
     (``dy[0]`` is unused: the hip output has relative degree one).
     """
-    R = _rows(closed_loop_terms(q, dq, p), q, dq, codes, coeffs, ctrl, p0)
-    return R[:, :4], R[:, 4], R[:, 5], R[:, 6], R[:, 7]
+    R = _rows(closed_loop_terms(q, dq, p), q, dq, codes, coeffs, ctrl, hip_x0)
+    return R[:, R_J : R_J + 4], R[:, R_EXTRA], R[:, R_V], R[:, R_Y], R[:, R_DY]
 
 
 @jitable
 def _knee_pd(R, ctrl, output):
     """The PD torque on a knee from its output row of ``_rows``: y_p = q_knee - y_d(tau) is the row's error
     and y_p' = dq_knee - y_d'(tau) tau' its rate."""
-    return -ctrl[KP] * R[output, 6] - ctrl[KD] * R[output, 7]
+    return -ctrl[KP] * R[output, R_Y] - ctrl[KD] * R[output, R_DY]
 
 
 @jitable
-def knee_pd(q, dq, p, codes, coeffs, ctrl, p0, output):
+def knee_pd(q, dq, p, codes, coeffs, ctrl, hip_x0, output):
     """PD torque toward a human knee function: u_p = -kp y_p - kd y_p' (spec 8.3), y_p' with the tau' term;
     ``output`` is the knee's output (``Y_STK`` or ``Y_NSK``)."""
-    return _knee_pd(_rows(closed_loop_terms(q, dq, p), q, dq, codes, coeffs, ctrl, p0), ctrl, output)
+    return _knee_pd(_rows(closed_loop_terms(q, dq, p), q, dq, codes, coeffs, ctrl, hip_x0), ctrl, output)
 
 
 @jitable
@@ -166,7 +186,7 @@ def _condition(R, M, outputs, inputs, ws):
     for r in range(n):
         o = outputs[r]
         for k in range(4):
-            B[r, k] = R[o, k]
+            B[r, k] = R[o, R_J + k]
     spd_solve_into(M, B, X, n, ws.gj)
     for r in range(n):
         for i in range(n):
@@ -191,15 +211,16 @@ def _condition(R, M, outputs, inputs, ws):
 
 @jitable
 def _inverse_outputs(R, X):
-    """J^-1 into ``X`` (4, 4) for the output Jacobian J = R[:, :4], by its block-triangular form (see
+    """J^-1 into ``X`` (4, 4) for the output Jacobian J = R[:, R_J:R_J + 4], by its block-triangular form (see
     ``_solve_outputs``); inf or NaN where J is singular."""
-    per_det = 1.0 / (R[0, 0] * R[1, 1] - R[0, 1] * R[1, 0])
-    per_33, per_22 = 1.0 / R[3, 3], 1.0 / R[2, 2]
+    J = R[:, R_J : R_J + 4]
+    per_det = 1.0 / (J[0, 0] * J[1, 1] - J[0, 1] * J[1, 0])
+    per_33, per_22 = 1.0 / J[3, 3], 1.0 / J[2, 2]
     for c in range(4):
-        x0 = (R[1, 1] * (c == 0) - R[0, 1] * (c == 1)) * per_det
-        x1 = (R[0, 0] * (c == 1) - R[1, 0] * (c == 0)) * per_det
-        x3 = ((c == 3) - R[3, 0] * x0 - R[3, 1] * x1) * per_33
-        x2 = ((c == 2) - R[2, 0] * x0 - R[2, 1] * x1 - R[2, 3] * x3) * per_22
+        x0 = (J[1, 1] * (c == 0) - J[0, 1] * (c == 1)) * per_det
+        x1 = (J[0, 0] * (c == 1) - J[1, 0] * (c == 0)) * per_det
+        x3 = ((c == 3) - J[3, 0] * x0 - J[3, 1] * x1) * per_33
+        x2 = ((c == 2) - J[2, 0] * x0 - J[2, 1] * x1 - J[2, 3] * x3) * per_22
         X[0, c], X[1, c], X[2, c], X[3, c] = x0, x1, x2, x3
 
 
@@ -215,23 +236,24 @@ def _linearize(R, M, Minv, F0, outputs, inputs, ws, us, check):
     A, rhs = ws.A, ws.rhs
     for r in range(n):
         o = outputs[r]
-        acc_b = R[o, 4]
+        acc_b = R[o, R_EXTRA]
         for c in range(4):  # (J M^-1)[o, c]
             jm = 0.0
             for k in range(4):
-                jm += R[o, k] * Minv[k, c]
+                jm += R[o, R_J + k] * Minv[k, c]
             acc_b += jm * F0[c]
             for i in range(n):
                 if inputs[i] == c:
                     A[r, i] = jm
-        rhs[r] = R[o, 5] - acc_b
+        rhs[r] = R[o, R_V] - acc_b
     solve_into(A, rhs[:n], us, ws.gj)
     return _condition(R, M, outputs, inputs, ws) if check else 0.0
 
 
 @jitable
 def _solve_outputs(R, ddq):
-    """ddq with J ddq = v - extra for all four outputs (J = R[:, :4]), by J's block-triangular structure.
+    """ddq with J ddq = v - extra for all four outputs (J = R[:, R_J:R_J + 4]), by J's block-triangular
+    structure.
 
     The hip's forward position depends on the stance leg alone (dp_hip/dq2 = dp_hip/dq3 = 0), so the rows of
     the hip speed and the stance knee involve ddq0 and ddq1 only, the swing knee's adds ddq3 and the swing
@@ -239,12 +261,14 @@ def _solve_outputs(R, ddq):
     sparsity). A singular J gives inf or NaN: at a Runge-Kutta stage the engines reject and shrink the step, as
     scipy does; at an accepted state the condition check reports ``singular_control``.
     """
-    r0, r1 = R[0, 5] - R[0, 4], R[1, 5] - R[1, 4]
-    per_det = 1.0 / (R[0, 0] * R[1, 1] - R[0, 1] * R[1, 0])
-    a0 = (r0 * R[1, 1] - R[0, 1] * r1) * per_det
-    a1 = (R[0, 0] * r1 - R[1, 0] * r0) * per_det
-    a3 = (R[3, 5] - R[3, 4] - R[3, 0] * a0 - R[3, 1] * a1) / R[3, 3]
-    a2 = (R[2, 5] - R[2, 4] - R[2, 0] * a0 - R[2, 1] * a1 - R[2, 3] * a3) / R[2, 2]
+    J = R[:, R_J : R_J + 4]
+    r0 = R[Y_HIP, R_V] - R[Y_HIP, R_EXTRA]
+    r1 = R[Y_STK, R_V] - R[Y_STK, R_EXTRA]
+    per_det = 1.0 / (J[0, 0] * J[1, 1] - J[0, 1] * J[1, 0])
+    a0 = (r0 * J[1, 1] - J[0, 1] * r1) * per_det
+    a1 = (J[0, 0] * r1 - J[1, 0] * r0) * per_det
+    a3 = (R[Y_NSK, R_V] - R[Y_NSK, R_EXTRA] - J[3, 0] * a0 - J[3, 1] * a1) / J[3, 3]
+    a2 = (R[Y_NSL, R_V] - R[Y_NSL, R_EXTRA] - J[2, 0] * a0 - J[2, 1] * a1 - J[2, 3] * a3) / J[2, 2]
     ddq[0], ddq[1], ddq[2], ddq[3] = a0, a1, a2, a3
 
 
@@ -252,35 +276,36 @@ def _solve_outputs(R, ddq):
 def _torques(T, ddq, u):
     """u = M ddq + bias: the torques that produce the accelerations ``ddq``."""
     for i in range(4):
-        acc = T[16 + i]
+        acc = T[T_BIAS + i]
         for j in range(4):
-            acc += T[4 * i + j] * ddq[j]
+            acc += T[T_M + 4 * i + j] * ddq[j]
         u[i] = acc
 
 
 ALL4 = np.array([0, 1, 2, 3])
 HIP_STK_NSL = np.array([0, 1, 2])
-NSL_NSK = np.array([2, 3])
+NSL_NSK = np.array([Y_NSL, Y_NSK])
 HIP_SWK = np.array([2, 3])
 E3 = np.array([0.0, 0.0, 0.0, 1.0])
 E2 = np.array([0.0, 0.0, 1.0, 0.0])
 
 
 @jitable
-def control_law(q, dq, p, mode, codes, coeffs, ctrl, p0):
+def control_law(q, dq, p, mode, codes, coeffs, ctrl, hip_x0):
     """Joint torques and accelerations of one domain's closed loop.
 
     Returns ``(u, ddq, cond)``: torques (4,) in N m, accelerations (4,) in rad/s^2, and the condition number
     of the decoupling matrix (0 where none is inverted).
     """
     ws = new_workspace()
-    cond = control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, True)
+    cond = control_law_into(q, dq, p, mode, codes, coeffs, ctrl, hip_x0, ws, True)
     return ws.u.copy(), ws.ddq.copy(), cond
 
 
 @jitable
-def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, check):
-    """``control_law`` into the workspace ``ws`` (``ws.u``, ``ws.ddq``).
+def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, hip_x0, ws, check):
+    """``control_law`` into the workspace ``ws`` (``ws.u``, ``ws.ddq``): the model's terms, then the
+    construction of ``mode``.
 
     Returns the decoupling matrix's condition number if ``check``, else 0 (the engines check it at every
     accepted integrator step, not at every stage: a stage is not a state of the walker).
@@ -290,83 +315,121 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, check):
     M = ws.M
     for i in range(4):
         for j in range(4):
-            M[i, j] = T[4 * i + j]
+            M[i, j] = T[T_M + 4 * i + j]
+    if mode == HEALTHY or mode == HU_OVERRIDE:
+        _rows_into(T, q, dq, codes, coeffs, ctrl, hip_x0, ws.R)
+        cond = _healthy(T, M, ws, check)
+        if mode == HU_OVERRIDE:
+            _override_swing_knee(M, ctrl, ws)
+        return cond
+    if mode == PR:
+        _rows_into(T, q, dq, codes, coeffs, ctrl, hip_x0, ws.R)
+        return _prosthesis_stance(T, M, dq, ctrl, ws, check)
+    return _drift_only(T, M, q, dq, codes, coeffs, ctrl, hip_x0, mode, ws, check)
+
+
+@jitable
+def _healthy(T, M, ws, check):
+    """The healthy construction (docs/model.md section 8.2): all four outputs through all four torques, by
+    J's block-triangular form (``_solve_outputs``); the torques from the accelerations."""
+    _solve_outputs(ws.R, ws.ddq)
+    _torques(T, ws.ddq, ws.u)
+    return _condition(ws.R, M, ALL4, ALL4, ws) if check else 0.0
+
+
+@jitable
+def _override_swing_knee(M, ctrl, ws):
+    """HU, construction ``override``: the prosthetic swing knee's feedback-linearizing torque replaced by its PD
+    (docs/model.md section 8.3); the accelerations it adds are M^-1 e3 times the difference."""
+    u = ws.u
+    u_p = _knee_pd(ws.R, ctrl, Y_NSK)
+    X, B = ws.X, ws.B
+    for j in range(4):
+        B[0, j] = E3[j]
+    spd_solve_into(M, B, X, 1, ws.gj)  # M^-1 e3: the accelerations a unit knee torque adds
+    for j in range(4):
+        ws.ddq[j] += X[0, j] * (u_p - u[3])
+    u[3] = u_p
+
+
+@jitable
+def _powered_ankle(T, M, dq, ctrl, ws, check):
+    """The powered prosthetic ankle's torque alpha u_H,0 into ``ws.u[0]`` (docs/model.md section 8.3): u_H the
+    healthy 4-output torque at this state with the Table I hip speed. Returns the healthy decoupling matrix's
+    condition number if ``check``, else 0."""
+    R, R_h = ws.R, ws.R_h
+    for i in range(4):
+        for j in range(N_ROW):
+            R_h[i, j] = R[i, j]
+    R_h[Y_HIP, R_Y] = dot(T[T_HIP_X_JACOBIAN : T_HIP_X_JACOBIAN + 4], dq) - ctrl[V_HIP]
+    R_h[Y_HIP, R_V] = -R_h[Y_HIP, R_Y] * (1.0 / ctrl[EPS])  # as _rows_into
+    _solve_outputs(R_h, ws.F_h)  # the healthy accelerations
+    u_h = T[T_BIAS]
+    for j in range(4):
+        u_h += T[T_M + j] * ws.F_h[j]
+    ws.u[0] = ctrl[ALPHA] * u_h
+    return _condition(R_h, M, ALL4, ALL4, ws) if check else 0.0
+
+
+@jitable
+def _prosthesis_stance(T, M, dq, ctrl, ws, check):
+    """PR (docs/model.md section 8.3): the prosthetic stance knee by PD, the ankle passive or powered (known
+    torques, into the drift), then feedback linearization of [y_nsl, y_nsk] through the hip and the swing knee:
+    a 2x2 system."""
+    R, u = ws.R, ws.u
+    u[1] = _knee_pd(R, ctrl, Y_STK)
+    u[0] = 0.0
+    cond_h = 0.0
+    if ctrl[ALPHA] != 0.0:
+        cond_h = _powered_ankle(T, M, dq, ctrl, ws, check)
+    # M^-1 of the drift (-bias with the known ankle and knee torques) and of unit hip and swing-knee torques
+    X, B = ws.X, ws.B
+    for j in range(4):
+        B[0, j] = -T[T_BIAS + j]
+        B[1, j] = E2[j]
+        B[2, j] = E3[j]
+    B[0, 0] += u[0]
+    B[0, 1] += u[1]
+    spd_solve_into(M, B, X, 3, ws.gj)
+    # the swing slope and swing knee follow their targets: a 2x2 system for the hip and swing-knee torques
+    a = ws.A
+    for r in range(2):
+        o = NSL_NSK[r]
+        b = R[o, R_V] - R[o, R_EXTRA]
+        for k in range(4):
+            b -= R[o, R_J + k] * X[0, k]
+        a00 = 0.0
+        a01 = 0.0
+        for k in range(4):
+            a00 += R[o, R_J + k] * X[1, k]
+            a01 += R[o, R_J + k] * X[2, k]
+        a[r, 0], a[r, 1], ws.rhs[r] = a00, a01, b
+    per_det = 1.0 / (a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0])
+    u[2] = (ws.rhs[0] * a[1, 1] - a[0, 1] * ws.rhs[1]) * per_det
+    u[3] = (a[0, 0] * ws.rhs[1] - a[1, 0] * ws.rhs[0]) * per_det
+    for j in range(4):
+        ws.ddq[j] = X[0, j] + X[1, j] * u[2] + X[2, j] * u[3]
+    if not check:
+        return 0.0
+    cond = _condition(R, M, NSL_NSK, HIP_SWK, ws)
+    if ctrl[ALPHA] != 0.0 and not cond_h <= cond:  # NaN-safe: a singular healthy matrix counts
+        cond = cond_h
+    return cond
+
+
+@jitable
+def _drift_only(T, M, q, dq, codes, coeffs, ctrl, hip_x0, mode, ws, check):
+    """``PASSIVE`` (no torque) and HU's construction ``literal`` (the paper's wording, docs/model.md section
+    8.3: the prosthetic knee's PD into the drift, then feedback linearization of [y1, y_stk, y_nsl] through the
+    ankle, the stance knee and the hip), by an explicit inverse of M."""
     F, u, R, Minv = ws.F, ws.u, ws.R, ws.Minv
     cond = 0.0  # PASSIVE: no torque, no decoupling matrix
-    if mode == HEALTHY or mode == HU_OVERRIDE:
-        _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
-        _solve_outputs(R, ws.ddq)
-        _torques(T, ws.ddq, u)
-        if check:
-            cond = _condition(R, M, ALL4, ALL4, ws)
-        if mode == HU_OVERRIDE:  # the prosthetic swing knee's FL torque is replaced by its PD
-            u_p = _knee_pd(R, ctrl, Y_NSK)
-            X, B = ws.X, ws.B
-            for j in range(4):
-                B[0, j] = E3[j]
-            spd_solve_into(M, B, X, 1, ws.gj)  # M^-1 e3: the accelerations a unit knee torque adds
-            for j in range(4):
-                ws.ddq[j] += X[0, j] * (u_p - u[3])
-            u[3] = u_p
-        return cond
-    if mode == PR:  # prosthetic stance knee by PD; ankle passive or powered; FL of [y_nsl, y_nsk] by hip, swing knee
-        _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
-        u[1] = _knee_pd(R, ctrl, Y_STK)
-        u[0] = 0.0
-        cond_h = 0.0
-        if ctrl[ALPHA] != 0.0:
-            # the healthy 4-output FL torque at this state, with the Table I hip speed (spec 8.3)
-            R_h = ws.R_h
-            for i in range(4):
-                for j in range(8):
-                    R_h[i, j] = R[i, j]
-            R_h[0, 6] = dot(T[21:25], dq) - ctrl[V_HIP]
-            R_h[0, 5] = -R_h[0, 6] * (1.0 / ctrl[EPS])  # as _rows_into
-            _solve_outputs(R_h, ws.F_h)  # the healthy accelerations
-            u_h = T[16]
-            for j in range(4):
-                u_h += T[j] * ws.F_h[j]
-            u[0] = ctrl[ALPHA] * u_h
-            if check:
-                cond_h = _condition(R_h, M, ALL4, ALL4, ws)
-        # M^-1 of the drift (-bias with the known ankle and knee torques) and of unit hip and swing-knee torques
-        X, B = ws.X, ws.B
-        for j in range(4):
-            B[0, j] = -T[16 + j]
-            B[1, j] = E2[j]
-            B[2, j] = E3[j]
-        B[0, 0] += u[0]
-        B[0, 1] += u[1]
-        spd_solve_into(M, B, X, 3, ws.gj)
-        # the swing slope and swing knee follow their targets: a 2x2 system for the hip and swing-knee torques
-        a = ws.A
-        for r in range(2):
-            o = 2 + r
-            b = R[o, 5] - R[o, 4]
-            for k in range(4):
-                b -= R[o, k] * X[0, k]
-            a00 = 0.0
-            a01 = 0.0
-            for k in range(4):
-                a00 += R[o, k] * X[1, k]
-                a01 += R[o, k] * X[2, k]
-            a[r, 0], a[r, 1], ws.rhs[r] = a00, a01, b
-        per_det = 1.0 / (a[0, 0] * a[1, 1] - a[0, 1] * a[1, 0])
-        u[2] = (ws.rhs[0] * a[1, 1] - a[0, 1] * ws.rhs[1]) * per_det
-        u[3] = (a[0, 0] * ws.rhs[1] - a[1, 0] * ws.rhs[0]) * per_det
-        for j in range(4):
-            ws.ddq[j] = X[0, j] + X[1, j] * u[2] + X[2, j] * u[3]
-        if check:
-            cond = _condition(R, M, NSL_NSK, HIP_SWK, ws)
-            if ctrl[ALPHA] != 0.0 and not cond_h <= cond:  # NaN-safe: a singular healthy matrix counts
-                cond = cond_h
-        return cond
     for j in range(4):
-        F[j] = -T[16 + j]  # -bias
+        F[j] = -T[T_BIAS + j]  # -bias
         u[j] = 0.0
     inv_into(M, Minv, ws.gj)
-    if mode == HU_LITERAL:  # the paper's wording: u_p into the drift, FL of [y1, y_stk, y_nsl]
-        _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R)
+    if mode == HU_LITERAL:
+        _rows_into(T, q, dq, codes, coeffs, ctrl, hip_x0, R)
         u[3] = _knee_pd(R, ctrl, Y_NSK)
         F[3] += u[3]
         cond = _linearize(R, M, Minv, F, HIP_STK_NSL, HIP_STK_NSL, ws, u[0:3], check)
@@ -378,12 +441,12 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, check):
 
 
 @jitable
-def outputs(q, dq, p, codes, coeffs, ctrl, p0):
+def outputs(q, dq, p, codes, coeffs, ctrl, hip_x0):
     """Actual and desired outputs and tau: ``(y_actual (4,), y_desired (4,), tau)``.
 
     The hip entry is the hip speed (m/s) against its target; the others are angles (rad) or the slope (-).
     """
-    tau, dtau = phase(q, dq, p, ctrl[V_HIP], p0)
+    tau, dtau = phase(q, dq, p, ctrl[V_HIP], hip_x0)
     ya = np.array([dot(hip_x_jacobian(q, p), dq), q[1], slope(q, p), q[3]])
     yd = np.empty(4)
     yd[0] = ctrl[V_TARGET]

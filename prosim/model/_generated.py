@@ -752,9 +752,29 @@ def angular_momentum_about_swing_foot(q, dqe, p):
     return -dq0*p4 + p0*(-t18*(-dq0*t25 - t19 - t22) + t8*(dpx + dq0*t14 + t11)) - p1*((dpx + dq0*t13*t26)*(p2*t12*t26 - t14 - t8) - (dpz - dq0*t24*t26)*(p2*t23*t26 - t18 - t25)) - p12*t1 + p13*p14*(p15 - 1)*(t16*(-dq0*(t25 + t32) - dq1*(t21 + t32) - dq2*t32 + dq3*p14*p15*t16 - t19) - t6*(dpx + dq0*(t14 + t31) + dq1*(t10 + t31) + dq2*t31 - dq3*t30)) - p16*(-dq3 + t1) - p5*((dpx + dq0*(t10*t27 + t13) + t11*t27)*(p6*t27*t9 - t10 - t8) - (-dq0*(t21*t27 + t24) - t19 - t22*t27)*(p6*t20*t27 - t18 - t21)) - p8*t0 + p9*(-(t18 - t29)*(-dq0*(t25 + t29) - dq1*(t21 + t29) - dq2*t29 - t19) + (-t28 + t8)*(dpx + dq0*(t14 + t28) + dq1*(t10 + t28) + dq2*t28))
 
 
-CLOSED_LOOP_LAYOUT = {"M": (0, 16), "bias": (16, 20), "hip_x": 20, "hip_x_jacobian": (21, 25), "hip_x_curvature": 25,
-                      "slope": 26, "slope_jacobian": (27, 31), "slope_curvature": 31}
-"""Where each term sits in ``closed_loop_terms``' output (32,): slices as (start, stop), scalars as an index."""
+# Layouts of the packed arrays (from tools/generate_model.py's definitions; tests check them).
+P_HIP_MASS = 0
+P_STANCE_CALF = 1
+P_STANCE_THIGH = 5
+P_SWING_THIGH = 9
+P_SWING_CALF = 13
+P_GRAVITY = 17
+LINK_MASS = 0
+LINK_LENGTH = 1
+LINK_COM = 2
+LINK_INERTIA = 3
+N_PARAMS = 18
+T_M = 0
+T_BIAS = 16
+T_HIP_X = 20
+T_HIP_X_JACOBIAN = 21
+T_HIP_X_CURVATURE = 25
+T_SLOPE = 26
+T_SLOPE_JACOBIAN = 27
+T_SLOPE_CURVATURE = 31
+N_TERMS = 32
+CLOSED_LOOP_LAYOUT = {"M": (0, 16), "bias": (16, 20), "hip_x": 20, "hip_x_jacobian": (21, 25), "hip_x_curvature": 25, "slope": 26, "slope_jacobian": (27, 31), "slope_curvature": 31}
+"""Where each term sits in ``closed_loop_terms``' output (N_TERMS,): slices as (start, stop), scalars as an index."""
 
 
 GENERATED = ("mass_matrix", "bias", "gravity", "kinetic_energy", "potential_energy", "joint_points", "closed_loop_terms", "swing_foot_height", "swing_foot_height_jacobian", "swing_foot_x", "hip_x", "hip_z", "hip_x_jacobian", "hip_x_curvature", "hip_x_rate", "slope", "slope_jacobian", "slope_curvature", "extended_mass_matrix", "swing_foot_jacobian_ext", "angular_momentum_about_swing_foot",)

@@ -12,11 +12,30 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from prosim.model._generated import (
+    LINK_LENGTH,
+    LINK_MASS,
+    N_PARAMS,
+    P_GRAVITY,
+    P_HIP_MASS,
+    P_STANCE_CALF,
+    P_STANCE_THIGH,
+    P_SWING_CALF,
+    P_SWING_THIGH,
+)
+
 GRAVITY = 9.81
 """Gravitational acceleration (m/s^2), spec section 1."""
 
-N_PARAMS = 18
-LINK_OFFSETS = {"stance_calf": 1, "stance_thigh": 5, "swing_thigh": 9, "swing_calf": 13}
+LINK_OFFSETS = {
+    "stance_calf": P_STANCE_CALF,
+    "stance_thigh": P_STANCE_THIGH,
+    "swing_thigh": P_SWING_THIGH,
+    "swing_calf": P_SWING_CALF,
+}
+"""Each link's first entry in ``p`` (the generated layout's constants)."""
+LINK_SIZE = 4
+"""Entries per link: mass, length, centre of mass, inertia (``LINK_MASS`` .. ``LINK_INERTIA``)."""
 
 
 @dataclass(frozen=True)
@@ -47,7 +66,7 @@ def pack_parameters(
 ) -> np.ndarray:
     """Parameter vector ``p`` (18,) for a domain with the given stance and swing legs."""
     p = np.empty(N_PARAMS)
-    p[0] = hip_mass
+    p[P_HIP_MASS] = hip_mass
     for link, seg in (
         ("stance_calf", stance.shank),
         ("stance_thigh", stance.thigh),
@@ -55,24 +74,24 @@ def pack_parameters(
         ("swing_calf", swing.shank),
     ):
         i = LINK_OFFSETS[link]
-        p[i : i + 4] = (seg.mass, seg.length, seg.com, seg.inertia)
-    p[17] = gravity
+        p[i : i + 4] = (seg.mass, seg.length, seg.com, seg.inertia)  # LINK_MASS, LINK_LENGTH, LINK_COM, LINK_INERTIA
+    p[P_GRAVITY] = gravity
     return p
 
 
 def swap_legs(p: np.ndarray) -> np.ndarray:
     """The same biped with the stance and swing legs exchanged (what the relabeling does to the parameters)."""
     out = p.copy()
-    out[1:5], out[13:17] = p[13:17], p[1:5]
-    out[5:9], out[9:13] = p[9:13], p[5:9]
+    for a, b in ((P_STANCE_CALF, P_SWING_CALF), (P_STANCE_THIGH, P_SWING_THIGH)):
+        out[a : a + LINK_SIZE], out[b : b + LINK_SIZE] = p[b : b + LINK_SIZE], p[a : a + LINK_SIZE]
     return out
 
 
 def total_mass(p: np.ndarray) -> float:
     """The biped's mass (kg): the hip and the four links, as packed."""
-    return float(p[0] + sum(p[i] for i in LINK_OFFSETS.values()))
+    return float(p[P_HIP_MASS] + sum(p[i + LINK_MASS] for i in LINK_OFFSETS.values()))
 
 
 def stance_leg_length(p: np.ndarray) -> float:
     """Straight-knee length of the stance leg (m)."""
-    return float(p[2] + p[6])
+    return float(p[P_STANCE_CALF + LINK_LENGTH] + p[P_STANCE_THIGH + LINK_LENGTH])

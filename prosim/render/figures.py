@@ -1,4 +1,4 @@
-"""The figures of a run folder, drawn from its files only (``result.json``, ``trajectory.npz``).
+"""The figures of a run, drawn from its record and trajectory only (``result.json``, ``trajectory.npz``).
 
 Each figure has a builder ``<name>_figure(run: RunData) -> Figure`` (matplotlib's object API on an Agg canvas,
 never pyplot) and :func:`write_figures` writes them all as ``run_dir/figures/<name>.png``:
@@ -15,7 +15,6 @@ A failed run draws what it has: the trajectory up to the fall, the fall marked w
 
 from __future__ import annotations
 
-import json
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,6 +28,7 @@ from matplotlib.figure import Figure, SubFigure
 from matplotlib.lines import Line2D
 
 from prosim.errors import DesignError
+from prosim.render.run_folder import RunData, load_run
 from prosim.render.style import (
     COLUMN_WIDTH,
     FALL_COLOR,
@@ -79,106 +79,9 @@ GIF_PERIODS = 3
 GIF_DPI = 120
 
 
-# ----------------------------------------------------------------------------------------------------
-# Reading a run folder
-
-
-@dataclass(frozen=True)
-class RunData:
-    """The files of one run folder, as read (nothing recomputed).
-
-    Attributes
-    ----------
-    run_dir
-        The folder.
-    result
-        ``result.json`` as a dict.
-    design_text, subject_text
-        ``design.yaml`` and ``subject.yaml`` as text ("" when missing).
-    trajectory
-        The arrays of ``trajectory.npz`` (see :func:`prosim.analysis.run.trajectory_arrays`), or None when the
-        folder has none.
-    """
-
-    run_dir: Path
-    result: Mapping
-    design_text: str
-    subject_text: str
-    trajectory: Mapping[str, np.ndarray] | None
-
-    @property
-    def domain_names(self) -> tuple[str, ...]:
-        """Names of the model's domains, ``()`` without a trajectory."""
-        if self.trajectory is None:
-            return ()
-        return tuple(str(n) for n in self.trajectory["domain_names"])
-
-    @property
-    def prosthetic(self) -> bool:
-        """Whether the walker wears a prosthesis (from the trajectory, else from the steps)."""
-        if self.trajectory is not None:
-            return str(self.trajectory["kind"]) == "prosthetic"
-        return any(s.get("stance_leg") == "prosthesis" for s in self.result.get("steps", []))
-
-    @property
-    def fell(self) -> bool:
-        """Whether the run ends in a fall."""
-        return self.result.get("verdict") == "falls"
-
-
-def load_run(run_dir: Path) -> RunData:
-    """Read a run folder written by ``prosim simulate``.
-
-    Parameters
-    ----------
-    run_dir
-        The folder; it must hold ``result.json`` (``trajectory.npz``, ``design.yaml``, ``subject.yaml`` are
-        read when present).
-
-    Raises
-    ------
-    DesignError
-        When ``run_dir`` is not a folder or has no ``result.json``, or that file is not JSON.
-    """
-    run_dir = Path(run_dir)
-    result_path = run_dir / "result.json"
-    if not run_dir.is_dir():
-        raise DesignError(f"{run_dir}: not a run folder (no such folder); give a folder written by `prosim simulate`")
-    if not result_path.is_file():
-        raise DesignError(
-            f"{run_dir}: not a run folder: result.json is missing; give a folder written by "
-            "`prosim simulate` (it holds result.json, design.yaml, subject.yaml, trajectory.npz)"
-        )
-    try:
-        result = json.loads(result_path.read_text(encoding="utf-8"))
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise DesignError(f"{result_path}: not a valid result file ({exc}); re-run `prosim simulate`") from exc
-    if not isinstance(result, dict) or "verdict" not in result:
-        raise DesignError(f"{result_path}: not a prosim result (no verdict); re-run `prosim simulate`")
-    trajectory = None
-    if (run_dir / "trajectory.npz").is_file():
-        try:
-            with np.load(run_dir / "trajectory.npz", allow_pickle=False) as npz:
-                trajectory = MappingProxyType({k: npz[k] for k in npz.files})
-        except (OSError, ValueError) as exc:
-            raise DesignError(f"{run_dir / 'trajectory.npz'}: unreadable ({exc}); re-run `prosim simulate`") from exc
-    return RunData(
-        run_dir,
-        MappingProxyType(result),
-        _read_text(run_dir / "design.yaml"),
-        _read_text(run_dir / "subject.yaml"),
-        trajectory,
-    )
-
-
-def _read_text(path: Path) -> str:
-    return path.read_text(encoding="utf-8") if path.is_file() else ""
-
-
 def fall_label(run: RunData) -> str:
     """``"falls: fell_back"`` for a fall, else the verdict (with its reason if any)."""
-    verdict = str(run.result.get("verdict"))
-    reason = run.result.get("reason")
+    verdict, reason = run.result.verdict, run.result.reason
     return f"{verdict}: {reason}" if reason else verdict
 
 
@@ -250,7 +153,7 @@ def _require_trajectory(run: RunData) -> Mapping[str, np.ndarray]:
 def _impact_pairs(run: RunData, segs: list[_Segment]) -> list[tuple[int, int]]:
     """(pre-impact row, post-impact row) of each impact of the period; the last one closes the orbit."""
     pairs = [(a.rows.stop - 1, b.rows.start) for a, b in zip(segs[:-1], segs[1:], strict=True)]
-    if run.result.get("fixed_point") is not None and not run.fell:
+    if run.result.fixed_point is not None and not run.fell:
         pairs.append((segs[-1].rows.stop - 1, segs[0].rows.start))
     return pairs
 
@@ -388,11 +291,11 @@ def _phase_panel(ax: Axes, run: RunData, segs: list[_Segment], state: np.ndarray
         ax.plot(state[seg.rows, i], state[seg.rows, 4 + i], color=domain_color(seg.domain, names), lw=1.0)
     for pre, post in _impact_pairs(run, segs):
         ax.plot(state[[pre, post], i], state[[pre, post], 4 + i], color="#555555", ls=(0, (3, 2)), lw=0.7)
-    fixed = run.result.get("fixed_point")
+    fixed = run.result.fixed_point
     if fixed is not None:
         ax.plot(
-            fixed["q"][i],
-            fixed["dq"][i],
+            fixed.q[i],
+            fixed.dq[i],
             ls="none",
             marker="o",
             ms=4,
@@ -412,7 +315,7 @@ def _phase_legend(fig: Figure, run: RunData, segs: list[_Segment]) -> None:
     names = run.domain_names
     handles = [Line2D([], [], color=domain_color(n, names), label=n) for n in dict.fromkeys(s.domain for s in segs)]
     handles.append(Line2D([], [], color="#555555", ls=(0, (3, 2)), lw=0.7, label="impact"))
-    if run.result.get("fixed_point") is not None:
+    if run.result.fixed_point is not None:
         handles.append(Line2D([], [], ls="none", marker="o", mfc="white", mec="black", label="fixed point"))
     if run.fell:
         handles.append(Line2D([], [], ls="none", marker="x", mew=1.5, color=FALL_COLOR, label=fall_label(run)))
@@ -545,7 +448,7 @@ def eigenvalues_figure(run: RunData) -> Figure:
     Left: the complex plane (equal aspect) with the dominant eigenvalue annotated with its modulus. Right: the
     moduli by rank on a log scale with the stability boundary 1. Without an orbit, one panel says so.
     """
-    eig = np.array([complex(re, im) for re, im in run.result.get("eigenvalues", [])])
+    eig = np.array(run.result.eigenvalues, dtype=complex)
     with figure_style():
         fig = new_figure(COLUMN_WIDTH, 1.95)
         if eig.size == 0:
@@ -625,7 +528,7 @@ def _frames(run: RunData) -> list[tuple[_Segment, float, np.ndarray]]:
     """
     traj = _require_trajectory(run)
     segs = _segments(traj)
-    periods = 1 if run.fell or run.result.get("fixed_point") is None else GIF_PERIODS
+    periods = 1 if run.fell or run.result.fixed_point is None else GIF_PERIODS
     pts, time = traj["points"], traj["time"]
     shift = np.array([float(pts[-1, 4, 0] - pts[0, 0, 0]), 0.0])
     period = float(time[-1] - time[0])
@@ -700,13 +603,14 @@ BUILDERS: Mapping[str, Callable[[RunData], Figure]] = MappingProxyType(
 FIGURE_NAMES = tuple(BUILDERS)
 
 
-def write_figures(run_dir: Path, gif: bool = False, out: Path | None = None) -> list[Path]:
-    """Draw the figures of a run folder into ``run_dir/figures/`` from its files (never simulating).
+def write_figures(run: RunData | Path, gif: bool = False, out: Path | None = None) -> list[Path]:
+    """Draw the figures of a run into ``run_dir/figures/`` (never simulating).
 
     Parameters
     ----------
-    run_dir
-        A folder written by ``prosim simulate``.
+    run
+        A run in memory (``prosim simulate`` draws what it has just written), or a folder written by
+        ``prosim simulate``, then read through :func:`prosim.render.run_folder.load_run`.
     gif
         Also write ``walking.gif``, the stick figure walking a few periods (a few seconds more).
     out
@@ -723,7 +627,8 @@ def write_figures(run_dir: Path, gif: bool = False, out: Path | None = None) -> 
     DesignError
         When ``run_dir`` is not a run folder (no ``result.json``).
     """
-    run = load_run(Path(run_dir))
+    if not isinstance(run, RunData):
+        run = load_run(Path(run))
     folder = run.run_dir / "figures" if out is None else Path(out)
     written = []
     for name, build in BUILDERS.items():

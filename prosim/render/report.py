@@ -23,7 +23,8 @@ import prosim
 from prosim.analysis.sweep.store import last_sweep
 from prosim.config import load_subject
 from prosim.errors import DesignError, ProsimError
-from prosim.render.figures import FIGURE_NAMES, JOINTS, RunData, load_run, write_figures
+from prosim.render.figures import FIGURE_NAMES, JOINTS, write_figures
+from prosim.render.run_folder import RunData, load_run
 from prosim.render.sweep_figures import sweep_figure_paths
 
 __all__ = ["FIGURE_CAPTIONS", "SECTIONS", "build_report", "write_report"]
@@ -187,7 +188,8 @@ class _Run:
 
     @property
     def result(self) -> Mapping:
-        return self.data.result
+        """The run's record as ``result.json`` writes it."""
+        return self.data.result.to_json()
 
     @property
     def label(self) -> str:

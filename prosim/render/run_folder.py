@@ -1,15 +1,68 @@
-"""Write a run folder (architecture.md): result.json, the resolved design and subject, the trajectory."""
+"""Run folders (docs/architecture.md): writing one from a run, and reading one back (nothing recomputed).
+
+A run folder holds ``result.json`` (the run's record, prosim.analysis.record), ``design.yaml`` and
+``subject.yaml`` (the resolved inputs), ``trajectory.npz`` (prosim.analysis.trajectory) and ``figures/``.
+"""
 
 from __future__ import annotations
 
 import json
 import shutil
+from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
+from types import MappingProxyType
 
 import numpy as np
 
-from prosim.analysis.run import RunResult, result_document, trajectory_arrays
+from prosim.analysis.record import RunRecord
+from prosim.analysis.run import RunResult
+from prosim.analysis.trajectory import trajectory_arrays
 from prosim.config import dump_yaml
+from prosim.errors import DesignError
+
+
+@dataclass(frozen=True)
+class RunData:
+    """One run as the renderers read it: its record, inputs and trajectory.
+
+    Attributes
+    ----------
+    run_dir
+        The run folder.
+    result
+        The run's record (``result.json``).
+    design_text, subject_text
+        ``design.yaml`` and ``subject.yaml`` as text ("" when missing).
+    trajectory
+        The arrays of ``trajectory.npz`` (see :func:`prosim.analysis.trajectory.trajectory_arrays`), or None when
+        the run has none.
+    """
+
+    run_dir: Path
+    result: RunRecord
+    design_text: str
+    subject_text: str
+    trajectory: Mapping[str, np.ndarray] | None
+
+    @property
+    def domain_names(self) -> tuple[str, ...]:
+        """Names of the model's domains, ``()`` without a trajectory."""
+        if self.trajectory is None:
+            return ()
+        return tuple(str(n) for n in self.trajectory["domain_names"])
+
+    @property
+    def prosthetic(self) -> bool:
+        """Whether the walker wears a prosthesis (from the trajectory, else from the steps)."""
+        if self.trajectory is not None:
+            return str(self.trajectory["kind"]) == "prosthetic"
+        return self.result.prosthetic
+
+    @property
+    def fell(self) -> bool:
+        """Whether the run ends in a fall."""
+        return self.result.verdict == "falls"
 
 
 def default_run_dir(design_path: Path) -> Path:
@@ -21,8 +74,8 @@ def default_run_dir(design_path: Path) -> Path:
     return Path("runs", design_path.stem)
 
 
-def write_run(run: RunResult, out: Path) -> dict:
-    """Write the run folder ``out`` and return the result document.
+def write_run(run: RunResult, out: Path) -> RunData:
+    """Write the run folder ``out`` and return the run as the renderers read it.
 
     The folder stands alone: its ``design.yaml`` names the ``subject.yaml`` beside it. What an earlier run
     wrote there and this one may not (its ``figures/``, an animation among them, and ``trajectory.npz``) is
@@ -34,10 +87,60 @@ def write_run(run: RunResult, out: Path) -> dict:
     (out / "trajectory.npz").unlink(missing_ok=True)
     traj = run.orbit.trajectory
     arrays = trajectory_arrays(run.system, traj, run.engine) if traj is not None else None
-    doc = result_document(run)
-    (out / "result.json").write_text(json.dumps(doc, indent=2) + "\n")
-    (out / "design.yaml").write_text(dump_yaml(run.resolved.design.model_copy(update={"subject": "subject.yaml"})))
-    (out / "subject.yaml").write_text(dump_yaml(run.resolved.subject))
+    design_text = dump_yaml(run.resolved.design.model_copy(update={"subject": "subject.yaml"}))
+    subject_text = dump_yaml(run.resolved.subject)
+    (out / "result.json").write_text(json.dumps(run.record.to_json(), indent=2) + "\n")
+    (out / "design.yaml").write_text(design_text)
+    (out / "subject.yaml").write_text(subject_text)
     if arrays is not None:
         np.savez_compressed(out / "trajectory.npz", **arrays)  # type: ignore[arg-type]  # numpy's stub: allow_pickle
-    return doc
+    return RunData(out, run.record, design_text, subject_text, None if arrays is None else MappingProxyType(arrays))
+
+
+def load_run(run_dir: Path) -> RunData:
+    """Read a run folder written by ``prosim simulate``.
+
+    Parameters
+    ----------
+    run_dir
+        The folder; it must hold ``result.json`` (``trajectory.npz``, ``design.yaml``, ``subject.yaml`` are
+        read when present).
+
+    Raises
+    ------
+    DesignError
+        When ``run_dir`` is not a folder or has no ``result.json``, or that file is not a prosim result.
+    """
+    run_dir = Path(run_dir)
+    result_path = run_dir / "result.json"
+    if not run_dir.is_dir():
+        raise DesignError(f"{run_dir}: not a run folder (no such folder); give a folder written by `prosim simulate`")
+    if not result_path.is_file():
+        raise DesignError(
+            f"{run_dir}: not a run folder: result.json is missing; give a folder written by "
+            "`prosim simulate` (it holds result.json, design.yaml, subject.yaml, trajectory.npz)"
+        )
+    try:
+        doc = json.loads(result_path.read_text(encoding="utf-8"))
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise DesignError(f"{result_path}: not a valid result file ({exc}); re-run `prosim simulate`") from exc
+    if not isinstance(doc, dict) or "verdict" not in doc:
+        raise DesignError(f"{result_path}: not a prosim result (no verdict); re-run `prosim simulate`")
+    try:
+        record = RunRecord.from_json(doc, str(result_path))
+    except ValueError as exc:
+        raise DesignError(str(exc)) from exc
+    trajectory = None
+    if (run_dir / "trajectory.npz").is_file():
+        try:
+            with np.load(run_dir / "trajectory.npz", allow_pickle=False) as npz:
+                trajectory = MappingProxyType({k: npz[k] for k in npz.files})
+        except (OSError, ValueError) as exc:
+            raise DesignError(f"{run_dir / 'trajectory.npz'}: unreadable ({exc}); re-run `prosim simulate`") from exc
+    return RunData(
+        run_dir, record, _read_text(run_dir / "design.yaml"), _read_text(run_dir / "subject.yaml"), trajectory
+    )
+
+
+def _read_text(path: Path) -> str:
+    return path.read_text(encoding="utf-8") if path.is_file() else ""

@@ -34,15 +34,22 @@ from scipy.integrate._ivp.rk import RK45 as _RK45
 
 from prosim._jit import JIT_OPTIONS, NO_RUNTIME, use_engine_cache
 from prosim.control.law import control_law_into, new_workspace
-from prosim.model._generated import hip_x, hip_x_rate, hip_z, swing_foot_height, swing_foot_x
-from prosim.model.impact import impact_map
-from prosim.simulate.limits import FOOT_AHEAD, MAX_JOINT_SPEED, SINGULAR_CONDITION
+from prosim.model._generated import hip_x, swing_foot_x
+from prosim.simulate.events import collapse_height, monitor, reset_into, strike_armed
+from prosim.simulate.limits import (
+    DIVERGED,
+    N_MONITORS,
+    NO_STRIKE,
+    SINGULAR,
+    SINGULAR_CONDITION,
+    STATUS,
+    STRIKE,
+)
 
 CACHE_DIR = use_engine_cache()  # before any @njit(cache=True, ...) below
 
-STRIKE, FELL_BACK, HIP_TOO_LOW, DIVERGED, NO_STRIKE, SINGULAR, _FULL = 0, 1, 2, 3, 4, 5, 6
-STATUS = ("strike", "fell_back", "hip_too_low", "diverged", "no_strike", "singular_control")
-"""Status codes of ``integrate``, by index; the monitors' order is the first four."""
+_FULL = len(STATUS)
+"""``_integrate_core``'s own status beyond the outcomes of prosim.simulate.limits: the recording ran out."""
 
 DOP853, RK45 = 0, 1
 METHODS = {"DOP853": DOP853, "RK45": RK45}
@@ -67,30 +74,14 @@ _RK_P = np.ascontiguousarray(_RK45.P)
 
 
 @njit(cache=True, **NO_RUNTIME)
-def _rhs(x, p, mode, codes, coeffs, ctrl, p0, ws, out, check):
+def _rhs(x, p, mode, codes, coeffs, ctrl, hip_x0, ws, out, check):
     """dx/dt into ``out`` (``ws`` the closed loop's workspace); returns the decoupling matrix's condition number
     if ``check`` (at states of the walker), else 0 (at the Runge-Kutta stages)."""
-    cond = control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, p0, ws, check)
+    cond = control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, hip_x0, ws, check)
     for j in range(4):
         out[j] = x[4 + j]
         out[4 + j] = ws.ddq[j]
     return cond
-
-
-@njit(cache=True, **NO_RUNTIME)
-def _monitor(k, x, p, half_leg, drop):
-    """The k-th signed monitor: its downward zero ends the step (spec section 5); the ground is ``drop``
-    below the stance foot."""
-    if k == STRIKE:
-        return swing_foot_height(x[:4], p) + drop
-    if k == FELL_BACK:
-        return hip_x_rate(x[:4], x[4:], p)
-    if k == HIP_TOO_LOW:
-        return hip_z(x[:4], p) - half_leg
-    fastest = 0.0
-    for j in range(4, 8):
-        fastest = max(fastest, abs(x[j]))
-    return MAX_JOINT_SPEED - fastest
 
 
 @njit(cache=True, **NO_RUNTIME)
@@ -138,14 +129,14 @@ def _dense_eval(method, t, t_old, h, y_old, F, out):
 
 
 @njit(cache=True, **NO_RUNTIME)
-def _brent(k, t_a, t_b, method, t_old, h, y_old, F, p, half_leg, drop, buf):
+def _brent(k, t_a, t_b, method, t_old, h, y_old, F, p, collapse, drop, buf):
     """Zero of the k-th monitor on the interpolant in [t_a, t_b] (scipy's brentq, xtol 1e-15, rtol 8.9e-16)."""
     xtol, rtol = 1e-15, 8.9e-16
     xpre, xcur = t_a, t_b
     _dense_eval(method, xpre, t_old, h, y_old, F, buf)
-    fpre = _monitor(k, buf, p, half_leg, drop)
+    fpre = monitor(k, buf, p, collapse, drop)
     _dense_eval(method, xcur, t_old, h, y_old, F, buf)
-    fcur = _monitor(k, buf, p, half_leg, drop)
+    fcur = monitor(k, buf, p, collapse, drop)
     xblk, fblk, spre, scur = 0.0, 0.0, 0.0, 0.0
     if fpre == 0.0:
         return xpre
@@ -181,7 +172,7 @@ def _brent(k, t_a, t_b, method, t_old, h, y_old, F, p, half_leg, drop, buf):
         else:
             xcur += delta if sbis > 0.0 else -delta
         _dense_eval(method, xcur, t_old, h, y_old, F, buf)
-        fcur = _monitor(k, buf, p, half_leg, drop)
+        fcur = monitor(k, buf, p, collapse, drop)
     return xcur
 
 
@@ -192,7 +183,9 @@ _T_END, _NFEV, _COUNT, _COND = range(4)
 
 
 @njit(cache=True, **NO_RUNTIME)
-def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, p0, bufs):
+def _integrate_core(
+    x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, hip_x0, bufs
+):
     """The integration loop of ``integrate``, compiled without numba's reference counting (no allocation, no
     array reference counts in the hot path: about 3x faster than the same code with them).
 
@@ -202,7 +195,7 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
     """
     ws, K, F, V, ts, xs, info = bufs
     n = 8
-    half_leg = 0.5 * (p[2] + p[6])
+    collapse = collapse_height(p)
     cap = ts.size
     ts[0] = 0.0
     for j in range(n):
@@ -212,8 +205,8 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
     nfev = 0
     info[_T_END], info[_NFEV], info[_COUNT], info[_COND] = 0.0, 0.0, 1.0, 0.0
 
-    for k in range(1, 4):
-        if _monitor(k, x0, p, half_leg, drop) < 0.0:
+    for k in range(1, N_MONITORS):  # a fall already at the start
+        if monitor(k, x0, p, collapse, drop) < 0.0:
             return k
 
     if method == DOP853:
@@ -230,7 +223,7 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
     values, new_values = V[_VALUES], V[_NEW_VALUES]
     for j in range(n):
         y[j] = x0[j]
-    cond = _rhs(y, p, mode, codes, coeffs, ctrl, p0, ws, f, True)
+    cond = _rhs(y, p, mode, codes, coeffs, ctrl, hip_x0, ws, f, True)
     nfev += 1
     info[_NFEV] = nfev
     if not cond < SINGULAR_CONDITION:
@@ -247,7 +240,7 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
     h0 = min(h0, t_bound)
     for j in range(n):
         stage[j] = y[j] + h0 * f[j]
-    _rhs(stage, p, mode, codes, coeffs, ctrl, p0, ws, f1, False)
+    _rhs(stage, p, mode, codes, coeffs, ctrl, hip_x0, ws, f1, False)
     nfev += 1
     for j in range(n):
         buf[j] = f1[j] - f[j]
@@ -258,8 +251,8 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
         h1 = (0.01 / max(d1, d2)) ** (1.0 / (order + 1))
     h_abs = min(100.0 * h0, h1, t_bound, max_step)
 
-    for k in range(4):
-        values[k] = _monitor(k, y, p, half_leg, drop)
+    for k in range(N_MONITORS):
+        values[k] = monitor(k, y, p, collapse, drop)
 
     while True:
         # one accepted step of scipy's RungeKutta._step_impl
@@ -295,7 +288,7 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
                             buf[j] += a * K[r, j]
                 for j in range(n):
                     stage[j] = y[j] + buf[j] * h
-                _rhs(stage, p, mode, codes, coeffs, ctrl, p0, ws, K[s], False)
+                _rhs(stage, p, mode, codes, coeffs, ctrl, hip_x0, ws, K[s], False)
                 nfev += 1
             for j in range(n):
                 buf[j] = 0.0
@@ -306,7 +299,7 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
                         buf[j] += b * K[r, j]
             for j in range(n):
                 y_new[j] = y[j] + h * buf[j]
-            cond = _rhs(y_new, p, mode, codes, coeffs, ctrl, p0, ws, f_new, True)  # checked if accepted
+            cond = _rhs(y_new, p, mode, codes, coeffs, ctrl, hip_x0, ws, f_new, True)  # checked if accepted
             nfev += 1
             for j in range(n):
                 K[ns, j] = f_new[j]
@@ -371,12 +364,12 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
                 V[_X_END, j] = y[j]
             return DIVERGED
 
-        for k in range(4):
-            new_values[k] = _monitor(k, y, p, half_leg, drop)
+        for k in range(N_MONITORS):
+            new_values[k] = monitor(k, y, p, collapse, drop)
         have_dense = False
         best_k = -1
         best_t = np.inf
-        for k in range(4):
+        for k in range(N_MONITORS):
             if values[k] > 0.0 and new_values[k] <= 0.0:
                 if not have_dense:
                     if method == DOP853:
@@ -386,7 +379,7 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
                                 for r in range(s):
                                     acc += K[r, j] * A[s, r]
                                 stage[j] = y_old[j] + acc * h
-                            _rhs(stage, p, mode, codes, coeffs, ctrl, p0, ws, K[s], False)
+                            _rhs(stage, p, mode, codes, coeffs, ctrl, hip_x0, ws, K[s], False)
                             nfev += 1
                         for j in range(n):
                             dy = y[j] - y_old[j]
@@ -407,14 +400,14 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
                                     acc += K[r, j] * _RK_P[r, i]
                                 F[j, i] = acc
                     have_dense = True
-                t_ev = _brent(k, t_old, t, method, t_old, h, y_old, F, p, half_leg, drop, buf)
+                t_ev = _brent(k, t_old, t, method, t_old, h, y_old, F, p, collapse, drop, buf)
                 if k == STRIKE:
                     _dense_eval(method, t_ev, t_old, h, y_old, F, buf)
-                    if swing_foot_x(buf[:4], p) <= FOOT_AHEAD:
-                        continue  # scuffing: the foot dips while still behind (spec section 5)
+                    if not strike_armed(buf, p):
+                        continue  # scuffing: the foot dips while still behind (docs/model.md section 5)
                 if t_ev < best_t:
                     best_t, best_k = t_ev, k
-        for k in range(4):
+        for k in range(N_MONITORS):
             values[k] = new_values[k]
         info[_NFEV] = nfev
         end = -1
@@ -454,23 +447,22 @@ def _buffers(method, capacity):
 
 
 @njit(cache=True, **JIT_OPTIONS)
-def _impact(x_end, p):
-    """The post-impact, relabeled state (8,) from the state at the strike."""
+def _reset(x_end, p):
+    """The edge's reset (``prosim.simulate.events.reset_into``): the post-impact, relabeled state (8,) from the
+    state at the strike."""
     x_plus = np.empty(8)
-    q_plus, dq_plus = impact_map(x_end[:4], x_end[4:], p)
-    x_plus[:4] = q_plus
-    x_plus[4:] = dq_plus
+    reset_into(x_end, p, x_plus)
     return x_plus
 
 
 def _integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, capacity):
     """``integrate`` with the recording's first capacity: the scratch, the loop (rerun with room when the
     recording fills), the impact (see the module's docstring for why this is Python)."""
-    p0 = float(hip_x(x0[:4], p))
+    hip_x0 = float(hip_x(x0[:4], p))
     while True:
         bufs = _buffers(method, capacity)
         status = _integrate_core(
-            x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, p0, bufs
+            x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, hip_x0, bufs
         )
         if status != _FULL:
             break
@@ -478,8 +470,8 @@ def _integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, ma
     V, ts, xs, info = bufs[3], bufs[4], bufs[5], bufs[6]
     count = int(info[_COUNT])
     x_end = V[_X_END].copy()
-    x_plus = _impact(x_end, p) if status == STRIKE else np.full(8, np.nan)
-    return status, info[_T_END], x_end, x_plus, int(info[_NFEV]), ts[:count], xs[:count], p0, info[_COND]
+    x_plus = _reset(x_end, p) if status == STRIKE else np.full(8, np.nan)
+    return status, info[_T_END], x_end, x_plus, int(info[_NFEV]), ts[:count], xs[:count], hip_x0, info[_COND]
 
 
 def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop):
@@ -496,7 +488,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
     -------
     status : int (STATUS); t_end : float; x_end : (8,) state at the event; x_plus : (8,) post-impact,
     relabeled state (strike only); nfev : int; ts : (N,), xs : (N, 8) the accepted steps, event included;
-    p0 : float; info : float (the condition number for ``singular_control``, else 0)
+    hip_x0 : float; info : float (the condition number for ``singular_control``, else 0)
     """
     x0 = np.ascontiguousarray(x0, dtype=np.float64)
     capacity = int(4 * t_bound / max_step) + 64 if record else 2
@@ -505,11 +497,10 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
 
 def integrate_domain(domain, x0, settings, record: bool = True, drop: float = 0.0):
     """The compiled engine behind the reference path's interface: a ``DomainSegment`` for one domain."""
-    from prosim.simulate.results import STRIKE as STRIKE_NAME
-    from prosim.simulate.results import DomainSegment, Fall
+    from prosim.simulate.results import engine_segment, fall_detail
 
     x0 = np.ascontiguousarray(x0, dtype=np.float64)
-    status, t_end, x_end, x_plus, nfev, ts, xs, p0, info = integrate(
+    status, t_end, x_end, x_plus, nfev, ts, xs, hip_x0, info = integrate(
         x0,
         domain.p,
         domain.mode,
@@ -524,16 +515,20 @@ def integrate_domain(domain, x0, settings, record: bool = True, drop: float = 0.
         record,
         drop,
     )
-    name = STATUS[status]
-    if status == STRIKE:
-        length = float(swing_foot_x(x_end[:4], domain.p))
-        return DomainSegment(domain.name, ts, xs, STRIKE_NAME, None, x_end, x_plus, float(p0), length, int(nfev))
-    detail = {
-        SINGULAR: f"condition number {info:.3g}",
-        NO_STRIKE: f"no strike within {settings.max_step_time:g} s",
-    }.get(status, "already at the step's start" if t_end == 0.0 and status in (1, 2, 3) else "")
-    fall = Fall(name, domain.name, float(t_end), x_end.copy(), detail)
-    return DomainSegment(domain.name, ts, xs, name, fall, None, None, float(p0), float("nan"), int(nfev))
+    struck = status == STRIKE
+    return engine_segment(
+        domain.name,
+        status,
+        ts,
+        xs,
+        float(t_end),
+        x_end,
+        x_plus if struck else None,
+        float(hip_x0),
+        float(swing_foot_x(x_end[:4], domain.p)) if struck else float("nan"),
+        int(nfev),
+        "" if struck else fall_detail(status, float(t_end), float(info), settings.max_step_time),
+    )
 
 
 def warm_up() -> None:
@@ -551,25 +546,25 @@ def warm_up() -> None:
 
 
 @njit(cache=True, **NO_RUNTIME)
-def _closed_loop_many_into(xs, p, mode, codes, coeffs, ctrl, p0, ws, u, ddq):
+def _closed_loop_many_into(xs, p, mode, codes, coeffs, ctrl, hip_x0, ws, u, ddq):
     """Torques ``u`` (N, 4) and accelerations ``ddq`` (N, 4) of the closed loop at the states ``xs`` (N, 8);
     compiled like the integration loop (no reference counting), so it shares its compiled control law."""
     for i in range(xs.shape[0]):
-        control_law_into(xs[i, :4], xs[i, 4:], p, mode, codes, coeffs, ctrl, p0, ws, False)
+        control_law_into(xs[i, :4], xs[i, 4:], p, mode, codes, coeffs, ctrl, hip_x0, ws, False)
         for j in range(4):
             u[i, j] = ws.u[j]
             ddq[i, j] = ws.ddq[j]
 
 
-def closed_loop_many(xs, p, mode, codes, coeffs, ctrl, p0):
+def closed_loop_many(xs, p, mode, codes, coeffs, ctrl, hip_x0):
     """Torques (N, 4) and accelerations (N, 4) of the closed loop at the states ``xs`` (N, 8)."""
     n = xs.shape[0]
     u, ddq = np.empty((n, 4)), np.empty((n, 4))
-    _closed_loop_many_into(xs, p, mode, codes, coeffs, ctrl, p0, new_workspace(), u, ddq)
+    _closed_loop_many_into(xs, p, mode, codes, coeffs, ctrl, hip_x0, new_workspace(), u, ddq)
     return u, ddq
 
 
-def closed_loop_along(domain, xs, p0):
+def closed_loop_along(domain, xs, hip_x0):
     """``closed_loop_many`` for a ``Domain``: (torques (N, 4) N m, accelerations (N, 4) rad/s^2)."""
     xs = np.ascontiguousarray(xs, dtype=np.float64)
-    return closed_loop_many(xs, domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl, float(p0))
+    return closed_loop_many(xs, domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl, float(hip_x0))

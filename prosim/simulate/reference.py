@@ -14,23 +14,33 @@ from scipy.integrate import DOP853, RK45
 from scipy.optimize import brentq
 
 from prosim.control.law import control_law_into, new_workspace
-from prosim.model._generated import hip_x, hip_x_jacobian, hip_z, swing_foot_height, swing_foot_x
-from prosim.model.impact import impact_map
-from prosim.model.parameters import stance_leg_length
-from prosim.simulate.limits import FOOT_AHEAD, MAX_JOINT_SPEED, SINGULAR_CONDITION
-from prosim.simulate.results import STRIKE, DomainSegment, Fall
+from prosim.model._generated import hip_x, swing_foot_x
+from prosim.simulate.events import collapse_height, monitor, reset, strike_armed
+from prosim.simulate.limits import (
+    DIVERGED,
+    FELL_BACK,
+    HIP_TOO_LOW,
+    N_MONITORS,
+    NO_STRIKE,
+    SINGULAR,
+    SINGULAR_CONDITION,
+    STRIKE,
+)
+from prosim.simulate.results import DomainSegment, engine_segment, fall_detail
 from prosim.simulate.system import Domain, SolverSettings
 
 SOLVERS = {"DOP853": DOP853, "RK45": RK45}
 
 
-def closed_loop_along(domain: Domain, xs: np.ndarray, p0: float) -> tuple[np.ndarray, np.ndarray]:
+def closed_loop_along(domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray]:
     """Torques (N, 4) N m and accelerations (N, 4) rad/s^2 of the closed loop at the states ``xs`` (N, 8), with
     numpy: the reference path's counterpart of ``compiled.closed_loop_along``."""
     ws = new_workspace()
     u, ddq = np.empty((len(xs), 4)), np.empty((len(xs), 4))
     for i, x in enumerate(np.asarray(xs, dtype=float)):
-        control_law_into(x[:4], x[4:], domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl, p0, ws, False)
+        control_law_into(
+            x[:4], x[4:], domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl, hip_x0, ws, False
+        )
         u[i], ddq[i] = ws.u, ws.ddq
     return u, ddq
 
@@ -41,21 +51,21 @@ class _SingularControl(Exception):
         self.t, self.x, self.cond = t, x, cond
 
 
-def _closed_loop(domain: Domain, p0: float):
+def _closed_loop(domain: Domain, hip_x0: float):
     p, mode, codes, coeffs, ctrl = domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl
     counter = [0]  # evaluations
     ws = new_workspace()
 
     def rhs(t, x):
         counter[0] += 1
-        control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, p0, ws, False)
+        control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, hip_x0, ws, False)
         return np.concatenate((x[4:], ws.ddq))
 
     def check(t, x):
         """Raise _SingularControl if the decoupling matrix at the walker's state x is singular (the engines
         check every accepted step's state, not the Runge-Kutta stages)."""
         with np.errstate(divide="ignore", invalid="ignore"):  # a singular matrix's inf and NaN are the answer
-            cond = control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, p0, ws, True)
+            cond = control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, hip_x0, ws, True)
         if not cond < SINGULAR_CONDITION:
             raise _SingularControl(t, x.copy(), cond)
 
@@ -63,16 +73,11 @@ def _closed_loop(domain: Domain, p0: float):
 
 
 def _monitors(domain: Domain, drop: float):
-    """Signed functions of the state whose downward zero ends the step, by outcome (spec section 5); the
-    ground is ``drop`` below the stance foot."""
+    """The signed monitors of prosim.simulate.events by outcome code (a downward zero ends the step); the ground
+    is ``drop`` below the stance foot."""
     p = domain.p
-    half_leg = 0.5 * stance_leg_length(p)
-    return {
-        STRIKE: lambda x: swing_foot_height(x[:4], p) + drop,
-        "fell_back": lambda x: hip_x_jacobian(x[:4], p) @ x[4:],
-        "hip_too_low": lambda x: hip_z(x[:4], p) - half_leg,
-        "diverged": lambda x: MAX_JOINT_SPEED - np.max(np.abs(x[4:])),
-    }
+    collapse = collapse_height(p)
+    return {k: (lambda x, k=k: monitor(k, x, p, collapse, drop)) for k in range(N_MONITORS)}
 
 
 def _locate(f, sol, t0, t1):
@@ -90,29 +95,34 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, d
     """
     x0 = np.asarray(x0, dtype=float)
     p = domain.p
-    p0 = float(hip_x(x0[:4], p))
-    rhs, check, counter = _closed_loop(domain, p0)
+    hip_x0 = float(hip_x(x0[:4], p))
+    rhs, check, counter = _closed_loop(domain, hip_x0)
     monitors = _monitors(domain, drop)
     ts, xs = [0.0], [x0.copy()]
 
     def finish(status, t, x, detail=""):
         ts.append(t)
         xs.append(x)
-        t_arr, x_arr = np.array(ts), np.array(xs)
-        if status == STRIKE:
-            q_plus, dq_plus = impact_map(x[:4], x[4:], p)
-            x_plus = np.concatenate((q_plus, dq_plus))
-            return DomainSegment(
-                domain.name, t_arr, x_arr, STRIKE, None, x.copy(), x_plus, p0, float(swing_foot_x(x[:4], p)), counter[0]
-            )
-        fall = Fall(status, domain.name, float(t), x.copy(), detail)
-        return DomainSegment(domain.name, t_arr, x_arr, status, fall, None, None, p0, float("nan"), counter[0])
+        struck = status == STRIKE
+        return engine_segment(
+            domain.name,
+            status,
+            np.array(ts),
+            np.array(xs),
+            float(t),
+            x,
+            reset(x, p) if struck else None,
+            hip_x0,
+            float(swing_foot_x(x[:4], p)) if struck else float("nan"),
+            counter[0],
+            detail,
+        )
 
-    for reason in ("fell_back", "hip_too_low", "diverged"):
-        if monitors[reason](x0) < 0.0:
+    for outcome in (FELL_BACK, HIP_TOO_LOW, DIVERGED):
+        if monitors[outcome](x0) < 0.0:
             ts.pop()
             xs.pop()
-            return finish(reason, 0.0, x0.copy(), "already at the step's start")
+            return finish(outcome, 0.0, x0.copy(), fall_detail(outcome, 0.0, 0.0, settings.max_step_time))
 
     try:
         check(0.0, x0)
@@ -120,7 +130,7 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, d
             rhs, 0.0, x0, settings.max_step_time, rtol=settings.rtol, atol=settings.atol, max_step=settings.max_step
         )
     except _SingularControl as exc:
-        return finish("singular_control", exc.t, exc.x, f"condition number {exc.cond:.3g}")
+        return finish(SINGULAR, exc.t, exc.x, fall_detail(SINGULAR, exc.t, exc.cond, settings.max_step_time))
     values = {k: f(x0) for k, f in monitors.items()}
     while True:
         t_old = solver.t
@@ -129,14 +139,14 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, d
             if solver.status != "failed":
                 check(solver.t, solver.y)
         except _SingularControl as exc:
-            return finish("singular_control", exc.t, exc.x, f"condition number {exc.cond:.3g}")
+            return finish(SINGULAR, exc.t, exc.x, fall_detail(SINGULAR, exc.t, exc.cond, settings.max_step_time))
         except (FloatingPointError, np.linalg.LinAlgError) as exc:
-            return finish("diverged", solver.t, solver.y.copy(), f"{type(exc).__name__}: {exc}")
+            return finish(DIVERGED, solver.t, solver.y.copy(), f"{type(exc).__name__}: {exc}")
         if solver.status == "failed":
-            return finish("diverged", solver.t, solver.y.copy(), f"the integrator failed: {message}")
+            return finish(DIVERGED, solver.t, solver.y.copy(), f"the integrator failed: {message}")
         x_new = solver.y
         if not np.all(np.isfinite(x_new)):
-            return finish("diverged", solver.t, solver.y.copy(), "the state is no longer finite")
+            return finish(DIVERGED, solver.t, solver.y.copy(), "the state is no longer finite")
         new_values = {k: f(x_new) for k, f in monitors.items()}
         sol = None
         events = []
@@ -149,8 +159,8 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, d
                 except ValueError:  # no sign change on the interpolant after all (rounding): not an event
                     continue
                 x_event = sol(t_event)
-                if k == STRIKE and swing_foot_x(x_event[:4], p) <= FOOT_AHEAD:
-                    continue  # scuffing: the foot dips while still behind, ignored (spec section 5)
+                if k == STRIKE and not strike_armed(x_event, p):
+                    continue  # scuffing: the foot dips while still behind, ignored (docs/model.md section 5)
                 events.append((t_event, k, x_event))
         values = new_values
         if events:
@@ -161,4 +171,6 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, d
         if solver.status == "finished":
             ts.pop()
             xs.pop()
-            return finish("no_strike", solver.t, x_new.copy(), f"no strike within {settings.max_step_time:g} s")
+            return finish(
+                NO_STRIKE, solver.t, x_new.copy(), fall_detail(NO_STRIKE, solver.t, 0.0, settings.max_step_time)
+            )

@@ -6,26 +6,27 @@ from dataclasses import dataclass
 
 import numpy as np
 
-FALL_REASONS = {
-    "hip_too_low": "the hip dropped below half the stance leg's length: the walker collapsed",
-    "fell_back": (
-        "the hip's forward speed became negative: the walker could not get over its stance foot and fell back"
-    ),
-    "no_strike": "the swing foot did not strike the ground in front within the step's time limit",
-    "singular_control": "the controller's decoupling matrix became singular (condition number above 1e12)",
-    "diverged": "the integration failed or a joint speed exceeded 100 rad/s: the closed loop ran away",
-}
-"""The fall reasons of spec section 5, with a sentence a designer can read."""
+from prosim.simulate.limits import (
+    FALL_REASONS,
+    NO_STRIKE,
+    SINGULAR,
+    STATUS,
+    STRIKE,
+    FallReason,
+    Status,
+)
+from prosim.simulate.system import DomainName
 
-STRIKE = "strike"
+STRIKE_STATUS: Status = STATUS[STRIKE]
+"""The status of a segment that ends in a strike (every other status is a fall reason)."""
 
 
 @dataclass(frozen=True)
 class Fall:
     """Why, where and when a step failed: a result, not an exception."""
 
-    reason: str
-    domain: str
+    reason: FallReason
+    domain: DomainName
     time: float
     state: np.ndarray
     detail: str = ""
@@ -42,18 +43,18 @@ class DomainSegment:
 
     ``t`` (N,) s since the step's start and ``x`` (N, 8) the state at the integrator's accepted steps, the
     event included; ``x_minus`` is the pre-impact state, ``x_plus`` the post-impact, relabeled state (both
-    None after a fall); ``p0`` the hip position the phase variable starts from (m); ``length`` the step
+    None after a fall); ``hip_x0`` the hip's forward position the phase variable starts from (m); ``length`` the step
     length (m, forward position of the striking foot relative to the stance foot).
     """
 
-    domain: str
+    domain: DomainName
     t: np.ndarray
     x: np.ndarray
-    status: str
+    status: Status
     fall: Fall | None
     x_minus: np.ndarray | None
     x_plus: np.ndarray | None
-    p0: float
+    hip_x0: float
     length: float
     rhs_evaluations: int
 
@@ -63,7 +64,40 @@ class DomainSegment:
 
     @property
     def struck(self) -> bool:
-        return self.status == STRIKE
+        return self.status == STRIKE_STATUS
+
+
+def fall_detail(status: int, t_end: float, condition: float, max_step_time: float) -> str:
+    """The detail an engine adds to a fall's reason (prosim.simulate.limits' outcome codes): the condition number
+    of a singular decoupling matrix, the step's time limit, or that the walker fell already at the step's start."""
+    if status == SINGULAR:
+        return f"condition number {condition:.3g}"
+    if status == NO_STRIKE:
+        return f"no strike within {max_step_time:g} s"
+    return "already at the step's start" if t_end == 0.0 else ""
+
+
+def engine_segment(
+    domain: DomainName,
+    status: int,
+    t: np.ndarray,
+    x: np.ndarray,
+    t_end: float,
+    x_end: np.ndarray,
+    x_plus: np.ndarray | None,
+    hip_x0: float,
+    length: float,
+    rhs_evaluations: int,
+    detail: str = "",
+) -> DomainSegment:
+    """The ``DomainSegment`` of an engine's outcome code ``status``: a strike (with its pre- and post-impact
+    states and its length) or a fall (with its reason, time, state and ``detail``)."""
+    if status == STRIKE:
+        return DomainSegment(domain, t, x, STRIKE_STATUS, None, x_end.copy(), x_plus, hip_x0, length, rhs_evaluations)
+    reason = STATUS[status]
+    assert reason != STRIKE_STATUS
+    fall = Fall(reason, domain, float(t_end), x_end.copy(), detail)  # type: ignore[arg-type]  # a fall's status
+    return DomainSegment(domain, t, x, reason, fall, None, None, hip_x0, float("nan"), rhs_evaluations)
 
 
 @dataclass(frozen=True)

@@ -8,8 +8,8 @@ compiled engine.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
@@ -17,9 +17,8 @@ from prosim.config.design import PoweredAnkle
 from prosim.control import forms
 from prosim.control.law import HEALTHY, HU_LITERAL, HU_OVERRIDE, N_CTRL, PR
 from prosim.errors import DesignError
-from prosim.model._generated import swing_foot_height, swing_foot_x
 from prosim.model.parameters import LegParameters, SegmentParameters, pack_parameters
-from prosim.simulate.limits import FOOT_AHEAD
+from prosim.simulate.events import FOOT_STRIKE, GUARD_NAMES, PLASTIC_IMPACT, RESET_NAMES
 
 if TYPE_CHECKING:
     from prosim.config import ResolvedDesign
@@ -29,28 +28,11 @@ FUNCTION_ORDER = ("hip_position", "stance_knee", "swing_slope", "swing_knee")
 """Human functions in output order (hip velocity, stance knee, swing slope, swing knee)."""
 
 
-@dataclass(frozen=True)
-class Guard:
-    """Foot strike: the swing-foot height crossing zero downward with the foot ahead (paper eqs. 2-3).
-
-    This is the rule both engines locate (with ``FOOT_AHEAD``, ``prosim.simulate.limits``); it describes the
-    edge, it is not a setting (the engines compile the rule in).
-    """
-
-    direction: int = -1
-
-    @property
-    def armed_ahead(self) -> float:
-        """How far ahead of the stance foot the swing foot must be for a strike (m)."""
-        return FOOT_AHEAD
-
-    def value(self, x: np.ndarray, domain: Domain) -> float:
-        """The swing-foot height h(q) (m): the guard is its downward zero."""
-        return float(swing_foot_height(x[:4], domain.p))
-
-    def armed(self, x: np.ndarray, domain: Domain) -> bool:
-        """Whether a zero of ``value`` here is a strike (the swing foot ahead), not scuffing (spec section 5)."""
-        return float(swing_foot_x(x[:4], domain.p)) > self.armed_ahead
+DomainName = Literal["H", "HU", "PR"]
+"""A domain's name: the healthy walker's one domain, standing on the human leg, standing on the prosthesis."""
+Leg = Literal["human", "prosthesis"]
+"""A physical leg."""
+SystemKind = Literal["healthy", "prosthetic"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -62,23 +44,38 @@ class Domain:
     (6,) the controller's scalars; ``stance_leg`` which physical leg stands (``human`` or ``prosthesis``).
     """
 
-    name: str
+    name: DomainName
     p: np.ndarray
     mode: int
     codes: np.ndarray
     coeffs: np.ndarray
     ctrl: np.ndarray
-    stance_leg: str
-    swing_leg: str
+    stance_leg: Leg
+    swing_leg: Leg
 
 
 @dataclass(frozen=True)
 class Transition:
-    """An edge of the domain graph: leave ``source`` at its guard, impact and relabel, enter ``target``."""
+    """An edge of the domain graph: leave domain ``source`` at its guard, apply its reset, enter ``target``.
+
+    The guard and the reset are named together by their kinds (``prosim.simulate.events``: ``FOOT_STRIKE``, the
+    swing foot striking the ground ahead; ``PLASTIC_IMPACT``, the impact then the relabeling), which both engines
+    implement once, in that module. A walker on level ground has only these; a new kind of edge is a new kind
+    there, dispatched on by both engines.
+    """
 
     source: int
     target: int
-    guard: Guard = field(default_factory=Guard)
+    guard: int = FOOT_STRIKE
+    reset: int = PLASTIC_IMPACT
+
+    def __post_init__(self) -> None:
+        if not (0 <= self.guard < len(GUARD_NAMES) and 0 <= self.reset < len(RESET_NAMES)):
+            raise ValueError(f"unknown guard {self.guard} or reset {self.reset}")
+
+    @property
+    def description(self) -> str:
+        return f"{GUARD_NAMES[self.guard]}, then {RESET_NAMES[self.reset]}"
 
 
 @dataclass(frozen=True, eq=False)
@@ -87,7 +84,7 @@ class HybridSystem:
 
     domains: tuple[Domain, ...]
     transitions: tuple[Transition, ...]
-    kind: str
+    kind: SystemKind
 
     def next_domain(self, index: int) -> int:
         return self.transitions[index].target

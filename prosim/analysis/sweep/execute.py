@@ -33,6 +33,7 @@ from typing import Any
 
 import prosim
 import prosim.analysis.run as single
+from prosim.analysis.record import STORE_FIELDS
 from prosim.analysis.sweep.plan import PlannedDesign, SweepPlan
 from prosim.analysis.sweep.store import STORE_FILE, SweepStore, utc_now
 from prosim.config import ResolvedDesign, design_hash
@@ -145,11 +146,6 @@ def _ensure_engine(engine: str) -> None:
         _WARM.add(engine)
 
 
-def _orbit_fields(run) -> dict[str, Any]:
-    """The result fields of a run without the metrics (``result_document``'s own)."""
-    return {**single.orbit_fields(run), "metrics": None}
-
-
 def compute_design(item: Item, engine: str, metrics: bool) -> dict[str, Any]:
     """Find and judge one design's orbit; a row of the store (never raises for the design's own failure).
 
@@ -160,7 +156,7 @@ def compute_design(item: Item, engine: str, metrics: bool) -> dict[str, Any]:
     engine
         ``compiled`` or ``reference``.
     metrics
-        Whether to compute the gait and device metrics (``result_document``'s ``metrics``).
+        Whether to compute the gait and device metrics (the record's ``metrics``).
 
     Returns
     -------
@@ -171,25 +167,9 @@ def compute_design(item: Item, engine: str, metrics: bool) -> dict[str, Any]:
     start = time.perf_counter()
     guess = None
     try:
-        run = single.simulate_design(resolved, engine)
+        run = single.simulate_design(resolved, engine, metrics=metrics)
         guess = run.guess_source
-        if metrics:
-            doc = single.result_document(run)
-            fields = {
-                name: doc[name]
-                for name in (
-                    "verdict",
-                    "reason",
-                    "explanation",
-                    "spectral_radius",
-                    "eigenvalues",
-                    "fixed_point",
-                    "steps",
-                    "metrics",
-                )
-            }
-        else:
-            fields = _orbit_fields(run)
+        fields = run.record.fields_json(STORE_FIELDS)
     except Exception as exc:  # noqa: BLE001 - one failing design never stops the sweep: it is stored as such
         if _INTERRUPT.requested or isinstance(exc.__cause__ or exc.__context__, KeyboardInterrupt):
             # Ctrl-C inside compiled code comes out as a SystemError: the design was cut short, not failed
@@ -266,7 +246,9 @@ def solve_base_guess(plan: SweepPlan) -> tuple[dict[str, list[float]] | None, st
         return None, (
             f"each design's own rule: the base {base_name} has no orbit ({run.orbit.verdict}, {run.orbit.reason})"
         )
-    return single.orbit_fields(run)["fixed_point"], f"the fixed point of the base {base_name} ({run.orbit.verdict})"
+    return run.record.fields_json(("fixed_point",))[
+        "fixed_point"
+    ], f"the fixed point of the base {base_name} ({run.orbit.verdict})"
 
 
 def _guess_for(plan: SweepPlan, store: SweepStore) -> tuple[dict[str, list[float]] | None, str]:

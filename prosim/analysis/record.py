@@ -1,0 +1,353 @@
+"""The typed record of one run: what ``prosim simulate`` found, as frozen dataclasses, and ``result.json``.
+
+The pipeline (prosim.analysis.run) produces a ``RunRecord``; the terminal tables and the figures render it in
+memory, ``result.json`` is its ``to_json``, and ``prosim report`` reads run folders back through ``from_json``
+only. Each field's units are declared once, in its metadata (``units``), never parsed from a name; the JSON
+keys keep their unit suffixes for the people who read the files.
+
+Schema policy (``RESULT_SCHEMA``): a field is never renamed or given another meaning within a schema version;
+``from_json`` reads the current version and every older one it lists in ``READABLE_SCHEMAS``, filling what an
+older version lacks with ``None``. A newer schema than this prosim knows is refused with a message naming the
+file and the fix (a newer prosim).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import types
+import typing
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, Literal, get_args
+
+from prosim.simulate.limits import FallReason
+from prosim.simulate.system import DomainName, Leg
+
+RESULT_SCHEMA = 1
+"""The version of ``result.json`` that this prosim writes."""
+READABLE_SCHEMAS = (1,)
+"""The versions ``from_json`` reads."""
+
+Verdict = Literal["stable", "unstable", "no_orbit", "falls"]
+"""A design's verdict, by precedence: ``falls`` / ``no_orbit`` (no periodic orbit), ``unstable``, ``stable``."""
+VERDICTS: tuple[Verdict, ...] = get_args(Verdict)
+Reason = FallReason | Literal["newton_failed"]
+"""Why there is no stable orbit: a fall reason (prosim.simulate.limits), or the orbit search's failure."""
+GuessSource = Literal["design", "healthy gait", "human strike"]
+"""Where the orbit search started: the design's ``initial_guess``, the same subject's healthy gait, or the
+human functions' foot strike."""
+GUESS_SOURCES: tuple[GuessSource, ...] = get_args(GuessSource)
+
+
+def unit(units: str, **kwargs: Any) -> Any:
+    """A dataclass field with its units declared in its metadata."""
+    return field(metadata={"units": units}, **kwargs)
+
+
+def units_of(cls: type, name: str) -> str | None:
+    """The units of field ``name`` of the record class ``cls`` (None for a dimensionless or a text field)."""
+    for f in dataclasses.fields(cls):
+        if f.name == name:
+            return f.metadata.get("units")
+    raise KeyError(f"{cls.__name__} has no field {name!r}")
+
+
+OMIT = {"omit_none": True}
+"""Metadata of an optional field that ``result.json`` leaves out (rather than writing null) when it is None."""
+
+
+# ----------------------------------------------------------------------------------------------------
+# The run
+
+
+@dataclass(frozen=True, kw_only=True)
+class State:
+    """A state of the walker: shape coordinates ``q`` (4,) rad and their rates ``dq`` (4,) rad/s."""
+
+    q: tuple[float, ...] = unit("rad")
+    dq: tuple[float, ...] = unit("rad/s")
+
+    @classmethod
+    def of(cls, x: Any) -> State:
+        """From a state vector x (8,)."""
+        return cls(q=tuple(float(v) for v in x[:4]), dq=tuple(float(v) for v in x[4:]))
+
+
+@dataclass(frozen=True, kw_only=True)
+class FallRecord:
+    """Where and when the walker fell, the state then, and the reason in words."""
+
+    domain: DomainName
+    time: float = unit("s")
+    state: State
+    explanation: str
+
+
+@dataclass(frozen=True, kw_only=True)
+class NewtonRecord:
+    """How the orbit search went: forward maps, Newton iterations, the last residual max|P(z) - z|, and why it
+    stopped early (empty when it did not)."""
+
+    forward_maps: int
+    iterations: int
+    residual: float
+    message: str
+
+
+@dataclass(frozen=True, kw_only=True)
+class StepRecord:
+    """One step of the period: its domain, how long it took, how far the swing foot landed, who stood."""
+
+    domain: DomainName
+    duration: float = unit("s")
+    length: float = unit("m")
+    stance_leg: Leg
+
+
+@dataclass(frozen=True, kw_only=True)
+class SolverRecord:
+    """The integrator's settings."""
+
+    method: str
+    rtol: float
+    atol: float
+    max_step_time: float = unit("s")
+    max_step: float = unit("s")
+
+
+# ----------------------------------------------------------------------------------------------------
+# Metrics (docs/metrics.md)
+
+
+@dataclass(frozen=True, kw_only=True)
+class PeakTorques:
+    """The largest |torque| over the period at each joint, by role (the joint that is the ankle, the stance knee,
+    the hip, the swing knee of the step)."""
+
+    ankle: float = unit("N m")
+    stance_knee: float = unit("N m")
+    hip: float = unit("N m")
+    swing_knee: float = unit("N m")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Effort:
+    """Work over the period and the cost of transport (absolute joint work over weight times distance)."""
+
+    net_joint_work_J: float = unit("J")
+    impact_energy_loss_J: float = unit("J")
+    human_absolute_work_J: float = unit("J")
+    prosthesis_absolute_work_J: float = unit("J")
+    total_absolute_work_J: float = unit("J")
+    human_cost_of_transport: float = unit("")
+    prosthesis_cost_of_transport: float = unit("")
+    total_cost_of_transport: float = unit("")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Actuator:
+    """What one actuated prosthetic joint must deliver over a period."""
+
+    peak_torque_Nm: float = unit("N m")
+    rms_torque_Nm: float = unit("N m")
+    peak_speed_rad_per_s: float = unit("rad/s")
+    peak_positive_power_W: float = unit("W")
+    peak_negative_power_W: float = unit("W")
+    positive_work_J: float = unit("J")
+    negative_work_J: float = unit("J")
+    net_work_J: float = unit("J")
+    energy_without_regeneration_J: float = unit("J")
+    energy_with_ideal_regeneration_J: float = unit("J")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Symmetry:
+    """Per side, the step standing on it and its knee's peak swing flexion, and the symmetry indices
+    (side 0 - side 1) / mean in percent."""
+
+    sides: tuple[str, ...]
+    step_duration_s: tuple[float, ...] = unit("s")
+    step_length_m: tuple[float, ...] = unit("m")
+    peak_swing_knee_flexion_rad: tuple[float, ...] = unit("rad")
+    step_duration_pct: float = unit("%")
+    step_length_pct: float = unit("%")
+    swing_knee_flexion_pct: float = unit("%")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Margin:
+    """A bisected robustness margin: survived up to ``value``, known to ``resolution``; ``at_least`` when the
+    whole range up to the bisection's limit was survived. Units: those of the perturbation."""
+
+    value: float
+    resolution: float
+    at_least: bool
+
+
+@dataclass(frozen=True, kw_only=True)
+class Robustness:
+    """Robustness margins (prosim.analysis.robustness): along the least stable eigenvector (max-norm on z),
+    along each velocity coordinate, and a step down."""
+
+    steps: int
+    return_tol: float
+    bisections: int
+    eigenvector_plus: Margin
+    eigenvector_minus: Margin
+    dq0_plus_rad_per_s: Margin = unit("rad/s")
+    dq0_minus_rad_per_s: Margin = unit("rad/s")
+    dq1_plus_rad_per_s: Margin = unit("rad/s")
+    dq1_minus_rad_per_s: Margin = unit("rad/s")
+    dq2_plus_rad_per_s: Margin = unit("rad/s")
+    dq2_minus_rad_per_s: Margin = unit("rad/s")
+    dq3_plus_rad_per_s: Margin = unit("rad/s")
+    dq3_minus_rad_per_s: Margin = unit("rad/s")
+    step_down_m: Margin = unit("m")
+    smallest_velocity_margin_rad_per_s: float = unit("rad/s")
+
+
+@dataclass(frozen=True, kw_only=True)
+class GaitMetrics:
+    """The metrics of one period of a periodic orbit (docs/metrics.md)."""
+
+    period_s: float = unit("s")
+    distance_m: float = unit("m")
+    speed_m_per_s: float = unit("m/s")
+    peak_torque_Nm: PeakTorques = unit("N m")
+    effort: Effort
+    prosthetic_knee: Actuator | None = field(default=None, metadata=OMIT)
+    prosthetic_ankle: Actuator | None = field(default=None, metadata=OMIT)
+    symmetry: Symmetry
+    robustness: Robustness | None = field(default=None, metadata=OMIT)
+
+
+@dataclass(frozen=True, kw_only=True)
+class RunRecord:
+    """Everything ``prosim simulate`` reports for one design: ``result.json`` as a typed record.
+
+    ``eigenvalues`` (7,) of dP/dz at the fixed point, by modulus descending (empty without an orbit);
+    ``fixed_point`` the post-impact state at the start of the first domain; ``steps`` the period's steps (empty
+    without an orbit); ``metrics`` None when not computed (no orbit, or a sweep that skips them).
+    """
+
+    verdict: Verdict
+    reason: Reason | None
+    explanation: str
+    fall: FallRecord | None
+    spectral_radius: float | None
+    eigenvalues: tuple[complex, ...]
+    fixed_point: State | None
+    newton: NewtonRecord
+    initial_guess: GuessSource
+    steps: tuple[StepRecord, ...]
+    metrics: GaitMetrics | None
+    design_hash: str
+    prosim_version: str
+    engine: str
+    solver: SolverRecord
+    created: str
+    schema: int = RESULT_SCHEMA
+
+    @property
+    def prosthetic(self) -> bool:
+        """Whether the walker wears a prosthesis (a step stands on it)."""
+        return any(s.stance_leg == "prosthesis" for s in self.steps)
+
+    def fields_json(self, names: tuple[str, ...]) -> dict[str, Any]:
+        """The fields ``names`` as ``result.json`` writes them (a sweep store's columns, ``STORE_FIELDS``)."""
+        return {name: _to_json(getattr(self, name)) for name in names}
+
+    def to_json(self) -> dict[str, Any]:
+        """The ``result.json`` document (keys in the schema's order)."""
+        doc = {"schema": self.schema}
+        doc.update({k: v for k, v in _to_json(self).items() if k != "schema"})
+        return doc
+
+    @classmethod
+    def from_json(cls, doc: Mapping[str, Any], source: str = "result.json") -> RunRecord:
+        """The record of a ``result.json`` document; ``ValueError`` naming ``source`` and the fix when it is not
+        one (another schema, a missing or mistyped field)."""
+        schema = doc.get("schema")
+        if schema not in READABLE_SCHEMAS:
+            raise ValueError(
+                f"{source}: result schema {schema!r} is not one this prosim reads ({READABLE_SCHEMAS}); "
+                "re-run `prosim simulate` or use the prosim that wrote it"
+            )
+        try:
+            return _from_json(cls, doc)
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ValueError(
+                f"{source}: not a prosim result of schema {schema} ({exc}); re-run `prosim simulate`"
+            ) from exc
+
+
+STORE_FIELDS = ("verdict", "reason", "explanation", "spectral_radius", "eigenvalues", "fixed_point", "steps", "metrics")
+"""The fields of a run that a sweep stores per design (prosim.analysis.sweep.store)."""
+
+
+# ----------------------------------------------------------------------------------------------------
+# JSON, generically over the dataclasses above
+
+
+def _to_json(value: Any) -> Any:
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        out = {}
+        for f in dataclasses.fields(value):
+            v = getattr(value, f.name)
+            if v is None and f.metadata.get("omit_none"):
+                continue
+            out[f.name] = _to_json(v)
+        return out
+    if isinstance(value, complex):
+        return [float(value.real), float(value.imag)]
+    if isinstance(value, tuple | list):
+        return [_to_json(v) for v in value]
+    return value
+
+
+def _from_json(tp: Any, value: Any) -> Any:
+    origin = typing.get_origin(tp)
+    if origin is typing.Union or origin is types.UnionType:
+        args = typing.get_args(tp)
+        if value is None and type(None) in args:
+            return None
+        candidates = [a for a in args if a is not type(None)]
+        if len(candidates) == 1:
+            return _from_json(candidates[0], value)
+        if all(typing.get_origin(a) is Literal for a in candidates):  # a union of literals
+            return _from_json(Literal[tuple(v for a in candidates for v in typing.get_args(a))], value)
+        raise TypeError(f"no reading of {tp} for {value!r}")
+    if origin is Literal:
+        if value not in typing.get_args(tp):
+            raise ValueError(f"{value!r} is not one of {typing.get_args(tp)}")
+        return value
+    if origin is tuple:
+        (item, _) = typing.get_args(tp)
+        return tuple(_from_json(item, v) for v in value)
+    if tp is complex:
+        re, im = value
+        return complex(float(re), float(im))
+    if isinstance(tp, type) and dataclasses.is_dataclass(tp):
+        hints = typing.get_type_hints(tp)
+        kwargs = {}
+        for f in dataclasses.fields(tp):
+            if f.name in value:
+                kwargs[f.name] = _from_json(hints[f.name], value[f.name])
+            elif f.metadata.get("omit_none"):
+                kwargs[f.name] = None
+            elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
+                raise KeyError(f"missing field {f.name!r} of {tp.__name__}")
+        return tp(**kwargs)
+    if tp is float:
+        return float(value) if isinstance(value, int | float) and not isinstance(value, bool) else _bad(tp, value)
+    if tp is int:
+        return value if isinstance(value, int) and not isinstance(value, bool) else _bad(tp, value)
+    if tp is str:
+        return value if isinstance(value, str) else _bad(tp, value)
+    if tp is bool:
+        return value if isinstance(value, bool) else _bad(tp, value)
+    return value
+
+
+def _bad(tp: Any, value: Any) -> Any:
+    raise TypeError(f"{value!r} is not a {tp.__name__}")

@@ -1,0 +1,92 @@
+"""The engines behind one interface: each integrates a domain to its edge and evaluates the closed loop.
+
+``compiled`` (the default) is the numba engine of prosim.simulate.compiled, imported on first use (numba loads
+or compiles it then); ``reference`` runs the same model, control law and hybrid edge under scipy's solvers
+(prosim.simulate.reference), the oracle the compiled engine is tested against.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal, Protocol, get_args
+
+import numpy as np
+
+from prosim.simulate.results import DomainSegment
+from prosim.simulate.system import Domain, SolverSettings
+
+EngineName = Literal["compiled", "reference"]
+ENGINE_NAMES: tuple[EngineName, ...] = get_args(EngineName)
+
+
+class StepFunction(Protocol):
+    """One domain from its post-impact state ``x0`` (8,) to its guard or a fall; ``drop`` lowers the ground
+    below the stance foot for this step (m; a step down)."""
+
+    def __call__(
+        self, domain: Domain, x0: np.ndarray, settings: SolverSettings, *, drop: float = 0.0
+    ) -> DomainSegment: ...
+
+
+class ClosedLoop(Protocol):
+    """Torques (N, 4) N m and accelerations (N, 4) rad/s^2 of a domain's closed loop at the states ``xs`` (N, 8),
+    the step having started with the hip at ``hip_x0`` (m)."""
+
+    def __call__(self, domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray]: ...
+
+
+@dataclass(frozen=True)
+class Engine:
+    """An engine by name: its step function and its closed loop (each engine's own, so that the reference
+    path stays an oracle that never runs numba)."""
+
+    name: EngineName
+    step: StepFunction
+    closed_loop_along: ClosedLoop
+
+
+def _compiled_step(domain: Domain, x0: np.ndarray, settings: SolverSettings, *, drop: float = 0.0) -> DomainSegment:
+    from prosim.simulate import compiled  # imported on first use: numba loads or compiles the engine
+
+    return compiled.integrate_domain(domain, x0, settings, drop=drop)
+
+
+def _compiled_closed_loop(domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray]:
+    from prosim.simulate import compiled
+
+    return compiled.closed_loop_along(domain, xs, hip_x0)
+
+
+def _reference_step(domain: Domain, x0: np.ndarray, settings: SolverSettings, *, drop: float = 0.0) -> DomainSegment:
+    from prosim.simulate import reference
+
+    return reference.integrate_domain(domain, x0, settings, drop=drop)
+
+
+def _reference_closed_loop(domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray]:
+    from prosim.simulate import reference
+
+    return reference.closed_loop_along(domain, xs, hip_x0)
+
+
+ENGINES: dict[str, Engine] = {
+    "compiled": Engine("compiled", _compiled_step, _compiled_closed_loop),
+    "reference": Engine("reference", _reference_step, _reference_closed_loop),
+}
+"""The engines by name."""
+
+
+def get_engine(name: str) -> Engine:
+    """The engine called ``name``; a ``ValueError`` naming the choices for any other name."""
+    try:
+        return ENGINES[name]
+    except KeyError:
+        raise ValueError(f"unknown engine {name!r}; choose one of {', '.join(ENGINE_NAMES)}") from None
+
+
+def compiled_engine_cached() -> bool:
+    """Whether numba's cache already holds the compiled engine for these sources."""
+    from prosim._jit import engine_cache_dir
+
+    folder = engine_cache_dir()
+    return folder.is_dir() and any(folder.rglob("*.nbi"))
