@@ -10,18 +10,22 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, model_validator
 
-from prosim.config.subject import FrozenModel, Real, Segment, rule_error
+from prosim.config.subject import Foot, FrozenModel, Real, Segment, rule_error
 
 __all__ = [
     "Ankle",
     "Controller",
     "Design",
     "InitialGuess",
+    "JOINT_NAMES",
     "KneePD",
+    "Limits",
     "PassiveAnkle",
     "PoweredAnkle",
     "Prosthesis",
+    "ProsthesisFoot",
     "Solver",
+    "TorqueLimit",
     "design_json_schema",
 ]
 
@@ -60,6 +64,35 @@ class KneePD(FrozenModel):
     )
 
 
+class ProsthesisFoot(FrozenModel):
+    """The prosthetic foot: a point at the ankle (the paper's), with the heel and toe that judge the centre of
+    pressure (null: the subject's foot)."""
+
+    shape: Literal["point"] = Field(default="point", description="'point': the paper's point foot at the ankle")
+    heel: Real | None = Field(
+        default=None,
+        gt=0,
+        le=0.5,
+        description="Heel behind the ankle; null: the subject's",
+        json_schema_extra={"units": "m"},
+    )
+    toe: Real | None = Field(
+        default=None,
+        gt=0,
+        le=0.5,
+        description="Toe ahead of the ankle; null: the subject's",
+        json_schema_extra={"units": "m"},
+    )
+
+    def effective(self, human: Foot | None) -> Foot | None:
+        """The heel and toe in effect, the subject's foot filling what is null (None if neither has them)."""
+        if self.heel is not None and self.toe is not None:
+            return Foot(heel=self.heel, toe=self.toe)
+        if human is None:
+            return None
+        return Foot(heel=self.heel or human.heel, toe=self.toe or human.toe)
+
+
 class Prosthesis(FrozenModel):
     """The prosthetic leg: segments (the subject's own leg where omitted), ankle and knee control."""
 
@@ -72,6 +105,7 @@ class Prosthesis(FrozenModel):
     )
     ankle: Ankle = Field(default_factory=lambda: PassiveAnkle(mode="passive"), description="Prosthetic ankle")
     knee: KneePD = Field(default_factory=KneePD, description="PD gains of the prosthetic knee")
+    foot: ProsthesisFoot = Field(default_factory=ProsthesisFoot, description="The prosthetic foot")
 
 
 class Controller(FrozenModel):
@@ -141,6 +175,62 @@ class InitialGuess(FrozenModel):
     )
 
 
+#: The physical joints a torque limit may name: the human ankle and knee (either leg), the hip (the torque between
+#: the thighs), the prosthetic knee and ankle.
+JOINT_NAMES = ("ankle", "knee", "hip", "prosthetic_knee", "prosthetic_ankle")
+Joint = Literal["ankle", "knee", "hip", "prosthetic_knee", "prosthetic_ankle"]
+
+
+class TorqueLimit(FrozenModel):
+    """The largest torque a joint may need, in N m or per kilogram of the walker's mass."""
+
+    value: Real = Field(gt=0, le=1e5, description="The limit", json_schema_extra={"units": "N m or N m/kg"})
+    units: Literal["N m", "N m/kg"] = Field(default="N m", description="'N m', or 'N m/kg' of body mass")
+
+    def newton_metres(self, body_mass: float) -> float:
+        """The limit in N m for a walker of ``body_mass`` (kg)."""
+        return self.value * body_mass if self.units == "N m/kg" else self.value
+
+
+class Limits(FrozenModel):
+    """What a physically possible gait must respect, judged on the converged orbit outside a short window after
+    each impact (docs/limits.md). Thresholds and switches only: limits never end a step or change the orbit
+    search."""
+
+    friction: Real = Field(
+        default=0.6,
+        gt=0,
+        le=5,
+        description="Coefficient of static friction between the stance foot and the ground: a required "
+        "|Fx|/Fz above it slips",
+        json_schema_extra={"units": "dimensionless"},
+    )
+    post_impact_window: Real = Field(
+        default=0.01,
+        ge=0,
+        le=0.2,
+        description="Time after every impact that is reported but not judged (a rigid impact is instantaneous, "
+        "a real one lasts tens of ms)",
+        json_schema_extra={"units": "s"},
+    )
+    swing_penetration: Real = Field(
+        default=0.01,
+        ge=0,
+        le=0.5,
+        description="How far the swing foot may dip below the ground between lift-off and strike",
+        json_schema_extra={"units": "m"},
+    )
+    cop: Literal["off", "on"] = Field(
+        default="off",
+        description="'on' judges the centre of pressure an actuated ankle implies against the foot's heel and "
+        "toe (the subject's foot, prosthesis.foot); 'off' reports it only",
+    )
+    torque: dict[Joint, TorqueLimit] = Field(
+        default_factory=dict,
+        description="Torque limits per joint (ankle, knee, hip, prosthetic_knee, prosthetic_ankle); none by default",
+    )
+
+
 class Design(FrozenModel):
     """One design: a subject, a model, a prosthesis, controller and solver settings.
 
@@ -161,6 +251,7 @@ class Design(FrozenModel):
     )
     controller: Controller = Field(default_factory=Controller, description="Controller settings")
     solver: Solver = Field(default_factory=Solver, description="Integrator settings")
+    limits: Limits = Field(default_factory=Limits, description="Physical limits the gait is judged against")
     initial_guess: InitialGuess | None = Field(
         default=None,
         description=(
@@ -183,6 +274,9 @@ class Design(FrozenModel):
             problems.append(("controller.construction", f"{why}; remove it, or set model: prosthetic"))
         if self.controller.hip_velocity_scale != 1.0:
             problems.append(("controller.hip_velocity_scale", f"{why}; remove it (or set 1.0)"))
+        for joint in ("prosthetic_knee", "prosthetic_ankle"):
+            if joint in self.limits.torque:
+                problems.append((f"limits.torque.{joint}", f"{why}; remove it, or set model: prosthetic"))
         if problems:
             raise rule_error(problems)
         return self

@@ -18,6 +18,7 @@ from pydantic_core import PydanticCustomError
 
 __all__ = [
     "Anthropometrics",
+    "Foot",
     "HumanFunction",
     "HumanFunctions",
     "Segment",
@@ -99,6 +100,29 @@ class Anthropometrics(FrozenModel):
     shank: Segment = Field(description="Each shank: calf and foot")
 
 
+FOOT_LENGTH_PER_HEIGHT = 0.152
+"""Foot length (heel to toe) over body height: Drillis and Contini's segment-length fractions, as tabulated in
+D. A. Winter, *Biomechanics and Motor Control of Human Movement*, 4th ed. (2009), Fig. 4.1."""
+HEEL_FRACTION = 0.25
+"""The part of the foot's length behind the ankle joint (prosim's approximation: the ankle stands about a quarter
+of the foot's length ahead of the heel; Winter's Fig. 4.1 gives the length, not this split)."""
+
+
+class Foot(FrozenModel):
+    """The support a foot gives the centre of pressure: how far the heel and the toe reach from the ankle,
+    along the ground (the walker's feet are points at the ankle; these only judge the centre of pressure)."""
+
+    heel: Real = Field(gt=0, le=0.5, description="Heel behind the ankle", json_schema_extra={"units": "m"})
+    toe: Real = Field(gt=0, le=0.5, description="Toe ahead of the ankle", json_schema_extra={"units": "m"})
+
+    @classmethod
+    def for_height(cls, height: float) -> Foot:
+        """The anthropometric foot of a person ``height`` tall (m): ``FOOT_LENGTH_PER_HEIGHT`` split by
+        ``HEEL_FRACTION``."""
+        length = FOOT_LENGTH_PER_HEIGHT * height
+        return cls(heel=HEEL_FRACTION * length, toe=(1.0 - HEEL_FRACTION) * length)
+
+
 class HumanFunction(FrozenModel):
     """One human function: a named form, its coefficients and their provenance."""
 
@@ -166,6 +190,11 @@ class Subject(FrozenModel):
     )
     notes: list[str] = Field(default_factory=list, description="Remarks on the data, e.g. discrepancies")
     segments: Anthropometrics = Field(description="Masses and lengths")
+    foot: Foot | None = Field(
+        default=None,
+        description="Heel and toe of the human foot from the ankle, for judging the centre of pressure; null: "
+        f"from the height ({FOOT_LENGTH_PER_HEIGHT} x height, a quarter of it behind the ankle; Winter 2009)",
+    )
     human_functions: HumanFunctions = Field(description="The human functions of the controller")
 
     @model_validator(mode="after")
@@ -189,6 +218,13 @@ class Subject(FrozenModel):
     def v_hip(self) -> float:
         """The hip's forward speed of the human functions, c1 of the hip position (m/s)."""
         return self.human_functions.hip_position.coefficients["c1"]
+
+    @property
+    def effective_foot(self) -> Foot | None:
+        """The foot in effect: the file's, else the anthropometric one for the height, else None (no height)."""
+        if self.foot is not None:
+            return self.foot
+        return Foot.for_height(self.height) if self.height is not None else None
 
     @property
     def total_mass(self) -> float:
