@@ -85,6 +85,14 @@ def energies(ch, coords, speeds):
     return T, V
 
 
+def centre_of_mass(ch):
+    """The whole walker's centre of mass (2x1): the hip mass and the four links' masses at their centres of
+    mass (inertias do not move it), over the total mass (prosim.model.parameters.total_mass: the same sum)."""
+    total = m_hip + sum(link[k]["m"] for k in LINKS)
+    moment = m_hip * ch["hip"] + sum((link[k]["m"] * ch["com"][k] for k in LINKS), sp.zeros(2, 1))
+    return moment / total
+
+
 def inertia_matrix(T, speeds):
     n = len(speeds)
     return sp.Matrix(n, n, lambda i, j: sp.diff(T, speeds[i], speeds[j]))
@@ -226,6 +234,9 @@ def derive():
         w = (sp.Matrix([che["angle"][k]]).jacobian(qe) * sp.Matrix(dqe))[0]
         H += -link[k]["I"] * w  # angles grow clockwise in the x-z plane, angular momentum counter-clockwise
     points = sp.Matrix([[ch[k][0], ch[k][1]] for k in ("knee", "hip", "nknee", "nfoot")])
+    com = centre_of_mass(ch)
+    com_jac = com.jacobian(q)
+    com_curv = sp.Matrix([curvature(com[i], q, dq) for i in range(2)])
     return {
         "mass_matrix": (("q", "p"), M, "Inertia matrix M(q) (the paper's D(q)), shape (4, 4)."),
         "bias": (("q", "dq", "p"), bias, "Bias vector C(q, dq) dq + G(q) (the paper's H), shape (4,)."),
@@ -259,6 +270,13 @@ def derive():
             ("q", "dqe", "p"),
             H,
             "Angular momentum about the swing foot (kg m^2/s, counter-clockwise in x-z), extended velocities.",
+        ),
+        "com_position": (("q", "p"), com, "The whole walker's centre of mass (x, z), shape (2,), m."),
+        "com_jacobian": (("q", "p"), com_jac, "d com / dq, shape (2, 4), m/rad: v_com = J dq."),
+        "com_curvature": (
+            ("q", "dq", "p"),
+            com_curv,
+            "d/dt(J) dq = dq^T Hess(com) dq, shape (2,), m/s^2: a_com = J ddq + this.",
         ),
     }
 

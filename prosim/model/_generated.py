@@ -752,9 +752,127 @@ def angular_momentum_about_swing_foot(q, dqe, p):
     return -dq0*p4 + p0*(-t18*(-dq0*t25 - t19 - t22) + t8*(dpx + dq0*t14 + t11)) - p1*((dpx + dq0*t13*t26)*(p2*t12*t26 - t14 - t8) - (dpz - dq0*t24*t26)*(p2*t23*t26 - t18 - t25)) - p12*t1 + p13*p14*(p15 - 1)*(t16*(-dq0*(t25 + t32) - dq1*(t21 + t32) - dq2*t32 + dq3*p14*p15*t16 - t19) - t6*(dpx + dq0*(t14 + t31) + dq1*(t10 + t31) + dq2*t31 - dq3*t30)) - p16*(-dq3 + t1) - p5*((dpx + dq0*(t10*t27 + t13) + t11*t27)*(p6*t27*t9 - t10 - t8) - (-dq0*(t21*t27 + t24) - t19 - t22*t27)*(p6*t20*t27 - t18 - t21)) - p8*t0 + p9*(-(t18 - t29)*(-dq0*(t25 + t29) - dq1*(t21 + t29) - dq2*t29 - t19) + (-t28 + t8)*(dpx + dq0*(t14 + t28) + dq1*(t10 + t28) + dq2*t28))
 
 
+@jitable
+def com_position(q, p):
+    """The whole walker's centre of mass (x, z), shape (2,), m."""
+    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
+    p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11, p12, p13, p14, p15, p16, p17 = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17]
+    t0 = 1/(p0 + p1 + p13 + p5 + p9)
+    t1 = p2*math.sin(q0)
+    t2 = p1*(p3 - 1)
+    t3 = q0 + q1
+    t4 = p6*math.sin(t3)
+    t5 = t1 + t4
+    t6 = p7 - 1
+    t7 = q2 + t3
+    t8 = p10*math.sin(t7)
+    t9 = -q3 + t7
+    t10 = p14*p15
+    t11 = p2*math.cos(q0)
+    t12 = p6*math.cos(t3)
+    t13 = t11 + t12
+    t14 = p10*math.cos(t7)
+    out = np.empty((2,))
+    out[0] = t0*(p0*t5 + p13*(t10*math.sin(t9) + t5 + t8) + p5*(t1 - t4*t6) + p9*(p11*t8 + t5) - t1*t2)
+    out[1] = t0*(p0*t13 + p13*(t10*math.cos(t9) + t13 + t14) + p5*(t11 - t12*t6) + p9*(p11*t14 + t13) - t11*t2)
+    return out
+
+
+@jitable
+def com_jacobian(q, p):
+    """d com / dq, shape (2, 4), m/rad: v_com = J dq."""
+    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
+    p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11, p12, p13, p14, p15, p16, p17 = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17]
+    t0 = 1/(p0 + p1 + p13 + p5 + p9)
+    t1 = p2*math.cos(q0)
+    t2 = p1*(p3 - 1)
+    t3 = q0 + q1
+    t4 = p6*math.cos(t3)
+    t5 = t1 + t4
+    t6 = p7 - 1
+    t7 = t4*t6
+    t8 = q2 + t3
+    t9 = p10*math.cos(t8)
+    t10 = p11*t9
+    t11 = -q3 + t8
+    t12 = p14*p15
+    t13 = t12*math.cos(t11)
+    t14 = t13 + t9
+    t15 = p13*t0
+    t16 = p2*math.sin(q0)
+    t17 = p6*math.sin(t3)
+    t18 = t16 + t17
+    t19 = p10*math.sin(t8)
+    t20 = p11*t19
+    t21 = t12*math.sin(t11)
+    t22 = t19 + t21
+    out = np.empty((2, 4))
+    out[0, 0] = t0*(p0*t5 + p13*(t14 + t5) + p5*(t1 - t7) + p9*(t10 + t5) - t1*t2)
+    out[0, 1] = t0*(p0*t4 + p13*(t14 + t4) - p5*t7 + p9*(t10 + t4))
+    out[0, 2] = t0*(p13*t14 + p9*t10)
+    out[0, 3] = -t13*t15
+    out[1, 0] = -t0*(p0*t18 + p13*(t18 + t22) + p5*(t16 - t17*t6) + p9*(t18 + t20) - t16*t2)
+    out[1, 1] = -t0*(p0*t17 + p13*(t17 + t22) - p5*t17*t6 + p9*(t17 + t20))
+    out[1, 2] = -t0*(p13*t22 + p9*t20)
+    out[1, 3] = t15*t21
+    return out
+
+
+@jitable
+def com_curvature(q, dq, p):
+    """d/dt(J) dq = dq^T Hess(com) dq, shape (2,), m/s^2: a_com = J ddq + this."""
+    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
+    dq0, dq1, dq2, dq3 = dq[0], dq[1], dq[2], dq[3]
+    p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11, p12, p13, p14, p15, p16, p17 = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17]
+    t0 = 1/(p0 + p1 + p13 + p5 + p9)
+    t1 = q0 + q1
+    t2 = q2 + t1
+    t3 = -q3 + t2
+    t4 = math.sin(t3)
+    t5 = p14*p15
+    t6 = t4*t5
+    t7 = (dq3*dq3)*p13
+    t8 = (dq2*dq2)
+    t9 = p10*math.sin(t2)
+    t10 = p11*t9
+    t11 = t6 + t9
+    t12 = p13*t11 + p9*t10
+    t13 = 2*dq0
+    t14 = dq2*t12
+    t15 = 2*dq1
+    t16 = (dq1*dq1)
+    t17 = p6*math.sin(t1)
+    t18 = 1 - p7
+    t19 = t17*t18
+    t20 = p0*t17 + p13*(t11 + t17) + p5*t19 + p9*(t10 + t17)
+    t21 = dq1*t13
+    t22 = (dq0*dq0)
+    t23 = math.sin(q0)
+    t24 = p3 - 1
+    t25 = p2*t23
+    t26 = t17 + t25
+    t27 = math.cos(t3)
+    t28 = t27*t5
+    t29 = p10*math.cos(t2)
+    t30 = p11*t29
+    t31 = t28 + t29
+    t32 = p13*t31 + p9*t30
+    t33 = dq2*t32
+    t34 = p6*math.cos(t1)
+    t35 = t18*t34
+    t36 = p0*t34 + p13*(t31 + t34) + p5*t35 + p9*(t30 + t34)
+    t37 = math.cos(q0)
+    t38 = p2*t37
+    t39 = t34 + t38
+    out = np.empty((2,))
+    out[0] = t0*(2*dq0*dq3*p13*p14*p15*t4 + 2*dq1*dq3*p13*p14*p15*t4 + 2*dq2*dq3*p13*p14*p15*t4 - t12*t8 - t13*t14 - t14*t15 - t16*t20 - t20*t21 + t22*(-p0*t26 + p1*p2*t23*t24 - p13*(t11 + t26) - p5*(t19 + t25) - p9*(t10 + t26)) - t6*t7)
+    out[1] = t0*(2*dq0*dq3*p13*p14*p15*t27 + 2*dq1*dq3*p13*p14*p15*t27 + 2*dq2*dq3*p13*p14*p15*t27 - t13*t33 - t15*t33 - t16*t36 - t21*t36 + t22*(-p0*t39 + p1*p2*t24*t37 - p13*(t31 + t39) - p5*(t35 + t38) - p9*(t30 + t39)) - t28*t7 - t32*t8)
+    return out
+
+
 CLOSED_LOOP_LAYOUT = {"M": (0, 16), "bias": (16, 20), "hip_x": 20, "hip_x_jacobian": (21, 25), "hip_x_curvature": 25,
                       "slope": 26, "slope_jacobian": (27, 31), "slope_curvature": 31}
 """Where each term sits in ``closed_loop_terms``' output (32,): slices as (start, stop), scalars as an index."""
 
 
-GENERATED = ("mass_matrix", "bias", "gravity", "kinetic_energy", "potential_energy", "joint_points", "closed_loop_terms", "swing_foot_height", "swing_foot_height_jacobian", "swing_foot_x", "hip_x", "hip_z", "hip_x_jacobian", "hip_x_curvature", "hip_x_rate", "slope", "slope_jacobian", "slope_curvature", "extended_mass_matrix", "swing_foot_jacobian_ext", "angular_momentum_about_swing_foot",)
+GENERATED = ("mass_matrix", "bias", "gravity", "kinetic_energy", "potential_energy", "joint_points", "closed_loop_terms", "swing_foot_height", "swing_foot_height_jacobian", "swing_foot_x", "hip_x", "hip_z", "hip_x_jacobian", "hip_x_curvature", "hip_x_rate", "slope", "slope_jacobian", "slope_curvature", "extended_mass_matrix", "swing_foot_jacobian_ext", "angular_momentum_about_swing_foot", "com_position", "com_jacobian", "com_curvature",)
