@@ -4,62 +4,24 @@ Definitions, units and sign conventions: ``docs/metrics.md``. Every key ends in 
 ``_J``, ``_s``, ``_m``, ``_rad``, ``_pct``); dimensionless ratios have none.
 
 Joint work and power need the torques between the integrator's steps (the feedback-linearizing torques change
-within a step far faster than the state does), so each step is subdivided: the state is interpolated by a
-cubic Hermite spline through the steps' states and rates (fourth-order accurate), the control law is
-evaluated there, and the powers are integrated by the trapezoidal rule, segment by segment (never across an
-impact, where the velocities jump).
+within a step far faster than the state does), so each step is subdivided (``prosim.analysis.dense``): the
+state is interpolated by a cubic Hermite spline through the steps' states and rates (fourth-order accurate),
+the control law is evaluated there, and the powers are integrated by the trapezoidal rule, segment by segment
+(never across an impact, where the velocities jump).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
-
 import numpy as np
 
+from prosim.analysis.dense import ClosedLoop, dense_segment
 from prosim.control.law import ALPHA
 from prosim.model.dynamics import kinetic_energy
 from prosim.model.parameters import GRAVITY, swap_legs
-from prosim.simulate.results import DomainSegment, HybridTrajectory
+from prosim.simulate.results import HybridTrajectory
 from prosim.simulate.system import Domain, HybridSystem
 
-ClosedLoop = Callable[[Domain, np.ndarray, float], tuple[np.ndarray, np.ndarray]]
-"""Torques and accelerations along states: an engine's ``closed_loop_along`` (see ``run.closed_loop_for``)."""
-
 JOINTS = ("ankle", "stance_knee", "hip", "swing_knee")
-SUBDIVISIONS = 8
-"""Interpolated sub-steps per integrator step for the work integrals."""
-
-
-@dataclass(frozen=True)
-class _Dense:
-    """One segment on a fine grid: time (M,) s, torques (M, 4) N m, joint rates (M, 4) rad/s, angles (M, 4)."""
-
-    t: np.ndarray
-    u: np.ndarray
-    dq: np.ndarray
-    q: np.ndarray
-
-
-def _dense(domain: Domain, seg: DomainSegment, closed_loop_along: ClosedLoop) -> _Dense:
-    x, t = seg.x, seg.t
-    keep = np.flatnonzero(np.diff(t) > 0.0)  # intervals of positive length
-    _, ddq = closed_loop_along(domain, x, seg.p0)
-    f = np.concatenate((x[:, 4:], ddq), axis=1)  # dx/dt at the steps
-    s = np.linspace(0.0, 1.0, SUBDIVISIONS + 1)[:-1]
-    h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
-    h = (t[keep + 1] - t[keep])[:, None, None]
-    xs = (
-        h00[None, :, None] * x[keep][:, None]
-        + h10[None, :, None] * h * f[keep][:, None]
-        + h01[None, :, None] * x[keep + 1][:, None]
-        + h11[None, :, None] * h * f[keep + 1][:, None]
-    )
-    ts = t[keep][:, None] + s[None, :] * h[:, :, 0]
-    xs = np.concatenate((xs.reshape(-1, 8), x[keep[-1] + 1][None]))
-    ts = np.concatenate((ts.ravel(), [t[keep[-1] + 1]]))
-    u, _ = closed_loop_along(domain, xs, seg.p0)
-    return _Dense(ts, u, xs[:, 4:], xs[:, :4])
 
 
 def _actuator(torque: list[np.ndarray], rate: list[np.ndarray], t: list[np.ndarray], period: float) -> dict:
@@ -104,7 +66,7 @@ def gait_metrics(system: HybridSystem, traj: HybridTrajectory, total_mass: float
     """The metrics of one period of a periodic orbit (``docs/metrics.md``)."""
     names = [d.name for d in system.domains]
     segments = [(system.domains[names.index(s.domain)], s) for s in traj.segments]
-    dense = [(dom, seg, _dense(dom, seg, closed_loop)) for dom, seg in segments]
+    dense = [(dom, seg, dense_segment(dom, seg, closed_loop)) for dom, seg in segments]
     period = sum(seg.duration for _, seg in segments)
     distance = sum(seg.length for _, seg in segments)
     weight_distance = total_mass * GRAVITY * distance

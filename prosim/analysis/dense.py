@@ -1,0 +1,64 @@
+"""A domain segment on a fine grid: the closed loop between the integrator's steps.
+
+The feedback-linearizing torques and the accelerations change within an integrator step far faster than the
+state does, so quantities that depend on them (joint work and power, ground reaction forces) are evaluated on
+sub-steps: the state is interpolated by a cubic Hermite spline through the steps' states and rates
+(fourth-order accurate), and the engine's closed loop is evaluated at the interpolated states. One segment at a
+time, never across an impact, where the velocities jump.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from prosim.simulate.results import DomainSegment
+from prosim.simulate.system import Domain
+
+ClosedLoop = Callable[[Domain, np.ndarray, float], tuple[np.ndarray, np.ndarray]]
+"""Torques and accelerations along states: an engine's ``closed_loop_along`` (see ``run.closed_loop_for``)."""
+
+SUBDIVISIONS = 8
+"""Interpolated sub-steps per integrator step."""
+
+
+@dataclass(frozen=True)
+class DenseSegment:
+    """One segment on a fine grid of M points (``SUBDIVISIONS`` per integrator step, and the segment's end).
+
+    ``t`` (M,) s since the step's start; ``q`` (M, 4) rad and ``dq`` (M, 4) rad/s the interpolated state;
+    ``u`` (M, 4) N m the closed loop's torques and ``ddq`` (M, 4) rad/s^2 its accelerations at those states.
+    """
+
+    t: np.ndarray
+    u: np.ndarray
+    dq: np.ndarray
+    q: np.ndarray
+    ddq: np.ndarray
+
+
+def dense_segment(domain: Domain, seg: DomainSegment, closed_loop_along: ClosedLoop) -> DenseSegment:
+    """``seg`` of ``domain`` on the Hermite sub-steps, with ``closed_loop_along`` evaluated there."""
+    x, t = seg.x, seg.t
+    keep = np.flatnonzero(np.diff(t) > 0.0)  # intervals of positive length
+    _, ddq = closed_loop_along(domain, x, seg.p0)
+    f = np.concatenate((x[:, 4:], ddq), axis=1)  # dx/dt at the steps
+    s = np.linspace(0.0, 1.0, SUBDIVISIONS + 1)[:-1]
+    h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
+    h = (t[keep + 1] - t[keep])[:, None, None]
+    xs = (
+        h00[None, :, None] * x[keep][:, None]
+        + h10[None, :, None] * h * f[keep][:, None]
+        + h01[None, :, None] * x[keep + 1][:, None]
+        + h11[None, :, None] * h * f[keep + 1][:, None]
+    )
+    ts = t[keep][:, None] + s[None, :] * h[:, :, 0]
+    xs = np.concatenate((xs.reshape(-1, 8), x[keep[-1] + 1][None]))
+    ts = np.concatenate((ts.ravel(), [t[keep[-1] + 1]]))
+    u, ddq_dense = closed_loop_along(domain, xs, seg.p0)
+    return DenseSegment(ts, u, xs[:, 4:], xs[:, :4], ddq_dense)
+
+
+__all__ = ["SUBDIVISIONS", "ClosedLoop", "DenseSegment", "dense_segment"]
