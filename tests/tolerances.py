@@ -34,3 +34,16 @@ and rad/s^2): the same control law, compiled or with numpy and LAPACK solves."""
 WORK_QUADRATURE = 3e-2
 """Work and peak knee flexion from the metrics' Hermite sub-steps against the trapezoid on the integrator's
 steps (relative): on P1 the negative prosthetic-knee work differs by 1.8 %, the total absolute work by 0.1 %."""
+CONTACT_FORCE_FD = 1e-5
+"""m (a_com + g) with a_com the second central difference (Richardson, step 2e-5 s) of the centre of mass along a
+DOP853 rtol 1e-12 integration, against the ground force from the closed loop's accelerations at its states,
+relative to |F| + m g: measured 7.7e-7 (P1, HU); the margin is for the difference's rounding."""
+CONTACT_FORCE_DENSE = 1e-3
+"""The ground force on the dense grid (the engine's steps at rtol 1e-8, cubic Hermite sub-steps) against the
+force at the states of a DOP853 rtol 1e-12 integration, relative to |F| + m g: measured 3.1e-4 (H1, 3 ms after
+the impact). The engine's states are exact to 1e-9 at its steps; between them the cubic interpolant's velocities
+are off by up to 1.2e-3 rad/s in H1's first, 5.7 ms long, step, and the torques of the feedback-linearizing
+transient amplify that."""
+MOMENTUM_BALANCE = 1e-4
+"""Over one period, (integral of F dt + the strikes' impulses) against (0, m g T), relative to m g T: the
+trapezoid on the dense grid; measured 3.5e-5 (H1) and 7.9e-6 (P1), each step alone at most 3.5e-5."""

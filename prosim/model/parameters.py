@@ -73,6 +73,11 @@ def total_mass(p: np.ndarray) -> float:
     return float(p[0] + sum(p[i] for i in LINK_OFFSETS.values()))
 
 
+def gravitational_acceleration(p: np.ndarray) -> float:
+    """The gravity the parameter vector carries (m/s^2)."""
+    return float(p[17])
+
+
 def stance_leg_length(p: np.ndarray) -> float:
     """Straight-knee length of the stance leg (m)."""
     return float(p[2] + p[6])
