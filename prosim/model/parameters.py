@@ -92,6 +92,11 @@ def total_mass(p: np.ndarray) -> float:
     return float(p[P_HIP_MASS] + sum(p[i + LINK_MASS] for i in LINK_OFFSETS.values()))
 
 
+def gravitational_acceleration(p: np.ndarray) -> float:
+    """The gravity the parameter vector carries (m/s^2)."""
+    return float(p[17])
+
+
 def stance_leg_length(p: np.ndarray) -> float:
     """Straight-knee length of the stance leg (m)."""
     return float(p[P_STANCE_CALF + LINK_LENGTH] + p[P_STANCE_THIGH + LINK_LENGTH])

@@ -1,0 +1,181 @@
+"""Is a periodic gait physically possible? The converged orbit judged against the design's limits (docs/limits.md).
+
+The ground can push but not pull (Fz > 0), and holds a foot only within its friction cone (|Fx| <= mu Fz), for
+the stance foot along the step and for the striking foot's impulse at impact; the swing foot may not pass
+through the ground; on request the centre of pressure an actuated ankle implies must lie under the foot, and
+the joints' torques within their limits. Each check is judged from ``post_impact_window`` after every impact to
+the step's end: a rigid impact is instantaneous where a real one lasts tens of milliseconds, so what happens
+inside the window is reported (prosim.analysis.contact's summaries), not judged. Limits never end a step nor
+change the orbit search: they judge the orbit it found.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal, get_args
+
+import numpy as np
+
+from prosim.analysis.contact import PeriodContact, StanceContact
+from prosim.analysis.dense import DenseSegment
+from prosim.config.design import Joint, Limits
+from prosim.config.subject import Foot
+from prosim.simulate.system import Domain, DomainName, HybridSystem, Leg
+
+ViolationCode = Literal["ground_pull", "slips", "foot_through_ground", "cop_outside_foot", "torque_limit"]
+"""What a gait breaks: the ground pulls on the stance foot; the stance foot (or the striking foot's impulse)
+needs more friction than the ground gives; the swing foot passes through the ground; the centre of pressure
+lies outside the foot; a joint needs more torque than its limit."""
+VIOLATION_CODES: tuple[ViolationCode, ...] = get_args(ViolationCode)
+
+CHECKS_ALWAYS: tuple[ViolationCode, ...] = ("ground_pull", "slips", "foot_through_ground")
+"""The checks judged with every design's limits; the others only when the design switches them on."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class Violation:
+    """One broken limit: where (the step's domain, the time since its start, s), by how much (``value`` against
+    ``limit``, in ``units``) and, for a torque, which joint."""
+
+    code: ViolationCode
+    domain: DomainName
+    time: float
+    value: float
+    limit: float
+    units: str
+    joint: Joint | None = None
+
+
+def judged_checks(limits: Limits) -> tuple[ViolationCode, ...]:
+    """The checks these limits judge (the rest are reported only)."""
+    extra: list[ViolationCode] = []
+    if limits.cop == "on":
+        extra.append("cop_outside_foot")
+    if limits.torque:
+        extra.append("torque_limit")
+    return (*CHECKS_ALWAYS, *extra)
+
+
+def _worst(values: np.ndarray, where: np.ndarray, t: np.ndarray, pick) -> tuple[float, float] | None:
+    """(value, time) of the extreme of ``values`` where ``where`` holds, None if it holds nowhere."""
+    if not where.any():
+        return None
+    index = np.flatnonzero(where)[int(pick(values[where]))]
+    return float(values[index]), float(t[index])
+
+
+def _stance_violations(c: StanceContact, limits: Limits, foot: Foot | None) -> list[Violation]:
+    window = limits.post_impact_window
+    outside = c.t >= window
+    name = c.domain
+    found = []
+    pulled = _worst(c.fz, outside & (c.fz <= 0.0), c.t, np.argmin)
+    if pulled is not None:
+        found.append(Violation(code="ground_pull", domain=name, time=pulled[1], value=pulled[0], limit=0.0, units="N"))
+    slipping = _worst(c.friction, outside & (c.fz > 0.0) & (c.friction > limits.friction), c.t, np.argmax)
+    if slipping is not None:
+        found.append(
+            Violation(code="slips", domain=name, time=slipping[1], value=slipping[0], limit=limits.friction, units="")
+        )
+    depth = -c.swing_height
+    through = _worst(depth, outside & (depth > limits.swing_penetration), c.t, np.argmax)
+    if through is not None:
+        found.append(
+            Violation(
+                code="foot_through_ground",
+                domain=name,
+                time=through[1],
+                value=through[0],
+                limit=limits.swing_penetration,
+                units="m",
+            )
+        )
+    if limits.cop == "on" and foot is not None:
+        pushed = outside & (c.fz > 0.0)
+        ahead = _worst(c.cop, pushed & (c.cop > foot.toe), c.t, np.argmax)
+        behind = _worst(c.cop, pushed & (c.cop < -foot.heel), c.t, np.argmin)
+        for worst, limit in ((ahead, foot.toe), (behind, -foot.heel)):
+            if worst is not None:
+                found.append(
+                    Violation(
+                        code="cop_outside_foot", domain=name, time=worst[1], value=worst[0], limit=limit, units="m"
+                    )
+                )
+    return found
+
+
+def joint_name(system: HybridSystem, domain: Domain, coordinate: int) -> Joint:
+    """The physical joint that coordinate ``coordinate`` (0 ankle, 1 stance knee, 2 hip, 3 swing knee) drives in
+    ``domain``: the hip is the torque between the thighs; the others belong to the stance or the swing leg."""
+    if coordinate == 2:
+        return "hip"
+    leg: Leg = domain.stance_leg if coordinate in (0, 1) else domain.swing_leg
+    if system.kind == "prosthetic" and leg == "prosthesis":
+        return "prosthetic_ankle" if coordinate == 0 else "prosthetic_knee"
+    return "ankle" if coordinate == 0 else "knee"
+
+
+def _torque_violations(
+    system: HybridSystem, domain: Domain, dense: DenseSegment, limits: Limits, body_mass: float
+) -> list[Violation]:
+    outside = dense.t >= limits.post_impact_window
+    found = []
+    for coordinate in range(4):
+        joint = joint_name(system, domain, coordinate)
+        limit = limits.torque.get(joint)
+        if limit is None:
+            continue
+        cap = limit.newton_metres(body_mass)
+        torque = np.abs(dense.u[:, coordinate])
+        worst = _worst(torque, outside & (torque > cap), dense.t, np.argmax)
+        if worst is not None:
+            found.append(
+                Violation(
+                    code="torque_limit",
+                    domain=domain.name,
+                    time=worst[1],
+                    value=worst[0],
+                    limit=cap,
+                    units="N m",
+                    joint=joint,
+                )
+            )
+    return found
+
+
+def violations(
+    system: HybridSystem,
+    contact: PeriodContact,
+    dense: tuple[DenseSegment, ...],
+    limits: Limits,
+    feet: dict[Leg, Foot | None],
+    body_mass: float,
+) -> tuple[Violation, ...]:
+    """Every limit the period breaks, step by step, in the order of the steps and of ``VIOLATION_CODES``.
+
+    ``contact`` and ``dense`` are the period's steps (prosim.analysis.contact, prosim.analysis.dense); ``feet``
+    the heel and toe of each leg's foot (for ``cop: on``); ``body_mass`` (kg) turns per-kilogram torque limits
+    into N m. The impulse of the impact that ends a step counts at that step's end: it slips when |Ix|/Iz
+    exceeds the friction coefficient or Iz <= 0 (the ground would pull the striking foot down).
+    """
+    names = [d.name for d in system.domains]
+    found: list[Violation] = []
+    for stance, strike, steps in zip(contact.stance, contact.strikes, dense, strict=True):
+        domain = system.domains[names.index(stance.domain)]
+        found.extend(_stance_violations(stance, limits, feet.get(domain.stance_leg)))
+        if strike is not None and not strike.ratio <= limits.friction:
+            found.append(
+                Violation(
+                    code="slips",
+                    domain=domain.name,
+                    time=float(stance.t[-1]),
+                    value=float(strike.ratio),
+                    limit=limits.friction,
+                    units="",
+                )
+            )
+        if limits.torque:
+            found.extend(_torque_violations(system, domain, steps, limits, body_mass))
+    order = {code: i for i, code in enumerate(VIOLATION_CODES)}
+    by_step = {name: i for i, name in enumerate(s.domain for s in contact.stance)}
+    return tuple(sorted(found, key=lambda v: (by_step[v.domain], order[v.code], v.time)))
