@@ -33,6 +33,7 @@ ENGINE_SOURCES = (
     "_jit.py",
     "_linalg.py",
     "model/_generated.py",
+    "model/ground.py",
     "model/impact.py",
     "control/forms.py",
     "control/law.py",

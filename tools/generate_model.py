@@ -404,7 +404,12 @@ def render_layout():
     return "\n".join(lines) + "\n"
 
 
-INTO = {"closed_loop_terms": sum(size for _, size in CLOSED_LOOP_TERMS)}
+INTO = {
+    "closed_loop_terms": f"({sum(size for _, size in CLOSED_LOOP_TERMS)},)",
+    "swing_foot_height_jacobian": "(4,)",
+    "com_jacobian": "(2, 4)",
+    "com_curvature": "(2,)",
+}
 """Functions also emitted as ``<name>_into(..., out)``, writing into a caller's array (no allocation)."""
 
 
@@ -415,7 +420,7 @@ def render():
         text = emit(name, args, expr, doc)
         if name in INTO:
             head, body = text.split("\n", 2)[1], text.split("\n", 2)[2]
-            allocation = f"    out = np.empty(({INTO[name]},))\n"
+            allocation = f"    out = np.empty({INTO[name]})\n"
             # the _into variant writes the caller's array: each rewrite must find what it replaces
             assert f"def {name}(" in head and allocation in body and body.count("    return out") == 1, name
             into = head.replace(f"def {name}(", f"def {name}_into(").replace("):", ", out):")
@@ -425,7 +430,7 @@ def render():
             parts.append(f"\n\n@jitable\n{into}\n{body}\n")
             parts.append(
                 f'\n\n@jitable\ndef {name}({args_list}):\n    """{doc}"""\n'
-                f"    out = np.empty(({INTO[name]},))\n    {name}_into({args_list}, out)\n    return out\n"
+                f"    out = np.empty({INTO[name]})\n    {name}_into({args_list}, out)\n    return out\n"
             )
             continue
         parts.append("\n\n" + text + "\n")

@@ -24,10 +24,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from prosim.analysis.dense import dense_segment
-from prosim.model._generated import com_curvature, com_jacobian, swing_foot_height, swing_foot_height_jacobian
+from prosim.analysis.dense import DenseSegment
+from prosim.model._generated import com_curvature, com_jacobian
+from prosim.model.ground import FX, FZ, SWING_HEIGHT, SWING_SPEED
 from prosim.model.parameters import gravitational_acceleration, total_mass
-from prosim.simulate.engines import ClosedLoop
 from prosim.simulate.results import DomainSegment, HybridTrajectory
 from prosim.simulate.system import Domain, DomainName, HybridSystem
 
@@ -118,15 +118,21 @@ class StanceContact:
     swing_speed: np.ndarray
 
 
-def stance_contact(domain: Domain, seg: DomainSegment, closed_loop_along: ClosedLoop) -> StanceContact:
-    """The ground force along ``seg`` of ``domain``, with ``closed_loop_along``'s accelerations and torques."""
-    d = dense_segment(domain, seg, closed_loop_along)
-    fx, fz = ground_reaction(d.q, d.dq, d.ddq, domain.p)
-    height = np.array([swing_foot_height(q, domain.p) for q in d.q])
-    speed = np.array([swing_foot_height_jacobian(q, domain.p) @ v for q, v in zip(d.q, d.dq, strict=True)])
-    u0 = d.u[:, 0]
+def stance_contact(seg: DomainSegment, dense: DenseSegment) -> StanceContact:
+    """The ground force along ``seg`` from its fine grid ``dense`` (prosim.analysis.dense, where the engine's
+    contact kernel evaluated the ground force, prosim.model.ground)."""
+    fx, fz = dense.contact[:, FX], dense.contact[:, FZ]
+    u0 = dense.u[:, 0]
     return StanceContact(
-        seg.domain, d.t, fx, fz, required_friction(fx, fz), center_of_pressure(u0, fz), u0, height, speed
+        seg.domain,
+        dense.t,
+        fx,
+        fz,
+        required_friction(fx, fz),
+        center_of_pressure(u0, fz),
+        u0,
+        dense.contact[:, SWING_HEIGHT],
+        dense.contact[:, SWING_SPEED],
     )
 
 
@@ -256,16 +262,16 @@ class PeriodContact:
 
 
 def period_contact(
-    system: HybridSystem, traj: HybridTrajectory, closed_loop_along: ClosedLoop, window: float = POST_IMPACT_WINDOW
+    system: HybridSystem, traj: HybridTrajectory, dense: tuple[DenseSegment, ...], window: float = POST_IMPACT_WINDOW
 ) -> PeriodContact:
-    """The contact along every segment of ``traj`` and at every strike, with ``closed_loop_along``'s
-    accelerations (an engine's, prosim.simulate.engines); ``window`` (s) as in ``contact_summary``."""
+    """The contact along every segment of ``traj`` (from its fine grids ``dense``, prosim.analysis.dense
+    .period_dense) and at every strike; ``window`` (s) as in ``contact_summary``."""
     names = [d.name for d in system.domains]
     stance, strikes = [], []
-    for seg in traj.segments:
+    for seg, fine in zip(traj.segments, dense, strict=True):
         index = names.index(seg.domain)
         source = system.domains[index]
-        stance.append(stance_contact(source, seg, closed_loop_along))
+        stance.append(stance_contact(seg, fine))
         target = system.domains[system.next_domain(index)]
         strikes.append(strike_impulse(source, target, seg) if seg.struck else None)
     summaries = tuple(contact_summary(c, s, window) for c, s in zip(stance, strikes, strict=True))

@@ -2,9 +2,15 @@
 
 from __future__ import annotations
 
+import numpy as np
+
+from prosim.analysis.contact import PeriodContact
+from prosim.analysis.dense import DenseSegment
 from prosim.analysis.orbit import PeriodicOrbit
+from prosim.analysis.record import Violation
 from prosim.control.law import ALPHA, HU_LITERAL, PR
 from prosim.model._generated import hip_x, hip_x_jacobian
+from prosim.model.parameters import GRAVITY
 from prosim.simulate.system import HybridSystem
 
 
@@ -37,3 +43,65 @@ def explain(system: HybridSystem, orbit: PeriodicOrbit) -> str:
             " away within milliseconds. Use construction: override (the default)."
         )
     return text
+
+
+def _where(v: Violation) -> str:
+    return f"in {v.domain} at t = {v.time:.3f} s"
+
+
+def explain_infeasible(
+    system: HybridSystem,
+    contact: PeriodContact,
+    dense: tuple[DenseSegment, ...],
+    found: tuple[Violation, ...],
+    weight: float,
+    stable: bool,
+) -> str:
+    """Why an orbit is not physically possible, worst case per broken limit, in a designer's words (the hip's
+    speed and the downward acceleration a rigid stance leg would need, where the ground would have to pull)."""
+    head = (
+        "But it is not physically possible with these limits:"
+        if stable
+        else "It would not be physically possible either:"
+    )
+    names = [s.domain for s in contact.stance]
+    pulling = {v.domain for v in found if v.code == "ground_pull"}
+    parts = []
+    for code in dict.fromkeys(v.code for v in found):
+        worst = [v for v in found if v.code == code]
+        if code == "slips" and all(v.domain in pulling for v in worst):
+            continue  # near Fz = 0 the friction a foot needs grows without bound: the pull says it all
+        if code == "ground_pull":
+            v = min(worst, key=lambda w: w.value)
+            i = names.index(v.domain)
+            fine, p = dense[i], system.domains[[d.name for d in system.domains].index(v.domain)].p
+            k = int(np.argmin(np.abs(fine.t - v.time)))
+            speed = float(hip_x_jacobian(fine.q[k], p) @ fine.dq[k])
+            a_down = -(v.value / (weight / GRAVITY) - GRAVITY)
+            share = contact.summaries[i].nonpositive_fraction_outside
+            parts.append(
+                f"the ground would have to pull the stance foot down with {-v.value:.0f} N"
+                f" ({-v.value / weight:.2f} body weights) {_where(v)}, and pull for {100 * share:.0f} % of the step:"
+                f" the hip moves at {speed:.2f} m/s over the stance leg, and following that arc needs the centre of"
+                f" mass to accelerate downward at {a_down:.1f} m/s^2, more than gravity's {GRAVITY:g} m/s^2"
+                " (a slower hip, e.g. a smaller controller.hip_velocity_scale, pulls less)"
+            )
+        elif code == "slips":
+            v = max((w for w in worst if w.domain not in pulling), key=lambda w: w.value)
+            parts.append(
+                f"the foot needs a friction coefficient of {v.value:.2f} {_where(v)} (limits.friction is "
+                f"{v.limit:g}): it would slip"
+            )
+        elif code == "foot_through_ground":
+            v = max(worst, key=lambda w: w.value)
+            parts.append(f"the swing foot passes {100 * v.value:.1f} cm below the ground {_where(v)}")
+        elif code == "cop_outside_foot":
+            v = max(worst, key=lambda w: abs(w.value))
+            parts.append(
+                f"the centre of pressure the ankle torque implies lies {100 * v.value:+.0f} cm from the ankle"
+                f" {_where(v)}, beyond the foot ({100 * v.limit:+.0f} cm)"
+            )
+        else:
+            for v in worst:
+                parts.append(f"the {v.joint} needs {v.value:.0f} N m {_where(v)} (its limit: {v.limit:.0f} N m)")
+    return f"{head} {'; '.join(parts)}."

@@ -11,39 +11,17 @@ change the orbit search: they judge the orbit it found.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Literal, get_args
-
 import numpy as np
 
 from prosim.analysis.contact import PeriodContact, StanceContact
 from prosim.analysis.dense import DenseSegment
+from prosim.analysis.record import VIOLATION_CODES, Violation, ViolationCode
 from prosim.config.design import Joint, Limits
 from prosim.config.subject import Foot
-from prosim.simulate.system import Domain, DomainName, HybridSystem, Leg
-
-ViolationCode = Literal["ground_pull", "slips", "foot_through_ground", "cop_outside_foot", "torque_limit"]
-"""What a gait breaks: the ground pulls on the stance foot; the stance foot (or the striking foot's impulse)
-needs more friction than the ground gives; the swing foot passes through the ground; the centre of pressure
-lies outside the foot; a joint needs more torque than its limit."""
-VIOLATION_CODES: tuple[ViolationCode, ...] = get_args(ViolationCode)
+from prosim.simulate.system import Domain, HybridSystem, Leg
 
 CHECKS_ALWAYS: tuple[ViolationCode, ...] = ("ground_pull", "slips", "foot_through_ground")
 """The checks judged with every design's limits; the others only when the design switches them on."""
-
-
-@dataclass(frozen=True, kw_only=True)
-class Violation:
-    """One broken limit: where (the step's domain, the time since its start, s), by how much (``value`` against
-    ``limit``, in ``units``) and, for a torque, which joint."""
-
-    code: ViolationCode
-    domain: DomainName
-    time: float
-    value: float
-    limit: float
-    units: str
-    joint: Joint | None = None
 
 
 def judged_checks(limits: Limits) -> tuple[ViolationCode, ...]:

@@ -14,12 +14,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from prosim.analysis.dense import dense_segment
+from prosim.analysis.dense import DenseSegment
 from prosim.analysis.record import Actuator, Effort, GaitMetrics, PeakTorques, Symmetry
 from prosim.control.law import ALPHA
 from prosim.model._generated import kinetic_energy
 from prosim.model.parameters import GRAVITY, swap_legs
-from prosim.simulate.engines import ClosedLoop
 from prosim.simulate.results import HybridTrajectory
 from prosim.simulate.system import Domain, HybridSystem
 
@@ -65,12 +64,13 @@ def impact_energy_loss(system: HybridSystem, traj: HybridTrajectory) -> float:
 
 
 def gait_metrics(
-    system: HybridSystem, traj: HybridTrajectory, total_mass: float, closed_loop: ClosedLoop
+    system: HybridSystem, traj: HybridTrajectory, total_mass: float, fine: tuple[DenseSegment, ...]
 ) -> GaitMetrics:
-    """The metrics of one period of a periodic orbit (``docs/metrics.md``)."""
+    """The metrics of one period of a periodic orbit (``docs/metrics.md``), from its steps on their fine grids
+    (``fine``, prosim.analysis.dense.period_dense)."""
     names = [d.name for d in system.domains]
     segments = [(system.domains[names.index(s.domain)], s) for s in traj.segments]
-    dense = [(dom, seg, dense_segment(dom, seg, closed_loop)) for dom, seg in segments]
+    dense = [(dom, seg, d) for (dom, seg), d in zip(segments, fine, strict=True)]
     period = sum(seg.duration for _, seg in segments)
     distance = sum(seg.length for _, seg in segments)
     weight_distance = total_mass * GRAVITY * distance

@@ -20,19 +20,27 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal, get_args
 
+from prosim.config.design import Joint
 from prosim.simulate.limits import FallReason
 from prosim.simulate.system import DomainName, Leg
 
-RESULT_SCHEMA = 1
-"""The version of ``result.json`` that this prosim writes."""
-READABLE_SCHEMAS = (1,)
-"""The versions ``from_json`` reads."""
+RESULT_SCHEMA = 2
+"""The version of ``result.json`` that this prosim writes (2: contact forces, ``feasible``, ``violations`` and
+the verdict ``infeasible``; docs/architecture.md lists what changed)."""
+READABLE_SCHEMAS = (1, 2)
+"""The versions ``from_json`` reads (schema 1 has no contact: its ``feasible`` reads as None)."""
 
-Verdict = Literal["stable", "unstable", "no_orbit", "falls"]
-"""A design's verdict, by precedence: ``falls`` / ``no_orbit`` (no periodic orbit), ``unstable``, ``stable``."""
+Verdict = Literal["stable", "unstable", "infeasible", "no_orbit", "falls"]
+"""A design's verdict, by precedence: ``falls`` / ``no_orbit`` (no periodic orbit), ``unstable``, ``infeasible``
+(a stable orbit that breaks a judged physical limit), ``stable``."""
 VERDICTS: tuple[Verdict, ...] = get_args(Verdict)
-Reason = FallReason | Literal["newton_failed"]
-"""Why there is no stable orbit: a fall reason (prosim.simulate.limits), or the orbit search's failure."""
+Reason = (
+    FallReason
+    | Literal["newton_failed"]
+    | Literal["ground_pull", "slips", "foot_through_ground", "cop_outside_foot", "torque_limit"]
+)
+"""Why there is no stable, feasible orbit: a fall reason (prosim.simulate.limits), the orbit search's failure,
+or the first limit an infeasible orbit breaks (``ViolationCode``)."""
 GuessSource = Literal["design", "healthy gait", "human strike"]
 """Where the orbit search started: the design's ``initial_guess``, the same subject's healthy gait, or the
 human functions' foot strike."""
@@ -113,6 +121,65 @@ class SolverRecord:
     atol: float
     max_step_time: float = unit("s")
     max_step: float = unit("s")
+
+
+# ----------------------------------------------------------------------------------------------------
+# Contact and feasibility (docs/limits.md)
+
+ViolationCode = Literal["ground_pull", "slips", "foot_through_ground", "cop_outside_foot", "torque_limit"]
+"""What a gait breaks: the ground pulls on the stance foot; the stance foot (or the striking foot's impulse)
+needs more friction than the ground gives; the swing foot passes through the ground; the centre of pressure
+lies outside the foot; a joint needs more torque than its limit."""
+VIOLATION_CODES: tuple[ViolationCode, ...] = get_args(ViolationCode)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Violation:
+    """One broken limit: where (the step's domain, the time since its start), by how much (``value`` against
+    ``limit``, in ``units``; "" dimensionless) and, for a torque, which joint."""
+
+    code: ViolationCode
+    domain: DomainName
+    time: float = unit("s")
+    value: float
+    limit: float
+    units: str
+    joint: Joint | None = field(default=None, metadata=OMIT)
+
+
+@dataclass(frozen=True, kw_only=True)
+class StrikeRecord:
+    """The ground's impulse on the striking foot at the impact that ends the step (world axes), and the
+    friction it needs, |Ix| / Iz (None when Iz <= 0: the ground would have to pull the foot down)."""
+
+    impulse_Ns: tuple[float, ...] = unit("N s")
+    friction_ratio: float | None = unit("")
+
+
+@dataclass(frozen=True, kw_only=True)
+class ContactRecord:
+    """One step's contact, over the whole step and from ``window_s`` after its start ("outside" the window).
+
+    ``min_fz_N`` the least vertical ground force on the stance foot; ``pull_fraction`` the share of the time with
+    Fz <= 0; ``max_friction`` the largest |Fx|/Fz where Fz > 0 (None without such a time); ``cop_range_m`` (min,
+    max) of the centre of pressure an actuated ankle implies, ahead of the ankle positive (None where Fz <= 0
+    throughout); ``max_swing_penetration_m`` how far the swing foot dips below the ground; ``strike`` the impact
+    ending the step (None after a fall).
+    """
+
+    domain: DomainName
+    window_s: float = unit("s")
+    min_fz_N: float = unit("N")
+    min_fz_outside_N: float | None = unit("N")
+    pull_fraction: float = unit("")
+    pull_fraction_outside: float | None = unit("")
+    max_friction: float | None = unit("")
+    max_friction_outside: float | None = unit("")
+    cop_range_m: tuple[float, ...] | None = unit("m")
+    cop_range_outside_m: tuple[float, ...] | None = unit("m")
+    max_swing_penetration_m: float = unit("m")
+    max_swing_penetration_outside_m: float = unit("m")
+    strike: StrikeRecord | None
 
 
 # ----------------------------------------------------------------------------------------------------
@@ -227,7 +294,10 @@ class RunRecord:
 
     ``eigenvalues`` (7,) of dP/dz at the fixed point, by modulus descending (empty without an orbit);
     ``fixed_point`` the post-impact state at the start of the first domain; ``steps`` the period's steps (empty
-    without an orbit); ``metrics`` None when not computed (no orbit, or a sweep that skips them).
+    without an orbit); ``feasible`` whether the orbit respects the judged limits (``judged``; None without an
+    orbit), ``violations`` the limits it breaks (also for an unstable orbit), ``contact`` each step's contact
+    forces and ``body_weight_N`` the walker's weight they compare with; ``metrics`` None when not computed (no
+    orbit, or a sweep that skips them).
     """
 
     verdict: Verdict
@@ -240,6 +310,11 @@ class RunRecord:
     newton: NewtonRecord
     initial_guess: GuessSource
     steps: tuple[StepRecord, ...]
+    feasible: bool | None = None
+    judged: tuple[ViolationCode, ...] = ()
+    violations: tuple[Violation, ...] = ()
+    contact: tuple[ContactRecord, ...] = ()
+    body_weight_N: float | None = unit("N", default=None)
     metrics: GaitMetrics | None
     design_hash: str
     prosim_version: str
@@ -281,7 +356,19 @@ class RunRecord:
             ) from exc
 
 
-STORE_FIELDS = ("verdict", "reason", "explanation", "spectral_radius", "eigenvalues", "fixed_point", "steps", "metrics")
+STORE_FIELDS = (
+    "verdict",
+    "reason",
+    "explanation",
+    "spectral_radius",
+    "eigenvalues",
+    "fixed_point",
+    "steps",
+    "feasible",
+    "violations",
+    "contact",
+    "metrics",
+)
 """The fields of a run that a sweep stores per design (prosim.analysis.sweep.store)."""
 
 

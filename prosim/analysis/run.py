@@ -7,12 +7,18 @@ from collections.abc import Callable
 from dataclasses import dataclass, replace
 from datetime import UTC, datetime
 
+import numpy as np
+
 import prosim
-from prosim.analysis.explain import explain
+from prosim.analysis.contact import ContactSummary, PeriodContact, period_contact
+from prosim.analysis.dense import DenseSegment, period_dense
+from prosim.analysis.explain import explain, explain_infeasible
+from prosim.analysis.feasibility import judged_checks, violations
 from prosim.analysis.initial import initial_guess
 from prosim.analysis.metrics import gait_metrics
 from prosim.analysis.orbit import PeriodicOrbit, find_periodic_orbit
 from prosim.analysis.record import (
+    ContactRecord,
     FallRecord,
     GaitMetrics,
     GuessSource,
@@ -22,12 +28,15 @@ from prosim.analysis.record import (
     SolverRecord,
     State,
     StepRecord,
+    StrikeRecord,
+    Violation,
 )
 from prosim.analysis.robustness import robustness_margins
 from prosim.config import ResolvedDesign, design_hash
-from prosim.model.parameters import total_mass
-from prosim.simulate.engines import Engine, EngineName, get_engine
-from prosim.simulate.system import HybridSystem, SolverSettings, build_system, solver_settings
+from prosim.config.subject import Foot
+from prosim.model.parameters import GRAVITY, total_mass
+from prosim.simulate.engines import EngineName, get_engine
+from prosim.simulate.system import HybridSystem, Leg, SolverSettings, build_system, solver_settings
 
 
 @dataclass(frozen=True)
@@ -41,6 +50,8 @@ class RunResult:
     engine: EngineName
     settings: SolverSettings
     record: RunRecord
+    dense: tuple[DenseSegment, ...] | None = None
+    contact: PeriodContact | None = None
 
     @property
     def guess_source(self) -> GuessSource:
@@ -64,15 +75,56 @@ def orbit_steps(system: HybridSystem, orbit: PeriodicOrbit) -> tuple[StepRecord,
 
 
 def run_metrics(
-    system: HybridSystem, orbit: PeriodicOrbit, engine: Engine, robustness: Robustness | None = None
+    system: HybridSystem,
+    orbit: PeriodicOrbit,
+    dense: tuple[DenseSegment, ...],
+    robustness: Robustness | None = None,
 ) -> GaitMetrics | None:
-    """The metrics of a periodic orbit's period (None without one), with its robustness margins if given."""
+    """The metrics of a periodic orbit's period from its fine grids (None without an orbit), with its robustness
+    margins if given."""
     if not orbit_steps(system, orbit) or orbit.trajectory is None:
         return None
-    metrics = gait_metrics(system, orbit.trajectory, body_mass(system), engine.closed_loop_along)
+    metrics = gait_metrics(system, orbit.trajectory, body_mass(system), dense)
     if robustness is None:
         return metrics
     return replace(metrics, robustness=robustness)
+
+
+def feet(resolved: ResolvedDesign) -> dict[Leg, Foot | None]:
+    """The heel and toe of each leg's foot: the subject's, and the prosthesis' (the subject's where not given)."""
+    human = resolved.subject.effective_foot
+    pros = resolved.design.effective_prosthesis()
+    return {"human": human, "prosthesis": pros.foot.effective(human) if pros is not None else None}
+
+
+def _finite(value: float) -> float | None:
+    return float(value) if np.isfinite(value) else None
+
+
+def _range(pair: tuple[float, float]) -> tuple[float, ...] | None:
+    return tuple(float(v) for v in pair) if np.all(np.isfinite(pair)) else None
+
+
+def contact_record(summary: ContactSummary, penetration_outside: float) -> ContactRecord:
+    """One step's contact summary as the record holds it (no NaN or inf: None where a quantity has no value)."""
+    strike = summary.strike
+    return ContactRecord(
+        domain=summary.domain,
+        window_s=summary.window,
+        min_fz_N=summary.min_fz,
+        min_fz_outside_N=_finite(summary.min_fz_outside),
+        pull_fraction=summary.nonpositive_fraction,
+        pull_fraction_outside=_finite(summary.nonpositive_fraction_outside),
+        max_friction=_finite(summary.max_friction),
+        max_friction_outside=_finite(summary.max_friction_outside),
+        cop_range_m=_range(summary.cop_range),
+        cop_range_outside_m=_range(summary.cop_range_outside),
+        max_swing_penetration_m=summary.max_penetration,
+        max_swing_penetration_outside_m=penetration_outside,
+        strike=None
+        if strike is None
+        else StrikeRecord(impulse_Ns=tuple(float(v) for v in strike.impulse), friction_ratio=_finite(strike.ratio)),
+    )
 
 
 def run_record(
@@ -83,14 +135,34 @@ def run_record(
     settings: SolverSettings,
     guess_source: GuessSource,
     metrics: GaitMetrics | None,
+    contact: PeriodContact | None = None,
+    found: tuple[Violation, ...] = (),
+    dense: tuple[DenseSegment, ...] | None = None,
 ) -> RunRecord:
-    """The record of one run (``result.json``)."""
+    """The record of one run (``result.json``): the orbit's verdict, made ``infeasible`` for a stable orbit
+    that breaks a judged limit (``found``), and its contact forces."""
     fall = orbit.fall
     newton = orbit.newton
+    limits = resolved.design.limits
+    has_orbit = contact is not None
+    verdict = "infeasible" if orbit.verdict == "stable" and found else orbit.verdict
+    weight = body_mass(system) * GRAVITY
+    records: tuple[ContactRecord, ...] = ()
+    if contact is not None:
+        window = limits.post_impact_window
+        records = tuple(
+            contact_record(s, max(0.0, float(-c.swing_height[c.t >= window].min(initial=0.0))))
+            for s, c in zip(contact.summaries, contact.stance, strict=True)
+        )
+    text = explain(system, orbit)
+    if verdict == "infeasible" or (orbit.verdict == "unstable" and found):
+        assert contact is not None
+        assert dense is not None
+        text += ". " + explain_infeasible(system, contact, dense, found, weight, verdict == "infeasible")
     return RunRecord(
-        verdict=orbit.verdict,
-        reason=orbit.reason,
-        explanation=explain(system, orbit),
+        verdict=verdict,
+        reason=orbit.reason if verdict != "infeasible" else found[0].code,
+        explanation=text,
         fall=None
         if fall is None
         else FallRecord(domain=fall.domain, time=fall.time, state=State.of(fall.state), explanation=fall.explanation),
@@ -105,6 +177,11 @@ def run_record(
         ),
         initial_guess=guess_source,
         steps=orbit_steps(system, orbit),
+        feasible=(not found) if has_orbit else None,
+        judged=judged_checks(limits) if has_orbit else (),
+        violations=found,
+        contact=records,
+        body_weight_N=weight if has_orbit else None,
         metrics=metrics,
         design_hash=design_hash(resolved),
         prosim_version=prosim.__version__,
@@ -139,9 +216,16 @@ def simulate_design(
     if robustness and orbit.jacobian is not None:
         say("robustness margins (bisecting perturbations and a step down)")
         margins = robustness_margins(system, orbit, settings, chosen.step)
-    measured = run_metrics(system, orbit, chosen, margins) if metrics else None
-    record = run_record(resolved, system, orbit, chosen.name, settings, source, measured)
-    return RunResult(resolved, system, orbit, chosen.name, settings, record)
+    dense = contact = None
+    found: tuple[Violation, ...] = ()
+    if orbit_steps(system, orbit) and orbit.trajectory is not None:  # judged on the converged orbit only
+        limits = resolved.design.limits
+        dense = period_dense(system, orbit.trajectory, chosen.contact_along)
+        contact = period_contact(system, orbit.trajectory, dense, limits.post_impact_window)
+        found = violations(system, contact, dense, limits, feet(resolved), body_mass(system))
+    measured = run_metrics(system, orbit, dense, margins) if metrics and dense is not None else None
+    record = run_record(resolved, system, orbit, chosen.name, settings, source, measured, contact, found, dense)
+    return RunResult(resolved, system, orbit, chosen.name, settings, record, dense, contact)
 
 
 __all__ = ["RunResult", "body_mass", "orbit_steps", "run_metrics", "run_record", "simulate_design"]

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from prosim.analysis.contact import PeriodContact
 from prosim.control.law import outputs
 from prosim.model._generated import joint_points
 from prosim.simulate.engines import get_engine
@@ -70,4 +71,42 @@ def trajectory_arrays(system: HybridSystem, traj: HybridTrajectory, engine: str)
         "points": np.array(cols["points"]),
         "stance_is_prosthesis": np.array(cols["pros"], dtype=bool),
         "kind": np.array(system.kind),
+    }
+
+
+def contact_arrays(contact: PeriodContact) -> dict[str, np.ndarray]:
+    """The period's contact on the fine grid (prosim.analysis.contact), M samples over its steps, for
+    ``trajectory.npz``: ``contact_time`` (M,) s from the period's start; ``contact_segment`` (M,) the step's
+    index; ``contact_fx``, ``contact_fz`` (M,) N the ground's force on the stance foot (world axes, Fz > 0
+    pushes up); ``contact_friction`` (M,) |Fx|/Fz (inf where Fz <= 0); ``contact_cop`` (M,) m the centre of
+    pressure an actuated ankle implies, ahead of the ankle positive (NaN where Fz <= 0); ``contact_swing_height``
+    (M,) m the swing foot's height; ``strike_impulse`` (S, 2) N s the impulse on the striking foot at the end of
+    each step (NaN after a fall) and ``strike_time`` (S,) s when it acts."""
+    cols: dict[str, list[np.ndarray]] = {k: [] for k in ("t", "k", "fx", "fz", "mu", "cop", "h")}
+    impulses, times = [], []
+    offset = 0.0
+    for k, (c, strike) in enumerate(zip(contact.stance, contact.strikes, strict=True)):
+        for key, value in (
+            ("t", offset + c.t),
+            ("k", np.full(c.t.size, k, dtype=np.int64)),
+            ("fx", c.fx),
+            ("fz", c.fz),
+            ("mu", c.friction),
+            ("cop", c.cop),
+            ("h", c.swing_height),
+        ):
+            cols[key].append(value)
+        offset += float(c.t[-1])
+        impulses.append(strike.impulse if strike is not None else np.full(2, np.nan))
+        times.append(offset)
+    return {
+        "contact_time": np.concatenate(cols["t"]),
+        "contact_segment": np.concatenate(cols["k"]),
+        "contact_fx": np.concatenate(cols["fx"]),
+        "contact_fz": np.concatenate(cols["fz"]),
+        "contact_friction": np.concatenate(cols["mu"]),
+        "contact_cop": np.concatenate(cols["cop"]),
+        "contact_swing_height": np.concatenate(cols["h"]),
+        "strike_impulse": np.array(impulses, dtype=float).reshape(-1, 2),
+        "strike_time": np.array(times, dtype=float),
     }

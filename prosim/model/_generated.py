@@ -442,7 +442,7 @@ def swing_foot_height(q, p):
 
 
 @jitable
-def swing_foot_height_jacobian(q, p):
+def swing_foot_height_jacobian_into(q, p, out):
     """dh/dq, shape (4,)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
     p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11, p12, p13, p14, p15, p16, p17 = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17]
@@ -451,11 +451,18 @@ def swing_foot_height_jacobian(q, p):
     t2 = -p14*math.sin(q3 - t1)
     t3 = p10*math.sin(t1) + t2
     t4 = p6*math.sin(t0) + t3
-    out = np.empty((4,))
     out[0] = -p2*math.sin(q0) - t4
     out[1] = -t4
     out[2] = -t3
     out[3] = t2
+    return None
+
+
+@jitable
+def swing_foot_height_jacobian(q, p):
+    """dh/dq, shape (4,)."""
+    out = np.empty((4,))
+    swing_foot_height_jacobian_into(q, p, out)
     return out
 
 
@@ -779,7 +786,7 @@ def com_position(q, p):
 
 
 @jitable
-def com_jacobian(q, p):
+def com_jacobian_into(q, p, out):
     """d com / dq, shape (2, 4), m/rad: v_com = J dq."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
     p0, p1, p2, p3, p4, p5, p6, p7, p8, p9, p10, p11, p12, p13, p14, p15, p16, p17 = p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9], p[10], p[11], p[12], p[13], p[14], p[15], p[16], p[17]
@@ -806,7 +813,6 @@ def com_jacobian(q, p):
     t20 = p11*t19
     t21 = t12*math.sin(t11)
     t22 = t19 + t21
-    out = np.empty((2, 4))
     out[0, 0] = t0*(p0*t5 + p13*(t14 + t5) + p5*(t1 - t7) + p9*(t10 + t5) - t1*t2)
     out[0, 1] = t0*(p0*t4 + p13*(t14 + t4) - p5*t7 + p9*(t10 + t4))
     out[0, 2] = t0*(p13*t14 + p9*t10)
@@ -815,11 +821,19 @@ def com_jacobian(q, p):
     out[1, 1] = -t0*(p0*t17 + p13*(t17 + t22) - p5*t17*t6 + p9*(t17 + t20))
     out[1, 2] = -t0*(p13*t22 + p9*t20)
     out[1, 3] = t15*t21
+    return None
+
+
+@jitable
+def com_jacobian(q, p):
+    """d com / dq, shape (2, 4), m/rad: v_com = J dq."""
+    out = np.empty((2, 4))
+    com_jacobian_into(q, p, out)
     return out
 
 
 @jitable
-def com_curvature(q, dq, p):
+def com_curvature_into(q, dq, p, out):
     """d/dt(J) dq = dq^T Hess(com) dq, shape (2,), m/s^2: a_com = J ddq + this."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
     dq0, dq1, dq2, dq3 = dq[0], dq[1], dq[2], dq[3]
@@ -864,9 +878,16 @@ def com_curvature(q, dq, p):
     t37 = math.cos(q0)
     t38 = p2*t37
     t39 = t34 + t38
-    out = np.empty((2,))
     out[0] = t0*(2*dq0*dq3*p13*p14*p15*t4 + 2*dq1*dq3*p13*p14*p15*t4 + 2*dq2*dq3*p13*p14*p15*t4 - t12*t8 - t13*t14 - t14*t15 - t16*t20 - t20*t21 + t22*(-p0*t26 + p1*p2*t23*t24 - p13*(t11 + t26) - p5*(t19 + t25) - p9*(t10 + t26)) - t6*t7)
     out[1] = t0*(2*dq0*dq3*p13*p14*p15*t27 + 2*dq1*dq3*p13*p14*p15*t27 + 2*dq2*dq3*p13*p14*p15*t27 - t13*t33 - t15*t33 - t16*t36 - t21*t36 + t22*(-p0*t39 + p1*p2*t24*t37 - p13*(t31 + t39) - p5*(t35 + t38) - p9*(t30 + t39)) - t28*t7 - t32*t8)
+    return None
+
+
+@jitable
+def com_curvature(q, dq, p):
+    """d/dt(J) dq = dq^T Hess(com) dq, shape (2,), m/s^2: a_com = J ddq + this."""
+    out = np.empty((2,))
+    com_curvature_into(q, dq, p, out)
     return out
 
 

@@ -94,7 +94,7 @@ def total_mass(p: np.ndarray) -> float:
 
 def gravitational_acceleration(p: np.ndarray) -> float:
     """The gravity the parameter vector carries (m/s^2)."""
-    return float(p[17])
+    return float(p[P_GRAVITY])
 
 
 def stance_leg_length(p: np.ndarray) -> float:

@@ -28,6 +28,7 @@ from matplotlib.figure import Figure, SubFigure
 from matplotlib.lines import Line2D
 
 from prosim.errors import DesignError
+from prosim.render.contact_figure import contact_figure, has_contact
 from prosim.render.run_folder import RunData, load_run
 from prosim.render.style import (
     COLUMN_WIDTH,
@@ -596,6 +597,7 @@ BUILDERS: Mapping[str, Callable[[RunData], Figure]] = MappingProxyType(
         "phase": phase_figure,
         "outputs": outputs_figure,
         "torques": torques_figure,
+        "contact": contact_figure,
         "eigenvalues": eigenvalues_figure,
     }
 )
@@ -633,6 +635,8 @@ def write_figures(run: RunData | Path, gif: bool = False, out: Path | None = Non
     written = []
     for name, build in BUILDERS.items():
         if run.trajectory is None and name != "eigenvalues":
+            continue
+        if name == "contact" and not has_contact(run):
             continue
         written.append(save_figure(build(run), folder / f"{name}.png"))
     if gif and run.trajectory is not None:

@@ -10,16 +10,25 @@ import json
 import shutil
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from types import MappingProxyType
 
 import numpy as np
+import yaml
 
 from prosim.analysis.record import RunRecord
 from prosim.analysis.run import RunResult
-from prosim.analysis.trajectory import trajectory_arrays
-from prosim.config import dump_yaml
-from prosim.errors import DesignError
+from prosim.analysis.trajectory import contact_arrays, trajectory_arrays
+from prosim.config import Design, Subject, dump_yaml, parse_design, parse_subject
+from prosim.errors import DesignError, ProsimError
+
+
+def _parsed(text: str, parse):
+    try:
+        return parse(yaml.safe_load(text) or {}) if text else None
+    except (ProsimError, yaml.YAMLError):
+        return None
 
 
 @dataclass(frozen=True)
@@ -64,6 +73,16 @@ class RunData:
         """Whether the run ends in a fall."""
         return self.result.verdict == "falls"
 
+    @cached_property
+    def design(self) -> Design | None:
+        """The run's design (``design.yaml``), None when missing or not valid."""
+        return _parsed(self.design_text, parse_design)
+
+    @cached_property
+    def subject(self) -> Subject | None:
+        """The run's subject (``subject.yaml``), None when missing or not valid."""
+        return _parsed(self.subject_text, parse_subject)
+
 
 def default_run_dir(design_path: Path) -> Path:
     """``runs/<path under designs/>/<stem>`` for a design under a ``designs/`` folder, else ``runs/<stem>``."""
@@ -87,6 +106,8 @@ def write_run(run: RunResult, out: Path) -> RunData:
     (out / "trajectory.npz").unlink(missing_ok=True)
     traj = run.orbit.trajectory
     arrays = trajectory_arrays(run.system, traj, run.engine) if traj is not None else None
+    if arrays is not None and run.contact is not None:
+        arrays.update(contact_arrays(run.contact))
     design_text = dump_yaml(run.resolved.design.model_copy(update={"subject": "subject.yaml"}))
     subject_text = dump_yaml(run.resolved.subject)
     (out / "result.json").write_text(json.dumps(run.record.to_json(), indent=2) + "\n")

@@ -7,9 +7,16 @@ from rich.table import Table
 
 from prosim.analysis.record import Margin, Robustness
 from prosim.analysis.run import RunResult
+from prosim.model.parameters import GRAVITY
 
 COORDS = ("q0 stance foot", "q1 stance knee", "q2 hip", "q3 swing knee")
-VERDICT_STYLE = {"stable": "bold green", "unstable": "bold yellow", "no_orbit": "bold red", "falls": "bold red"}
+VERDICT_STYLE = {
+    "stable": "bold green",
+    "unstable": "bold yellow",
+    "infeasible": "bold magenta",
+    "no_orbit": "bold red",
+    "falls": "bold red",
+}
 
 
 def result_tables(run: RunResult) -> list[Table]:
@@ -37,6 +44,8 @@ def result_tables(run: RunResult) -> list[Table]:
     )
     if rec.fall is not None:
         head.add_row("fall", f"in {rec.fall.domain} at t = {rec.fall.time:.4f} s")
+    if rec.feasible is not None:
+        head.add_row("limits", judged_words(rec.judged))
     tables.append(head)
 
     state = rec.fixed_point or (rec.fall.state if rec.fall is not None else None)
@@ -73,6 +82,8 @@ def result_tables(run: RunResult) -> list[Table]:
             t.add_row(s.domain, s.stance_leg, f"{s.duration:.4f}", f"{s.length:.4f}")
         tables.append(t)
 
+    if rec.contact:
+        tables.append(contact_table(run))
     m = rec.metrics
     if m:
         t = Table(
@@ -150,3 +161,94 @@ def _robustness_table(r: Robustness) -> Table:
     t.add_row("a step down", _margin(r.step_down_m, "m"))
     t.add_row("smallest velocity margin", f"{r.smallest_velocity_margin_rad_per_s:.3g} rad/s")
     return t
+
+
+CHECK_WORDS = {
+    "ground_pull": "the ground never pulls",
+    "slips": "no slipping (friction)",
+    "foot_through_ground": "the swing foot stays above ground",
+    "cop_outside_foot": "centre of pressure under the foot",
+    "torque_limit": "joint torques within their limits",
+}
+PUBLISHED_PEAKS = {"ankle": 1.5, "knee": 1.0, "hip": 1.0}
+"""Typical peak joint moments of level walking (N m/kg; Winter 2009: ankle about 1.5, knee and hip 0.5-1)."""
+
+
+def judged_words(judged: tuple[str, ...]) -> str:
+    """Which limits were judged and which only reported, in words."""
+    reported = [c for c in CHECK_WORDS if c not in judged]
+    text = "judged: " + ", ".join(CHECK_WORDS[c] for c in judged)
+    return text + ("; reported only: " + ", ".join(CHECK_WORDS[c] for c in reported) if reported else "")
+
+
+def _opt(value: float | None, fmt: str) -> str:
+    return "-" if value is None else format(value, fmt)
+
+
+def contact_table(run: RunResult) -> Table:
+    """Each step's contact (docs/limits.md), the broken limits, and what a point foot asks of an ankle."""
+    rec = run.record
+    weight = rec.body_weight_N or float("nan")
+    t = Table(title="contact with the ground, per step (outside the post-impact window)", title_justify="left")
+    for name, right in (
+        ("domain", False),
+        ("min Fz (N, x weight)", True),
+        ("Fz <= 0", True),
+        ("max |Fx|/Fz", True),
+        ("CoP (cm)", True),
+        ("swing dip (mm)", True),
+        ("strike |Ix|/Iz", True),
+    ):
+        t.add_column(name, justify="right" if right else "left")
+    for c in rec.contact:
+        fz = c.min_fz_outside_N
+        cop = c.cop_range_outside_m
+        t.add_row(
+            c.domain,
+            "-" if fz is None else f"{fz:.0f} ({fz / weight:+.2f})",
+            "-" if c.pull_fraction_outside is None else f"{100 * c.pull_fraction_outside:.0f} %",
+            _opt(c.max_friction_outside, ".3f"),
+            "-" if cop is None else f"{100 * cop[0]:+.0f} .. {100 * cop[1]:+.0f}",
+            f"{1000 * c.max_swing_penetration_outside_m:.1f}",
+            "-" if c.strike is None else _opt(c.strike.friction_ratio, ".3f"),
+        )
+    lines = []
+    for v in rec.violations:
+        joint = f" ({v.joint})" if v.joint else ""
+        where = f"in {v.domain} at t = {v.time:.3f} s"
+        lines.append(f"broken: {v.code}{joint} {where}: {v.value:.4g} {v.units} (limit {v.limit:g})")
+    note = point_foot_note(run)
+    if note:
+        lines.append(note)
+    if lines:
+        t.caption = escape("\n".join(lines))
+        t.caption_justify = "left"
+    return t
+
+
+def point_foot_note(run: RunResult) -> str:
+    """What the point-foot ankles ask for, per kilogram, against people's walking and a real foot's length,
+    when the centre of pressure is not judged."""
+    rec, resolved = run.record, run.resolved
+    if "cop_outside_foot" in rec.judged or not rec.contact:
+        return ""
+    mass = (rec.body_weight_N or 0.0) / GRAVITY
+    ranges = [c.cop_range_outside_m for c in rec.contact if c.cop_range_outside_m is not None]
+    foot = resolved.subject.effective_foot
+    parts = []
+    if ranges and foot is not None:
+        low, high = min(r[0] for r in ranges), max(r[1] for r in ranges)
+        if low < -foot.heel or high > foot.toe:
+            parts.append(
+                f"the centre of pressure the ankle torque implies runs {100 * low:+.0f} to {100 * high:+.0f} cm from "
+                f"the ankle, where a foot reaches {-100 * foot.heel:+.0f} to {100 * foot.toe:+.0f} cm"
+            )
+    if rec.metrics is not None and mass > 0:
+        per_kg = rec.metrics.peak_torque_Nm.ankle / mass
+        if per_kg > PUBLISHED_PEAKS["ankle"]:
+            parts.append(
+                f"the ankle peaks at {per_kg:.1f} N m/kg (people walking: about {PUBLISHED_PEAKS['ankle']:g} N m/kg)"
+            )
+    if not parts:
+        return ""
+    return "not judged (limits.cop: off): a point foot under an actuated ankle: " + "; ".join(parts)

@@ -35,6 +35,7 @@ from scipy.integrate._ivp.rk import RK45 as _RK45
 from prosim._jit import JIT_OPTIONS, NO_RUNTIME, use_engine_cache
 from prosim.control.law import control_law_into, new_workspace
 from prosim.model._generated import hip_x, swing_foot_x
+from prosim.model.ground import N_CONTACT, contact_into, new_scratch
 from prosim.simulate.events import collapse_height, monitor, reset_into, strike_armed
 from prosim.simulate.limits import (
     DIVERGED,
@@ -543,6 +544,9 @@ def warm_up() -> None:
     x0 = np.array([-0.37, -0.15, -2.33, -0.27, 6.0, -11.0, 3.9, -4.4])
     integrate(x0, p, 0, codes, coeffs, ctrl, DOP853, 1e-6, 1e-8, 0.01, 0.02, True, 0.0)
     closed_loop_many(x0.reshape(1, 8), p, 0, codes, coeffs, ctrl, 0.0)  # the torques along a trajectory
+    n = 1
+    ws, u, ddq, contact = new_workspace(), np.empty((n, 4)), np.empty((n, 4)), np.empty((n, N_CONTACT))
+    _contact_many_into(x0.reshape(1, 8), p, 0, codes, coeffs, ctrl, 0.0, ws, new_scratch(), u, ddq, contact)
 
 
 @njit(cache=True, **NO_RUNTIME)
@@ -568,3 +572,28 @@ def closed_loop_along(domain, xs, hip_x0):
     """``closed_loop_many`` for a ``Domain``: (torques (N, 4) N m, accelerations (N, 4) rad/s^2)."""
     xs = np.ascontiguousarray(xs, dtype=np.float64)
     return closed_loop_many(xs, domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl, float(hip_x0))
+
+
+@njit(cache=True, **NO_RUNTIME)
+def _contact_many_into(xs, p, mode, codes, coeffs, ctrl, hip_x0, ws, scratch, u, ddq, contact):
+    """``_closed_loop_many_into`` and, at each state, the ground force and the swing foot's height and speed
+    (prosim.model.ground.contact_into, ``scratch`` its ``new_scratch``) into ``contact`` (N, N_CONTACT)."""
+    J, c, Jh = scratch
+    for i in range(xs.shape[0]):
+        control_law_into(xs[i, :4], xs[i, 4:], p, mode, codes, coeffs, ctrl, hip_x0, ws, False)
+        for j in range(4):
+            u[i, j] = ws.u[j]
+            ddq[i, j] = ws.ddq[j]
+        contact_into(xs[i, :4], xs[i, 4:], ws.ddq, p, J, c, Jh, contact[i])
+
+
+def contact_along(domain, xs, hip_x0):
+    """Torques (N, 4), accelerations (N, 4) and contact (N, N_CONTACT) of a ``Domain``'s closed loop at the
+    states ``xs`` (N, 8)."""
+    xs = np.ascontiguousarray(xs, dtype=np.float64)
+    n = xs.shape[0]
+    u, ddq, contact = np.empty((n, 4)), np.empty((n, 4)), np.empty((n, N_CONTACT))
+    d = domain
+    ws, scratch = new_workspace(), new_scratch()
+    _contact_many_into(xs, d.p, d.mode, d.codes, d.coeffs, d.ctrl, float(hip_x0), ws, scratch, u, ddq, contact)
+    return u, ddq, contact

@@ -35,14 +35,22 @@ class ClosedLoop(Protocol):
     def __call__(self, domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray]: ...
 
 
+class ContactAlong(Protocol):
+    """``ClosedLoop``'s torques and accelerations and, at each state, the ground force and the swing foot's
+    height and speed (N, N_CONTACT; columns as prosim.model.ground)."""
+
+    def __call__(self, domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
+
+
 @dataclass(frozen=True)
 class Engine:
-    """An engine by name: its step function and its closed loop (each engine's own, so that the reference
-    path stays an oracle that never runs numba)."""
+    """An engine by name: its step function, its closed loop and its contact kernel (each engine's own, so that
+    the reference path stays an oracle that never runs numba)."""
 
     name: EngineName
     step: StepFunction
     closed_loop_along: ClosedLoop
+    contact_along: ContactAlong
 
 
 def _compiled_step(domain: Domain, x0: np.ndarray, settings: SolverSettings, *, drop: float = 0.0) -> DomainSegment:
@@ -57,6 +65,12 @@ def _compiled_closed_loop(domain: Domain, xs: np.ndarray, hip_x0: float) -> tupl
     return compiled.closed_loop_along(domain, xs, hip_x0)
 
 
+def _compiled_contact(domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    from prosim.simulate import compiled
+
+    return compiled.contact_along(domain, xs, hip_x0)
+
+
 def _reference_step(domain: Domain, x0: np.ndarray, settings: SolverSettings, *, drop: float = 0.0) -> DomainSegment:
     from prosim.simulate import reference
 
@@ -69,9 +83,15 @@ def _reference_closed_loop(domain: Domain, xs: np.ndarray, hip_x0: float) -> tup
     return reference.closed_loop_along(domain, xs, hip_x0)
 
 
+def _reference_contact(domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    from prosim.simulate import reference
+
+    return reference.contact_along(domain, xs, hip_x0)
+
+
 ENGINES: dict[str, Engine] = {
-    "compiled": Engine("compiled", _compiled_step, _compiled_closed_loop),
-    "reference": Engine("reference", _reference_step, _reference_closed_loop),
+    "compiled": Engine("compiled", _compiled_step, _compiled_closed_loop, _compiled_contact),
+    "reference": Engine("reference", _reference_step, _reference_closed_loop, _reference_contact),
 }
 """The engines by name."""
 

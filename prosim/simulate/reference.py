@@ -15,6 +15,7 @@ from scipy.optimize import brentq
 
 from prosim.control.law import control_law_into, new_workspace
 from prosim.model._generated import hip_x, swing_foot_x
+from prosim.model.ground import N_CONTACT, contact_into, new_scratch
 from prosim.simulate.events import collapse_height, monitor, reset, strike_armed
 from prosim.simulate.limits import (
     DIVERGED,
@@ -43,6 +44,17 @@ def closed_loop_along(domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np
         )
         u[i], ddq[i] = ws.u, ws.ddq
     return u, ddq
+
+
+def contact_along(domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Torques (N, 4), accelerations (N, 4) and contact (N, N_CONTACT: ground force, swing foot's height and
+    speed, prosim.model.ground) at the states ``xs`` (N, 8), with numpy: ``compiled.contact_along``'s oracle."""
+    u, ddq = closed_loop_along(domain, xs, hip_x0)
+    contact = np.empty((len(xs), N_CONTACT))
+    J, c, Jh = new_scratch()
+    for i, x in enumerate(np.asarray(xs, dtype=float)):
+        contact_into(x[:4], x[4:], ddq[i], domain.p, J, c, Jh, contact[i])
+    return u, ddq, contact
 
 
 class _SingularControl(Exception):

@@ -1,0 +1,70 @@
+"""The ground's force on the pinned stance foot (docs/model.md section 12): Newton's law for the whole walker.
+
+The stance foot is pinned, so the ground supplies whatever force holds it: the rate of change of the walker's
+linear momentum plus its weight, F = m (a_com + g e_z), a_com = J_com(q) q'' + d/dt(J_com) q'. In single
+support only the stance foot touches the ground, so F is the ground reaction force. ``jitable``: the reference
+path evaluates it with numpy, the compiled engine compiles it into its contact kernel.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from prosim._jit import jitable
+from prosim.model._generated import (
+    LINK_MASS,
+    P_GRAVITY,
+    P_HIP_MASS,
+    P_STANCE_CALF,
+    P_STANCE_THIGH,
+    P_SWING_CALF,
+    P_SWING_THIGH,
+    com_curvature_into,
+    com_jacobian_into,
+    swing_foot_height,
+    swing_foot_height_jacobian_into,
+)
+
+# what ``contact_into`` writes, by column
+FX, FZ, SWING_HEIGHT, SWING_SPEED = 0, 1, 2, 3
+N_CONTACT = 4
+
+
+@jitable
+def walker_mass(p):
+    """The walker's mass (kg): the hip and the four links."""
+    return (
+        p[P_HIP_MASS]
+        + p[P_STANCE_CALF + LINK_MASS]
+        + p[P_STANCE_THIGH + LINK_MASS]
+        + p[P_SWING_THIGH + LINK_MASS]
+        + p[P_SWING_CALF + LINK_MASS]
+    )
+
+
+def new_scratch():
+    """Scratch arrays for ``contact_into``: J_com (2, 4), its rate term (2,), the swing height's Jacobian (4,)."""
+    return np.empty((2, 4)), np.empty(2), np.empty(4)
+
+
+@jitable
+def contact_into(q, dq, ddq, p, J, c, Jh, out):
+    """The stance foot's ground force and the swing foot's height at one state, into ``out`` (N_CONTACT,):
+    ``FX``, ``FZ`` (N, world axes, Fz > 0 pushes the walker up), ``SWING_HEIGHT`` (m, negative below the ground)
+    and ``SWING_SPEED`` (m/s, its vertical velocity, positive rising). ``ddq`` the closed loop's accelerations;
+    ``J``, ``c``, ``Jh`` scratch (``new_scratch``), so that compiled code allocates nothing here."""
+    com_jacobian_into(q, p, J)  # shorthand: J_com (2, 4)
+    com_curvature_into(q, dq, p, c)
+    m = walker_mass(p)
+    ax, az = c[0], c[1]
+    for j in range(4):
+        ax += J[0, j] * ddq[j]
+        az += J[1, j] * ddq[j]
+    out[FX] = m * ax
+    out[FZ] = m * (az + p[P_GRAVITY])
+    out[SWING_HEIGHT] = swing_foot_height(q, p)
+    swing_foot_height_jacobian_into(q, p, Jh)
+    v = 0.0
+    for j in range(4):
+        v += Jh[j] * dq[j]
+    out[SWING_SPEED] = v
