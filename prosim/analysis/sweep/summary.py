@@ -12,10 +12,20 @@ from typing import Any
 
 from prosim.analysis.sweep.execute import VERDICTS
 from prosim.analysis.sweep.plan import SweepPlan
-from prosim.analysis.sweep.store import STORE_FILE, SweepStore
+from prosim.analysis.sweep.store import STORE_FILE, SweepStore, last_sweep
 from prosim.errors import DesignError
 
-__all__ = ["SweepSummary", "StableRange", "export_csv", "load_records", "resolve_column", "summarize"]
+__all__ = [
+    "StableRange",
+    "SweepSummary",
+    "count_verdicts",
+    "export_csv",
+    "load_last_sweep",
+    "load_records",
+    "rank_records",
+    "resolve_column",
+    "summarize",
+]
 
 #: The CSV's first columns; then one per axis (its dotted path), the steps and the metrics.
 LEADING = ("index", "design_hash", "verdict", "reason", "spectral_radius")
@@ -53,28 +63,47 @@ def load_records(plan: SweepPlan, folder: str | Path) -> list[dict[str, Any]]:
         raise DesignError(f"{folder}: no sweep store ({STORE_FILE}) here; run `prosim sweep SPEC --out {folder}`")
     with SweepStore(path) as store:
         rows = store.rows(p.key for p in plan.designs)
-    records = []
-    for planned in plan.designs:
-        row = rows.get(planned.key)
-        if row is None:
-            continue
-        record: dict[str, Any] = {
-            "index": planned.index,
-            "design_hash": planned.design_hash,
-            "verdict": row["verdict"],
-            "reason": row["reason"],
-            "spectral_radius": row["spectral_radius"],
-        }
-        record.update(planned.params)
-        record.update(_step_columns(row["steps"]))
-        if row["metrics"] is not None:
-            _flatten("metrics", row["metrics"], record)
-        record["duration_s"] = row["duration_s"]
-        record["key"] = row["key"]
-        record["eigenvalues"] = row["eigenvalues"]
-        record["fixed_point"] = row["fixed_point"]
-        records.append(record)
-    return records
+    return [
+        _record(planned.index, planned.design_hash, planned.params, rows[planned.key])
+        for planned in plan.designs
+        if planned.key in rows
+    ]
+
+
+def load_last_sweep(folder: str | Path) -> tuple[list[str], list[dict[str, Any]]]:
+    """The axes and the records of the last sweep run into ``folder``, read without writing and without the
+    spec or its base design (:func:`~prosim.analysis.sweep.store.last_sweep`).
+
+    The records are :func:`load_records`' own, one per stored design of that sweep, in index order; a record's
+    ``index`` is the design's index in the sweep that computed it.
+
+    Raises
+    ------
+    DesignError
+        If ``folder`` holds no readable prosim sweep store.
+    """
+    axes, rows = last_sweep(folder)
+    return axes, [_record(row["idx"], row["design_hash"], row["params"], row) for row in rows]
+
+
+def _record(index: int, digest: str, params: dict[str, Any], row: dict[str, Any]) -> dict[str, Any]:
+    """The flat record of a stored row (see :func:`load_records`)."""
+    record: dict[str, Any] = {
+        "index": index,
+        "design_hash": digest,
+        "verdict": row["verdict"],
+        "reason": row["reason"],
+        "spectral_radius": row["spectral_radius"],
+    }
+    record.update(params)
+    record.update(_step_columns(row["steps"]))
+    if row["metrics"] is not None:
+        _flatten("metrics", row["metrics"], record)
+    record["duration_s"] = row["duration_s"]
+    record["key"] = row["key"]
+    record["eigenvalues"] = row["eigenvalues"]
+    record["fixed_point"] = row["fixed_point"]
+    return record
 
 
 def _columns(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> list[str]:
@@ -211,9 +240,33 @@ def summarize(
     designs without a value in the column come last.
     """
     column, descending = resolve_column(best, records, plan)
+    pool = [r for r in records if r["verdict"] == "stable"] or list(records)
+    ranked = rank_records(pool, column, descending, n_best)
+    ranges = tuple(_range(plan, i, records) for i in range(len(plan.axes)))
+    return SweepSummary(
+        len(plan.designs), len(records), count_verdicts(records), ranges, column, descending, ranked, plan.guess_note
+    )
+
+
+def count_verdicts(records: Sequence[dict[str, Any]], reasons: bool = False) -> dict[str, int]:
+    """Records by verdict: every verdict of :data:`VERDICTS` in that order, 0 where none has it.
+
+    With ``reasons``, by verdict and reason instead (``falls (fell_back)``), only those that occur, by name.
+    """
+    if reasons:
+        return dict(
+            sorted(Counter(r["verdict"] + (f" ({r['reason']})" if r["reason"] else "") for r in records).items())
+        )
     counts = Counter({v: 0 for v in VERDICTS})
     counts.update(r["verdict"] for r in records)
-    pool = [r for r in records if r["verdict"] == "stable"] or list(records)
+    return dict(counts)
+
+
+def rank_records(
+    records: Sequence[dict[str, Any]], column: str, descending: bool = False, n_best: int = 5
+) -> tuple[dict[str, Any], ...]:
+    """The ``n_best`` first of ``records`` by ``column`` (ascending unless ``descending``), ties by index;
+    records without a finite number in the column come last."""
 
     def rank(record: dict[str, Any]) -> tuple[int, float, int]:
         value = record.get(column)
@@ -221,8 +274,4 @@ def summarize(
             return (1, 0.0, record["index"])
         return (0, -value if descending else value, record["index"])
 
-    ranked = tuple(sorted(pool, key=rank)[:n_best])
-    ranges = tuple(_range(plan, i, records) for i in range(len(plan.axes)))
-    return SweepSummary(
-        len(plan.designs), len(records), dict(counts), ranges, column, descending, ranked, plan.guess_note
-    )
+    return tuple(sorted(records, key=rank)[:n_best])
