@@ -224,6 +224,58 @@ def test_addresses_in_the_inputs_do_not_reach_the_report(healthy_run, tmp_path):
     assert "://" not in text and "example.org/gait" in text
 
 
+def test_html_special_characters_in_the_inputs_are_escaped(healthy_run, tmp_path):
+    """Every value from a run folder is text: `<b>&` in a folder name, a subject, a design or a result shows
+    as written and never becomes markup, in text or in an attribute."""
+    import json
+
+    import yaml
+
+    marked = Path(shutil.copytree(healthy_run, tmp_path / "H1 <b>&"))
+    subject = yaml.safe_load((marked / "subject.yaml").read_text())
+    subject["description"] = "<b>& <script>alert(1)</script>"
+    subject["notes"] = ["<i>a note</i> & more"]
+    (marked / "subject.yaml").write_text(yaml.safe_dump(subject))
+    (marked / "design.yaml").write_text((marked / "design.yaml").read_text() + "# <b>& 'single' \"double\"\n")
+    bad_id = Path(shutil.copytree(healthy_run, tmp_path / "H1-bad-id"))
+    (bad_id / "subject.yaml").write_text(
+        (bad_id / "subject.yaml").read_text().replace("id: S1", "id: <b>&")
+    )  # not a valid id: the report shows the file as it is
+    result = json.loads((bad_id / "result.json").read_text())
+    result["verdict"] = 'stable" onclick="alert(1)'
+    result["explanation"] = "<b>& explained"
+    (bad_id / "result.json").write_text(json.dumps(result))
+
+    text = build_report([marked, bad_id])
+    doc = parse(text)
+    assert not doc.errors and not doc.stack
+    assert not {"b", "i", "script"} & set(doc.tags), "an input became markup"
+    assert "onclick" not in {name for name, _ in _attributes(text)}, "an input left its attribute"
+    plain = html.unescape(text)
+    for shown in (
+        "H1 <b>&",
+        "<b>& <script>alert(1)</script>",
+        "<i>a note</i> & more",
+        "# <b>& 'single' \"double\"",
+        "id: <b>&",
+        "<b>& explained",
+        'stable" onclick="alert(1)',
+    ):
+        assert shown in plain, f"{shown!r} is not shown as written"
+    assert "H1 &lt;b&gt;&amp;" in text and "&lt;script&gt;" in text
+
+
+def _attributes(text: str) -> list[tuple[str, str | None]]:
+    found: list[tuple[str, str | None]] = []
+
+    class Attributes(HTMLParser):
+        def handle_starttag(self, tag, attrs):
+            found.extend(attrs)
+
+    Attributes().feed(text)
+    return found
+
+
 def test_a_folder_that_is_not_a_run_is_a_design_error(healthy_run, tmp_path):
     (tmp_path / "empty").mkdir()
     with pytest.raises(DesignError, match=r"empty.*result\.json"):
