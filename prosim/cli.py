@@ -118,7 +118,8 @@ def sweep(
     """Run a design sweep in parallel into a resumable store; write results.csv, a stability map, a summary."""
     from prosim.analysis.sweep import export_csv, load_records, load_sweep, run_sweep, summarize
     from prosim.analysis.sweep.summary import resolve_column
-    from prosim.render.sweep_figures import SweepProgress, summary_tables, write_sweep_figure
+    from prosim.render.sweep_figures import write_sweep_figure
+    from prosim.render.sweep_terminal import SweepProgress, summary_tables
 
     run = None
     try:

@@ -7,7 +7,7 @@
     summary = summarize(run.plan, records, best="spectral_radius")
 
 Progress is reported through ``progress(done, total, counts)``; nothing here prints (the CLI and
-``prosim.render.sweep_figures`` draw the bar, the tables and the stability map).
+``prosim.render.sweep_terminal`` draws the bar and the tables, ``prosim.render.sweep_figures`` the stability map).
 """
 
 from prosim.analysis.sweep.execute import VERDICTS, SweepRun, compute_design, run_chunk, run_sweep, solve_base_guess
