@@ -10,7 +10,8 @@ Progress is reported through ``progress(done, total, counts)``; nothing here pri
 ``prosim.render.sweep_terminal`` draws the bar and the tables, ``prosim.render.sweep_figures`` the stability map).
 """
 
-from prosim.analysis.sweep.execute import VERDICTS, SweepRun, compute_design, run_chunk, run_sweep, solve_base_guess
+from prosim.analysis.sweep.compute import VERDICTS, compute_design, run_chunk, solve_base_guess
+from prosim.analysis.sweep.execute import SweepRun, run_sweep
 from prosim.analysis.sweep.plan import PlannedDesign, SweepPlan, load_sweep, plan_sweep, store_key
 from prosim.analysis.sweep.store import STORE_FILE, SweepStore, last_sweep
 from prosim.analysis.sweep.summary import StableRange, SweepSummary, export_csv, load_records, summarize

@@ -1,30 +1,27 @@
-"""Running a sweep: the base's initial guess, chunks of designs on worker processes or Dask, the store.
+"""Running a sweep: the designs not yet stored, on this process, on worker processes or on Dask, into the store.
 
 Workers are long-lived: a ``ProcessPoolExecutor`` on the ``spawn`` context (never ``fork``: the parent has
 numba and its LLVM loaded), each worker warming the compiled engine once (about 1 s from numba's cache), then
-computing chunks of designs. Workers only compute and return rows; the parent inserts each chunk's rows into
-the store and commits, so a killed sweep keeps every chunk that came back. With ``--dask`` the same chunks go
-to a Dask cluster through ``Client.map``. A design that fails (any exception) is stored with verdict
-``error`` and the exception as its reason; it never stops the sweep.
+computing chunks of designs (:func:`~prosim.analysis.sweep.compute.run_chunk`). Workers only compute and
+return rows; the parent inserts each chunk's rows into the store and commits, so a killed sweep keeps every
+chunk that came back. With ``--dask`` the same chunks go to a Dask cluster through ``Client.map``. Ctrl-C or
+SIGTERM stops the sweep cleanly; a worker whose parent is killed exits.
 
-Results do not depend on the worker count or the order of completion: each design's computation is
-deterministic and self-contained (its initial guess is part of the design), and rows are stored by key with
-the design's index.
+Results do not depend on the worker count or the order of completion: rows are stored by key with the
+design's index.
 """
 
 from __future__ import annotations
 
 import json
-import math
 import multiprocessing
 import multiprocessing.connection
 import os
 import signal
-import socket
 import threading
 import time
 from collections import Counter
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from contextlib import contextmanager
 from dataclasses import dataclass, field
@@ -32,27 +29,23 @@ from pathlib import Path
 from typing import Any
 
 import prosim
-import prosim.analysis.run as single
-from prosim.analysis.sweep.plan import PlannedDesign, SweepPlan
-from prosim.analysis.sweep.store import STORE_FILE, SweepStore, utc_now
-from prosim.config import ResolvedDesign, design_hash
-from prosim.errors import DesignError, ProsimError
+from prosim.analysis.sweep.compute import (
+    INTERRUPT,
+    VERDICTS,
+    base_guess,
+    compute_design,
+    ensure_engine,
+    make_chunks,
+    run_chunk,
+)
+from prosim.analysis.sweep.plan import SweepPlan
+from prosim.analysis.sweep.store import STORE_FILE, SweepStore
+from prosim.errors import DesignError
 
-__all__ = ["VERDICTS", "SweepRun", "compute_design", "run_chunk", "run_sweep", "solve_base_guess"]
-
-#: Verdicts a stored row can carry: the four of ``result.json`` and ``error`` (an exception in prosim).
-VERDICTS = ("stable", "unstable", "no_orbit", "falls", "error")
-#: Designs per chunk at most, and chunks per worker at least (where there are enough designs). Workers are
-#: long-lived, so a chunk costs only its pickling and one commit (milliseconds); small chunks keep the load
-#: balanced (designs cost 2 ms to 4 s) and lose little to a kill.
-MAX_CHUNK = 4
-CHUNKS_PER_WORKER = 32
+__all__ = ["Progress", "SweepRun", "default_workers", "run_sweep"]
 
 Progress = Callable[[int, int, dict[str, int]], None]
 """``progress(done, total, counts)``: designs done (stored) of the total, and the counts by verdict."""
-
-#: Work item sent to a worker: (index, key, design hash, params, resolved design).
-Item = tuple[int, str, str, dict[str, Any], ResolvedDesign]
 
 
 @dataclass(frozen=True)
@@ -98,12 +91,6 @@ class SweepRun:
 # Interrupts
 
 
-class _Interrupt:
-    """Whether SIGINT or SIGTERM arrived during this process's sweep."""
-
-    requested = False
-
-
 @contextmanager
 def _interrupts_stop_the_sweep() -> Iterator[None]:
     """While a sweep runs, SIGINT (Ctrl-C) and SIGTERM raise ``KeyboardInterrupt`` in the main thread, even
@@ -114,11 +101,11 @@ def _interrupts_stop_the_sweep() -> Iterator[None]:
         return
 
     def handler(signum, frame):
-        _INTERRUPT.requested = True
+        INTERRUPT.requested = True
         raise KeyboardInterrupt(signal.Signals(signum).name)
 
     previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
-    _INTERRUPT.requested = False
+    INTERRUPT.requested = False
     for sig in previous:
         signal.signal(sig, handler)
     try:
@@ -128,105 +115,8 @@ def _interrupts_stop_the_sweep() -> Iterator[None]:
             signal.signal(sig, old if old is not None else signal.SIG_DFL)
 
 
-_INTERRUPT = _Interrupt()
-
 # ----------------------------------------------------------------------------------------------------------
-# One design (in a worker)
-
-_WARM: set[str] = set()
-
-
-def _ensure_engine(engine: str) -> None:
-    """Load (or compile) the compiled engine once per process."""
-    if engine == "compiled" and engine not in _WARM:
-        from prosim.simulate import compiled
-
-        compiled.warm_up()
-        _WARM.add(engine)
-
-
-def _orbit_fields(run) -> dict[str, Any]:
-    """The result fields of a run without the metrics (``result_document``'s own)."""
-    return {**single.orbit_fields(run), "metrics": None}
-
-
-def compute_design(item: Item, engine: str, metrics: bool) -> dict[str, Any]:
-    """Find and judge one design's orbit; a row of the store (never raises for the design's own failure).
-
-    Parameters
-    ----------
-    item
-        ``(index, key, design_hash, params, resolved)``.
-    engine
-        ``compiled`` or ``reference``.
-    metrics
-        Whether to compute the gait and device metrics (``result_document``'s ``metrics``).
-
-    Returns
-    -------
-    dict
-        The row, with the :data:`~prosim.analysis.sweep.store.RESULT_COLUMNS` except ``session``.
-    """
-    index, key, digest, params, resolved = item
-    start = time.perf_counter()
-    guess = None
-    try:
-        run = single.simulate_design(resolved, engine)
-        guess = run.guess_source
-        if metrics:
-            doc = single.result_document(run)
-            fields = {
-                name: doc[name]
-                for name in (
-                    "verdict",
-                    "reason",
-                    "explanation",
-                    "spectral_radius",
-                    "eigenvalues",
-                    "fixed_point",
-                    "steps",
-                    "metrics",
-                )
-            }
-        else:
-            fields = _orbit_fields(run)
-    except Exception as exc:  # noqa: BLE001 - one failing design never stops the sweep: it is stored as such
-        if _INTERRUPT.requested or isinstance(exc.__cause__ or exc.__context__, KeyboardInterrupt):
-            # Ctrl-C inside compiled code comes out as a SystemError: the design was cut short, not failed
-            raise KeyboardInterrupt from exc
-        known = isinstance(exc, ProsimError)  # bad input or a failed run, said with its fix; anything else is a bug
-        fields = {
-            "verdict": "error",
-            "reason": f"{type(exc).__name__}: {exc}",
-            "explanation": str(exc)
-            if known
-            else f"prosim raised {type(exc).__name__} on this design (a bug; please report it): {exc}",
-            "spectral_radius": None,
-            "eigenvalues": [],
-            "fixed_point": None,
-            "steps": [],
-            "metrics": None,
-        }
-    return {
-        "key": key,
-        "idx": index,
-        "design_hash": digest,
-        "params": params,
-        **fields,
-        "initial_guess": guess,
-        "duration_s": time.perf_counter() - start,
-        "computed_at": utc_now(),
-        "worker": f"{socket.gethostname()}:{os.getpid()}",
-        "session": None,
-        "prosim_version": prosim.__version__,
-        "engine": engine,
-    }
-
-
-def run_chunk(items: Sequence[Item], engine: str, metrics: bool) -> list[dict[str, Any]]:
-    """Compute a chunk of designs in this process (the engine warmed once per process); their rows."""
-    _ensure_engine(engine)
-    return [compute_design(item, engine, metrics) for item in items]
+# Workers
 
 
 def _follow_parent() -> None:
@@ -245,51 +135,11 @@ def _follow_parent() -> None:
 
 def _worker_init(engine: str) -> None:
     _follow_parent()
-    _ensure_engine(engine)
-
-
-# ----------------------------------------------------------------------------------------------------------
-# The base's initial guess
-
-
-def solve_base_guess(plan: SweepPlan) -> tuple[dict[str, list[float]] | None, str]:
-    """The base design's fixed point ``{q, dq}`` (solved here, once), or ``None`` and why not.
-
-    With ``initial_guess: own`` in the spec nothing is solved: each design keeps its own rule.
-    """
-    if plan.spec.initial_guess == "own":
-        return None, "each design's own rule (initial_guess: own)"
-    base_name = plan.spec.base
-    _ensure_engine(plan.engine)
-    run = single.simulate_design(plan.base, plan.engine)
-    if run.orbit.x_star is None:
-        return None, (
-            f"each design's own rule: the base {base_name} has no orbit ({run.orbit.verdict}, {run.orbit.reason})"
-        )
-    return single.orbit_fields(run)["fixed_point"], f"the fixed point of the base {base_name} ({run.orbit.verdict})"
-
-
-def _guess_for(plan: SweepPlan, store: SweepStore) -> tuple[dict[str, list[float]] | None, str]:
-    """The stored guess if the base design is unchanged (so a resumed sweep has the same keys), else solved."""
-    base_hash = design_hash(plan.base)
-    meta = store.meta()
-    wanted = plan.spec.initial_guess
-    if meta.get("base_hash") == base_hash and meta.get("guess_mode") == wanted and "base_guess" in meta:
-        return json.loads(meta["base_guess"]), meta.get("guess_note", "")
-    guess, note = solve_base_guess(plan)
-    store.set_meta({"base_hash": base_hash, "guess_mode": wanted, "base_guess": json.dumps(guess), "guess_note": note})
-    return guess, note
+    ensure_engine(engine)
 
 
 # ----------------------------------------------------------------------------------------------------------
 # The sweep
-
-
-def _chunks(todo: list[PlannedDesign], workers: int, size: int | None) -> list[list[Item]]:
-    if size is None:
-        size = max(1, min(MAX_CHUNK, math.ceil(len(todo) / (workers * CHUNKS_PER_WORKER))))
-    items = [(p.index, p.key, p.design_hash, p.params, p.resolved) for p in todo]
-    return [items[i : i + size] for i in range(0, len(items), size)]
 
 
 def default_workers() -> int:
@@ -451,7 +301,7 @@ def run_sweep(
     try:
         with _interrupts_stop_the_sweep():
             try:
-                guess, note = _guess_for(plan, store)
+                guess, note = base_guess(plan, store)
                 plan = plan.with_guess(guess, note)
                 store.set_meta(
                     {
@@ -470,9 +320,9 @@ def run_sweep(
                 todo = [p for p in unique if p.key not in stored]
                 tally = _Tally(plan, stored, progress)
                 if todo and backend == "serial":
-                    _run_serial(_chunks(todo, 1, chunk_size), plan, store, session, tally)
+                    _run_serial(make_chunks(todo, 1, chunk_size), plan, store, session, tally)
                 elif todo:
-                    chunks = _chunks(todo, n_workers, chunk_size)
+                    chunks = make_chunks(todo, n_workers, chunk_size)
                     if backend == "dask":
                         _run_dask(chunks, plan, store, session, tally, dask or "local", n_workers)
                     else:
@@ -480,7 +330,7 @@ def run_sweep(
             except KeyboardInterrupt:
                 interrupted = True
             except Exception:
-                if not _INTERRUPT.requested:  # an interrupt inside compiled code surfaces as a SystemError
+                if not INTERRUPT.requested:  # an interrupt inside compiled code surfaces as a SystemError
                     raise
                 interrupted = True
         computed = tally.computed if tally is not None else 0

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from prosim.analysis.sweep.execute import VERDICTS
+from prosim.analysis.sweep.compute import VERDICTS
 from prosim.analysis.sweep.plan import SweepPlan
 from prosim.analysis.sweep.store import STORE_FILE, SweepStore, last_sweep
 from prosim.errors import DesignError
