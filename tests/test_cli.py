@@ -105,17 +105,24 @@ def test_simulate_a_falling_design_exits_1_and_writes_the_run_folder(tmp_path):
     assert expected <= set(doc)
 
 
-def test_simulate_h1_prints_the_tables_and_exits_0(tmp_path, monkeypatch):
+def test_simulate_h1_prints_the_tables_and_exits_1_for_an_infeasible_orbit(tmp_path, monkeypatch):
+    """H1's orbit is stable, but its point foot passes 2 cm below the ground after lift-off: infeasible, exit 1
+    (docs/limits.md); H3 meets the limits: stable, exit 0."""
     monkeypatch.chdir(tmp_path)
     design = tmp_path / "designs" / "paper" / "H1.yaml"
     design.parent.mkdir(parents=True)
     design.write_text((ROOT / "designs" / "paper" / "H1.yaml").read_text())
     result = invoke("simulate", Path("designs/paper/H1.yaml"))
-    assert result.exit_code == 0, result.output
-    for text in ("stable", "spectral radius", "q2 hip", "duration (s)", "0.6109"):
+    assert result.exit_code == 1, result.output
+    for text in ("infeasible (foot_through_ground)", "spectral radius", "q2 hip", "duration (s)", "0.6109"):
+        assert text in result.output, text
+    for text in ("contact with the ground", "judged: the ground never pulls", "not judged (limits.cop: off)"):
         assert text in result.output, text
     doc = json.loads((tmp_path / "runs" / "paper" / "H1" / "result.json").read_text())  # the default folder
-    assert doc["verdict"] == "stable" and len(doc["eigenvalues"]) == 7
+    assert doc["verdict"] == "infeasible" and doc["feasible"] is False and len(doc["eigenvalues"]) == 7
+    assert (tmp_path / "runs" / "paper" / "H1" / "figures" / "contact.png").is_file()
+    good = invoke("simulate", ROOT / "designs" / "paper" / "H3.yaml", "--out", tmp_path / "h3", "--no-figures")
+    assert good.exit_code == 0 and "stable" in good.output, good.output
 
 
 def test_a_message_with_brackets_is_printed_as_text_not_markup(tmp_path):
@@ -128,7 +135,7 @@ def test_a_message_with_brackets_is_printed_as_text_not_markup(tmp_path):
 def test_a_run_folder_stands_alone(tmp_path):
     """The run's design.yaml names the subject.yaml beside it: the folder validates wherever it is."""
     result = invoke("simulate", ROOT / "designs" / "paper" / "H1.yaml", "--out", tmp_path / "run", "--no-figures")
-    assert result.exit_code == 0, result.output
+    assert result.exit_code == 1, result.output  # infeasible
     moved = tmp_path / "elsewhere"
     (tmp_path / "run").rename(moved)
     check = invoke("validate", moved / "design.yaml")
@@ -164,7 +171,7 @@ def test_a_run_folder_with_brackets_is_printed_as_it_is(tmp_path):
     for name in ("[/x]", "[bold]b"):
         out = tmp_path / name
         result = invoke("simulate", ROOT / "designs" / "paper" / "H1.yaml", "--out", out, "--no-figures")
-        assert result.exit_code == 0, result.output
+        assert result.exit_code == 1, result.output  # infeasible
         assert f"run folder: {out}" in result.output.replace("\n", ""), result.output
         check = invoke("validate", out / "design.yaml")
         assert check.exit_code == 0 and str(out / "design.yaml") in check.output.replace("\n", ""), check.output
@@ -191,7 +198,7 @@ def test_robustness_margins_are_printed(tmp_path):
     result = invoke(
         "simulate", ROOT / "designs" / "paper" / "H1.yaml", "--robustness", "--no-figures", "--out", tmp_path
     )
-    assert result.exit_code == 0, result.output
+    assert result.exit_code == 1, result.output  # infeasible (docs/limits.md), margins computed all the same
     doc = json.loads((tmp_path / "result.json").read_text())
     smallest = doc["metrics"]["robustness"]["smallest_velocity_margin_rad_per_s"]
     assert "robustness margins" in result.output and "a step down" in result.output

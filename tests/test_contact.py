@@ -22,7 +22,9 @@ from prosim.analysis.contact import (
     required_friction,
     strike_impulse,
 )
-from prosim.analysis.run import closed_loop_for, simulate_design
+from prosim.analysis.dense import period_dense
+from prosim.analysis.run import simulate_design
+from prosim.simulate.engines import get_engine
 from prosim.config import resolve_design
 from prosim.model import _generated as gen
 from prosim.model.impact import impact_velocity
@@ -135,13 +137,18 @@ def test_summary_measures_time_below_zero_between_the_samples():
     assert pushed.window == POST_IMPACT_WINDOW
 
 
+def _period_contact(run, traj):
+    """The contact along ``traj`` from the run's engine's contact kernel on the fine grid."""
+    return period_contact(run.system, traj, period_dense(run.system, traj, get_engine(run.engine).contact_along))
+
+
 @pytest.fixture(scope="module", params=["H1", "P1"])
 def orbit(request):
     """(system, one period of the design's orbit, its contact along the compiled engine's closed loop)."""
     run = simulate_design(resolve_design(DESIGNS / "paper" / f"{request.param}.yaml"))
     assert run.orbit.verdict == "stable" and run.orbit.trajectory is not None
     traj = run.orbit.trajectory
-    return run.system, traj, period_contact(run.system, traj, closed_loop_for(run.engine))
+    return run.system, traj, _period_contact(run, traj)
 
 
 def test_force_is_mass_times_the_centre_of_mass_acceleration_plus_weight(orbit):
@@ -150,12 +157,12 @@ def test_force_is_mass_times_the_centre_of_mass_acceleration_plus_weight(orbit):
     with a_com the second central difference of com_position along that solution, and the dense grid's force
     (the engine's steps, Hermite sub-steps) must match it to the interpolation's accuracy."""
     system, traj, contact = orbit
-    closed_loop_along = closed_loop_for("compiled")
+    closed_loop_along = get_engine("compiled").closed_loop_along
     for seg, c in zip(traj.segments, contact.stance, strict=True):
         dom = next(d for d in system.domains if d.name == seg.domain)
 
         def rhs(t, x, dom=dom, seg=seg):
-            return np.concatenate((x[4:], closed_loop_along(dom, x[None], seg.p0)[1][0]))
+            return np.concatenate((x[4:], closed_loop_along(dom, x[None], seg.hip_x0)[1][0]))
 
         sol = solve_ivp(rhs, (0.0, seg.duration), seg.x[0], method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True)
         h = 2e-5
@@ -169,7 +176,9 @@ def test_force_is_mass_times_the_centre_of_mass_acceleration_plus_weight(orbit):
         a_com = (4 * second(h / 2) - second(h)) / 3  # Richardson: truncation O(h^4)
         m, g = total_mass(dom.p), dom.p[17]
         xs = sol.sol(ts).T
-        force = np.stack(ground_reaction(xs[:, :4], xs[:, 4:], closed_loop_along(dom, xs, seg.p0)[1], dom.p), axis=1)
+        force = np.stack(
+            ground_reaction(xs[:, :4], xs[:, 4:], closed_loop_along(dom, xs, seg.hip_x0)[1], dom.p), axis=1
+        )
         assert_allclose(
             force,
             m * (a_com + [0.0, g]),
@@ -250,7 +259,7 @@ def test_paper_designs_contact_as_spec_12_measured():
     for name in ("H1", "H2", "H3", "H4", "P1", "P2", "P3", "P4"):
         run = simulate_design(resolve_design(DESIGNS / "paper" / f"{name}.yaml"))
         assert run.orbit.trajectory is not None
-        summaries = period_contact(run.system, run.orbit.trajectory, closed_loop_for(run.engine)).summaries
+        summaries = _period_contact(run, run.orbit.trajectory).summaries
         by_domain = {s.domain: s for s in summaries}
         if name.startswith("H"):
             assert 200.0 < by_domain["H"].min_fz < 620.0, (name, by_domain["H"].min_fz)
@@ -264,7 +273,7 @@ def test_a_run_that_falls_has_contact_up_to_the_fall_and_no_last_strike():
     """The paper as printed (P1, c = 1) falls back in PR: the HU step ends in a strike, the PR step in the fall."""
     run = simulate_design(resolve_design(DESIGNS / "paper-as-printed" / "P1.yaml"))
     assert run.orbit.verdict == "falls" and run.orbit.trajectory is not None
-    contact = period_contact(run.system, run.orbit.trajectory, closed_loop_for(run.engine))
+    contact = _period_contact(run, run.orbit.trajectory)
     assert [s.domain for s in contact.summaries][-1] == "PR"
     assert contact.strikes[-1] is None and contact.summaries[-1].strike is None
     assert all(s is not None for s in contact.strikes[:-1])

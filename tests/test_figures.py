@@ -74,7 +74,8 @@ def any_run(request) -> Path:
 def test_write_figures_writes_every_png_at_a_printable_size(any_run, run_copy):
     run_dir = run_copy(any_run)
     written = write_figures(run_dir)
-    assert [p.name for p in written] == [f"{n}.png" for n in FIGURE_NAMES]
+    periodic = load_run(run_dir).result.contact != ()  # the contact figure needs an orbit's contact forces
+    assert [p.name for p in written] == [f"{n}.png" for n in FIGURE_NAMES if n != "contact" or periodic]
     for path in written:
         assert path.parent == run_dir / "figures" and path.is_file()
         width, height = png_size(path)

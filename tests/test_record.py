@@ -37,7 +37,7 @@ def test_a_run_record_survives_json_unchanged(fixture, request):
 
 def test_the_record_reads_like_the_run(prosthetic_run):
     record = load_run(prosthetic_run).result
-    assert record.verdict == "stable" and record.prosthetic
+    assert record.verdict == "infeasible" and record.reason == "ground_pull" and record.prosthetic
     assert [s.domain for s in record.steps] == ["HU", "PR"]
     assert isinstance(record.eigenvalues[0], complex)
     assert record.spectral_radius == pytest.approx(abs(record.eigenvalues[0]), rel=1e-15)
@@ -57,7 +57,7 @@ def test_a_newer_or_broken_result_is_refused_with_the_file_and_the_fix(healthy_r
     folder = tmp_path / "run"
     folder.mkdir()
     (folder / "result.json").write_text(json.dumps({**doc, "spectral_radius": "small"}))
-    with pytest.raises(DesignError, match=r"result.json: not a prosim result of schema 1 \('small' is not a float\)"):
+    with pytest.raises(DesignError, match=r"result.json: not a prosim result of schema 2 \(.small. is not a float\)"):
         load_run(folder)
 
 

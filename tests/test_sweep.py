@@ -235,17 +235,20 @@ def test_serial_sweep_stores_every_design_with_its_result(serial_sweep):
     assert (run.computed, run.skipped, run.interrupted, run.backend) == (4, 0, False, "serial")
     rows = result_rows(run.folder)
     assert sorted(r["idx"] for r in rows.values()) == [0, 1, 2, 3]
-    assert {r["verdict"] for r in rows.values()} == {"stable"}
+    # P1 over kd: stable orbits whose human stance foot the ground would have to pull (docs/limits.md)
+    assert {r["verdict"] for r in rows.values()} == {"infeasible"}
     for planned in run.plan.designs:
         row = rows[planned.key]
         assert row["design_hash"] == planned.design_hash and row["params"] == planned.params
         assert 0 < row["spectral_radius"] < 1 and len(row["eigenvalues"]) == 7
         assert set(row["fixed_point"]) == {"q", "dq"} and [s["domain"] for s in row["steps"]] == ["HU", "PR"]
         assert row["metrics"] is not None and row["initial_guess"] == "design"
+        assert row["feasible"] == 0 and row["violations"][0]["code"] == "ground_pull" and len(row["contact"]) == 2
         guess = planned.resolved.design.initial_guess
         assert guess is not None and list(guess.q) == run.plan.base_guess["q"], "the base's fixed point"
-    assert calls[0] == (0, 4, {"stable": 0, "unstable": 0, "no_orbit": 0, "falls": 0, "error": 0})
-    assert calls[-1][:2] == (4, 4) and calls[-1][2]["stable"] == 4
+    zero = {"stable": 0, "unstable": 0, "infeasible": 0, "no_orbit": 0, "falls": 0, "error": 0}
+    assert calls[0] == (0, 4, zero)
+    assert calls[-1][:2] == (4, 4) and calls[-1][2]["infeasible"] == 4
     with SweepStore(run.store_path) as store:
         meta = store.meta()
     assert json.loads(meta["spec"])["axes"]["prosthesis.knee.kd"]["values"] == [5.0, 20.0, 80.0, 200.0]
@@ -291,11 +294,12 @@ def test_a_failing_design_is_stored_and_the_sweep_goes_on(tmp_path, monkeypatch)
     monkeypatch.setattr(run_module, "simulate_design", flaky)
     spec = write_spec(tmp_path, {"prosthesis.knee.kd": {"values": [5, 20, 50]}}, metrics=False)
     run = run_sweep(load_sweep(spec), tmp_path / "out", workers=1)
-    assert run.counts["error"] == 1 and run.counts["stable"] == 2
+    assert run.counts["error"] == 1 and run.counts["infeasible"] == 2
     rows = {r["idx"]: r for r in result_rows(run.folder).values()}
     assert rows[1]["verdict"] == "error" and rows[1]["reason"] == "ZeroDivisionError: a planted bug"
     assert "a bug; please report it" in rows[1]["explanation"]
-    assert rows[0]["metrics"] is None and rows[0]["verdict"] == "stable"
+    assert rows[0]["metrics"] is None and rows[0]["verdict"] == "infeasible"
+    assert rows[0]["feasible"] == 0, "feasibility is judged also without the metrics"
 
 
 def test_a_length_axis_gets_the_base_guess_on_each_designs_own_section(tmp_path):
@@ -307,7 +311,8 @@ def test_a_length_axis_gets_the_base_guess_on_each_designs_own_section(tmp_path)
     spec = write_spec(tmp_path, {"prosthesis.shank.length": {"values": [0.436, 0.458]}}, metrics=False)
     run = run_sweep(load_sweep(spec), tmp_path / "out", workers=1)
     rows = {r["idx"]: r for r in result_rows(run.folder).values()}
-    assert [rows[i]["verdict"] for i in (0, 1)] == ["stable", "stable"], [rows[i]["explanation"] for i in (0, 1)]
+    verdicts = [rows[i]["verdict"] for i in (0, 1)]
+    assert verdicts == ["infeasible", "infeasible"], [rows[i]["explanation"] for i in (0, 1)]
     base_q = run.plan.base_guess["q"]
     for planned in run.plan.designs:
         q = list(planned.resolved.design.initial_guess.q)
@@ -437,8 +442,19 @@ def test_csv_has_a_row_per_design_with_hash_verdict_radius_axes_and_steps(serial
         rows = list(csv.DictReader(handle))
     assert len(rows) == 4
     header = list(rows[0])
-    assert header[:5] == ["index", "design_hash", "verdict", "reason", "spectral_radius"]
-    assert header[5] == "prosthesis.knee.kd"
+    assert header[:9] == [
+        "index",
+        "design_hash",
+        "verdict",
+        "reason",
+        "spectral_radius",
+        "feasible",
+        "violations",
+        "min_fz_N",
+        "max_friction",
+    ]
+    assert header[9] == "prosthesis.knee.kd"
+    assert {r["feasible"] for r in rows} == {"False"} and all(float(r["min_fz_N"]) < 0 for r in rows)
     assert {"steps.HU.duration", "steps.PR.length"} <= set(header)
     assert any(c.startswith("metrics.") for c in header) and header[-1] == "duration_s"
     assert [float(r["prosthesis.knee.kd"]) for r in rows] == [5.0, 20.0, 80.0, 200.0]
@@ -449,17 +465,17 @@ def test_summary_counts_ranges_and_best(serial_sweep):
     _, run, _ = serial_sweep
     records = load_records(run.plan, run.folder)
     summary = summarize(run.plan, records, "spectral_radius", n_best=2)
-    assert summary.counts["stable"] == 4 and summary.stored == summary.total == 4
+    assert summary.counts["infeasible"] == 4 and summary.stored == summary.total == 4
     (kd,) = summary.ranges
     assert (kd.path, kd.units, kd.low, kd.high, kd.stable, kd.tried) == (
         "prosthesis.knee.kd",
         "N m s/rad",
-        5.0,
-        200.0,
-        4,
+        None,
+        None,
+        0,
         4,
     )
-    radii = sorted(r["spectral_radius"] for r in records)
+    radii = sorted(r["spectral_radius"] for r in records)  # none is stable: the best of the infeasible ones
     assert [r["spectral_radius"] for r in summary.best] == radii[:2]
     longest = summarize(run.plan, records, "PR.duration:desc", n_best=1)
     assert longest.best_column == "steps.PR.duration" and longest.descending
@@ -477,8 +493,8 @@ def test_cli_sweep_writes_store_csv_figure_and_summary(serial_sweep, tmp_path):
     for words in (
         "4 designs, 4 stored",
         "0 computed now",
-        "prosthesis.knee.kd: stable from 5 to 200",
-        "best stable designs by spectral_radius",
+        "prosthesis.knee.kd: no stable design (0 of 4 values)",
+        "best designs (none is stable) by spectral_radius",
     ):
         assert words in result.output, words
     assert (out / "results.csv").is_file() and (out / "spectral_radius.png").stat().st_size > 10_000

@@ -40,8 +40,9 @@ NO_ORBIT_COLOR = "#F0F0F0"
 ERROR_COLOR = "#000000"
 BOUNDARY_COLOR = "#FFFFFF"
 STABLE_COLOR = "#0072B2"
-_CATEGORY = {"falls": 0, "no_orbit": 1, "error": 2, "unstable": 3}
-_CATEGORY_COLORS = ListedColormap([FALLS_COLOR, NO_ORBIT_COLOR, ERROR_COLOR, UNSTABLE_COLOR])
+INFEASIBLE_COLOR = "#CC79A7"
+_CATEGORY = {"falls": 0, "no_orbit": 1, "error": 2, "unstable": 3, "infeasible": 4}
+_CATEGORY_COLORS = ListedColormap([FALLS_COLOR, NO_ORBIT_COLOR, ERROR_COLOR, UNSTABLE_COLOR, INFEASIBLE_COLOR])
 
 
 def _title(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> str:
@@ -80,8 +81,8 @@ def _category(record: dict[str, Any]) -> str | None:
     verdict = record["verdict"]
     if verdict == "stable" and radius is not None:
         return None
-    if verdict == "unstable":
-        return "unstable"
+    if verdict in ("unstable", "infeasible"):
+        return verdict
     return verdict if verdict in _CATEGORY else "error"
 
 
@@ -91,6 +92,8 @@ def _colormap():
 
 def _legend_handles(present: set[str]) -> list[Any]:
     handles: list[Any] = [Patch(facecolor=colormaps["viridis"](0.55), label="stable (colour: spectral radius)")]
+    if "infeasible" in present:
+        handles.append(Patch(facecolor=INFEASIBLE_COLOR, label="infeasible (stable, breaks a physical limit)"))
     if "unstable" in present:
         handles.append(Patch(facecolor=UNSTABLE_COLOR, label="unstable (radius >= 1)"))
     if "falls" in present:
@@ -220,6 +223,7 @@ def _scatter_map(ax: Axes, plan: SweepPlan, records: Sequence[dict[str, Any]]) -
     present = {k for k in kinds if k is not None}
     styles: dict[str, dict[str, Any]] = {
         "unstable": {"marker": "o", "color": UNSTABLE_COLOR},
+        "infeasible": {"marker": "D", "color": INFEASIBLE_COLOR},
         "falls": {"marker": "x", "color": "#404040"},
         "no_orbit": {"marker": "o", "markerfacecolor": "none", "color": "#404040"},
         "error": {"marker": "s", "color": ERROR_COLOR},

@@ -52,8 +52,8 @@ class SweepProgress:
         so they do not count into the speed behind the ETA)."""
         failed = sum(counts.get(v, 0) for v in FAILED)
         text = (
-            f"[green]{counts.get('stable', 0)} stable[/] [yellow]{counts.get('unstable', 0)} unstable[/] "
-            f"[red]{failed} failed[/]"
+            f"[green]{counts.get('stable', 0)} stable[/] [magenta]{counts.get('infeasible', 0)} infeasible[/] "
+            f"[yellow]{counts.get('unstable', 0)} unstable[/] [red]{failed} failed[/]"
         )
         if not self._started:
             self._progress.reset(self._task, total=total, completed=done, counts=text)

@@ -19,6 +19,7 @@ from typing import Any
 import prosim
 import prosim.analysis.run as single
 from prosim.analysis.record import STORE_FIELDS
+from prosim.analysis.record import VERDICTS as RECORD_VERDICTS
 from prosim.analysis.sweep.plan import PlannedDesign, SweepPlan
 from prosim.analysis.sweep.store import SweepStore, utc_now
 from prosim.config import ResolvedDesign, design_hash
@@ -37,7 +38,7 @@ __all__ = [
 ]
 
 #: Verdicts a stored row can carry: the four of ``result.json`` and ``error`` (an exception in prosim).
-VERDICTS = ("stable", "unstable", "no_orbit", "falls", "error")
+VERDICTS = (*RECORD_VERDICTS, "error")
 #: Designs per chunk at most, and chunks per worker at least (where there are enough designs). Workers are
 #: long-lived, so a chunk costs only its pickling and one commit (milliseconds); small chunks keep the load
 #: balanced (designs cost 2 ms to 4 s) and lose little to a kill.
@@ -111,6 +112,9 @@ def compute_design(item: Item, engine: str, metrics: bool) -> dict[str, Any]:
             "eigenvalues": [],
             "fixed_point": None,
             "steps": [],
+            "feasible": None,
+            "violations": [],
+            "contact": [],
             "metrics": None,
         }
     return {

@@ -36,7 +36,7 @@ from prosim.errors import DesignError
 __all__ = ["RESULT_COLUMNS", "STORE_FILE", "SweepStore", "last_sweep", "utc_now"]
 
 STORE_FILE = "results.sqlite"
-SCHEMA_VERSION = "1"
+SCHEMA_VERSION = "2"  # 2: feasible, violations, contact (result schema 2)
 
 #: The results table's columns and SQL types, in order.
 RESULT_COLUMNS = {
@@ -51,6 +51,9 @@ RESULT_COLUMNS = {
     "eigenvalues": "TEXT NOT NULL",
     "fixed_point": "TEXT",
     "steps": "TEXT NOT NULL",
+    "feasible": "INTEGER",
+    "violations": "TEXT",
+    "contact": "TEXT",
     "metrics": "TEXT",
     "initial_guess": "TEXT",
     "duration_s": "REAL NOT NULL",
@@ -60,7 +63,7 @@ RESULT_COLUMNS = {
     "prosim_version": "TEXT NOT NULL",
     "engine": "TEXT NOT NULL",
 }
-_JSON_COLUMNS = ("params", "eigenvalues", "fixed_point", "steps", "metrics")
+_JSON_COLUMNS = ("params", "eigenvalues", "fixed_point", "steps", "violations", "contact", "metrics")
 
 
 def utc_now() -> str:

@@ -28,7 +28,17 @@ __all__ = [
 ]
 
 #: The CSV's first columns; then one per axis (its dotted path), the steps and the metrics.
-LEADING = ("index", "design_hash", "verdict", "reason", "spectral_radius")
+LEADING = (
+    "index",
+    "design_hash",
+    "verdict",
+    "reason",
+    "spectral_radius",
+    "feasible",
+    "violations",
+    "min_fz_N",
+    "max_friction",
+)
 TRAILING = ("duration_s",)
 
 
@@ -96,6 +106,7 @@ def _record(index: int, digest: str, params: dict[str, Any], row: dict[str, Any]
         "spectral_radius": row["spectral_radius"],
     }
     record.update(params)
+    record.update(_contact_columns(row))
     record.update(_step_columns(row["steps"]))
     if row["metrics"] is not None:
         _flatten("metrics", row["metrics"], record)
@@ -104,6 +115,22 @@ def _record(index: int, digest: str, params: dict[str, Any], row: dict[str, Any]
     record["eigenvalues"] = row["eigenvalues"]
     record["fixed_point"] = row["fixed_point"]
     return record
+
+
+def _contact_columns(row: dict[str, Any]) -> dict[str, Any]:
+    """Feasibility in columns: ``feasible`` (True, False or None without an orbit), the broken limits' codes,
+    the least vertical ground force and the largest required friction over the steps, outside the post-impact
+    window (docs/limits.md)."""
+    contact = row.get("contact") or []
+    fz = [c["min_fz_outside_N"] for c in contact if c.get("min_fz_outside_N") is not None]
+    mu = [c["max_friction_outside"] for c in contact if c.get("max_friction_outside") is not None]
+    feasible = row.get("feasible")
+    return {
+        "feasible": None if feasible is None else bool(feasible),
+        "violations": " ".join(dict.fromkeys(v["code"] for v in row.get("violations") or [])) or None,
+        "min_fz_N": min(fz) if fz else None,
+        "max_friction": max(mu) if mu else None,
+    }
 
 
 def _columns(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> list[str]:
@@ -240,7 +267,12 @@ def summarize(
     designs without a value in the column come last.
     """
     column, descending = resolve_column(best, records, plan)
-    pool = [r for r in records if r["verdict"] == "stable"] or list(records)
+    # stable (and feasible) first; with none, the stable but infeasible orbits; with none either, all
+    pool = (
+        [r for r in records if r["verdict"] == "stable"]
+        or [r for r in records if r["verdict"] == "infeasible"]
+        or list(records)
+    )
     ranked = rank_records(pool, column, descending, n_best)
     ranges = tuple(_range(plan, i, records) for i in range(len(plan.axes)))
     return SweepSummary(

@@ -1,0 +1,153 @@
+"""One source for every shipped design's result a user reads: run them, store the numbers, write the tables.
+
+    python tools/results_table.py            # run every shipped design, write the JSON and the blocks
+    python tools/results_table.py --check    # exit 1 if a block in README.md or docs/ differs from the JSON
+
+Runs every design under ``designs/`` (not the sweep specs) with the compiled engine and writes
+``tests/data/shipped_results.json`` (the numbers, rounded as printed), then rewrites each block between
+``<!-- results:NAME -->`` and ``<!-- /results:NAME -->`` in README.md and docs/*.md from that JSON. A fast test
+checks that the blocks match the JSON; a slow one runs the designs again and compares them with the JSON.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import re
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT / "tests" / "data" / "shipped_results.json"
+DOCUMENTS = (ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md")))
+BLOCK = re.compile(r"(<!-- results:(?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- /results:(?P=name) -->)", re.DOTALL)
+
+
+def shipped_designs() -> list[Path]:
+    return sorted(p for p in (ROOT / "designs").rglob("*.yaml") if "sweeps" not in p.parts)
+
+
+def _round(value: float | None, digits: int) -> float | None:
+    return None if value is None else float(f"{value:.{digits}g}")
+
+
+def design_row(path: Path) -> dict:
+    """The numbers of one shipped design, rounded to the digits the tables print."""
+    from prosim.analysis.run import simulate_design
+    from prosim.config import resolve_design
+
+    run = simulate_design(resolve_design(path))
+    rec = run.record
+    row: dict = {
+        "design": str(path.relative_to(ROOT)),
+        "model": run.system.kind,
+        "verdict": rec.verdict,
+        "reason": rec.reason,
+        "spectral_radius": _round(rec.spectral_radius, 6),
+        "judged": list(rec.judged),
+        "violations": list(dict.fromkeys(v.code for v in rec.violations)),
+    }
+    if rec.contact and rec.body_weight_N:
+        fz = [c.min_fz_outside_N for c in rec.contact if c.min_fz_outside_N is not None]
+        mu = [c.max_friction_outside for c in rec.contact if c.max_friction_outside is not None]
+        row["min_fz_body_weights"] = _round(min(fz) / rec.body_weight_N, 3) if fz else None
+        row["max_friction_outside"] = _round(max(mu), 3) if mu else None
+        row["max_swing_penetration_mm"] = _round(
+            1000 * max(c.max_swing_penetration_outside_m for c in rec.contact), 3
+        )
+    m = rec.metrics
+    if m is not None and rec.body_weight_N:
+        mass = rec.body_weight_N / 9.81
+        row["speed_m_per_s"] = _round(m.speed_m_per_s, 3)
+        row["cost_of_transport"] = _round(m.effort.total_cost_of_transport, 3)
+        row["peak_torque_Nm_per_kg"] = {
+            "ankle": _round(m.peak_torque_Nm.ankle / mass, 3),
+            "stance_knee": _round(m.peak_torque_Nm.stance_knee / mass, 3),
+            "hip": _round(m.peak_torque_Nm.hip / mass, 3),
+            "swing_knee": _round(m.peak_torque_Nm.swing_knee / mass, 3),
+        }
+    return row
+
+
+def run_all() -> dict:
+    rows = []
+    for path in shipped_designs():
+        rows.append(design_row(path))
+        print(f"{rows[-1]['design']}: {rows[-1]['verdict']}", flush=True)
+    return {"generated_by": "python tools/results_table.py", "designs": rows}
+
+
+def _cell(value, fmt: str) -> str:
+    return "" if value is None else format(value, fmt)
+
+
+def _verdict(row: dict) -> str:
+    return row["verdict"] + (f" (`{row['reason']}`)" if row["reason"] else "")
+
+
+def designs_table(data: dict) -> str:
+    """Every shipped design: verdict, spectral radius, the contact limits, speed, cost of transport, peaks."""
+    lines = [
+        "| design | verdict | spectral radius | min Fz / weight | max friction | swing dip (mm) | speed (m/s) "
+        "| CoT | peak ankle / knee / hip (N m/kg) |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for r in data["designs"]:
+        peaks = r.get("peak_torque_Nm_per_kg")
+        peak_text = (
+            ""
+            if peaks is None
+            else f"{peaks['ankle']:.1f} / {max(peaks['stance_knee'], peaks['swing_knee']):.1f} / {peaks['hip']:.1f}"
+        )
+        lines.append(
+            f"| `{r['design']}` | {_verdict(r)} | {_cell(r['spectral_radius'], '.4g')} "
+            f"| {_cell(r.get('min_fz_body_weights'), '+.2f')} | {_cell(r.get('max_friction_outside'), '.2f')} "
+            f"| {_cell(r.get('max_swing_penetration_mm'), '.1f')} | {_cell(r.get('speed_m_per_s'), '.2f')} "
+            f"| {_cell(r.get('cost_of_transport'), '.2f')} | {peak_text} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+BLOCKS = {"designs": designs_table}
+"""The generated blocks by name."""
+
+
+def render(text: str, data: dict) -> str:
+    """``text`` with every results block rewritten from ``data``."""
+
+    def replace(match: re.Match) -> str:
+        name = match.group("name")
+        if name not in BLOCKS:
+            raise SystemExit(f"unknown results block {name!r}; known: {', '.join(BLOCKS)}")
+        return match.group(1) + BLOCKS[name](data) + match.group(4)
+
+    return BLOCK.sub(replace, text)
+
+
+def stale_blocks(data: dict) -> list[str]:
+    """The documents whose blocks differ from what ``data`` gives."""
+    return [str(p.relative_to(ROOT)) for p in DOCUMENTS if render(p.read_text(), data) != p.read_text()]
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--check", action="store_true", help="only check the blocks against the stored JSON")
+    args = ap.parse_args(argv)
+    if args.check:
+        stale = stale_blocks(json.loads(DATA.read_text()))
+        for name in stale:
+            print(f"{name}: a results block differs from {DATA.relative_to(ROOT)}; run python tools/results_table.py")
+        return 1 if stale else 0
+    data = run_all()
+    DATA.write_text(json.dumps(data, indent=1) + "\n")
+    for path in DOCUMENTS:
+        text = path.read_text()
+        new = render(text, data)
+        if new != text:
+            path.write_text(new)
+            print(f"wrote the results blocks of {path.relative_to(ROOT)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
