@@ -422,6 +422,20 @@ def test_design_hash_is_stable_and_sensitive() -> None:
     assert design_hash(other_subject) != digest, "the subject's content is part of the hash"
 
 
+#: The hashes of two shipped designs, as computed at commit 7d44ad3. Sweep stores are keyed by this hash, so a
+#: change of the hashing (not of the design or subject files) silently orphans every stored result: change
+#: these only together with the files, or on purpose.
+PINNED_HASHES = {
+    "designs/paper/P1.yaml": "b270381fcfc49611c7413329a2d317c769ebbe2bcf7860838c876ac903173140",
+    "designs/paper/H1.yaml": "efb0dd8f64b417cc08a2219b0737b89a0817acd5254e0b50e306a8ccd6b5760f",
+}
+
+
+@pytest.mark.parametrize("name", sorted(PINNED_HASHES))
+def test_design_hash_is_unchanged(name: str) -> None:
+    assert design_hash(resolve_design(REPO_ROOT / name)) == PINNED_HASHES[name]
+
+
 # ------------------------------------------------------------------------------------------------------------
 # Subject lookup
 
@@ -513,3 +527,17 @@ def test_error_lines(data: dict, line: str) -> None:
     with pytest.raises(DesignError) as info:
         parse_design(data, "x.yaml")
     assert any(got.startswith(line) for got in str(info.value).splitlines()), str(info.value)
+
+
+# ------------------------------------------------------------------------------------------------------------
+# The package's shape
+
+
+#: Longest hand-written module in prosim.config (lines): one job a module.
+MAX_MODULE_LINES = 450
+
+
+@pytest.mark.parametrize("module", sorted((REPO_ROOT / "prosim" / "config").glob("*.py")), ids=lambda p: p.name)
+def test_config_modules_are_short(module: Path) -> None:
+    lines = len(module.read_text(encoding="utf-8").splitlines())
+    assert lines <= MAX_MODULE_LINES, f"{module.name} has {lines} lines; split it by job"

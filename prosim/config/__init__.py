@@ -15,19 +15,10 @@ from prosim.config.design import (
     Solver,
     design_json_schema,
 )
-from prosim.config.loading import (
-    ResolvedDesign,
-    design_hash,
-    dump_yaml,
-    load_design,
-    load_subject,
-    parse_design,
-    parse_subject,
-    resolve,
-    resolve_design,
-    resolve_subject_path,
-)
+from prosim.config.loading import load_design, load_subject, parse_design, parse_subject
+from prosim.config.resolution import ResolvedDesign, design_hash, dump_yaml, resolve, resolve_design
 from prosim.config.subject import Anthropometrics, HumanFunction, HumanFunctions, Segment, Subject
+from prosim.config.subject_lookup import resolve_subject_path
 from prosim.config.sweep import SweepSpec, load_sweep_spec, parse_sweep_spec
 
 __all__ = [

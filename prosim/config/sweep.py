@@ -28,8 +28,10 @@ from typing import Any, Literal
 from pydantic import BaseModel, Field, field_validator, model_validator
 
 from prosim.config.design import Design
-from prosim.config.loading import _is_model, _parse, _read_mapping, _strip_none, _union_members
+from prosim.config.introspect import is_model, strip_none, union_members
+from prosim.config.reading import read_mapping
 from prosim.config.subject import FrozenModel, Real, rule_error
+from prosim.config.validation import parse_model
 
 __all__ = ["Axis", "AxisField", "Samples", "SweepSpec", "axis_field", "load_sweep_spec", "parse_sweep_spec"]
 
@@ -255,10 +257,10 @@ class AxisField:
 
 
 def _member_models(annotation: Any) -> list[type[BaseModel]]:
-    annotation = _strip_none(annotation)
-    if _is_model(annotation):
+    annotation = strip_none(annotation)
+    if is_model(annotation):
         return [annotation]
-    return _union_members(annotation)
+    return union_members(annotation)
 
 
 def axis_field(path: str, root: type[BaseModel] = Design) -> AxisField:
@@ -298,13 +300,13 @@ def axis_field(path: str, root: type[BaseModel] = Design) -> AxisField:
                 f"{path} is a group of fields, not one value; sweep one of its fields: "
                 f"{', '.join(f'{path}.{leaf}' for leaf in leaves)}"
             )
-        annotation = _strip_none(field.annotation)
+        annotation = strip_none(field.annotation)
         extra = field.json_schema_extra if isinstance(field.json_schema_extra, dict) else {}
         units = extra.get("units")
         units = units if isinstance(units, str) else None
         description = field.description or ""
         if typing.get_origin(annotation) is Literal:  # the union of the choices where the path is ambiguous
-            choices = tuple(dict.fromkeys(c for f in found for c in typing.get_args(_strip_none(f.annotation))))
+            choices = tuple(dict.fromkeys(c for f in found for c in typing.get_args(strip_none(f.annotation))))
             return AxisField(path, "choice", units, description, choices)
         if annotation is str:
             return AxisField(path, "text", units, description)
@@ -322,7 +324,7 @@ def parse_sweep_spec(data: dict[str, Any], source: str = "<sweep spec>") -> Swee
     DesignError
         One line per problem, ``<source>: <field.path> = <value>: <what is allowed>``.
     """
-    return _parse(SweepSpec, data, source)
+    return parse_model(SweepSpec, data, source)
 
 
 def load_sweep_spec(path: str | Path) -> SweepSpec:
@@ -333,4 +335,4 @@ def load_sweep_spec(path: str | Path) -> SweepSpec:
     DesignError
         If the file is missing or unreadable, not YAML, not a mapping, or does not validate.
     """
-    return parse_sweep_spec(_read_mapping(path, "sweep spec"), str(path))
+    return parse_sweep_spec(read_mapping(path, "sweep spec"), str(path))

@@ -34,7 +34,7 @@ from prosim.config import (
     resolve,
     resolve_design,
 )
-from prosim.config.loading import _is_model, _strip_none
+from prosim.config.introspect import is_model, strip_none
 from prosim.config.sweep import AxisField, axis_field
 from prosim.errors import DesignError
 from prosim.model.impact import section_stance_angle
@@ -189,10 +189,10 @@ def _model_at(path: Sequence[str]) -> type[BaseModel] | None:
     """The model class at a dotted path of the design (``None`` for a union or a leaf)."""
     model: Any = Design
     for part in path:
-        if not _is_model(model) or part not in model.model_fields:
+        if not is_model(model) or part not in model.model_fields:
             return None
-        model = _strip_none(model.model_fields[part].annotation)
-    return model if _is_model(model) else None
+        model = strip_none(model.model_fields[part].annotation)
+    return model if is_model(model) else None
 
 
 def _fill(base: ResolvedDesign, prefix: tuple[str, ...]) -> dict[str, Any]:
