@@ -6,7 +6,7 @@ import json
 import sys
 import traceback
 from pathlib import Path
-from typing import Annotated, NoReturn
+from typing import Annotated, Any, Literal, NoReturn
 
 import typer
 from rich.console import Console
@@ -52,7 +52,9 @@ def simulate(
     design: DesignArg,
     out: Annotated[Path | None, typer.Option(help="Run folder (default runs/<path under designs/>).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print result.json to stdout instead of tables.")] = False,
-    engine: Annotated[str, typer.Option(help="compiled (numba) or reference (scipy, the oracle).")] = "compiled",
+    engine: Annotated[
+        Literal["compiled", "reference"], typer.Option(help="compiled (numba) or reference (scipy, the oracle).")
+    ] = "compiled",
     figures: Annotated[bool, typer.Option("--figures/--no-figures", help="Write figures/*.png.")] = True,
     gif: Annotated[bool, typer.Option("--gif", help="Also write an animated figures/walking.gif.")] = False,
     robustness: Annotated[bool, typer.Option("--robustness", help="Also bisect robustness margins (slower).")] = False,
@@ -62,11 +64,9 @@ def simulate(
     from prosim.config import resolve_design
     from prosim.render.run_folder import default_run_dir, write_run
     from prosim.render.tables import result_tables
-    from prosim.simulate.engines import ENGINE_NAMES, compiled_engine_cached
+    from prosim.simulate.engines import compiled_engine_cached
 
     try:
-        if engine not in ENGINE_NAMES:
-            raise DesignError(f"--engine {engine}: unknown engine; choose one of {', '.join(ENGINE_NAMES)}")
         resolved = resolve_design(design)
         folder = out if out is not None else default_run_dir(design)
         folder.mkdir(parents=True, exist_ok=True)  # fail on an unwritable folder before the work, not after
@@ -159,19 +159,25 @@ def fit(
     units: Annotated[str | None, typer.Option(help="Length unit of the file: m, cm or mm.")] = None,
     treadmill_speed: Annotated[float, typer.Option(help="Belt speed (m/s) added to treadmill data.")] = 0.0,
     cutoff: Annotated[float | None, typer.Option(help="Low-pass cutoff (Hz; default 6); 0 = unfiltered.")] = None,
-    events: Annotated[str, typer.Option(help="auto, file, zeni or heel-height.")] = "auto",
+    events: Annotated[
+        Literal["auto", "file", "zeni", "heel-height"] | None,
+        typer.Option(help="Heel strikes from: auto (default: the file's, else zeni), file, zeni, heel-height."),
+    ] = None,
     max_gap: Annotated[
         float | None, typer.Option(min=0.0, help="Longest gap (s) filled by interpolation (default 0.1).")
     ] = None,
     forms: Annotated[str | None, typer.Option(help="Forms to try, e.g. stance_knee=cwf|fourier3.")] = None,
-    hip_point: Annotated[str, typer.Option(help="leg (each leg's own hip) or midpoint.")] = "leg",
+    hip_point: Annotated[
+        Literal["leg", "midpoint"] | None, typer.Option(help="leg (default: each leg's own hip) or midpoint.")
+    ] = None,
 ) -> None:
     """Fit the human functions to walking data and write a subject (the paper's eq. 8, Table I, Fig. 3)."""
     from prosim.analysis import fit as fitting
     from prosim.render.fit_figure import fit_tables, write_fit_figure
 
     try:
-        defaults = {"cutoff_hz": cutoff, "max_gap": max_gap}  # given, or FitOptions' own (one source)
+        # given, or FitOptions' own (one source)
+        defaults: dict[str, Any] = {"cutoff_hz": cutoff, "max_gap": max_gap, "events": events, "hip_point": hip_point}
         options = fitting.FitOptions(
             **{name: value for name, value in defaults.items() if value is not None},
             mass=mass,
@@ -184,9 +190,7 @@ def fit(
             vertical=vertical,
             units=units,
             treadmill_speed=treadmill_speed,
-            events=events,
             forms=fitting.parse_forms(forms),
-            hip_point=hip_point,
         )
         with err_console.status("fitting the human functions"):
             result = fitting.fit_data(data, options, out)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import typing
 from pathlib import Path
 
 import pytest
@@ -52,9 +53,24 @@ def test_a_missing_design_file_exits_2(tmp_path):
     assert result.exit_code == 2 and "no such design file" in result.output
 
 
-def test_an_unknown_engine_exits_2(tmp_path):
-    result = invoke("simulate", ROOT / "designs" / "paper" / "H1.yaml", "--engine", "warp", "--out", tmp_path)
-    assert result.exit_code == 2 and "unknown engine" in result.output
+def test_an_unknown_engine_exits_2_on_one_line_with_the_choices(tmp_path):
+    run_dir = tmp_path / "run"
+    result = runner.invoke(
+        cli.app,
+        ["simulate", str(ROOT / "designs" / "paper" / "H1.yaml"), "--engine", "warp", "--out", str(run_dir)],
+        env={"COLUMNS": "200"},  # the error panel is as wide as the terminal; the message itself is one line
+    )
+    assert result.exit_code == 2, result.output
+    (line,) = [line for line in result.output.splitlines() if "--engine" in line]
+    assert "'warp'" in line and "'compiled', 'reference'" in line, result.output
+    assert "Traceback" not in result.output and not run_dir.exists()
+
+
+def test_the_engine_choices_are_the_engines():
+    from prosim.simulate.engines import ENGINE_NAMES
+
+    hints = typing.get_type_hints(cli.simulate, include_extras=True)
+    assert typing.get_args(typing.get_args(hints["engine"])[0]) == ENGINE_NAMES
 
 
 def test_an_internal_error_exits_3_with_a_report_hint(monkeypatch, tmp_path):

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import struct
+import typing
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +15,7 @@ from typer.testing import CliRunner
 from prosim.analysis.fit import FitOptions, fit_data
 from prosim.cli import app
 from prosim.config import load_subject
+from prosim.errors import DesignError
 from prosim.render.fit_figure import fit_figure, write_fit_figure
 from tests.test_fit import CSV, read_csv_columns, write_csv
 
@@ -92,6 +94,56 @@ def test_bad_data_exits_2_with_a_message_and_no_traceback(case, match, tmp_path)
     assert "error:" in result.output and match in result.output.replace("\n", " ")
     assert "Traceback" not in result.output
     assert not (tmp_path / "out" / "subject.yaml").exists()
+
+
+def _options_passed(monkeypatch, *args: str) -> tuple[object, list[FitOptions]]:
+    """Run ``prosim fit`` with ``fit_data`` patched out; the result and the options it was given."""
+    import prosim.analysis.fit as fitting
+
+    seen: list[FitOptions] = []
+
+    def fake_fit_data(path, options, out_dir):
+        seen.append(options)
+        raise DesignError("stopped here by the test")
+
+    monkeypatch.setattr(fitting, "fit_data", fake_fit_data)
+    result = runner.invoke(app, ["fit", str(CSV), "--out", "unused", *args], env={"COLUMNS": "200"})
+    return result, seen
+
+
+def test_fit_without_options_uses_fit_options_own_defaults(monkeypatch):
+    result, seen = _options_passed(monkeypatch)
+    assert result.exit_code == 2 and seen == [FitOptions()], result.output
+
+
+def test_fit_passes_the_events_and_hip_point_chosen(monkeypatch):
+    result, seen = _options_passed(monkeypatch, "--events", "heel-height", "--hip-point", "midpoint")
+    assert result.exit_code == 2 and len(seen) == 1, result.output
+    assert (seen[0].events, seen[0].hip_point) == ("heel-height", "midpoint")
+    assert type(seen[0].events) is str and type(seen[0].hip_point) is str
+
+
+@pytest.mark.parametrize(
+    "option, value, choices",
+    [("--events", "guess", "'auto', 'file', 'zeni', 'heel-height'"), ("--hip-point", "pelvis", "'leg', 'midpoint'")],
+)
+def test_a_bad_choice_exits_2_on_one_line_before_fitting(monkeypatch, option, value, choices):
+    result, seen = _options_passed(monkeypatch, option, value)
+    assert result.exit_code == 2 and seen == [], result.output
+    (line,) = [line for line in result.output.splitlines() if option in line]
+    assert f"'{value}'" in line and choices in line, result.output
+    assert "Traceback" not in result.output
+
+
+def test_the_choices_are_the_fits_own():
+    from prosim.analysis.fit.events import EVENT_METHODS
+    from prosim.analysis.fit.kinematics import HIP_POINTS
+    from prosim.cli import fit
+
+    hints = typing.get_type_hints(fit, include_extras=True)
+    for name, choices in (("events", EVENT_METHODS), ("hip_point", HIP_POINTS)):
+        literal = next(arg for arg in typing.get_args(typing.get_args(hints[name])[0]) if arg is not type(None))
+        assert typing.get_args(literal) == tuple(choices), name
 
 
 def test_the_figure_has_the_four_behaviours_with_units():
