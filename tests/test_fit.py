@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from pydantic import ValidationError
 from scipy.optimize import brentq
 
 from prosim.analysis.fit import (
@@ -645,9 +646,6 @@ def test_missing_mass_and_bad_options_are_errors(tmp_path):
         parse_forms("stance_knee=cubic")
     assert parse_forms("stance_knee=cwf|fourier3") == {"stance_knee": ("cwf", "fourier3")}
     for options, match in (
-        (FitOptions(mass=70.0, events="guess"), "--events"),
-        (FitOptions(mass=70.0, hip_point="pelvis"), "--hip-point"),
-        (FitOptions(mass=5.0), "--mass 5"),
         (FitOptions(mass=70.0, cutoff_hz=100.0), "Nyquist"),
         (FitOptions(mass=70.0, vertical="q"), "--vertical"),
         (FitOptions(mass=70.0, subject_id="a b"), "--subject-id"),
@@ -658,6 +656,49 @@ def test_missing_mass_and_bad_options_are_errors(tmp_path):
             fit_data(CSV, options)
     with pytest.raises(DesignError, match="not a subject id.*--subject-id"):  # the folder would name it
         fit_data(CSV, FitOptions(mass=70.0), out_dir=tmp_path / "my subject")
+
+
+@pytest.mark.parametrize(
+    "given, line",
+    [
+        ({"events": "guess"}, "fit options: events = \"guess\": must be 'auto', 'file', 'zeni' or 'heel-height'"),
+        ({"hip_point": "pelvis"}, "fit options: hip_point = \"pelvis\": must be 'leg' or 'midpoint'"),
+        ({"mass": 5.0}, "fit options: mass = 5.0: must be >= 20 (kg)"),
+        ({"mass": 301.0}, "fit options: mass = 301.0: must be <= 300 (kg)"),
+        ({"height": 170.0}, "fit options: height = 170.0: must be <= 2.5 (m)"),
+        ({"cutoff_hz": -1.0}, "fit options: cutoff_hz = -1.0: must be >= 0 (Hz)"),
+        ({"max_gap": -0.1}, "fit options: max_gap = -0.1: must be >= 0 (s)"),
+        ({"treadmill_speed": float("nan")}, "fit options: treadmill_speed = .nan: must be a finite number"),
+        ({"segment_masses": {"hip": 47.5}}, 'fit options: segment_masses = {"hip": 47.5}: give all of hip'),
+        (
+            {"segment_masses": {"hip": 47.5, "thigh": 0.0, "shank": 4.3}},
+            "fit options: segment_masses.thigh = 0.0: must be > 0",
+        ),
+        (
+            {"segment_masses": {"hip": 1.0, "thigh": 1.0, "shank": 1.0, "foot": 1.0}},
+            'fit options: segment_masses = {"hip": 1.0, "thigh": 1.0, "shank": 1.0, "foot": 1.0}: give all',
+        ),
+        ({"cutof_hz": 8.0}, "fit options: cutof_hz = 8.0: unknown key; did you mean 'cutoff_hz'?"),
+    ],
+)
+def test_a_bad_option_is_a_one_line_design_error_naming_it(given, line):
+    with pytest.raises(DesignError) as info:
+        FitOptions(**given)
+    message = str(info.value)
+    assert "\n" not in message and message.startswith(line), message
+    field = line.removeprefix("fit options: ").split(" = ")[0]
+    assert info.value.exit_code == 2 and [name for name, _ in info.value.problems] == [field], info.value.problems
+
+
+def test_fit_options_are_frozen_and_defaults_are_the_modules_own():
+    options = FitOptions()
+    with pytest.raises(ValidationError):
+        options.mass = 70.0
+    assert (options.cutoff_hz, options.max_gap, options.events, options.hip_point) == (6.0, 0.1, "auto", "leg")
+    assert FitOptions(segment_masses={}).as_dict()["segment_masses"] is None, "no masses given is None"
+    schema = FitOptions.model_json_schema()["properties"]
+    for name in ("mass", "height", "segment_masses", "treadmill_speed", "cutoff_hz", "max_gap"):
+        assert "units" in schema[name] and schema[name]["description"], name
 
 
 def test_unreadable_files_are_errors(tmp_path):

@@ -135,6 +135,20 @@ def test_a_bad_choice_exits_2_on_one_line_before_fitting(monkeypatch, option, va
     assert "Traceback" not in result.output
 
 
+@pytest.mark.parametrize(
+    "option, value, line",
+    [
+        ("--mass", "5", "error: fit options: mass = 5.0: must be >= 20 (kg)"),
+        ("--height", "170", "error: fit options: height = 170.0: must be <= 2.5 (m)"),
+        ("--cutoff", "-1", "error: fit options: cutoff_hz = -1.0: must be >= 0 (Hz)"),
+    ],
+)
+def test_an_option_out_of_bounds_exits_2_on_one_line(monkeypatch, option, value, line):
+    result, seen = _options_passed(monkeypatch, option, value)
+    assert result.exit_code == 2 and seen == [], result.output
+    assert result.output.strip() == line, result.output
+
+
 def test_the_choices_are_the_fits_own():
     from prosim.analysis.fit.events import EVENT_METHODS
     from prosim.analysis.fit.kinematics import HIP_POINTS

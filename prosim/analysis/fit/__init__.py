@@ -10,13 +10,15 @@ Modules, in the order the data flow through them:
   conventions, their average, the segment lengths;
 - :mod:`~prosim.analysis.fit.fitting`: least squares of each form, COR, the choice of form;
 - :mod:`~prosim.analysis.fit.anthropometrics`: segment masses (Winter's fractions);
+- :mod:`~prosim.analysis.fit.options`: :class:`FitOptions`, everything ``prosim fit`` can be told;
 - :mod:`~prosim.analysis.fit.pipeline` (:func:`fit_data`) and :mod:`~prosim.analysis.fit.output`
   (:func:`write_fit`: ``subject.yaml`` and ``fit.json``).
 """
 
 from prosim.analysis.fit.anthropometrics import parse_segment_masses
+from prosim.analysis.fit.options import FitOptions
 from prosim.analysis.fit.output import fit_document, subject_document, write_fit
-from prosim.analysis.fit.pipeline import FitOptions, FitResult, fit_data, parse_forms
+from prosim.analysis.fit.pipeline import FitResult, fit_data, parse_forms
 from prosim.analysis.fit.trial import parse_marker_map
 
 __all__ = [

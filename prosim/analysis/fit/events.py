@@ -19,7 +19,9 @@ they alternate between the legs, and every step lasts between :data:`STEP_RANGE`
 
 from __future__ import annotations
 
+import typing
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from scipy.signal import find_peaks
@@ -28,10 +30,21 @@ from prosim.analysis.fit.readers import SIDES, FileEvent, bad_file
 from prosim.analysis.fit.trial import Trial
 from prosim.errors import DesignError
 
-__all__ = ["EVENT_METHODS", "Events", "check_heel_strikes", "gait_events", "heel_height_events", "zeni_events"]
+__all__ = [
+    "EVENT_METHODS",
+    "EventMethod",
+    "Events",
+    "check_heel_strikes",
+    "gait_events",
+    "heel_height_events",
+    "zeni_events",
+]
 
-EVENT_METHODS = ("auto", "file", "zeni", "heel-height")
-"""The ``--events`` choices."""
+EventMethod = Literal["auto", "file", "zeni", "heel-height"]
+"""Where the heel strikes come from (module docstring): the ``--events`` choices."""
+
+EVENT_METHODS: tuple[str, ...] = typing.get_args(EventMethod)
+"""The methods of :data:`EventMethod`, in order."""
 
 STEP_RANGE = (0.25, 2.0)
 """Plausible step durations (s)."""

@@ -26,8 +26,10 @@ mean step duration (the paper averages several steps and trials).
 
 from __future__ import annotations
 
+import typing
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from scipy.interpolate import CubicSpline
@@ -42,6 +44,7 @@ __all__ = [
     "BEHAVIOURS",
     "CUTOFF_HZ",
     "HIP_POINTS",
+    "HipPoint",
     "AveragedSteps",
     "Step",
     "lowpass",
@@ -55,8 +58,11 @@ BEHAVIOURS = ("hip_position", "swing_slope", "stance_knee", "swing_knee")
 CUTOFF_HZ = 6.0
 """Default low-pass cutoff (Hz)."""
 
-HIP_POINTS = ("leg", "midpoint")
+HipPoint = Literal["leg", "midpoint"]
 """Where the hip position and the slope are measured from: each leg's own hip landmark, or their midpoint."""
+
+HIP_POINTS: tuple[str, ...] = typing.get_args(HipPoint)
+"""The choices of :data:`HipPoint`, in order."""
 
 
 def lowpass(trial: Trial, cutoff_hz: float | None = CUTOFF_HZ) -> Trial:

@@ -9,59 +9,24 @@ from __future__ import annotations
 import hashlib
 import re
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass
 from datetime import UTC, datetime
 from pathlib import Path
 
 import prosim
 from prosim.analysis.fit.anthropometrics import WINTER_SOURCE, segment_masses
-from prosim.analysis.fit.events import EVENT_METHODS, Events, gait_events
+from prosim.analysis.fit.events import Events, gait_events
 from prosim.analysis.fit.fitting import CANDIDATES, FunctionFit, fit_function
-from prosim.analysis.fit.kinematics import (
-    BEHAVIOURS,
-    CUTOFF_HZ,
-    HIP_POINTS,
-    AveragedSteps,
-    lowpass,
-    segment_lengths,
-    step_curves,
-)
+from prosim.analysis.fit.kinematics import BEHAVIOURS, AveragedSteps, lowpass, segment_lengths, step_curves
+from prosim.analysis.fit.options import FitOptions
 from prosim.analysis.fit.readers import read_recording
-from prosim.analysis.fit.trial import MAX_GAP, Trial, sagittal_trial
+from prosim.analysis.fit.trial import Trial, sagittal_trial
 from prosim.control.forms import FORMS
 from prosim.errors import DesignError
 
 __all__ = ["FitOptions", "FitResult", "SourceFile", "fit_data", "parse_forms"]
 
 _ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
-
-
-@dataclass(frozen=True)
-class FitOptions:
-    """Everything ``prosim fit`` can be told; None means detect, or take from the file."""
-
-    mass: float | None = None
-    height: float | None = None
-    segment_masses: Mapping[str, float] | None = None
-    markers: Mapping[str, str] = field(default_factory=dict)
-    subject_id: str | None = None
-    source: str | None = None
-    forward: str | None = None
-    vertical: str | None = None
-    units: str | None = None
-    treadmill_speed: float = 0.0
-    cutoff_hz: float | None = CUTOFF_HZ
-    events: str = "auto"
-    max_gap: float = MAX_GAP
-    forms: Mapping[str, tuple[str, ...]] = field(default_factory=dict)
-    hip_point: str = "leg"
-
-    def as_dict(self) -> dict:
-        """The options as plain data (for provenance)."""
-        out = asdict(self)
-        out["markers"], out["forms"] = dict(self.markers), {k: list(v) for k, v in self.forms.items()}
-        out["segment_masses"] = dict(self.segment_masses) if self.segment_masses else None
-        return out
 
 
 def parse_forms(text: str | None) -> dict[str, tuple[str, ...]]:
@@ -203,12 +168,6 @@ def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str |
     """
     options = options or FitOptions()
     path = Path(path)
-    if options.hip_point not in HIP_POINTS:
-        message = f"--hip-point {options.hip_point!r}: choose one of {', '.join(HIP_POINTS)}"
-        raise DesignError(message, [("hip_point", message)])
-    if options.events not in EVENT_METHODS:
-        message = f"--events {options.events!r}: choose one of {', '.join(EVENT_METHODS)}"
-        raise DesignError(message, [("events", message)])
     for name in options.forms:
         if name not in CANDIDATES:
             message = f"--forms: unknown function {name!r}; the functions are {', '.join(CANDIDATES)}"
@@ -219,11 +178,6 @@ def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str |
         )
         raise DesignError(message, [("mass", message)])
     subject_id = _subject_id(options, path, Path(out_dir) if out_dir is not None else None)
-    if options.mass is not None:
-        segment_masses(options.mass)  # checks the range
-    if options.height is not None and not 0.5 <= options.height <= 2.5:
-        message = f"--height {options.height:g}: a body height must be between 0.5 and 2.5 m (metres, not cm)"
-        raise DesignError(message, [("height", message)])
     recording = read_recording(path)
     raw = sagittal_trial(
         recording,

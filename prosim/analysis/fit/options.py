@@ -1,0 +1,139 @@
+"""Everything ``prosim fit`` can be told, each option once: :class:`FitOptions`.
+
+The command line's defaults are these fields' own (``prosim fit`` passes only the options it is given).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Annotated, Any
+
+from pydantic import Field, ModelWrapValidatorHandler, ValidationError, field_validator, model_validator
+
+from prosim.analysis.fit.anthropometrics import MASS_RANGE
+from prosim.analysis.fit.events import EventMethod
+from prosim.analysis.fit.kinematics import CUTOFF_HZ, HipPoint
+from prosim.analysis.fit.trial import MAX_GAP
+from prosim.config.subject import FrozenModel, Real
+from prosim.config.validation import design_error
+
+__all__ = ["HEIGHT_RANGE", "SEGMENTS", "FitOptions"]
+
+HEIGHT_RANGE = (0.5, 2.5)
+"""Plausible body heights (m)."""
+
+SEGMENTS = ("hip", "thigh", "shank")
+"""The masses of ``segment_masses``: the hip point mass, and the thigh and the shank of each leg."""
+
+_SOURCE = "fit options"
+"""What the options are called in their error messages."""
+
+
+class FitOptions(FrozenModel):
+    """Everything ``prosim fit`` can be told; None means detect, or take from the file.
+
+    A bad option is a :class:`~prosim.errors.DesignError` (``prosim fit`` exits 2) naming the field, the value
+    and what is allowed, one line each, as for a design file.
+    """
+
+    mass: Real | None = Field(
+        default=None,
+        ge=MASS_RANGE[0],
+        le=MASS_RANGE[1],
+        description="Body mass; the segments follow Winter's fractions. None: the file's, if it records one",
+        json_schema_extra={"units": "kg"},
+    )
+    height: Real | None = Field(
+        default=None,
+        ge=HEIGHT_RANGE[0],
+        le=HEIGHT_RANGE[1],
+        description="Body height, recorded in the subject. None: the file's, if it records one",
+        json_schema_extra={"units": "m"},
+    )
+    segment_masses: Mapping[str, Annotated[Real, Field(gt=0)]] | None = Field(
+        default=None,
+        description="Explicit segment masses, each > 0: hip (point mass), thigh and shank (each leg); all three "
+        "or None (then from the body mass)",
+        json_schema_extra={"units": "kg"},
+    )
+    markers: Mapping[str, str] = Field(
+        default_factory=dict,
+        description="Landmark -> the file's marker label ({side} stands for L or R); unnamed landmarks are "
+        "recognised by their usual labels",
+    )
+    subject_id: str | None = Field(
+        default=None,
+        description="The subject's id: letters, digits, '_', '.' and '-'. None: the output folder's name",
+    )
+    source: str | None = Field(
+        default=None,
+        description="Citation of the data, for the subject file",
+    )
+    forward: str | None = Field(
+        default=None,
+        description="The file's forward axis, e.g. x or -y. None: detected from the walking direction",
+    )
+    vertical: str | None = Field(
+        default=None,
+        description="The file's vertical axis, e.g. z. None: detected",
+    )
+    units: str | None = Field(
+        default=None,
+        description="The file's length unit: m, cm or mm. None: the file's, or detected from the thigh length",
+    )
+    treadmill_speed: Real = Field(
+        default=0.0,
+        description="Belt speed added to the forward positions of treadmill data (x += v t); any sign, 0 for "
+        "overground walking",
+        json_schema_extra={"units": "m/s"},
+    )
+    cutoff_hz: Real | None = Field(
+        default=CUTOFF_HZ,
+        ge=0.0,
+        description="Low-pass cutoff of the zero-lag Butterworth filter, below the data's Nyquist frequency; "
+        "0 or None: unfiltered",
+        json_schema_extra={"units": "Hz"},
+    )
+    events: EventMethod = Field(
+        default="auto",
+        description="Where the heel strikes come from: auto (the file's if plausible, else zeni), file, zeni "
+        "or heel-height",
+    )
+    max_gap: Real = Field(
+        default=MAX_GAP,
+        ge=0.0,
+        description="Longest gap in a marker's trajectory filled by interpolation",
+        json_schema_extra={"units": "s"},
+    )
+    forms: Mapping[str, tuple[str, ...]] = Field(
+        default_factory=dict,
+        description="Human function -> the forms to try for it. Functions not named: every candidate form",
+    )
+    hip_point: HipPoint = Field(
+        default="leg",
+        description="Where the hip position and the slope are measured from: leg (each leg's own hip landmark) "
+        "or midpoint (of the two hips)",
+    )
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _design_error(cls, data: Any, handler: ModelWrapValidatorHandler[FitOptions]) -> FitOptions:
+        """A bad option is a ``DesignError`` (exit 2), not pydantic's ``ValidationError``."""
+        try:
+            return handler(data)
+        except ValidationError as exc:
+            raise design_error(exc, cls, _SOURCE) from exc
+
+    @field_validator("segment_masses")
+    @classmethod
+    def _all_three_masses(cls, value: Mapping[str, float] | None) -> Mapping[str, float] | None:
+        if value and set(value) != set(SEGMENTS):
+            raise ValueError(f"give all of {', '.join(SEGMENTS)} (kg; thigh and shank each leg), or none")
+        return value
+
+    def as_dict(self) -> dict:
+        """The options as plain data (for provenance)."""
+        out = self.model_dump()
+        out["markers"], out["forms"] = dict(self.markers), {k: list(v) for k, v in self.forms.items()}
+        out["segment_masses"] = dict(self.segment_masses) if self.segment_masses else None
+        return out
