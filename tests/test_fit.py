@@ -306,7 +306,7 @@ def test_existing_form_codes_are_unchanged_and_every_form_fits_the_packed_slots(
 
 
 def test_the_fitter_evaluates_every_form_as_the_engine_does():
-    """The vectorised forms of the fitter and the engine's scalar ``evaluate`` are one function."""
+    """The fitter's vectorised forms are the engine's scalar ``evaluate``, to the bit (one definition)."""
     t = np.linspace(-0.2, 1.2, 57)
     coefficients = {
         "linear": {"c0": -0.3, "c1": 1.1},
@@ -317,8 +317,9 @@ def test_the_fitter_evaluates_every_form_as_the_engine_does():
     assert set(coefficients) == set(forms.FORMS)
     for name, coeffs in coefficients.items():
         code, c = forms.pack(name, coeffs)
-        engine = [forms.evaluate(code, c, ti)[0] for ti in t]
-        assert_allclose(form_values(name, list(coeffs.values()), t), engine, rtol=0, atol=1e-12, err_msg=name)
+        engine = np.array([forms.evaluate(code, c, ti)[0] for ti in t])
+        assert np.array_equal(form_values(name, list(coeffs.values()), t), engine), name
+        assert np.array_equal(form_values(name, list(coeffs.values()), t.reshape(3, 19)), engine.reshape(3, 19))
 
 
 def test_new_forms_compile_with_numba():

@@ -18,9 +18,11 @@ from dataclasses import dataclass
 from functools import partial
 
 import numpy as np
+from numba import njit
 from scipy.optimize import least_squares
 
-from prosim.control.forms import FORMS
+from prosim._jit import JIT_OPTIONS, use_engine_cache
+from prosim.control.forms import FORMS, evaluate
 from prosim.errors import DesignError
 
 __all__ = [
@@ -51,27 +53,25 @@ STARTS = 4
 LINEAR_BOUND = 10.0
 """Bound on amplitudes and offsets (rad, m or dimensionless; real curves are below 2)."""
 
-
-def _fourier(c: np.ndarray, t: np.ndarray, harmonics: int) -> np.ndarray:
-    w, y = c[2 * harmonics + 1], np.full_like(t, c[0])
-    for k in range(1, harmonics + 1):
-        y = y + c[2 * k - 1] * np.cos(k * w * t) + c[2 * k] * np.sin(k * w * t)
-    return y
+use_engine_cache()  # before the @njit(cache=True) below: its cache is keyed on the engine's sources (forms.py)
 
 
-_VALUES: Mapping[str, Callable[[np.ndarray, np.ndarray], np.ndarray]] = {
-    "linear": lambda c, t: c[0] + c[1] * t,
-    "sinusoid": lambda c, t: c[0] * np.sin(c[1] * t + c[2]) + c[3],
-    "gaussian": lambda c, t: c[0] * np.exp(-(((t - c[1]) / c[2]) ** 2)) + c[3],
-    "cwf": lambda c, t: np.exp(-c[3] * t) * (c[0] * np.cos(c[2] * t) + c[1] * np.sin(c[2] * t)) + c[4],
-    "fourier2": lambda c, t: _fourier(c, t, 2),
-    "fourier3": lambda c, t: _fourier(c, t, 3),
-}
+@njit(cache=True, **JIT_OPTIONS)
+def _values(code: int, c: np.ndarray, t: np.ndarray) -> np.ndarray:
+    out = np.empty(t.size)
+    for k in range(t.size):
+        out[k] = evaluate(code, c, t[k])[0]
+    return out
 
 
 def form_values(form: str, coefficients: Sequence[float] | np.ndarray, t: np.ndarray) -> np.ndarray:
-    """y(t) of a form, vectorised over ``t``, coefficients in the registry's order (prosim.control.forms)."""
-    return _VALUES[form](np.asarray(coefficients, dtype=float), np.asarray(t, dtype=float))
+    """y(t) of a form, vectorised over ``t``, coefficients in the registry's order (prosim.control.forms).
+
+    Each sample is the engine's own :func:`prosim.control.forms.evaluate` (one definition of every form),
+    compiled as in the engine, so a fitted curve is the curve the walker follows.
+    """
+    c, t = np.asarray(coefficients, dtype=float), np.asarray(t, dtype=float)
+    return _values(FORMS[form].code, np.ascontiguousarray(c), np.ascontiguousarray(t).ravel()).reshape(t.shape)
 
 
 def bounds(form: str, duration: float) -> tuple[np.ndarray, np.ndarray]:
@@ -204,8 +204,8 @@ def _cor(a: np.ndarray, b: np.ndarray) -> float:
 def fit_form(form: str, tau: np.ndarray, y: np.ndarray, duration: float | None = None) -> FormFit:
     """Least-squares fit of ``form`` to the curve ``y(tau)`` (grid, then bounded least squares from the best
     :data:`STARTS` grid points; see the module docstring)."""
-    if form not in _VALUES:
-        message = f"form {form!r} cannot be fitted; fittable forms: {', '.join(_VALUES)}"
+    if form not in FORMS:
+        message = f"form {form!r} cannot be fitted; fittable forms: {', '.join(FORMS)}"
         raise DesignError(message, [("forms", message)])
     tau, y = np.asarray(tau, dtype=float), np.asarray(y, dtype=float)
     duration = float(duration if duration is not None else tau[-1] - tau[0])
