@@ -13,7 +13,6 @@ from pathlib import Path
 from typing import Any
 
 import numba
-import scipy
 from numba.extending import register_jitable
 
 JIT_OPTIONS: dict[str, Any] = {"error_model": "numpy"}
@@ -39,6 +38,7 @@ ENGINE_SOURCES = (
     "simulate/compiled.py",
     "simulate/events.py",
     "simulate/limits.py",
+    "simulate/tableaux.py",
 )
 """Every file whose code the compiled engine contains."""
 
@@ -48,6 +48,8 @@ def engine_cache_dir() -> Path:
 
     numba invalidates a cached function only when its own file changes, not when a ``jitable`` function it
     inlines from another module does; keying the folder on all the sources makes a stale engine impossible.
+    The integrators' tableaux are among them (``simulate/tableaux.py``), not taken from scipy, so scipy's version
+    is not part of the key.
     """
     root = Path(__file__).resolve().parent
     digest = hashlib.sha256()
@@ -57,7 +59,6 @@ def engine_cache_dir() -> Path:
         os.environ.get("PROSIM_CACHE_DIR")
         or Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "prosim"
     )
-    digest.update(scipy.__version__.encode())  # the Runge-Kutta tableaux come from scipy
     return base / f"engine-{numba.__version__}-{digest.hexdigest()[:16]}"
 
 
@@ -68,7 +69,7 @@ STALE_DAYS = 30
 def prune_engine_caches(folder: Path, now: float | None = None) -> list[Path]:
     """Mark ``folder`` used (its mtime) and remove its sibling ``engine-*`` folders unused for ``STALE_DAYS``.
 
-    Every engine version (a change of prosim's engine sources, numba or scipy) gets its own folder of about
+    Every engine version (a change of prosim's engine sources or of numba) gets its own folder of about
     2 MB; without pruning they would pile up. Returns the folders removed. Errors (a folder in use elsewhere,
     no permission) leave that folder in place: pruning is housekeeping, never a reason to fail.
     """

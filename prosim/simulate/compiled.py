@@ -29,8 +29,6 @@ import math
 
 import numpy as np
 from numba import njit
-from scipy.integrate._ivp import dop853_coefficients as _dop
-from scipy.integrate._ivp.rk import RK45 as _RK45
 
 from prosim._jit import JIT_OPTIONS, NO_RUNTIME, use_engine_cache
 from prosim.control.law import control_law_into, new_workspace
@@ -46,6 +44,21 @@ from prosim.simulate.limits import (
     STRIKE,
 )
 
+# DOP853: 12 stages + 1 (FSAL), 3 extra stages for the dense output; Dormand-Prince 5(4) (RK45), as scipy's
+from prosim.simulate.tableaux import DOP853_A as _DOP_A
+from prosim.simulate.tableaux import DOP853_B as _DOP_B
+from prosim.simulate.tableaux import DOP853_D as _DOP_D
+from prosim.simulate.tableaux import DOP853_E3 as _DOP_E3
+from prosim.simulate.tableaux import DOP853_E5 as _DOP_E5
+from prosim.simulate.tableaux import DOP853_INTERPOLATOR_POWER as _DOP_POWER
+from prosim.simulate.tableaux import DOP853_N_STAGES as _DOP_NS
+from prosim.simulate.tableaux import DOP853_N_STAGES_EXTENDED as _DOP_NEXT
+from prosim.simulate.tableaux import RK45_A as _RK_A
+from prosim.simulate.tableaux import RK45_B as _RK_B
+from prosim.simulate.tableaux import RK45_E as _RK_E
+from prosim.simulate.tableaux import RK45_N_STAGES as _RK_NS
+from prosim.simulate.tableaux import RK45_P as _RK_P
+
 CACHE_DIR = use_engine_cache()  # before any @njit(cache=True, ...) below
 
 _FULL = len(STATUS)
@@ -55,22 +68,6 @@ DOP853, RK45 = 0, 1
 METHODS = {"DOP853": DOP853, "RK45": RK45}
 
 SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
-
-# DOP853 (scipy's dop853_coefficients): 12 stages + 1 (FSAL), 3 extra stages for the dense output
-_DOP_NS = _dop.N_STAGES
-_DOP_A = np.ascontiguousarray(_dop.A)
-_DOP_B = np.ascontiguousarray(_dop.B)
-_DOP_E3 = np.ascontiguousarray(_dop.E3)
-_DOP_E5 = np.ascontiguousarray(_dop.E5)
-_DOP_D = np.ascontiguousarray(_dop.D)
-_DOP_NEXT = _dop.N_STAGES_EXTENDED
-_DOP_POWER = _dop.INTERPOLATOR_POWER
-# Dormand-Prince 5(4) (scipy's RK45)
-_RK_NS = _RK45.n_stages
-_RK_A = np.ascontiguousarray(_RK45.A)
-_RK_B = np.ascontiguousarray(_RK45.B)
-_RK_E = np.ascontiguousarray(_RK45.E)
-_RK_P = np.ascontiguousarray(_RK45.P)
 
 
 @njit(cache=True, **NO_RUNTIME)
