@@ -44,6 +44,8 @@ def _dense(domain: Domain, seg: DomainSegment, closed_loop_along: ClosedLoop) ->
     keep = np.flatnonzero(np.diff(t) > 0.0)  # intervals of positive length
     _, ddq = closed_loop_along(domain, x, seg.hip_x0)
     f = np.concatenate((x[:, 4:], ddq), axis=1)  # dx/dt at the steps
+    # The Hermite basis by hand, not scipy's CubicHermiteSpline: that one (power basis, Horner) gives other last
+    # bits (metrics up to 7e-15 relative apart on H1, 6e-15 on P1), and the published metrics would change.
     s = np.linspace(0.0, 1.0, SUBDIVISIONS + 1)[:-1]
     h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
     h = (t[keep + 1] - t[keep])[:, None, None]
