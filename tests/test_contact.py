@@ -24,11 +24,11 @@ from prosim.analysis.contact import (
 )
 from prosim.analysis.dense import period_dense
 from prosim.analysis.run import simulate_design
-from prosim.simulate.engines import get_engine
 from prosim.config import resolve_design
 from prosim.model import _generated as gen
 from prosim.model.impact import impact_velocity
 from prosim.model.parameters import total_mass
+from prosim.simulate.engines import get_engine
 from tests import tolerances as tol
 from tests.physics import ASYMMETRIC, angles, central_difference, params, rates
 

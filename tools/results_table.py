@@ -52,9 +52,7 @@ def design_row(path: Path) -> dict:
         mu = [c.max_friction_outside for c in rec.contact if c.max_friction_outside is not None]
         row["min_fz_body_weights"] = _round(min(fz) / rec.body_weight_N, 3) if fz else None
         row["max_friction_outside"] = _round(max(mu), 3) if mu else None
-        row["max_swing_penetration_mm"] = _round(
-            1000 * max(c.max_swing_penetration_outside_m for c in rec.contact), 3
-        )
+        row["max_swing_penetration_mm"] = _round(1000 * max(c.max_swing_penetration_outside_m for c in rec.contact), 3)
     m = rec.metrics
     if m is not None and rec.body_weight_N:
         mass = rec.body_weight_N / 9.81
