@@ -72,7 +72,10 @@ def bench_design(name, repeats):
     t_ref = median_time(lambda: cycle(reference.integrate_domain, system, x, settings), max(3, repeats // 2))
     t_cmp = median_time(lambda: cycle(compiled.integrate_domain, system, x, settings), repeats * 20)
     nfev = cycle(compiled.integrate_domain, system, x, settings)
-    t_design = median_time(lambda: simulate_design(resolved, "compiled"), repeats)
+    # a design as a sweep without metrics runs it: orbit, eigenvalues and (from result schema 2) the contact forces
+    # and the limits judged; the gait metrics on top are timed apart
+    t_design = median_time(lambda: simulate_design(resolved, "compiled", metrics=False), repeats)
+    t_metrics = median_time(lambda: simulate_design(resolved, "compiled"), max(1, repeats // 2))
 
     def thousand():
         xs, d = x, 0
@@ -92,8 +95,9 @@ def bench_design(name, repeats):
         "rhs_evaluations_per_step": nfev / steps,
         "compiled_us_per_rhs_evaluation": 1e6 * t_cmp / nfev,
         "ms_per_design": 1e3 * t_design,
+        "ms_per_design_with_metrics": 1e3 * t_metrics,
         "steps_per_second": 1000 / t_1000,
-        "verdict": run.orbit.verdict,
+        "verdict": run.record.verdict,
         "spectral_radius": run.orbit.spectral_radius,
     }
 
@@ -152,6 +156,7 @@ def main(argv=None):
         ("rhs_evaluations_per_step", "{:14.0f}"),
         ("compiled_us_per_rhs_evaluation", "{:14.3f}"),
         ("ms_per_design", "{:14.1f}"),
+        ("ms_per_design_with_metrics", "{:14.1f}"),
         ("steps_per_second", "{:14.0f}"),
     ):
         print(f"{key:22.22s}" + "".join(fmt.format(r[key]) for r in rows.values()))

@@ -79,6 +79,14 @@ def _cell(value, fmt: str) -> str:
     return "" if value is None else format(value, fmt)
 
 
+FRICTION_SHOWN = 10.0
+"""Above this the required friction is printed as ``> 10``: |Fx|/Fz grows without bound where Fz falls to 0."""
+
+
+def _friction(value: float | None) -> str:
+    return "" if value is None else (f"> {FRICTION_SHOWN:g}" if value > FRICTION_SHOWN else f"{value:.2f}")
+
+
 def _verdict(row: dict) -> str:
     return row["verdict"] + (f" (`{row['reason']}`)" if row["reason"] else "")
 
@@ -99,7 +107,7 @@ def designs_table(data: dict) -> str:
         )
         lines.append(
             f"| `{r['design']}` | {_verdict(r)} | {_cell(r['spectral_radius'], '.4g')} "
-            f"| {_cell(r.get('min_fz_body_weights'), '+.2f')} | {_cell(r.get('max_friction_outside'), '.2f')} "
+            f"| {_cell(r.get('min_fz_body_weights'), '+.2f')} | {_friction(r.get('max_friction_outside'))} "
             f"| {_cell(r.get('max_swing_penetration_mm'), '.1f')} | {_cell(r.get('speed_m_per_s'), '.2f')} "
             f"| {_cell(r.get('cost_of_transport'), '.2f')} | {peak_text} |"
         )
@@ -130,14 +138,18 @@ def stale_blocks(data: dict) -> list[str]:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true", help="only check the blocks against the stored JSON")
+    ap.add_argument("--blocks", action="store_true", help="only rewrite the blocks from the stored JSON")
     args = ap.parse_args(argv)
     if args.check:
         stale = stale_blocks(json.loads(DATA.read_text()))
         for name in stale:
             print(f"{name}: a results block differs from {DATA.relative_to(ROOT)}; run python tools/results_table.py")
         return 1 if stale else 0
-    data = run_all()
-    DATA.write_text(json.dumps(data, indent=1) + "\n")
+    if args.blocks:
+        data = json.loads(DATA.read_text())
+    else:
+        data = run_all()
+        DATA.write_text(json.dumps(data, indent=1) + "\n")
     for path in DOCUMENTS:
         text = path.read_text()
         new = render(text, data)

@@ -42,6 +42,7 @@ __all__ = ["FIGURE_CAPTIONS", "SECTIONS", "build_report", "write_report"]
 SECTIONS = (
     ("verdict", "Verdict"),
     ("results", "Results"),
+    ("contact", "Contact with the ground"),
     ("metrics", "Metrics"),
     ("eigenvalues", "Eigenvalues"),
     ("figures", "Figures"),
