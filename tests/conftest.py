@@ -6,7 +6,9 @@
 - ``failed_run``: designs/paper-as-printed/P1.yaml (the paper as printed; falls back in PR).
 
 Each is written with :func:`prosim.render.run_folder.write_run` and never touched afterwards: a test that
-draws figures copies the folder first (``run_copy``).
+draws figures copies the folder first (``run_copy``). Drawing a folder's figures costs about a second, so
+``drawn_runs`` draws each of the three once, for the figure tests and the report (which embeds a folder's
+figures as they are); ``drawn_copy`` gives a test its own copy of one.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ import pytest
 
 from prosim.analysis.run import simulate_design
 from prosim.config import parse_design, resolve, resolve_design
+from prosim.render.figures import write_figures
 from prosim.render.run_folder import write_run
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
@@ -64,5 +67,34 @@ def run_copy(tmp_path: Path) -> Callable[[Path], Path]:
 
     def copy(run_dir: Path) -> Path:
         return Path(shutil.copytree(run_dir, tmp_path / run_dir.name))
+
+    return copy
+
+
+@pytest.fixture(scope="session")
+def drawn_runs(request: pytest.FixtureRequest, tmp_path_factory: pytest.TempPathFactory) -> Callable[[str], tuple]:
+    """``drawn_runs(name)``: a copy of the session run folder of that fixture name (e.g. ``"prosthetic_run"``)
+    with its figures drawn, and the files ``write_figures`` returned. Each is drawn once, on first use, and never
+    touched afterwards (use ``drawn_copy``)."""
+    base = tmp_path_factory.mktemp("drawn")
+    drawn: dict[str, tuple[Path, list[Path]]] = {}
+
+    def get(name: str) -> tuple[Path, list[Path]]:
+        if name not in drawn:
+            run_dir = request.getfixturevalue(name)
+            folder = Path(shutil.copytree(run_dir, base / run_dir.name))
+            drawn[name] = (folder, write_figures(folder))
+        return drawn[name]
+
+    return get
+
+
+@pytest.fixture
+def drawn_copy(drawn_runs: Callable[[str], tuple], tmp_path: Path) -> Callable[[str], Path]:
+    """Copy a drawn run folder (by its fixture name, e.g. ``"prosthetic_run"``) into this test's tmp_path."""
+
+    def copy(name: str) -> Path:
+        folder = drawn_runs(name)[0]
+        return Path(shutil.copytree(folder, tmp_path / folder.name))
 
     return copy

@@ -9,6 +9,7 @@ import pytest
 from typer.testing import CliRunner
 
 from prosim import cli
+from prosim.render.figures import FIGURE_NAMES
 
 ROOT = Path(__file__).resolve().parents[1]
 # every design file; designs/sweeps/ holds sweep specs (tests/test_sweep.py loads those)
@@ -77,7 +78,8 @@ def test_schema_prints_the_design_json_schema_with_units():
 
 
 def test_simulate_a_falling_design_exits_1_and_writes_the_run_folder(tmp_path):
-    result = invoke("simulate", ROOT / "designs" / "paper-as-printed" / "P1.yaml", "--out", tmp_path, "--json")
+    design = ROOT / "designs" / "paper-as-printed" / "P1.yaml"
+    result = invoke("simulate", design, "--out", tmp_path, "--json", "--no-figures")  # figures: the H1 test
     assert result.exit_code == 1, result.output
     doc = json.loads(result.stdout)  # stdout only: progress and the compile notice go to stderr
     on_disk = json.loads((tmp_path / "result.json").read_text())
@@ -110,12 +112,20 @@ def test_simulate_h1_prints_the_tables_and_exits_0(tmp_path, monkeypatch):
     design = tmp_path / "designs" / "paper" / "H1.yaml"
     design.parent.mkdir(parents=True)
     design.write_text((ROOT / "designs" / "paper" / "H1.yaml").read_text())
-    result = invoke("simulate", Path("designs/paper/H1.yaml"))
+    result = invoke("simulate", Path("designs/paper/H1.yaml"), "--no-figures")
     assert result.exit_code == 0, result.output
     for text in ("stable", "spectral radius", "q2 hip", "duration (s)", "0.6109"):
         assert text in result.output, text
-    doc = json.loads((tmp_path / "runs" / "paper" / "H1" / "result.json").read_text())  # the default folder
+    run_dir = tmp_path / "runs" / "paper" / "H1"  # the default folder
+    doc = json.loads((run_dir / "result.json").read_text())
     assert doc["verdict"] == "stable" and len(doc["eigenvalues"]) == 7
+
+
+@pytest.mark.slow  # saving the figures takes 2-4 s
+def test_simulate_draws_the_figures_unless_told_not_to(tmp_path):
+    result = invoke("simulate", ROOT / "designs" / "paper" / "H1.yaml", "--out", tmp_path)
+    assert result.exit_code == 0, result.output
+    assert sorted(p.stem for p in (tmp_path / "figures").glob("*.png")) == sorted(FIGURE_NAMES)
 
 
 def test_a_message_with_brackets_is_printed_as_text_not_markup(tmp_path):

@@ -30,6 +30,7 @@ from prosim.control.law import (
     outputs,
 )
 from prosim.model import _generated as gen
+from prosim.simulate import compiled
 from prosim.simulate.limits import SINGULAR_CONDITION
 from tests import tolerances as tol
 from tests.physics import ASYMMETRIC, SYMMETRIC, angles, params, rates
@@ -160,34 +161,59 @@ def test_prosthetic_constructions_put_the_pd_torque_on_the_prosthetic_knee(q, dq
     assert u[0] == 0.0
 
 
-_compiled_control_law = njit(control_law)
+def _expected_condition(q, dq, p, mode, rows, ctrl, p0):
+    """numpy's 1-norm condition number of the decoupling matrix A = (J M^-1)[outputs, inputs] (docs/model.md
+    section 8.1); PR with a powered ankle also inverts the healthy 4x4 one."""
+    J = output_rows(q, dq, p, S1_CODES, S1_COEFFS, ctrl, p0)[0]
+    JMinv = J @ np.linalg.inv(gen.mass_matrix(q, p))
+    expected = np.linalg.cond(JMinv[np.ix_(rows, rows)], 1)
+    if mode == PR and ctrl[ALPHA] != 0.0:
+        expected = max(expected, np.linalg.cond(JMinv, 1))
+    return expected
 
 
-@settings(max_examples=60, deadline=None)  # the first example compiles the law
+CONSTRUCTIONS = ((HEALTHY, [0, 1, 2, 3]), (HU_OVERRIDE, [0, 1, 2, 3]), (HU_LITERAL, [0, 1, 2]), (PR, [2, 3]))
+"""Each construction with the outputs (and inputs) its decoupling matrix holds."""
+
+
+@settings(max_examples=60, deadline=None)  # the first example loads the engine from numba's cache
 @given(q=angles, dq=rates, p=params, alpha=st.sampled_from([0.0, 0.6]))
 def test_compiled_closed_loop_and_condition_number_match_numpy(q, dq, p, alpha):
-    """The compiled closed loop (scalar LDL^T solves, J^-1 by its block form) against the same law run with numpy
-    (LAPACK solves); the condition number against numpy's 1-norm condition number of A = (J M^-1)[outputs,
-    inputs] (spec 8.1: the decoupling matrix; PR with a powered ankle also checks the healthy 4x4 one)."""
+    """The engine's compiled closed loop (``compiled.closed_loop_many``: scalar LDL^T solves, J^-1 by its block
+    form) against the same law run with numpy (LAPACK solves); the law's condition number against numpy's."""
     assume(gen.hip_z(q, p) - gen.joint_points(q, p)[3, 1] > 0.4)
     p0 = gen.hip_x(q, p) - 0.1
     ctrl = CTRL.copy()
     ctrl[ALPHA] = alpha
-    M = gen.mass_matrix(q, p)
-    for mode, rows in ((HEALTHY, [0, 1, 2, 3]), (HU_OVERRIDE, [0, 1, 2, 3]), (HU_LITERAL, [0, 1, 2]), (PR, [2, 3])):
+    x = np.concatenate((q, dq))[None]
+    for mode, rows in CONSTRUCTIONS:
         u, ddq, cond = control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, ctrl, p0)
-        u_c, ddq_c, cond_c = _compiled_control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, ctrl, p0)
-        J = output_rows(q, dq, p, S1_CODES, S1_COEFFS, ctrl, p0)[0]
-        A = (J @ np.linalg.inv(M))[np.ix_(rows, rows)]
-        expected = np.linalg.cond(A, 1)
-        if mode == PR and alpha != 0.0:
-            expected = max(expected, np.linalg.cond(J @ np.linalg.inv(M), 1))
+        expected = _expected_condition(q, dq, p, mode, rows, ctrl, p0)
         assume(expected < 1e8)
-        assert_allclose(cond, expected, rtol=1e-7, err_msg=f"mode {mode}: Python")
-        assert_allclose(cond_c, expected, rtol=1e-7, err_msg=f"mode {mode}: compiled")
+        assert_allclose(cond, expected, rtol=1e-7, atol=0, err_msg=f"mode {mode}: Python")
+        u_c, ddq_c = (a[0] for a in compiled.closed_loop_many(x, p, mode, S1_CODES, S1_COEFFS, ctrl, p0))
         scale = 1 + np.abs(u).max()
         assert_allclose(u_c, u, rtol=0, atol=1e-10 * scale, err_msg=f"mode {mode}: torques")
         assert_allclose(ddq_c, ddq, rtol=0, atol=1e-10 * (1 + np.abs(ddq).max()), err_msg=f"mode {mode}: ddq")
+
+
+_compiled_control_law = njit(control_law)
+
+
+@pytest.mark.slow  # compiles the law outside the engine's cache (about 10 s)
+@settings(max_examples=30, deadline=None)
+@given(q=angles, dq=rates, p=params, alpha=st.sampled_from([0.0, 0.6]))
+def test_compiled_condition_number_matches_numpy(q, dq, p, alpha):
+    """The condition number the compiled law returns (what ``singular_control`` is judged by) against numpy's."""
+    assume(gen.hip_z(q, p) - gen.joint_points(q, p)[3, 1] > 0.4)
+    p0 = gen.hip_x(q, p) - 0.1
+    ctrl = CTRL.copy()
+    ctrl[ALPHA] = alpha
+    for mode, rows in CONSTRUCTIONS:
+        expected = _expected_condition(q, dq, p, mode, rows, ctrl, p0)
+        assume(expected < 1e8)
+        cond_c = _compiled_control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, ctrl, p0)[2]
+        assert_allclose(cond_c, expected, rtol=1e-7, atol=0, err_msg=f"mode {mode}: compiled")
 
 
 _compiled_condition = njit(lambda R, M, outputs, inputs: _condition(R, M, outputs, inputs, new_workspace()))
@@ -203,6 +229,7 @@ _compiled_condition = njit(lambda R, M, outputs, inputs: _condition(R, M, output
         ("hip, stance knee, swing slope: stance knee row zero", HIP_STK_NSL),
     ],
 )
+@pytest.mark.slow
 def test_a_singular_decoupling_matrix_is_never_a_finite_condition(defect, outputs):
     """Exactly singular output Jacobians give NaN or inf (so ``singular_control``) in both paths, never a finite
     number below the threshold; an M that is not positive definite gives NaN compiled."""

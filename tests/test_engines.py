@@ -22,6 +22,9 @@ from tests import tolerances as tol
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
 PAPER = [f"{k}{i}" for k in "HP" for i in range(1, 5)]
+SLOW_ORBITS = ("P2", "P3", "P4")
+"""Orbits checked only in the slow tier: the reference path needs 1-3 s for a prosthetic period, so P1 stands for
+the prosthetic orbits in the quick loop (H1-H4 take under 0.5 s each)."""
 
 
 @cache
@@ -48,7 +51,7 @@ def _compare(domain, x, settings, same_steps=True):
 
 
 @pytest.mark.parametrize("method", ["DOP853", "RK45"])
-@pytest.mark.parametrize("name", PAPER)
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n in SLOW_ORBITS else n for n in PAPER])
 def test_engines_agree_around_each_paper_orbit(name, method):
     system, settings, x = _orbit(name)
     settings = replace(settings, method=method)
@@ -73,6 +76,7 @@ def test_engines_agree_near_the_orbits(name, delta, domain):
     _compare(system.domains[d], x, settings, same_steps=False)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["H1", "P1"])
 def test_engines_give_the_same_eigenvalues(name):
     system, settings, x = _orbit(name)

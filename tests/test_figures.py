@@ -7,7 +7,6 @@ Checked for content (axes, labels with units, the prosthesis red, the fall marke
 from __future__ import annotations
 
 import json
-import shutil
 import struct
 import subprocess
 import sys
@@ -71,9 +70,11 @@ def any_run(request) -> Path:
 # Files
 
 
-def test_write_figures_writes_every_png_at_a_printable_size(any_run, run_copy):
-    run_dir = run_copy(any_run)
-    written = write_figures(run_dir)
+@pytest.mark.parametrize(
+    "name", [n if n == "prosthetic_run" else pytest.param(n, marks=pytest.mark.slow) for n in RUNS]
+)  # saving a run's PNGs takes 2-5 s: the quick loop saves the prosthetic run's only
+def test_write_figures_writes_every_png_at_a_printable_size(name, drawn_runs):
+    run_dir, written = drawn_runs(name)  # write_figures on a copy of the run folder, once a session
     assert [p.name for p in written] == [f"{n}.png" for n in FIGURE_NAMES]
     for path in written:
         assert path.parent == run_dir / "figures" and path.is_file()
@@ -83,6 +84,7 @@ def test_write_figures_writes_every_png_at_a_printable_size(any_run, run_copy):
         assert path.stat().st_size > 5_000, f"{path.name}: suspiciously small ({path.stat().st_size} bytes)"
 
 
+@pytest.mark.slow
 def test_write_figures_with_gif_adds_an_animation(prosthetic_run, run_copy):
     from PIL import Image  # pillow ships with matplotlib
 
@@ -102,9 +104,9 @@ def test_write_figures_without_a_trajectory_draws_only_the_eigenvalues(prostheti
     assert [p.name for p in write_figures(run_dir)] == ["eigenvalues.png"]
 
 
+@pytest.mark.slow
 def test_write_figures_into_another_folder(healthy_run, run_copy, tmp_path):
     run_dir = run_copy(healthy_run)
-    shutil.rmtree(run_dir / "figures", ignore_errors=True)  # another test may have drawn them already
     written = write_figures(run_dir, out=tmp_path / "elsewhere")
     assert all(p.parent == tmp_path / "elsewhere" for p in written)
     assert not (run_dir / "figures").exists()
@@ -285,6 +287,7 @@ def test_building_figures_leaves_matplotlib_settings_alone(prosthetic_run):
     assert dict(matplotlib.rcParams) == before
 
 
+@pytest.mark.slow
 def test_the_render_layer_never_imports_pyplot(healthy_run):
     code = (
         "import sys; from pathlib import Path; import prosim.render.report; "
@@ -295,6 +298,7 @@ def test_the_render_layer_never_imports_pyplot(healthy_run):
     subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
 
 
+@pytest.mark.slow
 def test_a_run_without_an_orbit_draws_without_a_fixed_point(prosthetic_run, run_copy):
     """verdict no_orbit (Newton failed): the last trajectory is drawn, no fixed point, no eigenvalues."""
     run_dir = run_copy(prosthetic_run)

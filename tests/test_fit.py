@@ -320,6 +320,7 @@ def test_the_fitter_evaluates_every_form_as_the_engine_does():
         assert_allclose(form_values(name, list(coeffs.values()), t), engine, rtol=0, atol=1e-12, err_msg=name)
 
 
+@pytest.mark.slow
 def test_new_forms_compile_with_numba():
     import numba
 
@@ -349,6 +350,7 @@ def test_fit_form_recovers_a_noise_free_curve_of_its_own_form(form):
 # Synthetic recovery
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sid", ["S1", "S2", "S3", "S4"])
 def test_synthetic_markers_from_table_i_are_fitted_back_to_table_i(sid, tmp_path):
     time, points, events, truth, duration = synthetic_trial(sid)

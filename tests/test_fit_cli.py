@@ -1,5 +1,5 @@
 """`prosim fit` on the command line (exit 0 with the table and three files; exit 2 on bad data), its figure,
-and (slow) the example designs on the fitted subject."""
+and the example designs on the fitted subject."""
 
 from __future__ import annotations
 
@@ -21,6 +21,7 @@ ROOT = Path(__file__).resolve().parents[1]
 runner = CliRunner()
 
 
+@pytest.mark.slow
 def test_fit_prints_the_table_and_writes_subject_fit_json_and_figure(tmp_path):
     out = tmp_path / "me"
     result = runner.invoke(app, ["fit", str(CSV), "--mass", "70", "--out", str(out), "--height", "1.7"])
@@ -48,6 +49,7 @@ def test_fit_prints_the_table_and_writes_subject_fit_json_and_figure(tmp_path):
     assert (width, height) == (1400, 1085)
 
 
+@pytest.mark.slow
 def test_fit_prints_file_names_with_brackets_as_they_are(tmp_path):
     """The user's file names are not rich markup: ``walk[left].csv`` and ``[bold]x.csv`` print whole."""
     for name in ("walk[left].csv", "[bold]x.csv"):
@@ -105,7 +107,6 @@ def test_the_figure_has_the_four_behaviours_with_units():
     assert all(len(ax.get_lines()) == 3 + 1 + 2 + 1 for ax in axes), "3 steps, the average, the fit (2), T"
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("design", ["fukuchi2018-healthy", "fukuchi2018-prosthetic"])
 def test_the_example_designs_on_the_fitted_subject_walk(design):
     from prosim.analysis.run import simulate_design
@@ -115,6 +116,7 @@ def test_the_example_designs_on_the_fitted_subject_walk(design):
     assert run.orbit.verdict == "stable", run.orbit.explanation
 
 
+@pytest.mark.slow
 def test_write_fit_figure_writes_a_png(tmp_path):
     forms = {"swing_slope": ("sinusoid",), "stance_knee": ("cwf", "fourier2"), "swing_knee": ("cwf",)}
     result = fit_data(CSV, FitOptions(mass=70.0, forms=forms))

@@ -181,6 +181,7 @@ def test_closed_loop_terms_in_link_angles_match_the_terms_derived_in_q(q, dq, p)
         assert_allclose(T[where], value, rtol=0, atol=tol.ALGEBRA * 10 * scale, err_msg=name)
 
 
+@pytest.mark.slow
 def test_generated_module_matches_a_fresh_derivation():
     sympy = pytest.importorskip("sympy", reason="sympy is a development dependency")
     del sympy

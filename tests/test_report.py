@@ -64,13 +64,15 @@ def parse(text: str) -> _Structure:
 
 
 @pytest.fixture(scope="module")
-def three_runs(healthy_run, prosthetic_run, failed_run, tmp_path_factory) -> list[Path]:
-    """Copies of the session's three run folders (the report draws their figures into them)."""
+def three_runs(drawn_runs, tmp_path_factory) -> list[Path]:
+    """Copies of the session's three run folders with their figures drawn, except P1's: the report draws those."""
     base = tmp_path_factory.mktemp("report-runs")
-    return [
-        Path(shutil.copytree(r, base / name))
-        for r, name in ((healthy_run, "H1"), (prosthetic_run, "P1"), (failed_run, "P1-as-printed"))
+    runs = [
+        Path(shutil.copytree(drawn_runs(fixture)[0], base / name))
+        for fixture, name in (("healthy_run", "H1"), ("prosthetic_run", "P1"), ("failed_run", "P1-as-printed"))
     ]
+    shutil.rmtree(runs[1] / "figures")
+    return runs
 
 
 @pytest.fixture(scope="module")
@@ -78,6 +80,10 @@ def report_html(three_runs) -> str:
     return build_report(three_runs)
 
 
+# The report of three runs embeds 15 figures, drawing those of one: the slow tier.
+
+
+@pytest.mark.slow
 def test_report_is_one_balanced_html_document(report_html):
     assert report_html.startswith("<!DOCTYPE html>")
     doc = parse(report_html)
@@ -102,6 +108,7 @@ def test_report_is_one_balanced_html_document(report_html):
     assert len(doc.ids) == len(set(doc.ids)), "ids are unique"
 
 
+@pytest.mark.slow
 def test_report_has_every_section_of_every_run_and_the_comparison(report_html, three_runs):
     ids = set(parse(report_html).ids)
     assert "comparison" in ids
@@ -112,20 +119,23 @@ def test_report_has_every_section_of_every_run_and_the_comparison(report_html, t
     assert report_html.index('id="comparison"') < report_html.index('id="run-1"'), "comparison first"
 
 
+@pytest.mark.slow
 def test_report_embeds_every_figure(report_html, three_runs):
     pngs = [p for r in three_runs for p in sorted((r / "figures").glob("*.png"))]
-    assert len(pngs) == len(FIGURE_NAMES) * len(three_runs), "the report drew the missing figures"
+    assert len(pngs) == len(FIGURE_NAMES) * len(three_runs), "the report drew P1's missing figures"
     assert report_html.count("data:image/png;base64,") == len(pngs)
     embedded = {base64.b64decode(m.group(0).split(",", 1)[1]) for m in DATA_URI.finditer(report_html)}
     assert all(p.read_bytes() in embedded for p in pngs), "each figure embedded byte for byte"
 
 
+@pytest.mark.slow
 def test_report_figures_in_a_fixed_order(report_html):
     run_1 = report_html[report_html.index('id="run-1"') : report_html.index('id="run-2"')]
     positions = [run_1.index(f'id="run-1-fig-{name}"') for name in FIGURE_NAMES]
     assert positions == sorted(positions)
 
 
+@pytest.mark.slow
 def test_report_names_no_external_address(report_html):
     doc = parse(report_html)
     assert all(link.startswith(("data:", "#")) for link in doc.links), [
@@ -136,6 +146,7 @@ def test_report_names_no_external_address(report_html):
         assert needle not in without_data.lower(), needle
 
 
+@pytest.mark.slow
 def test_report_contents_match_the_run_files(report_html, three_runs):
     text = html.unescape(report_html)
     for run_dir in three_runs:
@@ -158,6 +169,7 @@ def test_report_contents_match_the_run_files(report_html, three_runs):
         assert unit in text
 
 
+@pytest.mark.slow
 def test_comparison_table_has_the_peak_prosthetic_knee_torque(report_html, three_runs):
     comparison = report_html[report_html.index('id="comparison"') : report_html.index('id="run-1"')]
     pk = load_run(three_runs[1]).trajectory["prosthetic_knee_torque"]
@@ -172,24 +184,27 @@ def test_comparison_table_has_the_peak_prosthetic_knee_torque(report_html, three
     assert "falls (fell_back)" in comparison
 
 
-def test_single_run_report_has_no_comparison(healthy_run, tmp_path):
-    run_dir = Path(shutil.copytree(healthy_run, tmp_path / "H1"))
+def test_single_run_report_has_no_comparison(drawn_copy):
+    run_dir = drawn_copy("prosthetic_run")
     text = build_report([run_dir])
     assert 'id="comparison"' not in text
     assert 'id="run-1-figures"' in text
 
 
-def test_report_never_simulates(healthy_run, tmp_path, monkeypatch):
+@pytest.mark.slow  # draws a run's figures
+def test_report_never_simulates(drawn_copy, monkeypatch):
     import prosim.analysis.run as run_module
 
     def refuse(*args, **kwargs):
         raise AssertionError("the report simulated")
 
     monkeypatch.setattr(run_module, "simulate_design", refuse)
-    run_dir = Path(shutil.copytree(healthy_run, tmp_path / "H1"))
+    run_dir = drawn_copy("prosthetic_run")
+    shutil.rmtree(run_dir / "figures")  # the report draws them from trajectory.npz, never simulating
     assert "data:image/png;base64," in build_report([run_dir])
 
 
+@pytest.mark.slow
 def test_report_draws_figures_elsewhere_for_a_read_only_folder(healthy_run, tmp_path, monkeypatch):
     run_dir = Path(shutil.copytree(healthy_run, tmp_path / "H1"))
     original = report_module.write_figures
@@ -205,6 +220,7 @@ def test_report_draws_figures_elsewhere_for_a_read_only_folder(healthy_run, tmp_
     assert not (run_dir / "figures").exists()
 
 
+@pytest.mark.slow
 def test_report_uses_existing_figures_and_the_gif(healthy_run, tmp_path):
     from prosim.render.figures import write_figures
 
@@ -216,24 +232,24 @@ def test_report_uses_existing_figures_and_the_gif(healthy_run, tmp_path):
     assert text.count("data:image/gif;base64,") == 1
 
 
-def test_addresses_in_the_inputs_do_not_reach_the_report(healthy_run, tmp_path):
-    run_dir = Path(shutil.copytree(healthy_run, tmp_path / "H1"))
+def test_addresses_in_the_inputs_do_not_reach_the_report(drawn_copy):
+    run_dir = drawn_copy("prosthetic_run")
     design = run_dir / "design.yaml"
     design.write_text(design.read_text() + "# see https://example.org/gait and http://example.com\n")
     text = DATA_URI.sub("DATA", build_report([run_dir]))
     assert "://" not in text and "example.org/gait" in text
 
 
-def test_a_folder_that_is_not_a_run_is_a_design_error(healthy_run, tmp_path):
+def test_a_folder_that_is_not_a_run_is_a_design_error(drawn_copy, tmp_path):
     (tmp_path / "empty").mkdir()
     with pytest.raises(DesignError, match=r"empty.*result\.json"):
-        build_report([healthy_run, tmp_path / "empty"])
+        build_report([drawn_copy("prosthetic_run"), tmp_path / "empty"])
     with pytest.raises(DesignError, match="no run folders"):
         build_report([])
 
 
-def test_write_report_writes_the_document(healthy_run, tmp_path):
-    run_dir = Path(shutil.copytree(healthy_run, tmp_path / "H1"))
+def test_write_report_writes_the_document(drawn_copy, tmp_path):
+    run_dir = drawn_copy("prosthetic_run")
     out = write_report([run_dir], tmp_path / "out" / "report.html")
     assert out == tmp_path / "out" / "report.html"
     assert out.read_text(encoding="utf-8").startswith("<!DOCTYPE html>")

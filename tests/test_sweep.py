@@ -260,6 +260,7 @@ def test_running_again_recomputes_nothing(serial_sweep):
     assert SweepStore(run.store_path).rows() == before
 
 
+@pytest.mark.slow
 def test_two_workers_give_the_same_rows_as_one(serial_sweep, tmp_path):
     spec, run, _ = serial_sweep
     parallel = run_sweep(load_sweep(spec), tmp_path / "parallel", workers=2, chunk_size=1)
@@ -269,6 +270,7 @@ def test_two_workers_give_the_same_rows_as_one(serial_sweep, tmp_path):
     assert result_rows(parallel.folder) == result_rows(run.folder)
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_gives_the_same_rows(serial_sweep, tmp_path):
     pytest.importorskip("dask.distributed")
     spec, run, _ = serial_sweep
@@ -374,6 +376,7 @@ def _snapshot(out: Path) -> dict[str, dict]:
         return store.rows()
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(sys.platform != "linux", reason="signals and /proc as on Linux")
 def test_killed_and_interrupted_sweeps_resume_without_loss_or_recomputation(tmp_path):
     spec = write_spec(tmp_path, KD12)  # with metrics: 0.2-1 s a design, so the kills land mid-way

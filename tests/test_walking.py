@@ -83,7 +83,6 @@ def test_p1_reproduces_the_spec(p1):
     )
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("eps", [0.01, 0.05])
 def test_h1_is_insensitive_to_eps(h1, eps):
     run = simulate_design(
@@ -99,7 +98,6 @@ def test_h1_is_insensitive_to_eps(h1, eps):
     assert_allclose(abs(run.orbit.eigenvalues[0]), abs(h1.orbit.eigenvalues[0]), rtol=0, atol=1e-4)
 
 
-@pytest.mark.slow
 def test_h1_is_insensitive_to_the_integrator(h1):
     """DOP853 at rtol 1e-8 (the design) against RK45 at rtol 1e-10: fixed points within 1e-9 (spec 10.2)."""
     run = simulate_design(
