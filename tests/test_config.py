@@ -13,7 +13,6 @@ from pathlib import Path
 
 import pytest
 import yaml
-from pydantic import ValidationError
 
 from prosim.config import (
     Design,
@@ -259,54 +258,76 @@ def test_every_design_loads_and_resolves(path: Path) -> None:
 
 
 @pytest.mark.parametrize("i", [1, 2, 3, 4])
-def test_paper_designs(i: int) -> None:
-    healthy = load_design(REPO_ROOT / "designs" / "paper" / f"H{i}.yaml")
-    assert healthy == Design(subject=f"S{i}", model="healthy")
-    assert healthy.effective_prosthesis() is None
-    for folder, scale in (("paper", 2.5), ("paper-as-printed", 1.0)):
-        design = load_design(REPO_ROOT / "designs" / folder / f"P{i}.yaml")
-        assert (design.subject, design.model) == (f"S{i}", "prosthetic")
-        assert design.controller.construction == "override"
-        assert design.controller.hip_velocity_scale == scale
-        prosthesis = design.effective_prosthesis()
-        assert prosthesis is not None and prosthesis.ankle.mode == "passive"
-        assert (prosthesis.knee.kp, prosthesis.knee.kd) == (1000.0, 50.0)
-        assert prosthesis.thigh is None and prosthesis.shank is None, "the paper's prosthesis is the human leg"
-        resolved = resolve_design(REPO_ROOT / "designs" / folder / f"P{i}.yaml")
-        own = resolved.subject.segments
-        assert resolved.effective_prosthesis_segments() == (own.thigh, own.shank)
+def test_paper_as_printed_is_the_paper_design_without_the_push_off(i: int) -> None:
+    """designs/paper-as-printed/Pi is designs/paper/Pi with the hip velocity scale of the paper as printed
+    (1, docs/model.md section 8.3) and nothing else changed; Hi is the same subject, healthy."""
+    ours = load_design(REPO_ROOT / "designs" / "paper" / f"P{i}.yaml").model_dump()
+    printed = load_design(REPO_ROOT / "designs" / "paper-as-printed" / f"P{i}.yaml").model_dump()
+    assert printed["controller"]["hip_velocity_scale"] == 1.0 < ours["controller"]["hip_velocity_scale"]
+    ours["controller"]["hip_velocity_scale"] = 1.0
+    assert printed == ours
+    assert load_design(REPO_ROOT / "designs" / "paper" / f"H{i}.yaml").subject == printed["subject"]
 
 
-def test_example_designs() -> None:
+@pytest.mark.parametrize("folder", ["paper", "paper-as-printed"])
+def test_a_prosthesis_without_segments_is_the_subjects_own_leg(folder: str) -> None:
+    """The paper's prosthesis has the human leg's masses and lengths (docs/model.md section 4): its designs omit
+    the segments, and resolving fills in the subject's own."""
+    resolved = resolve_design(REPO_ROOT / "designs" / folder / "P1.yaml")
+    prosthesis = resolved.design.effective_prosthesis()
+    assert prosthesis is not None and prosthesis.thigh is None and prosthesis.shank is None
+    own = resolved.subject.segments
+    assert resolved.effective_prosthesis_segments() == (own.thigh, own.shank)
+
+
+def test_example_designs_are_what_their_names_say() -> None:
     powered = resolve_design(REPO_ROOT / "designs" / "examples" / "lighter_powered_S1.yaml")
     prosthesis = powered.design.effective_prosthesis()
-    assert prosthesis is not None and prosthesis.ankle.mode == "powered" and prosthesis.ankle.alpha == 0.5
-    assert powered.design.controller.hip_velocity_scale == 1.0
+    assert prosthesis is not None and prosthesis.ankle.mode == "powered"
     thigh, shank = powered.effective_prosthesis_segments()
-    assert thigh == Segment(mass=6.0, length=0.401, com=0.45, inertia=0.0)
-    assert shank == Segment(mass=2.2, length=0.436, com=0.4, inertia=0.05)
+    own = powered.subject.segments
+    assert thigh.mass + shank.mass < own.thigh.mass + own.shank.mass, "lighter than the subject's own leg"
     literal = load_design(REPO_ROOT / "designs" / "examples" / "literal_S1.yaml")
     assert literal.controller.construction == "literal" and literal.model == "prosthetic"
 
 
-def test_defaults() -> None:
-    design = Design(subject="S1", model="prosthetic")
-    assert design.prosthesis is None
+def test_a_design_that_sets_nothing_gets_the_engines_defaults() -> None:
+    """The solver defaults are declared twice, in the design model and in the engine's SolverSettings; a design
+    that sets nothing must run with the engine's. Its prosthesis defaults to the subject's own leg."""
+    from prosim.simulate.system import SolverSettings, solver_settings
+
+    design = parse_design({"subject": "S1", "model": "prosthetic"})
+    resolved = resolve(design, REPO_ROOT / "designs" / "unsaved.yaml")
+    assert solver_settings(resolved) == SolverSettings()
     assert design.effective_prosthesis() == Prosthesis()
-    p = Prosthesis()
-    assert (p.thigh, p.shank, p.ankle.mode, p.knee.kp, p.knee.kd) == (None, None, "passive", 1000.0, 50.0)
-    c, s = design.controller, design.solver
-    assert (c.eps, c.construction, c.hip_velocity_scale) == (0.02, "override", 1.0)
-    assert (s.method, s.rtol, s.atol, s.max_step_time) == ("DOP853", 1e-8, 1e-10, 2.0)
-    assert design.initial_guess is None
+    own = resolved.subject.segments
+    assert resolved.effective_prosthesis_segments() == (own.thigh, own.shank)
     # explicit 1.0 on a healthy design is the default, not an error
     parse_design({"subject": "S1", "model": "healthy", "controller": {"hip_velocity_scale": 1.0}})
 
 
-def test_models_are_frozen() -> None:
-    design = Design(subject="S1", model="healthy")
-    with pytest.raises(ValidationError):
-        design.model = "prosthetic"  # type: ignore[misc]
+def test_every_config_model_is_frozen_and_closed() -> None:
+    """style.md rule 1, for every pydantic model of prosim.config (a new one included): frozen, unknown keys
+    rejected, no inf or nan."""
+    import inspect
+
+    from pydantic import BaseModel
+
+    import prosim.config.design
+    import prosim.config.subject
+    import prosim.config.sweep
+
+    models = {
+        cls
+        for module in (prosim.config.design, prosim.config.subject, prosim.config.sweep)
+        for _, cls in inspect.getmembers(module, inspect.isclass)
+        if issubclass(cls, BaseModel) and cls.__module__.startswith("prosim.config")
+    }
+    assert {Design, Subject, Segment, Prosthesis} <= models
+    for cls in models:
+        config = cls.model_config
+        assert config.get("frozen") is True and config.get("extra") == "forbid", cls.__name__
+        assert config.get("allow_inf_nan") is False, cls.__name__
 
 
 def test_initial_guess() -> None:

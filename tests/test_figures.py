@@ -223,24 +223,30 @@ def test_outputs_prosthetic_knee_red_in_its_column(prosthetic_run, healthy_run):
     assert not red_lines(outputs_figure(load_run(healthy_run)))
 
 
-def test_torques_four_panels_in_n_m_prosthetic_knee_red_and_thick(healthy_run, prosthetic_run):
+def test_torques_four_panels_in_n_m_prosthetic_joints_red(healthy_run, prosthetic_run):
     fig_h, fig_p = torques_figure(load_run(healthy_run)), torques_figure(load_run(prosthetic_run))
     for fig in (fig_h, fig_p):
         assert len(fig.axes) == 4
         assert all("(N m)" in ax.get_ylabel() for ax in fig.axes)
         assert fig.axes[-1].get_xlabel() == "time (s)"
     assert not red_lines(fig_h)
-    thick = [line for line in red_lines(fig_p) if line.get_linewidth() >= 1.5]
-    assert len(thick) == 2, "the prosthetic knee: swing knee in HU, stance knee in PR"
+    red_panels = [k for k, ax in enumerate(fig_p.axes) for line in ax.lines if line in red_lines(fig_p)]
+    assert red_panels == [0, 1, 3], "PR: the prosthetic ankle and stance knee; HU: the prosthetic swing knee"
 
 
-def test_torques_prosthetic_knee_line_is_the_prosthetic_knee_torque(prosthetic_run):
+def test_torques_red_curves_are_the_prosthetic_joints_torques(prosthetic_run):
+    """The red curves in the knee panels are prosthetic_knee_torque, HU then PR; the one in the ankle panel is the
+    passive prosthetic ankle's (zero) torque in PR."""
     run = load_run(prosthetic_run)
     fig = torques_figure(run)
+    ankle, stance_knee, _, swing_knee = fig.axes
+    red = red_lines(fig)
+    knee = [line for ax in (stance_knee, swing_knee) for line in ax.lines if line in red]
+    drawn = np.concatenate([line.get_ydata() for line in sorted(knee, key=lambda ln: ln.get_xdata()[0])])
     pk = run.trajectory["prosthetic_knee_torque"]
-    thick = [line for line in red_lines(fig) if line.get_linewidth() >= 1.5]
-    drawn = np.concatenate([line.get_ydata() for line in sorted(thick, key=lambda ln: ln.get_xdata()[0])])
-    np.testing.assert_allclose(drawn, pk, rtol=0, atol=1e-9, err_msg="the red curve is prosthetic_knee_torque")
+    np.testing.assert_allclose(drawn, pk, rtol=0, atol=1e-9, err_msg="the red knee curves are prosthetic_knee_torque")
+    (ankle_line,) = [line for line in ankle.lines if line in red]
+    np.testing.assert_allclose(ankle_line.get_ydata(), 0.0, rtol=0, atol=1e-12, err_msg="passive prosthetic ankle")
 
 
 def test_eigenvalues_on_the_unit_circle_dominant_annotated(prosthetic_run):

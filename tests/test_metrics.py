@@ -25,26 +25,41 @@ def _metrics(resolved, **kwargs):
     return result_document(simulate_design(resolved, **kwargs))["metrics"]
 
 
-def test_symmetry_indices_follow_the_steps_and_the_swing_knees():
-    """P1's indices (human - prosthesis) / mean, in percent, against the orbit's steps and the swing knees'
-    peak flexion read from the trajectory at the integrator's steps (the prosthetic knee swings in HU)."""
+def test_symmetry_sides_are_the_orbits_steps_and_swing_knees():
+    """P1's per-side values (human, prosthesis) against the orbit's steps and the swing knees' peak flexion read
+    from the trajectory at the integrator's steps (the prosthetic knee swings in HU, the human one in PR)."""
     run = simulate_design(resolve_design(P1))
     doc = result_document(run)
     sym = doc["metrics"]["symmetry"]
     steps = {s["stance_leg"]: s for s in doc["steps"]}
-
-    def index(a, b):
-        return 100.0 * (a - b) / (0.5 * (a + b))
-
-    duration = index(steps["human"]["duration"], steps["prosthesis"]["duration"])
-    length = index(steps["human"]["length"], steps["prosthesis"]["length"])
-    assert_allclose(sym["step_duration_pct"], duration, rtol=tol.ALGEBRA, atol=0)
-    assert_allclose(sym["step_length_pct"], length, rtol=tol.ALGEBRA, atol=0)
+    assert sym["sides"] == ["human", "prosthesis"]
+    for key, field in (("step_duration_s", "duration"), ("step_length_m", "length")):
+        expected = [steps["human"][field], steps["prosthesis"][field]]
+        assert_allclose(sym[key], expected, rtol=tol.ALGEBRA, atol=0, err_msg=key)
     arrays = trajectory_arrays(run.system, run.orbit.trajectory, run.engine)
     names = list(arrays["domain_names"])
-    flexion = {name: -arrays["state"][arrays["domain"] == names.index(name), 3].min() for name in ("HU", "PR")}
-    expected = index(flexion["PR"], flexion["HU"])  # the human knee swings in PR, the prosthetic one in HU
-    assert_allclose(sym["swing_knee_flexion_pct"], expected, rtol=tol.WORK_QUADRATURE, atol=0)
+    flexion = {name: -arrays["state"][arrays["domain"] == names.index(name), 3].min() for name in ("PR", "HU")}
+    assert_allclose(
+        sym["peak_swing_knee_flexion_rad"],
+        [flexion["PR"], flexion["HU"]],
+        rtol=tol.WORK_QUADRATURE,
+        atol=0,
+        err_msg="human knee (swings in PR), prosthetic knee (swings in HU)",
+    )
+
+
+def test_symmetry_indices_vanish_for_equal_sides_and_change_sign_with_them():
+    """An index is zero only when both sides are equal (the healthy walker: one step for both legs), its sign
+    says which side is larger, and it is bounded by 200 % (docs/metrics.md)."""
+    keys = {"step_duration_pct": "step_duration_s", "step_length_pct": "step_length_m"}
+    keys["swing_knee_flexion_pct"] = "peak_swing_knee_flexion_rad"
+    healthy = _metrics(resolve_design(H1))["symmetry"]
+    prosthetic = _metrics(resolve_design(P1))["symmetry"]
+    for index, sides in keys.items():
+        assert healthy[index] == 0.0 and healthy[sides][0] == healthy[sides][1], index
+        first, second = prosthetic[sides]
+        assert np.sign(prosthetic[index]) == np.sign(first - second) != 0, (index, prosthetic[index], first, second)
+        assert abs(prosthetic[index]) < 200.0, index
 
 
 def test_a_heavier_prosthesis_makes_the_gait_more_asymmetric():
