@@ -16,9 +16,15 @@ from numpy.testing import assert_allclose
 from prosim.analysis.orbit import map_jacobian, reduce_state
 from prosim.analysis.run import simulate_design
 from prosim.config import resolve_design
+from prosim.control.law import PASSIVE
+from prosim.model._generated import joint_points
+from prosim.model.parameters import LINK_OFFSETS
 from prosim.simulate import compiled, reference
-from prosim.simulate.system import build_system, solver_settings
+from prosim.simulate.limits import FOOT_AHEAD
+from prosim.simulate.results import STRIKE
+from prosim.simulate.system import Domain, Guard, build_system, solver_settings
 from tests import tolerances as tol
+from tests.physics import angles, params, rates
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
 PAPER = [f"{k}{i}" for k in "HP" for i in range(1, 5)]
@@ -107,6 +113,50 @@ def test_engines_agree_on_the_literal_constructions_runaway():
     _, _, x = _orbit("P1")
     seg = _compare(system.domains[0], x, settings)
     assert seg.status == "diverged"
+
+
+def _chain(q, p):
+    """Stance knee, hip, swing knee, swing foot (4, 2) in m, from docs/model.md section 3 written out in numpy."""
+    u = lambda a: np.array([np.sin(a), np.cos(a)])  # noqa: E731
+    length = {link: p[i + 1] for link, i in LINK_OFFSETS.items()}
+    phi = q[0] + q[1] + q[2]
+    knee = length["stance_calf"] * u(q[0])
+    hip = knee + length["stance_thigh"] * u(q[0] + q[1])
+    nknee = hip + length["swing_thigh"] * u(phi)
+    nfoot = nknee + length["swing_calf"] * u(phi - q[3])
+    return np.array([knee, hip, nknee, nfoot])
+
+
+@settings(max_examples=60, deadline=None)  # the first example compiles the compiled monitor
+@given(q=angles, dq=rates, p=params, drop=st.sampled_from([0.0, 0.05]))
+def test_guard_and_fall_monitors_agree_with_independent_numpy(q, dq, p, drop):
+    """The signed functions whose downward zeros end a step (docs/model.md section 5), in both engines: the
+    swing-foot height (plus the step's drop), the hip's forward speed, the hip's height over half the stance leg
+    and the joint-speed margin, against the kinematics in numpy and a central difference of the hip position."""
+    x = np.concatenate((q, dq))
+    points = _chain(q, p)
+    assert_allclose(joint_points(q, p), points, rtol=0, atol=tol.ALGEBRA, err_msg="joint points")
+    h = 1e-5 / max(1.0, np.abs(dq).max())
+    hip_speed = (_chain(q + h * dq, p)[1, 0] - _chain(q - h * dq, p)[1, 0]) / (2 * h)
+    half_leg = 0.5 * (p[LINK_OFFSETS["stance_calf"] + 1] + p[LINK_OFFSETS["stance_thigh"] + 1])
+    expected = {
+        STRIKE: points[3, 1] + drop,
+        "fell_back": hip_speed,
+        "hip_too_low": points[1, 1] - half_leg,
+        "diverged": 100.0 - np.abs(dq).max(),
+    }
+    domain = Domain("H", p, PASSIVE, np.zeros(4, dtype=np.int64), np.zeros((4, 4)), np.zeros(6), "human", "human")
+    numpy_monitors = reference._monitors(domain, drop)
+    codes = {STRIKE: compiled.STRIKE, "fell_back": compiled.FELL_BACK, "hip_too_low": compiled.HIP_TOO_LOW}
+    codes["diverged"] = compiled.DIVERGED
+    for name, value in expected.items():
+        atol = tol.FD_FIRST * (1 + np.abs(dq).max()) if name == "fell_back" else tol.ALGEBRA
+        got = compiled._monitor(codes[name], x, p, half_leg, drop)
+        assert_allclose(got, value, rtol=0, atol=atol, err_msg=f"compiled monitor {name}")
+        assert_allclose(numpy_monitors[name](x), value, rtol=0, atol=atol, err_msg=f"reference monitor {name}")
+    guard = Guard()
+    assert_allclose(guard.value(x, domain), points[3, 1], rtol=0, atol=tol.ALGEBRA, err_msg="Guard.value")
+    assert guard.armed(x, domain) == (points[3, 0] > FOOT_AHEAD)
 
 
 def test_stale_engine_caches_are_pruned_and_the_current_one_marked_used(tmp_path):

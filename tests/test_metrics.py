@@ -7,9 +7,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
+from scipy.integrate import solve_ivp
 
-from prosim.analysis.run import result_document, simulate_design, trajectory_arrays
+from prosim.analysis import metrics
+from prosim.analysis.metrics import _owner, gait_metrics
+from prosim.analysis.run import body_mass, result_document, simulate_design, trajectory_arrays
 from prosim.config import resolve_design
+from prosim.simulate import compiled, reference
 from tests import tolerances as tol
 from tests.physics import design_variant
 
@@ -94,6 +98,84 @@ def test_prosthetic_knee_and_joint_work_match_the_torques_along_the_steps():
     assert_allclose(k["negative_work_J"], negative, rtol=tol.WORK_QUADRATURE, atol=0)
     assert_allclose(m["effort"]["total_absolute_work_J"], total, rtol=tol.WORK_QUADRATURE, atol=0)
     assert "prosthetic_ankle" not in m, "a passive ankle is not an actuator"
+
+
+WORK_KEYS = (
+    ("effort", "net_joint_work_J"),
+    ("effort", "total_absolute_work_J"),
+    ("effort", "human_absolute_work_J"),
+    ("effort", "prosthesis_absolute_work_J"),
+    ("prosthetic_knee", "positive_work_J"),
+    ("prosthetic_knee", "negative_work_J"),
+)
+"""The metrics' work integrals (docs/metrics.md); a healthy walker has no prosthetic knee."""
+
+
+@pytest.fixture(scope="module", params=["H1", "P1"])
+def orbit_run(request):
+    return simulate_design(resolve_design(P1.with_name(f"{request.param}.yaml")))
+
+
+def _work(m):
+    return {(group, key): m[group][key] for group, key in WORK_KEYS if group in m}
+
+
+def _assert_work_close(got, expected, tolerance, what):
+    """Each work integral within ``tolerance`` times the period's total absolute work (J): the net work and a
+    small joint's work are differences or small parts of it, so their own size is no scale."""
+    scale = expected[("effort", "total_absolute_work_J")]
+    for key, value in expected.items():
+        assert_allclose(got[key], value, rtol=0, atol=tolerance * scale, err_msg=f"{what}: {key}")
+
+
+def test_work_integrals_are_converged_in_the_hermite_sub_steps(orbit_run, monkeypatch):
+    """Doubling the sub-steps (metrics.SUBDIVISIONS, 8 to 16) barely changes the work (tolerances.WORK_SUBSTEPS
+    says why not to 1e-6)."""
+    run = orbit_run
+    mass = body_mass(run.system)
+
+    def work(subdivisions):
+        monkeypatch.setattr(metrics, "SUBDIVISIONS", subdivisions)
+        return _work(gait_metrics(run.system, run.orbit.trajectory, mass, compiled.closed_loop_along))
+
+    eight = work(8)
+    assert eight == _work(result_document(run)["metrics"]), "8 is the metrics' own setting"
+    _assert_work_close(work(16), eight, tol.WORK_SUBSTEPS, "16 against 8 sub-steps")
+
+
+def test_work_integrals_match_the_integrators_dense_output(orbit_run):
+    """The engines do not expose their dense output, so the period is integrated again with solve_ivp on the
+    reference closed loop (same method, tolerances and largest step, hence the same steps), and the power is
+    integrated on its DOP853 interpolant, 64 trapezoid points a step; the torques there from the compiled
+    closed loop (equal to the reference one to 1e-10, test_engines)."""
+    run = orbit_run
+    s = run.settings
+    names = [d.name for d in run.system.domains]
+    dense = dict.fromkeys(_work(result_document(run)["metrics"]), 0.0)
+    for seg in run.orbit.trajectory.segments:
+        domain = run.system.domains[names.index(seg.domain)]
+
+        def rhs(t, x, domain=domain, p0=seg.p0):
+            return np.concatenate((x[4:], reference.closed_loop_along(domain, x[None], p0)[1][0]))
+
+        sol = solve_ivp(
+            rhs, (0.0, seg.t[-1]), seg.x[0], s.method, rtol=s.rtol, atol=s.atol, max_step=s.max_step, dense_output=True
+        )
+        assert_allclose(sol.y[:, -1], seg.x_minus, rtol=0, atol=tol.ENGINE_STATE * 10, err_msg="the strike state")
+        fraction = np.linspace(0.0, 1.0, 65)[:-1]
+        t = np.concatenate([*(a + fraction * (b - a) for a, b in zip(sol.t[:-1], sol.t[1:], strict=True)), sol.t[-1:]])
+        x = sol.sol(t).T
+        power = compiled.closed_loop_along(domain, x, seg.p0)[0] * x[:, 4:]
+        absolute = np.trapezoid(np.abs(power), t, axis=0)
+        dense[("effort", "net_joint_work_J")] += np.trapezoid(power.sum(axis=1), t)
+        dense[("effort", "total_absolute_work_J")] += absolute.sum()
+        for joint in range(4):
+            owner = "prosthesis" if _owner(run.system, domain, joint) == "prosthesis" else "human"
+            dense[("effort", f"{owner}_absolute_work_J")] += absolute[joint]
+            if owner == "prosthesis" and joint in (1, 3):  # the prosthetic knee: stance in PR, swing in HU
+                dense[("prosthetic_knee", "positive_work_J")] += np.trapezoid(np.maximum(power[:, joint], 0.0), t)
+                dense[("prosthetic_knee", "negative_work_J")] += np.trapezoid(np.minimum(power[:, joint], 0.0), t)
+    _assert_work_close(_work(result_document(run)["metrics"]), dense, tol.WORK_DENSE, "Hermite against dense output")
 
 
 @pytest.mark.slow

@@ -8,16 +8,17 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from prosim.analysis.orbit import poincare_map, reduce_state
+from prosim.analysis.orbit import FD_STEP, map_jacobian, poincare_map, reduce_state, run_cycle
 from prosim.analysis.run import ENGINES, simulate_design
 from prosim.config import resolve_design
 from prosim.control.law import PASSIVE
 from prosim.model._generated import hip_x_jacobian, swing_foot_height, swing_foot_x
+from prosim.model.impact import section_stance_angle
 from prosim.simulate import reference
 from prosim.simulate.reference import integrate_domain
 from prosim.simulate.system import Domain, SolverSettings, build_system
 from tests import tolerances as tol
-from tests.physics import design_variant
+from tests.physics import central_difference, design_variant
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
 
@@ -80,6 +81,42 @@ def test_p1_reproduces_the_spec(p1):
     assert (hu.domain, pr.domain) == ("HU", "PR")
     assert_allclose(
         [hu.duration, hu.length, pr.duration, pr.length], [0.2562, 0.7210, 0.5449, 0.7021], rtol=0, atol=tol.SPEC_STEP
+    )
+
+
+def test_h1_non_dominant_eigenvalues_are_negligible(h1):
+    """With feedback linearization six of the seven eigenvalues are ~exp(-T/eps) (docs/model.md section 9): the
+    reported ones sit at the finite-difference noise, far below the dominant one."""
+    moduli = np.abs(h1.orbit.eigenvalues)
+    assert moduli.size == 7 and moduli[0] > 0.1
+    assert_allclose(moduli[1:], 0.0, rtol=0, atol=tol.FAST_EIGENVALUES, err_msg="H1 non-dominant eigenvalues")
+
+
+def _dominant(J):
+    ev = np.linalg.eigvals(J)
+    return ev[np.argmax(np.abs(ev))]
+
+
+def test_p1_dominant_eigenvalue_is_the_same_on_the_hu_and_the_pr_section(p1):
+    """The two-step map on the PR section (built here from the engine's public steps: the fixed point carried
+    through HU, then PR then HU, q0 on PR's own guard) is conjugate to the HU-section map: same eigenvalues."""
+    system, settings, x_star = p1.system, p1.settings, p1.orbit.x_star
+    step = ENGINES["compiled"]
+    z_hu = reduce_state(x_star)
+    J_hu = map_jacobian(system, z_hu, settings, step)
+    pr = system.domains[1]
+    z_pr = reduce_state(step(system.domains[0], x_star, settings).x_plus)
+
+    def map_on_pr(z):
+        x0 = np.concatenate(([section_stance_angle(z[:3], pr.p)], z))
+        hu = run_cycle(system, x0, settings, step, start=1).segments[-1]
+        assert hu.domain == "HU" and hu.struck
+        return reduce_state(hu.x_plus)
+
+    assert_allclose(map_on_pr(z_pr), z_pr, rtol=0, atol=1e-9, err_msg="the PR-section point is a fixed point")
+    J_pr = central_difference(map_on_pr, z_pr, FD_STEP)
+    assert_allclose(
+        _dominant(J_pr), _dominant(J_hu), rtol=0, atol=tol.SECTION_EIGENVALUE, err_msg="dominant eigenvalue, PR vs HU"
     )
 
 

@@ -34,3 +34,19 @@ and rad/s^2): the same control law, compiled or with numpy and LAPACK solves."""
 WORK_QUADRATURE = 3e-2
 """Work and peak knee flexion from the metrics' Hermite sub-steps against the trapezoid on the integrator's
 steps (relative): on P1 the negative prosthetic-knee work differs by 1.8 %, the total absolute work by 0.1 %."""
+SECTION_EIGENVALUE = 1e-6
+"""The dominant eigenvalue of a prosthetic orbit on the HU section against the PR section: the two two-step maps
+are conjugate (B after A, A after B) and share their eigenvalues; both Jacobians by central differences (step
+1e-6) with the compiled engine. P1: 1.1e-7."""
+FAST_EIGENVALUES = 1e-5
+"""Bound on the moduli of a healthy orbit's six non-dominant eigenvalues: truly ~exp(-T/eps) ~ 1e-13, seen
+through the finite-difference noise (about 1e-7 at step 1e-6). H1: 1.9e-7."""
+WORK_SUBSTEPS = 1e-4
+"""Change of the metrics' work integrals between 8 and 16 Hermite sub-steps, relative to the period's total
+absolute work. Not 1e-6: the trapezoid on the sub-steps converges as their width squared (measured: H1 6.2e-5,
+P1 1.8e-5, both on the total absolute work; each doubling divides the change by 4, so 1e-6 would take about 256
+sub-steps or a higher-order rule)."""
+WORK_DENSE = 2e-4
+"""The metrics' work integrals against the same integrals on the integrator's own dense output (scipy DOP853,
+64 trapezoid points a step), relative to the period's total absolute work: the Hermite sub-steps' quadrature
+error. Measured: P1 2.0e-5; H1 1.35e-4 (its total absolute work), hence 2e-4, not 1e-4."""
