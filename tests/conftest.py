@@ -1,8 +1,8 @@
 """Run folders shared by the figure and report tests, simulated once per test session.
 
 - ``healthy_run``: designs/paper/H1.yaml (one domain, stable; about 8 s);
-- ``prosthetic_run``: designs/paper/P1.yaml started at its fixed point (spec 10.2), so Newton converges at
-  once and only the eigenvalues' finite differences cost time;
+- ``prosthetic_run``: designs/paper/P1.yaml started at its fixed point (docs/model.md section 10.2), so Newton
+  converges at once and only the eigenvalues' finite differences cost time;
 - ``failed_run``: designs/paper-as-printed/P1.yaml (the paper as printed; falls back in PR).
 
 Each is written with :func:`prosim.render.run_folder.write_run` and never touched afterwards: a test that
@@ -26,7 +26,7 @@ from prosim.render.run_folder import write_run
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
 
-#: P1's fixed point (spec 10.2), as the prosthetic run's initial guess.
+#: P1's fixed point (docs/model.md section 10.2), as the prosthetic run's initial guess.
 P1_GUESS = {
     "q": [-0.374952, -0.149106, -2.354013, -0.312116],
     "dq": [8.298474, -15.351593, 5.364306, -5.443827],

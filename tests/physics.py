@@ -18,7 +18,7 @@ SYMMETRIC = pack_parameters(S1_LEG, S1_LEG, S1_HIP)
 ASYMMETRIC = pack_parameters(S1_LEG, PROSTHESIS, S1_HIP)
 
 FIG5A = json.loads((Path(__file__).parent / "data" / "paper_fig5a.json").read_text())["fixed_points"]
-"""The paper's Fig. 5a post-impact fixed points (spec 10.1): q then dq, rad and rad/s, 3 decimals."""
+"""The paper's Fig. 5a post-impact fixed points (docs/model.md section 10.1): q then dq, rad and rad/s, 3 decimals."""
 
 angles = st.tuples(st.floats(-0.6, 0.6), st.floats(-1.2, 0.1), st.floats(-3.6, -2.0), st.floats(-1.4, 0.0)).map(
     np.array

@@ -1,6 +1,6 @@
-"""Tests of prosim.config: the subject files against the spec's tables, every design file, and the errors.
+"""Tests of prosim.config: the subject files against docs/model.md's tables, every design file, and the errors.
 
-The reference values below are typed in from the spec (sections 2 and 7.1), independently of the subject
+The reference values below are typed in from docs/model.md (sections 2 and 7.1), independently of the subject
 files.
 """
 
@@ -44,7 +44,7 @@ ALGEBRA = 1e-12
 #: Fig. 2b's masses are printed to 0.1 kg; the sum of five rounded numbers may be off by 0.05 kg.
 MASS_SUM = 0.051
 
-# spec section 2 (Fig. 2b): sex, age, height (cm), printed weight (kg), m_h, m_t, m_c (kg), L_t, L_c (cm)
+# docs/model.md section 2 (Fig. 2b): sex, age, height (cm), printed weight (kg), m_h, m_t, m_c (kg), L_t, L_c (cm)
 FIG_2B = {
     "S1": ("M", 22, 169.5, 90.7, 61.5, 9.1, 5.5, 40.1, 43.6),
     "S2": ("F", 23, 165.5, 47.6, 32.3, 4.8, 2.9, 39.2, 37.6),
@@ -53,7 +53,7 @@ FIG_2B = {
 }
 FIG_2B_MASS_SUMS = {"S1": 90.7, "S2": 47.7, "S3": 47.7, "S4": 53.7}
 
-# spec section 7.1 (Table I): a1..a7 (a1..a4 for th_nsk; None for a blank cell), then COR
+# docs/model.md section 7.1 (Table I): a1..a7 (a1..a4 for th_nsk; None for a blank cell), then COR
 TABLE_I = {
     "S1": {
         "p_hip": ((0, 0, 0, 0, 0, 1.177, 0.705), 0.999),
@@ -89,7 +89,7 @@ ROW_TO_FUNCTION = {
 
 
 def expected_function(row: str, a: dict[str, float]) -> tuple[str, dict[str, float]]:
-    """The form and coefficients spec 7.2 maps a Table I row onto."""
+    """The form and coefficients docs/model.md section 7.2 maps a Table I row onto."""
     if row == "p_hip":
         return "linear", {"c0": a["a7"], "c1": a["a6"]}
     if row == "m_nsl":
@@ -100,7 +100,7 @@ def expected_function(row: str, a: dict[str, float]) -> tuple[str, dict[str, flo
 
 
 def assert_close(got: float, want: float, what: str, tol: float = ALGEBRA) -> None:
-    assert math.isclose(got, want, rel_tol=tol, abs_tol=tol), f"{what}: got {got!r}, spec says {want!r}"
+    assert math.isclose(got, want, rel_tol=tol, abs_tol=tol), f"{what}: got {got!r}, docs/model.md says {want!r}"
 
 
 def subject(sid: str) -> Subject:
@@ -114,7 +114,7 @@ def write(path: Path, text: str) -> Path:
 
 
 # ------------------------------------------------------------------------------------------------------------
-# Subjects against the spec
+# Subjects against docs/model.md
 
 
 @pytest.mark.parametrize("sid", SUBJECT_IDS)
@@ -132,8 +132,8 @@ def test_subject_anthropometrics_equal_fig_2b(sid: str) -> None:
     assert_close(seg.thigh.length, lt_cm / 100, f"{sid} thigh length (m)")
     assert_close(seg.shank.length, lc_cm / 100, f"{sid} shank length (m)")
     for name, part in (("thigh", seg.thigh), ("shank", seg.shank)):
-        assert_close(part.com, 0.5, f"{sid} {name} com (midpoint, spec 4)")
-        assert_close(part.inertia, 0.0, f"{sid} {name} inertia (point masses, spec 4)")
+        assert_close(part.com, 0.5, f"{sid} {name} com (midpoint, docs/model.md section 4)")
+        assert_close(part.inertia, 0.0, f"{sid} {name} inertia (point masses, docs/model.md section 4)")
 
 
 def test_s1_lengths_in_metres() -> None:
@@ -166,7 +166,7 @@ def test_human_functions_equal_table_i(sid: str, row: str) -> None:
 
 
 def test_spot_checks_of_the_human_functions() -> None:
-    """A few values read straight off the spec, as a reader would check them."""
+    """A few values read straight off docs/model.md, as a reader would check them."""
     assert_close(subject("S1").v_hip, 1.177, "S1 v_hip")
     assert_close(subject("S2").human_functions.stance_knee.coefficients["A"], 0.194, "S2 th_stk A")
     assert_close(subject("S3").human_functions.swing_knee.coefficients["sigma"], 0.119, "S3 th_nsk sigma")

@@ -1,4 +1,4 @@
-"""Human-function forms, outputs and the controllers (spec sections 7-8)."""
+"""Human-function forms, outputs and the controllers (docs/model.md sections 7-8)."""
 
 from __future__ import annotations
 
@@ -94,7 +94,8 @@ def _psi(q, p, i, p0):
 
 @given(q=angles, dq=rates, ddq=rates, p=params)
 def test_output_rows_give_the_outputs_second_derivatives(q, dq, ddq, p):
-    """psi'' = J ddq + extra (spec 7.4), checked along q(s) = q + s dq + s^2/2 ddq by finite differences."""
+    """psi'' = J ddq + extra (docs/model.md section 7.4), checked along q(s) = q + s dq + s^2/2 ddq by finite
+    differences."""
     assume(gen.hip_z(q, p) - gen.joint_points(q, p)[3, 1] > 0.4)
     p0 = gen.hip_x(q, p) - 0.2
     J, extra, _, y, dy = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0)

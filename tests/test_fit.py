@@ -1,8 +1,9 @@
 """prosim fit: readers, events, kinematics, the fit and its files (the issue's checks).
 
-- Synthetic recovery: markers generated from the spec's Table I functions (S1, S3) through the model's own
-  chain (section 3), with a heel and a toe on a rigid foot and 0.5 mm of noise, written as a C3D file with its
-  events, are fitted back to the same functions: rms difference of the curves < 1e-3 (rad or m), COR > 0.99.
+- Synthetic recovery: markers generated from Table I's functions (S1, S3; docs/model.md section 7) through the
+  model's own chain (section 3), with a heel and a toe on a rigid foot and 0.5 mm of noise, written as a C3D file
+  with its events, are fitted back to the same functions: rms difference of the curves < 1e-3 (rad or m),
+  COR > 0.99.
 - The shipped real trial (Fukuchi et al. 2018): COR >= 0.95 for every function, the fitted subject validates,
   and the shipped subjects/fukuchi2018 is what a fresh fit gives.
 - Bad data: no steps, a missing marker, a long NaN gap, a wrong unit -> DesignError naming the problem.
@@ -168,11 +169,11 @@ def real_trial_in_lab(frame: str, labels: dict[str, str]) -> tuple[np.ndarray, d
 
 
 # ----------------------------------------------------------------------------------------------------------
-# Synthetic walking from the spec's Table I functions
+# Synthetic walking from Table I's functions (docs/model.md section 7)
 
 
 def _chain(q0: float, q1: float, q2: float, q3: float, Lt: float, Lc: float) -> dict[str, np.ndarray]:
-    """Joint positions of spec section 3's chain, the stance ankle at the origin."""
+    """Joint positions of docs/model.md section 3's chain, the stance ankle at the origin."""
 
     def u(a):
         return np.array([math.sin(a), math.cos(a)])
@@ -397,7 +398,7 @@ def test_real_trial_every_function_has_cor_at_least_095(real):
     for fit in real.fits.values():
         assert fit.best.cor >= REAL_COR, chosen
     # What fits best (the report's table): a linear hip, a sinusoidal slope; the knees need more than the
-    # spec's sinusoid and Gaussian, whose COR on the stance knee is below 0.9.
+    # paper's sinusoid and Gaussian (docs/model.md section 7.2), whose COR on the stance knee is below 0.9.
     assert chosen["hip_position"][0] == "linear" and chosen["swing_slope"][0] == "sinusoid", chosen
     spec_forms = {f.form: f.cor for f in real.fits["stance_knee"].tried}
     assert spec_forms["sinusoid"] < REAL_COR and spec_forms["gaussian"] < REAL_COR
@@ -412,7 +413,7 @@ def test_real_trial_three_steps_and_the_output_says_so(real):
 
 def test_real_trial_hip_function_is_in_section_3_frame(real):
     c = real.fits["hip_position"].best.coefficients
-    assert -0.4 < c["c0"] < -0.2, "section 3's frame: the hip starts behind the stance ankle (spec 7.2)"
+    assert -0.4 < c["c0"] < -0.2, "section 3's frame: the hip starts behind the stance ankle (docs/model.md 7.2)"
     assert 0.9 < c["c1"] < 1.3, "v_hip of a person walking at about 1.26 m/s"
 
 

@@ -180,7 +180,7 @@ def test_work_integrals_match_the_integrators_dense_output(orbit_run):
 
 @pytest.mark.slow
 def test_robustness_margins_shrink_towards_the_fall_boundary():
-    """hip_velocity_scale from 2.5 down towards 1.9, where S1 stops walking (spec 8.3): the smallest
+    """hip_velocity_scale from 2.5 down towards 1.9, where S1 stops walking (docs/model.md section 8.3): the smallest
     velocity margin shrinks monotonically (bisection resolution 0.04 rad/s)."""
     margins = [
         _metrics(_p1_with(controller__hip_velocity_scale=c), robustness=True)["robustness"] for c in (2.5, 2.2, 2.0)

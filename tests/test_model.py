@@ -1,4 +1,4 @@
-"""Physics invariants of the generated model (spec sections 3, 4, 6), for symmetric and asymmetric legs."""
+"""Physics invariants of the generated model (docs/model.md sections 3, 4, 6), for symmetric and asymmetric legs."""
 
 from __future__ import annotations
 

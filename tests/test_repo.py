@@ -1,7 +1,9 @@
-"""The repository's promises: the README's two commands, and CI running exactly the README's test command."""
+"""The repository's promises: the README's two commands, CI running exactly the README's test command, and a
+repository that explains itself (no reference to documents outside it; docs/model.md references that resolve)."""
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -27,3 +29,64 @@ def test_readme_opens_with_exactly_two_setup_commands():
 def test_ci_runs_the_readme_test_command_verbatim():
     ci = (ROOT / ".ci" / "run").read_text().splitlines()
     assert _readme_commands()[1] in ci
+
+
+OUTSIDE_REFERENCE = re.compile(r"\bspec (section )?\d|\bspec\ssection|\bthe\sspec's|\.\./shared")
+"""A reference to a document outside the repository: the model specification prosim was written from (its place
+is docs/model.md now) or the shared folder beside the repository."""
+SELF_EXPLAINING = ("prosim", "tests", "tools", "docs")
+KEPT = {
+    ("prosim/config/design.py", "How the HU domain's control is built (spec 8.3)"),
+    ("prosim/config/design.py", "c v_hip; spec 8.3)"),
+    ("prosim/config/design.py", "(HU and PR domains, spec 8.3)"),
+    ("prosim/analysis/fit/output.py", "Table I's offset (spec 7.2)"),
+    ("prosim/analysis/fit/output.py", "(spec sections 4 and 11.5)"),
+    ("prosim/analysis/fit/output.py", "Conventions (spec sections 3, 7)"),
+    ("prosim/config/sweep.py", "relative to the spec's folder or absolute"),
+}
+"""Known exceptions, each a string literal that reaches users as it is and so is changed by its module's owner,
+not by a documentation pass: field descriptions that ``prosim schema`` prints (design.py; the sweep spec's own
+folder in sweep.py, no outside document), and notes ``prosim fit`` writes into subject files (output.py, which
+tests/test_fit.py compares with the shipped subjects/fukuchi2018). Remove an entry when its string is fixed."""
+
+
+def _text_files():
+    for folder in SELF_EXPLAINING:
+        for path in sorted((ROOT / folder).rglob("*")):
+            if path.is_file() and "__pycache__" not in path.parts:
+                try:
+                    yield path, path.read_text(encoding="utf-8")
+                except UnicodeDecodeError:  # binary data (PNG, C3D, NPZ)
+                    continue
+
+
+def test_no_file_refers_to_documents_outside_the_repository():
+    found, kept = [], set()
+    for path, text in _text_files():
+        name = path.relative_to(ROOT).as_posix()
+        if name == "tests/test_repo.py":  # this file names the exceptions
+            continue
+        for number, line in enumerate(text.splitlines(), start=1):
+            if not OUTSIDE_REFERENCE.search(line):
+                continue
+            exception = next(((f, s) for f, s in KEPT if f == name and s in line), None)
+            if exception is None:
+                found.append(f"{name}:{number}: {line.strip()}")
+            else:
+                kept.add(exception)
+    assert not found, "refer to docs/model.md sections instead:\n" + "\n".join(found)
+    assert kept == KEPT, f"fixed, remove from KEPT: {sorted(KEPT - kept)}"
+
+
+def test_every_reference_to_docs_model_md_names_one_of_its_sections():
+    model = (ROOT / "docs" / "model.md").read_text(encoding="utf-8")
+    sections = set(re.findall(r"^#{2,3} (\d+(?:\.\d+)?)\.? ", model, flags=re.MULTILINE))
+    assert {str(n) for n in range(1, 13)} <= sections, "docs/model.md has its twelve numbered sections"
+    reference = re.compile(r"docs/model\.md(?:'s)? (?:sections? )?(\d+(?:\.\d+)?)")
+    missing = [
+        f"{path.relative_to(ROOT).as_posix()}: section {n}"
+        for path, text in _text_files()
+        for n in reference.findall(text)
+        if n.rstrip(".") not in sections
+    ]
+    assert not missing, missing

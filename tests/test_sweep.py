@@ -302,7 +302,7 @@ def test_a_failing_design_is_stored_and_the_sweep_goes_on(tmp_path, monkeypatch)
 
 def test_a_length_axis_gets_the_base_guess_on_each_designs_own_section(tmp_path):
     """Longer or shorter legs have another section: each design's guess keeps the base's q1..q3 and velocities
-    with its own stance angle q0, so the search starts (spec 9) instead of rejecting the guess."""
+    with its own stance angle q0, so the search starts (docs/model.md section 9) instead of rejecting the guess."""
     from prosim.model.impact import section_stance_angle
     from prosim.simulate.system import build_system
 

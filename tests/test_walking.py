@@ -1,4 +1,4 @@
-"""The walking engine end to end: the spec's reference numbers (section 10.2), falls, and sensitivities."""
+"""The walking engine end to end: the reference numbers of docs/model.md section 10.2, falls, and sensitivities."""
 
 from __future__ import annotations
 
@@ -129,14 +129,15 @@ def test_h1_is_insensitive_to_eps(h1, eps):
             initial_guess={"q": list(H1_REF[:4]), "dq": list(H1_REF[4:])},
         )
     )
-    # spec 10.2 says < 1e-3; at eps = 0.05 the velocities move by 1.03e-3 (configurations by 2e-5)
+    # docs/model.md section 10.2: about 1e-3; at eps = 0.05 the velocities move by 1.03e-3 (configurations by 2e-5)
     assert_allclose(run.orbit.x_star, h1.orbit.x_star, rtol=0, atol=1.1e-3, err_msg=f"eps = {eps}")
     assert_allclose(run.orbit.x_star[:4], h1.orbit.x_star[:4], rtol=0, atol=1e-4)
     assert_allclose(abs(run.orbit.eigenvalues[0]), abs(h1.orbit.eigenvalues[0]), rtol=0, atol=1e-4)
 
 
 def test_h1_is_insensitive_to_the_integrator(h1):
-    """DOP853 at rtol 1e-8 (the design) against RK45 at rtol 1e-10: fixed points within 1e-9 (spec 10.2)."""
+    """DOP853 at rtol 1e-8 (the design) against RK45 at rtol 1e-10: fixed points within 1e-9 (docs/model.md
+    section 10.2)."""
     run = simulate_design(
         design_variant(
             DESIGNS / "paper" / "H1.yaml",
@@ -166,7 +167,7 @@ def test_literal_construction_diverges_in_hu():
     run = simulate_design(resolve_design(DESIGNS / "examples" / "literal_S1.yaml"))
     orbit = run.orbit
     assert (orbit.verdict, orbit.reason, orbit.fall.domain) == ("falls", "diverged", "HU")
-    assert orbit.fall.time < 0.05, "the literal construction runs away within milliseconds (spec 8.3)"
+    assert orbit.fall.time < 0.05, "the literal construction runs away within milliseconds (docs/model.md section 8.3)"
 
 
 def _h1_domain():

@@ -9,15 +9,16 @@ FD_SECOND = 1e-5
 ENERGY_DRIFT = 1e-8
 """Relative drift of the total energy over one second of unforced motion at rtol 1e-12 (DOP853)."""
 SPEC_FIXED_POINT = 1e-4
-"""Fixed points against the spec's published 6-digit references (section 10.2)."""
+"""Fixed points against the 6-digit references of docs/model.md section 10.2."""
 SPEC_EIGENVALUE = 1e-3
-"""The dominant eigenvalue's modulus against the spec's 4-digit references (1e-3 is the issue's bound)."""
+"""The dominant eigenvalue's modulus against the 4-digit references of docs/model.md section 10.2 (1e-3 is the
+issue's bound)."""
 SPEC_STEP = 1e-4
-"""Step durations and lengths against the spec's 4-digit references (s, m)."""
+"""Step durations and lengths against the 4-digit references of docs/model.md section 10.2 (s, m)."""
 EPS_SENSITIVITY = 1e-3
-"""How far the fixed point may move for eps in [0.01, 0.05] (spec 10.2)."""
+"""How far the fixed point may move for eps in [0.01, 0.05] (docs/model.md section 10.2)."""
 GUARD_AT_FIG5A = 3.2e-3
-"""|h| at the paper's Fig. 5a configurations, m: the table's 3-decimal rounding (spec 11.1 says 3.1 mm;
+"""|h| at the paper's Fig. 5a configurations, m: the table's 3-decimal rounding (docs/model.md section 11.1 says 3.1 mm;
 P1 gives 3.105 mm)."""
 ENGINE_STATE = 1e-9
 """Post-impact states between the compiled engine and the reference path (same method and tolerance)."""

@@ -1,4 +1,4 @@
-"""Run the 12 paper designs and compare their fixed points with the paper's Fig. 5a (spec 10.1).
+"""Run the 12 paper designs and compare their fixed points with the paper's Fig. 5a (docs/model.md section 10.1).
 
     python tools/fig5a_table.py [--engine compiled|reference]
 
@@ -20,7 +20,7 @@ from prosim.config import resolve_design
 
 ROOT = Path(__file__).resolve().parents[1]
 FIG5A = json.loads((ROOT / "tests" / "data" / "paper_fig5a.json").read_text())["fixed_points"]
-"""Post-impact fixed points, q then dq (rad, rad/s), spec section 10.1 (the golden data of the tests)."""
+"""Post-impact fixed points, q then dq (rad, rad/s), docs/model.md section 10.1 (the golden data of the tests)."""
 DESIGNS = [f"paper/{k}{i}" for k in "HP" for i in range(1, 5)] + [f"paper-as-printed/P{i}" for i in range(1, 5)]
 
 

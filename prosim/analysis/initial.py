@@ -1,8 +1,9 @@
-"""Initial guesses for the fixed-point search (spec section 9, with prosim's choice of surface point).
+"""Initial guesses for the fixed-point search (docs/model.md section 9, with prosim's choice of surface point).
 
-The spec suggests the state at tau = 0 on the zero-dynamics surface. For S1 that state is a 0.23 m step, and
+The obvious start is the state at tau = 0 on the zero-dynamics surface. For S1 that state is a 0.23 m step, and
 forward iteration from it settles on a second, shuffling orbit (0.39 m steps of 0.34 s, the swing foot
-striking behind the hip), not the human-like gait of the spec's reference (0.71 m, 0.61 s). prosim instead
+striking behind the hip), not the human-like gait of the reference (docs/model.md section 10.2: 0.71 m,
+0.61 s). prosim instead
 starts where a human step ends: the configuration on the zero-dynamics surface at the human's foot strike
 (the instant the swing-slope function is most forward), with the hip at v_hip, carried through the impact
 and the relabeling. From there forward iteration reaches the reference orbit.

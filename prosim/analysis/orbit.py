@@ -1,4 +1,6 @@
-"""The Poincare map on the post-impact section, its fixed point, its eigenvalues and the verdict (spec 9).
+"""The Poincare map on the post-impact section, its fixed point, its eigenvalues and the verdict.
+
+The model: docs/model.md section 9.
 
 The section is the set of post-impact states at the start of the first domain (HU for a prosthetic walker).
 On it q0 follows from h(q) = 0, so the map acts on the reduced coordinates

@@ -27,13 +27,14 @@ __all__ = [
 
 
 class PassiveAnkle(FrozenModel):
-    """A passive prosthetic ankle: no torque (spec 8.3)."""
+    """A passive prosthetic ankle: no torque (docs/model.md section 8.3)."""
 
     mode: Literal["passive"] = Field(description="A passive ankle (torque 0)")
 
 
 class PoweredAnkle(FrozenModel):
-    """A powered prosthetic ankle: a fraction of the healthy feedback-linearizing ankle torque (spec 8.3)."""
+    """A powered prosthetic ankle: a fraction of the healthy feedback-linearizing ankle torque (docs/model.md
+    section 8.3)."""
 
     mode: Literal["powered"] = Field(description="A powered ankle")
     alpha: Real = Field(
@@ -50,7 +51,7 @@ Ankle = Annotated[PassiveAnkle | PoweredAnkle, Field(discriminator="mode")]
 
 
 class KneePD(FrozenModel):
-    """PD control of the prosthetic knee toward the human knee function of its role (spec 8.3)."""
+    """PD control of the prosthetic knee toward the human knee function of its role (docs/model.md section 8.3)."""
 
     kp: Real = Field(
         default=1000.0, gt=0, le=1e5, description="Proportional gain", json_schema_extra={"units": "N m/rad"}
@@ -75,7 +76,7 @@ class Prosthesis(FrozenModel):
 
 
 class Controller(FrozenModel):
-    """Settings of the human-inspired controller (spec 8)."""
+    """Settings of the human-inspired controller (docs/model.md section 8)."""
 
     eps: Real = Field(
         default=0.02,
@@ -128,7 +129,8 @@ class Solver(FrozenModel):
 
 
 class InitialGuess(FrozenModel):
-    """A post-impact state to start the periodic-orbit search from (spec 9), in the spec's coordinates."""
+    """A post-impact state to start the periodic-orbit search from (docs/model.md section 9), in the coordinates
+    of its section 3."""
 
     q: tuple[Real, ...] = Field(
         min_length=4,

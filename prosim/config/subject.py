@@ -4,9 +4,9 @@ A subject file (``subjects/<ID>/subject.yaml``) is data, never code. Everything 
 rad); the paper's Fig. 2b lengths in centimetres are converted when the file is written.
 
 The human functions are stored as a named form (``linear``, ``sinusoid``, ``gaussian``, ...) with named
-coefficients. Only the hip-position function is checked here (the phase variable needs it linear, spec 7.3);
-the registry of forms and their coefficient names belongs to the control layer, so a new form needs no change
-in this module.
+coefficients. Only the hip-position function is checked here (the phase variable needs it linear,
+docs/model.md section 7.3); the registry of forms and their coefficient names belongs to the control layer, so a
+new form needs no change in this module.
 """
 
 from __future__ import annotations
@@ -126,7 +126,8 @@ class HumanFunction(FrozenModel):
 
 
 class HumanFunctions(FrozenModel):
-    """The four human functions of the controller (spec 7), each a function of the phase variable tau (s)."""
+    """The four human functions of the controller (docs/model.md section 7), each a function of the phase
+    variable tau (s)."""
 
     hip_position: HumanFunction = Field(
         description="Forward hip position p_hip; must be linear: c0 + c1 t with c1 = v_hip",
@@ -170,7 +171,7 @@ class Subject(FrozenModel):
 
     @model_validator(mode="after")
     def _check_hip_position(self) -> Subject:
-        """The phase variable needs a linear hip function with a positive speed (spec 7.3)."""
+        """The phase variable needs a linear hip function with a positive speed (docs/model.md section 7.3)."""
         base = "human_functions.hip_position"
         hip = self.human_functions.hip_position
         problems: list[tuple[str, str]] = []

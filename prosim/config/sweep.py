@@ -2,7 +2,7 @@
 
 A spec file, every field with its meaning::
 
-    base: ../paper/P1.yaml            # a design file, relative to the spec's folder (or absolute)
+    base: ../paper/P1.yaml            # a design file, relative to the sweep spec's folder (or absolute)
     axes:                             # dotted paths into the design; the grid is their product
       prosthesis.knee.kp: {start: 100, stop: 3000, num: 20, scale: log}   # linear (default) or log
       prosthesis.knee.kd: {values: [5, 10, 20, 50]}
@@ -11,7 +11,7 @@ A spec file, every field with its meaning::
     metrics: true                     # compute the gait and device metrics of each orbit (about 1 ms more)
     engine: compiled                  # compiled (default) or reference
 
-Only the spec's own shape is checked here, and that each axis names a single-valued field of
+Only the sweep spec's own shape is checked here, and that each axis names a single-valued field of
 :class:`~prosim.config.design.Design` (:func:`axis_field`); whether the generated designs validate is checked
 when the spec is expanded (``prosim.analysis.sweep``), before anything runs.
 """

@@ -1,14 +1,14 @@
-"""Human-function forms: named families y(t) with analytic first and second derivatives (spec 7.2).
+"""Human-function forms: named families y(t) with analytic first and second derivatives (docs/model.md section 7.2).
 
 A subject file names a form per human function and gives its coefficients by name. Each form has an integer
 code, its coefficient names (the order of the packed array) and one evaluation branch in ``evaluate``; the
 engine only sees ``(code, coefficients)`` arrays, so adding a form touches this module and nothing else.
 
-Codes 0-2 are the spec's named forms (7.2). Codes 3-5 were added for ``prosim fit``, because real knees are not
-one sinusoid or one Gaussian: Ames' canonical walking function ``cwf``, a damped oscillation plus a constant
-(A. D. Ames, "First steps toward automatically generating bipedal robotic walking from human data", Robot
-Motion and Control 2011, LNCIS 422, Springer 2012), and short Fourier series whose fundamental frequency ``w``
-is a coefficient too.
+Codes 0-2 are the named forms of docs/model.md section 7.2. Codes 3-5 were added for ``prosim fit``, because
+real knees are not one sinusoid or one Gaussian: Ames' canonical walking function ``cwf``, a damped oscillation
+plus a constant (A. D. Ames, "First steps toward automatically generating bipedal robotic walking from human
+data", Robot Motion and Control 2011, LNCIS 422, Springer 2012), and short Fourier series whose fundamental
+frequency ``w`` is a coefficient too.
 """
 
 from __future__ import annotations

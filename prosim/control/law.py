@@ -1,4 +1,4 @@
-"""Outputs, phase variable, feedback linearization and the prosthetic knee's PD (spec sections 7-8).
+"""Outputs, phase variable, feedback linearization and the prosthetic knee's PD (docs/model.md sections 7-8).
 
 Everything here takes the domain as plain arrays (the architecture's "engine is data"), so the reference
 path calls these functions with numpy and the compiled engine compiles the same code:
@@ -11,7 +11,7 @@ path calls these functions with numpy and the compiled engine compiles the same 
 - ``ctrl`` (6,): ``v_hip`` (Table I hip speed, m/s, for tau), ``v_target`` (the hip-velocity output's target,
   ``hip_velocity_scale * v_hip`` in HU), ``eps`` (s), ``kp`` (N m/rad), ``kd`` (N m s/rad), ``alpha`` (powered
   ankle fraction);
-- ``p0``: the hip position at the step's start (m), so tau = 0 there (spec 7.3).
+- ``p0``: the hip position at the step's start (m), so tau = 0 there (docs/model.md section 7.3).
 """
 
 from __future__ import annotations
@@ -103,7 +103,7 @@ def _rows_into(T, q, dq, codes, coeffs, ctrl, p0, R):
     for i in range(1, 4):
         yd, yd1, yd2 = evaluate(codes[i], coeffs[i], tau)
         g = yd1 * per_v
-        for j in range(4):  # spec 7.4: J_psi = dh_a/dq - y_d'(tau) dp_hip/dq / v_hip
+        for j in range(4):  # docs/model.md section 7.4: J_psi = dh_a/dq - y_d'(tau) dp_hip/dq / v_hip
             R[i, j] = -g * Jp[j]
         if i == Y_NSL:
             h = T[26]
@@ -147,8 +147,8 @@ def _knee_pd(R, ctrl, output):
 
 @jitable
 def knee_pd(q, dq, p, codes, coeffs, ctrl, p0, output):
-    """PD torque toward a human knee function: u_p = -kp y_p - kd y_p' (spec 8.3), y_p' with the tau' term;
-    ``output`` is the knee's output (``Y_STK`` or ``Y_NSK``)."""
+    """PD torque toward a human knee function: u_p = -kp y_p - kd y_p' (docs/model.md section 8.3), y_p' with
+    the tau' term; ``output`` is the knee's output (``Y_STK`` or ``Y_NSK``)."""
     return _knee_pd(_rows(closed_loop_terms(q, dq, p), q, dq, codes, coeffs, ctrl, p0), ctrl, output)
 
 
@@ -315,7 +315,7 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, p0, ws, check):
         u[0] = 0.0
         cond_h = 0.0
         if ctrl[ALPHA] != 0.0:
-            # the healthy 4-output FL torque at this state, with the Table I hip speed (spec 8.3)
+            # the healthy 4-output FL torque at this state, with the Table I hip speed (docs/model.md section 8.3)
             R_h = ws.R_h
             for i in range(4):
                 for j in range(8):

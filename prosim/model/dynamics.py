@@ -1,4 +1,4 @@
-"""The biped's continuous dynamics and kinematics (spec sections 3-4): thin names over the generated terms."""
+"""The biped's continuous dynamics and kinematics (docs/model.md sections 3-4): thin names over the generated terms."""
 
 from __future__ import annotations
 
@@ -28,7 +28,8 @@ from prosim.model._generated import (
 
 
 def input_matrix():
-    """Torque distribution B = I_4: a torque per shape coordinate, u0 between ground and stance calf (spec 4)."""
+    """Torque distribution B = I_4: a torque per shape coordinate, u0 between ground and stance calf
+    (docs/model.md section 4)."""
     return np.eye(4)
 
 

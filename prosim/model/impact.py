@@ -1,4 +1,4 @@
-"""Foot strike: the plastic impact in extended coordinates and the relabeling of the legs (spec section 6)."""
+"""Foot strike: the plastic impact in extended coordinates and the relabeling of the legs (docs/model.md section 6)."""
 
 from __future__ import annotations
 
@@ -23,7 +23,7 @@ RELABEL = np.array(
         [0.0, 1.0, 0.0, 0.0],
     ]
 )
-"""R of the paper's eq. 7 in the spec's coordinates: an involution."""
+"""R of the paper's eq. 7 in the coordinates of docs/model.md section 3: an involution."""
 
 RELABEL_OFFSET = np.array([math.pi, 0.0, -2.0 * math.pi, 0.0])
 """c: q^+ = R q^- + c."""
@@ -71,7 +71,7 @@ def section_stance_angle(q_rest: np.ndarray, p: np.ndarray) -> float:
     """The stance-foot angle q0 that puts the swing foot on the ground (h(q) = 0), root in (-pi/2, pi/2).
 
     Every term of h is a length times cos(q0 + constant), so h(q0) = a cos q0 - b sin q0 exactly, with
-    a = h(0) and b = -dh/dq0(0); the root is q0 = atan(a / b) (spec section 9).
+    a = h(0) and b = -dh/dq0(0); the root is q0 = atan(a / b) (docs/model.md section 9).
     """
     q = np.zeros(4)
     q[1:] = q_rest[:3]

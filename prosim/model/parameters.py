@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 GRAVITY = 9.81
-"""Gravitational acceleration (m/s^2), spec section 1."""
+"""Gravitational acceleration (m/s^2), docs/model.md section 1."""
 
 N_PARAMS = 18
 LINK_OFFSETS = {"stance_calf": 1, "stance_thigh": 5, "swing_thigh": 9, "swing_calf": 13}

@@ -79,7 +79,7 @@ def _rhs(x, p, mode, codes, coeffs, ctrl, p0, ws, out, check):
 
 @njit(cache=True, **NO_RUNTIME)
 def _monitor(k, x, p, half_leg, drop):
-    """The k-th signed monitor: its downward zero ends the step (spec section 5); the ground is ``drop``
+    """The k-th signed monitor: its downward zero ends the step (docs/model.md section 5); the ground is ``drop``
     below the stance foot."""
     if k == STRIKE:
         return swing_foot_height(x[:4], p) + drop
@@ -411,7 +411,7 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
                 if k == STRIKE:
                     _dense_eval(method, t_ev, t_old, h, y_old, F, buf)
                     if swing_foot_x(buf[:4], p) <= FOOT_AHEAD:
-                        continue  # scuffing: the foot dips while still behind (spec section 5)
+                        continue  # scuffing: the foot dips while still behind (docs/model.md section 5)
                 if t_ev < best_t:
                     best_t, best_k = t_ev, k
         for k in range(4):

@@ -3,7 +3,7 @@ model evaluated with numpy, with the guard and the fall checks located on each s
 
 This is the oracle the compiled engine is tested against. It steps scipy's ``DOP853``/``RK45`` classes
 itself, as ``solve_ivp`` does internally, because the guard is conditional (a downward zero of the swing-foot
-height is a strike only with the foot ahead; behind, it is scuffing and ignored, spec section 5), which
+height is a strike only with the foot ahead; behind, it is scuffing and ignored, docs/model.md section 5), which
 ``solve_ivp``'s event contract cannot express without restarting the solver.
 """
 
@@ -63,7 +63,7 @@ def _closed_loop(domain: Domain, p0: float):
 
 
 def _monitors(domain: Domain, drop: float):
-    """Signed functions of the state whose downward zero ends the step, by outcome (spec section 5); the
+    """Signed functions of the state whose downward zero ends the step, by outcome (docs/model.md section 5); the
     ground is ``drop`` below the stance foot."""
     p = domain.p
     half_leg = 0.5 * stance_leg_length(p)
@@ -150,7 +150,7 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, d
                     continue
                 x_event = sol(t_event)
                 if k == STRIKE and swing_foot_x(x_event[:4], p) <= FOOT_AHEAD:
-                    continue  # scuffing: the foot dips while still behind, ignored (spec section 5)
+                    continue  # scuffing: the foot dips while still behind, ignored (docs/model.md section 5)
                 events.append((t_event, k, x_event))
         values = new_values
         if events:

@@ -15,7 +15,7 @@ FALL_REASONS = {
     "singular_control": "the controller's decoupling matrix became singular (condition number above 1e12)",
     "diverged": "the integration failed or a joint speed exceeded 100 rad/s: the closed loop ran away",
 }
-"""The fall reasons of spec section 5, with a sentence a designer can read."""
+"""The fall reasons of docs/model.md section 5, with a sentence a designer can read."""
 
 STRIKE = "strike"
 

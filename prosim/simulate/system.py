@@ -49,7 +49,8 @@ class Guard:
         return float(swing_foot_height(x[:4], domain.p))
 
     def armed(self, x: np.ndarray, domain: Domain) -> bool:
-        """Whether a zero of ``value`` here is a strike (the swing foot ahead), not scuffing (spec section 5)."""
+        """Whether a zero of ``value`` here is a strike (the swing foot ahead), not scuffing (docs/model.md
+        section 5)."""
         return float(swing_foot_x(x[:4], domain.p)) > self.armed_ahead
 
 

@@ -2,7 +2,7 @@
 
 D. A. Winter, Biomechanics and Motor Control of Human Movement, 4th ed., Wiley 2009, Table 4.1: thigh 0.100,
 leg 0.0465 and foot 0.0145 of body mass, so shank plus foot 0.061 per leg; the rest (head, arms, trunk:
-1 - 2 (0.100 + 0.061) = 0.678) is the model's hip point mass. The paper's four subjects (spec section 2) follow
+1 - 2 (0.100 + 0.061) = 0.678) is the model's hip point mass. The paper's four subjects (docs/model.md section 2) follow
 these fractions.
 """
 

@@ -8,7 +8,7 @@ between the fitted and the averaged curve) and the rms residual.
 
 **Which form.** Per function, the candidate with the highest ``COR - PARAMETER_PENALTY x (number of
 coefficients)`` wins: each extra coefficient has to buy at least :data:`PARAMETER_PENALTY` of correlation.
-The hip position is always ``linear`` (the phase variable divides by its slope, spec 7.3).
+The hip position is always ``linear`` (the phase variable divides by its slope, docs/model.md section 7.3).
 """
 
 from __future__ import annotations

@@ -1,14 +1,14 @@
-"""The four behaviours of each step in the model's conventions (spec sections 3 and 7), and their average.
+"""The four behaviours of each step in the model's conventions (docs/model.md sections 3 and 7), and their average.
 
 For a step from the heel strike of the stance leg S to the next heel strike of the other leg W, with
 tau = t - t_start (s):
 
 - ``hip_position``: the hip's forward position relative to the stance ankle, x_hip,S - x_ankle,S (m); section
-  3's frame, in which the stance foot is at the origin (so its offset is about -0.3 m, spec 7.2);
+  3's frame, in which the stance foot is at the origin (so its offset is about -0.3 m, docs/model.md section 7.2);
 - ``swing_slope``: m_nsl = (x_hip,W - x_ankle,W) / (y_hip,W - y_ankle,W), positive when the swing foot is
-  behind the hip (spec 7.4);
+  behind the hip (docs/model.md section 7.4);
 - ``stance_knee``, ``swing_knee``: the knee angle of S and of W, thigh angle minus calf angle, each segment's
-  angle from the vertical and positive when its upper end leans forward; negative when flexed (spec 3).
+  angle from the vertical and positive when its upper end leans forward; negative when flexed (docs/model.md section 3).
 
 The model's foot is a point at the ankle, so the ankle landmark is the foot. The model's two legs share one
 hip; a person's do not (the hip landmarks differ by up to ~9 cm forward with pelvic rotation and drop). Each
@@ -81,7 +81,7 @@ def lowpass(trial: Trial, cutoff_hz: float | None = CUTOFF_HZ) -> Trial:
 
 
 def _angle(top: np.ndarray, bottom: np.ndarray) -> np.ndarray:
-    """Absolute segment angle from the vertical, positive when the upper end leans forward (spec 3)."""
+    """Absolute segment angle from the vertical, positive when the upper end leans forward (docs/model.md section 3)."""
     d = top - bottom
     return np.arctan2(d[:, 0], d[:, 1])
 

@@ -95,7 +95,7 @@ class SweepPlan:
     base
         The base design with its subject.
     axes
-        The fields the axes name, in the spec's order (units for labels, kinds).
+        The fields the axes name, in the sweep spec's order (units for labels, kinds).
     grid_shape
         The number of values of each axis for a grid sweep; ``None`` for samples.
     designs
@@ -138,8 +138,8 @@ class SweepPlan:
 
         The guess is a section point of the base; a design whose legs differ (a length or subject axis) has
         another section, so each design gets the guess's q1..q3 and velocities with its own stance angle q0
-        (spec 9: q0 follows from h(q) = 0). A design whose swing foot cannot reach the ground from there keeps
-        its own rule.
+        (docs/model.md section 9: q0 follows from h(q) = 0). A design whose swing foot cannot reach the ground
+        from there keeps its own rule.
         """
         if guess is None:
             return replace(self, base_guess=None, guess_note=note)

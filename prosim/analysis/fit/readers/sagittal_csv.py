@@ -1,7 +1,7 @@
 """prosim's sagittal CSV: ``time_s`` and ``<label>_x``, ``<label>_y`` columns, metres, x forward, y up.
 
-This is the layout of ``../shared/data`` (``time_s, {L,R}_{hip,knee,ankle,heel,toe}_{x,y}``); any other labels
-may appear as long as each has both an ``_x`` and a ``_y`` column. Empty cells and ``nan`` are gaps.
+This is the layout of ``subjects/fukuchi2018/sagittal.csv`` (``time_s, {L,R}_{hip,knee,ankle,heel,toe}_{x,y}``);
+any other labels may appear as long as each has both an ``_x`` and a ``_y`` column. Empty cells and ``nan`` are gaps.
 The layout has no events and no anthropometrics.
 """
 
