@@ -28,9 +28,9 @@ from tests.physics import angles, params, rates
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
 PAPER = [f"{k}{i}" for k in "HP" for i in range(1, 5)]
-SLOW_ORBITS = ("P2", "P3", "P4")
-"""Orbits checked only in the slow tier: the reference path needs 1-3 s for a prosthetic period, so P1 stands for
-the prosthetic orbits in the quick loop (H1-H4 take under 0.5 s each)."""
+SLOW_ORBITS = ("H2", "H3", "H4", "P2", "P3", "P4")
+"""Orbits checked only in the slow tier: the reference path needs 1-3 s for a prosthetic period and 0.2-0.6 s for a
+healthy one, so H1 and P1 stand for the others in the quick loop."""
 
 
 @cache
