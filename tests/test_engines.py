@@ -11,17 +11,26 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from numba import njit
 from numpy.testing import assert_allclose
 
 from prosim.analysis.orbit import map_jacobian, reduce_state
 from prosim.analysis.run import simulate_design
 from prosim.config import resolve_design
-from prosim.simulate import compiled, reference
-from prosim.simulate.system import build_system, solver_settings
+from prosim.control.law import PASSIVE
+from prosim.model._generated import joint_points
+from prosim.model.parameters import LINK_OFFSETS
+from prosim.simulate import compiled, events, reference
+from prosim.simulate.limits import DIVERGED, FELL_BACK, FOOT_AHEAD, HIP_TOO_LOW, STATUS, STRIKE
+from prosim.simulate.system import Domain, build_system, solver_settings
 from tests import tolerances as tol
+from tests.physics import angles, params, rates
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
 PAPER = [f"{k}{i}" for k in "HP" for i in range(1, 5)]
+SLOW_ORBITS = ("H2", "H3", "H4", "P2", "P3", "P4")
+"""Orbits checked only in the slow tier: the reference path needs 1-3 s for a prosthetic period and 0.2-0.6 s for a
+healthy one, so H1 and P1 stand for the others in the quick loop."""
 
 
 @cache
@@ -48,7 +57,7 @@ def _compare(domain, x, settings, same_steps=True):
 
 
 @pytest.mark.parametrize("method", ["DOP853", "RK45"])
-@pytest.mark.parametrize("name", PAPER)
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow) if n in SLOW_ORBITS else n for n in PAPER])
 def test_engines_agree_around_each_paper_orbit(name, method):
     system, settings, x = _orbit(name)
     settings = replace(settings, method=method)
@@ -73,6 +82,7 @@ def test_engines_agree_near_the_orbits(name, delta, domain):
     _compare(system.domains[d], x, settings, same_steps=False)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["H1", "P1"])
 def test_engines_give_the_same_eigenvalues(name):
     system, settings, x = _orbit(name)
@@ -103,6 +113,54 @@ def test_engines_agree_on_the_literal_constructions_runaway():
     _, _, x = _orbit("P1")
     seg = _compare(system.domains[0], x, settings)
     assert seg.status == "diverged"
+
+
+def _chain(q, p):
+    """Stance knee, hip, swing knee, swing foot (4, 2) in m, from docs/model.md section 3 written out in numpy."""
+    u = lambda a: np.array([np.sin(a), np.cos(a)])  # noqa: E731
+    length = {link: p[i + 1] for link, i in LINK_OFFSETS.items()}
+    phi = q[0] + q[1] + q[2]
+    knee = length["stance_calf"] * u(q[0])
+    hip = knee + length["stance_thigh"] * u(q[0] + q[1])
+    nknee = hip + length["swing_thigh"] * u(phi)
+    nfoot = nknee + length["swing_calf"] * u(phi - q[3])
+    return np.array([knee, hip, nknee, nfoot])
+
+
+@settings(max_examples=60, deadline=None)  # the first example compiles the compiled monitor
+@given(q=angles, dq=rates, p=params, drop=st.sampled_from([0.0, 0.05]))
+def test_guard_and_fall_monitors_agree_with_independent_numpy(q, dq, p, drop):
+    """The signed functions whose downward zeros end a step (docs/model.md section 5), in both engines: the
+    swing-foot height (plus the step's drop), the hip's forward speed, the hip's height over half the stance leg
+    and the joint-speed margin, against the kinematics in numpy and a central difference of the hip position."""
+    x = np.concatenate((q, dq))
+    points = _chain(q, p)
+    assert_allclose(joint_points(q, p), points, rtol=0, atol=tol.ALGEBRA, err_msg="joint points")
+    h = 1e-5 / max(1.0, np.abs(dq).max())
+    hip_speed = (_chain(q + h * dq, p)[1, 0] - _chain(q - h * dq, p)[1, 0]) / (2 * h)
+    half_leg = 0.5 * (p[LINK_OFFSETS["stance_calf"] + 1] + p[LINK_OFFSETS["stance_thigh"] + 1])
+    expected = {
+        STRIKE: points[3, 1] + drop,
+        FELL_BACK: hip_speed,
+        HIP_TOO_LOW: points[1, 1] - half_leg,
+        DIVERGED: 100.0 - np.abs(dq).max(),
+    }
+    domain = Domain("H", p, PASSIVE, np.zeros(4, dtype=np.int64), np.zeros((4, 4)), np.zeros(6), "human", "human")
+    numpy_monitors = reference._monitors(domain, drop)
+    collapse = events.collapse_height(p)
+    assert collapse == half_leg
+    for code, value in expected.items():
+        atol = tol.FD_FIRST * (1 + np.abs(dq).max()) if code == FELL_BACK else tol.ALGEBRA
+        got = _compiled_monitor(code, x, p, collapse, drop)
+        assert_allclose(got, value, rtol=0, atol=atol, err_msg=f"compiled monitor {STATUS[code]}")
+        assert_allclose(numpy_monitors[code](x), value, rtol=0, atol=atol, err_msg=f"reference monitor {STATUS[code]}")
+    assert events.strike_armed(x, p) == (points[3, 0] > FOOT_AHEAD)
+
+
+@njit(cache=False)
+def _compiled_monitor(code, x, p, collapse, drop):
+    """prosim.simulate.events.monitor compiled, as the compiled engine inlines it."""
+    return events.monitor(code, x, p, collapse, drop)
 
 
 def test_stale_engine_caches_are_pruned_and_the_current_one_marked_used(tmp_path):

@@ -7,7 +7,6 @@ Checked for content (axes, labels with units, the prosthesis red, the fall marke
 from __future__ import annotations
 
 import json
-import shutil
 import struct
 import subprocess
 import sys
@@ -71,9 +70,11 @@ def any_run(request) -> Path:
 # Files
 
 
-def test_write_figures_writes_every_png_at_a_printable_size(any_run, run_copy):
-    run_dir = run_copy(any_run)
-    written = write_figures(run_dir)
+@pytest.mark.parametrize(
+    "name", [n if n == "prosthetic_run" else pytest.param(n, marks=pytest.mark.slow) for n in RUNS]
+)  # saving a run's PNGs takes 2-5 s: the quick loop saves the prosthetic run's only
+def test_write_figures_writes_every_png_at_a_printable_size(name, drawn_runs):
+    run_dir, written = drawn_runs(name)  # write_figures on a copy of the run folder, once a session
     assert [p.name for p in written] == [f"{n}.png" for n in FIGURE_NAMES]
     for path in written:
         assert path.parent == run_dir / "figures" and path.is_file()
@@ -83,6 +84,7 @@ def test_write_figures_writes_every_png_at_a_printable_size(any_run, run_copy):
         assert path.stat().st_size > 5_000, f"{path.name}: suspiciously small ({path.stat().st_size} bytes)"
 
 
+@pytest.mark.slow
 def test_write_figures_with_gif_adds_an_animation(prosthetic_run, run_copy):
     from PIL import Image  # pillow ships with matplotlib
 
@@ -102,9 +104,9 @@ def test_write_figures_without_a_trajectory_draws_only_the_eigenvalues(prostheti
     assert [p.name for p in write_figures(run_dir)] == ["eigenvalues.png"]
 
 
+@pytest.mark.slow
 def test_write_figures_into_another_folder(healthy_run, run_copy, tmp_path):
     run_dir = run_copy(healthy_run)
-    shutil.rmtree(run_dir / "figures", ignore_errors=True)  # another test may have drawn them already
     written = write_figures(run_dir, out=tmp_path / "elsewhere")
     assert all(p.parent == tmp_path / "elsewhere" for p in written)
     assert not (run_dir / "figures").exists()
@@ -221,24 +223,30 @@ def test_outputs_prosthetic_knee_red_in_its_column(prosthetic_run, healthy_run):
     assert not red_lines(outputs_figure(load_run(healthy_run)))
 
 
-def test_torques_four_panels_in_n_m_prosthetic_knee_red_and_thick(healthy_run, prosthetic_run):
+def test_torques_four_panels_in_n_m_prosthetic_joints_red(healthy_run, prosthetic_run):
     fig_h, fig_p = torques_figure(load_run(healthy_run)), torques_figure(load_run(prosthetic_run))
     for fig in (fig_h, fig_p):
         assert len(fig.axes) == 4
         assert all("(N m)" in ax.get_ylabel() for ax in fig.axes)
         assert fig.axes[-1].get_xlabel() == "time (s)"
     assert not red_lines(fig_h)
-    thick = [line for line in red_lines(fig_p) if line.get_linewidth() >= 1.5]
-    assert len(thick) == 2, "the prosthetic knee: swing knee in HU, stance knee in PR"
+    red_panels = [k for k, ax in enumerate(fig_p.axes) for line in ax.lines if line in red_lines(fig_p)]
+    assert red_panels == [0, 1, 3], "PR: the prosthetic ankle and stance knee; HU: the prosthetic swing knee"
 
 
-def test_torques_prosthetic_knee_line_is_the_prosthetic_knee_torque(prosthetic_run):
+def test_torques_red_curves_are_the_prosthetic_joints_torques(prosthetic_run):
+    """The red curves in the knee panels are prosthetic_knee_torque, HU then PR; the one in the ankle panel is the
+    passive prosthetic ankle's (zero) torque in PR."""
     run = load_run(prosthetic_run)
     fig = torques_figure(run)
+    ankle, stance_knee, _, swing_knee = fig.axes
+    red = red_lines(fig)
+    knee = [line for ax in (stance_knee, swing_knee) for line in ax.lines if line in red]
+    drawn = np.concatenate([line.get_ydata() for line in sorted(knee, key=lambda ln: ln.get_xdata()[0])])
     pk = run.trajectory["prosthetic_knee_torque"]
-    thick = [line for line in red_lines(fig) if line.get_linewidth() >= 1.5]
-    drawn = np.concatenate([line.get_ydata() for line in sorted(thick, key=lambda ln: ln.get_xdata()[0])])
-    np.testing.assert_allclose(drawn, pk, rtol=0, atol=1e-9, err_msg="the red curve is prosthetic_knee_torque")
+    np.testing.assert_allclose(drawn, pk, rtol=0, atol=1e-9, err_msg="the red knee curves are prosthetic_knee_torque")
+    (ankle_line,) = [line for line in ankle.lines if line in red]
+    np.testing.assert_allclose(ankle_line.get_ydata(), 0.0, rtol=0, atol=1e-12, err_msg="passive prosthetic ankle")
 
 
 def test_eigenvalues_on_the_unit_circle_dominant_annotated(prosthetic_run):
@@ -285,6 +293,7 @@ def test_building_figures_leaves_matplotlib_settings_alone(prosthetic_run):
     assert dict(matplotlib.rcParams) == before
 
 
+@pytest.mark.slow
 def test_the_render_layer_never_imports_pyplot(healthy_run):
     code = (
         "import sys; from pathlib import Path; import prosim.render.report; "
@@ -295,6 +304,7 @@ def test_the_render_layer_never_imports_pyplot(healthy_run):
     subprocess.run([sys.executable, "-c", code], check=True, timeout=120)
 
 
+@pytest.mark.slow
 def test_a_run_without_an_orbit_draws_without_a_fixed_point(prosthetic_run, run_copy):
     """verdict no_orbit (Newton failed): the last trajectory is drawn, no fixed point, no eigenvalues."""
     run_dir = run_copy(prosthetic_run)

@@ -3,7 +3,7 @@ model evaluated with numpy, with the guard and the fall checks located on each s
 
 This is the oracle the compiled engine is tested against. It steps scipy's ``DOP853``/``RK45`` classes
 itself, as ``solve_ivp`` does internally, because the guard is conditional (a downward zero of the swing-foot
-height is a strike only with the foot ahead; behind, it is scuffing and ignored, spec section 5), which
+height is a strike only with the foot ahead; behind, it is scuffing and ignored, docs/model.md section 5), which
 ``solve_ivp``'s event contract cannot express without restarting the solver.
 """
 
