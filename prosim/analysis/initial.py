@@ -131,8 +131,8 @@ def initial_guess(
             where = resolved.design_path or "the design"
             raise DesignError(
                 f"{where}: initial_guess.q[0] = {x[0]:.6f} rad does not put the swing foot on the ground: the "
-                f"section (docs/model.md section 9) needs q0 = {q0:.6f} rad for these q1..q3; give that value (q0 follows from "
-                "h(q) = 0)",
+                f"section (docs/model.md section 9) needs q0 = {q0:.6f} rad for these q1..q3; give that value "
+                "(q0 follows from h(q) = 0)",
                 [("initial_guess.q", "q0 off the section")],
             )
         return z, "design"

@@ -87,16 +87,16 @@ class Controller(FrozenModel):
     )
     construction: Literal["override", "literal"] = Field(
         default="override",
-        description="How the HU domain's control is built (docs/model.md section 8.3): 'override' (the healthy torque with "
-        "the prosthetic knee's replaced by its PD torque) or 'literal' (the paper's wording; diverges); "
+        description="How the HU domain's control is built (docs/model.md section 8.3): 'override' (the healthy "
+        "torque with the prosthetic knee's replaced by its PD torque) or 'literal' (the paper's wording; diverges); "
         "prosthetic designs only",
     )
     hip_velocity_scale: Real = Field(
         default=1.0,
         gt=0,
         le=10,
-        description="Factor c on the hip-velocity target in HU (y1 = p_hip' - c v_hip; docs/model.md section 8.3); 1.0 is the "
-        "paper as printed; prosthetic designs only",
+        description="Factor c on the hip-velocity target in HU (y1 = p_hip' - c v_hip; docs/model.md section 8.3); "
+        "1.0 is the paper as printed; prosthetic designs only",
         json_schema_extra={"units": "dimensionless"},
     )
 

@@ -167,8 +167,8 @@ def _knee_pd(R, ctrl, output):
 
 @jitable
 def knee_pd(q, dq, p, codes, coeffs, ctrl, hip_x0, output):
-    """PD torque toward a human knee function: u_p = -kp y_p - kd y_p' (docs/model.md section 8.3), y_p' with the tau' term;
-    ``output`` is the knee's output (``Y_STK`` or ``Y_NSK``)."""
+    """PD torque toward a human knee function: u_p = -kp y_p - kd y_p' (docs/model.md section 8.3), y_p' with
+    the tau' term; ``output`` is the knee's output (``Y_STK`` or ``Y_NSK``)."""
     return _knee_pd(_rows(closed_loop_terms(q, dq, p), q, dq, codes, coeffs, ctrl, hip_x0), ctrl, output)
 
 
