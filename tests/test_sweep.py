@@ -263,6 +263,7 @@ def test_running_again_recomputes_nothing(serial_sweep):
     assert SweepStore(run.store_path).rows() == before
 
 
+@pytest.mark.slow
 def test_two_workers_give_the_same_rows_as_one(serial_sweep, tmp_path):
     spec, run, _ = serial_sweep
     parallel = run_sweep(load_sweep(spec), tmp_path / "parallel", workers=2, chunk_size=1)
@@ -272,6 +273,7 @@ def test_two_workers_give_the_same_rows_as_one(serial_sweep, tmp_path):
     assert result_rows(parallel.folder) == result_rows(run.folder)
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_gives_the_same_rows(serial_sweep, tmp_path):
     pytest.importorskip("dask.distributed")
     spec, run, _ = serial_sweep
@@ -304,7 +306,7 @@ def test_a_failing_design_is_stored_and_the_sweep_goes_on(tmp_path, monkeypatch)
 
 def test_a_length_axis_gets_the_base_guess_on_each_designs_own_section(tmp_path):
     """Longer or shorter legs have another section: each design's guess keeps the base's q1..q3 and velocities
-    with its own stance angle q0, so the search starts (spec 9) instead of rejecting the guess."""
+    with its own stance angle q0, so the search starts (docs/model.md section 9) instead of rejecting the guess."""
     from prosim.model.impact import section_stance_angle
     from prosim.simulate.system import build_system
 
@@ -379,6 +381,7 @@ def _snapshot(out: Path) -> dict[str, dict]:
         return store.rows()
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(sys.platform != "linux", reason="signals and /proc as on Linux")
 def test_killed_and_interrupted_sweeps_resume_without_loss_or_recomputation(tmp_path):
     spec = write_spec(tmp_path, KD12)  # with metrics: 0.2-1 s a design, so the kills land mid-way

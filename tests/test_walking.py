@@ -1,4 +1,4 @@
-"""The walking engine end to end: the spec's reference numbers (section 10.2), falls, and sensitivities."""
+"""The walking engine end to end: the reference numbers of docs/model.md section 10.2, falls, and sensitivities."""
 
 from __future__ import annotations
 
@@ -8,18 +8,19 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from prosim.analysis.orbit import poincare_map, reduce_state
+from prosim.analysis.orbit import FD_STEP, map_jacobian, poincare_map, reduce_state, run_cycle
 from prosim.analysis.run import simulate_design
 from prosim.config import resolve_design
 from prosim.control.law import PASSIVE
 from prosim.model._generated import hip_x_jacobian, swing_foot_height, swing_foot_x
+from prosim.model.impact import section_stance_angle
 from prosim.simulate import events, reference
 from prosim.simulate.engines import get_engine
 from prosim.simulate.limits import STRIKE
 from prosim.simulate.reference import integrate_domain
 from prosim.simulate.system import Domain, SolverSettings, build_system
 from tests import tolerances as tol
-from tests.physics import design_variant
+from tests.physics import central_difference, design_variant
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
 
@@ -87,7 +88,42 @@ def test_p1_reproduces_the_spec(p1):
     )
 
 
-@pytest.mark.slow
+def test_h1_non_dominant_eigenvalues_are_negligible(h1):
+    """With feedback linearization six of the seven eigenvalues are ~exp(-T/eps) (docs/model.md section 9): the
+    reported ones sit at the finite-difference noise, far below the dominant one."""
+    moduli = np.abs(h1.orbit.eigenvalues)
+    assert moduli.size == 7 and moduli[0] > 0.1
+    assert_allclose(moduli[1:], 0.0, rtol=0, atol=tol.FAST_EIGENVALUES, err_msg="H1 non-dominant eigenvalues")
+
+
+def _dominant(J):
+    ev = np.linalg.eigvals(J)
+    return ev[np.argmax(np.abs(ev))]
+
+
+def test_p1_dominant_eigenvalue_is_the_same_on_the_hu_and_the_pr_section(p1):
+    """The two-step map on the PR section (built here from the engine's public steps: the fixed point carried
+    through HU, then PR then HU, q0 on PR's own guard) is conjugate to the HU-section map: same eigenvalues."""
+    system, settings, x_star = p1.system, p1.settings, p1.orbit.x_star
+    step = get_engine("compiled").step
+    z_hu = reduce_state(x_star)
+    J_hu = map_jacobian(system, z_hu, settings, step)
+    pr = system.domains[1]
+    z_pr = reduce_state(step(system.domains[0], x_star, settings).x_plus)
+
+    def map_on_pr(z):
+        x0 = np.concatenate(([section_stance_angle(z[:3], pr.p)], z))
+        hu = run_cycle(system, x0, settings, step, start=1).segments[-1]
+        assert hu.domain == "HU" and hu.struck
+        return reduce_state(hu.x_plus)
+
+    assert_allclose(map_on_pr(z_pr), z_pr, rtol=0, atol=1e-9, err_msg="the PR-section point is a fixed point")
+    J_pr = central_difference(map_on_pr, z_pr, FD_STEP)
+    assert_allclose(
+        _dominant(J_pr), _dominant(J_hu), rtol=0, atol=tol.SECTION_EIGENVALUE, err_msg="dominant eigenvalue, PR vs HU"
+    )
+
+
 @pytest.mark.parametrize("eps", [0.01, 0.05])
 def test_h1_is_insensitive_to_eps(h1, eps):
     run = simulate_design(
@@ -97,15 +133,15 @@ def test_h1_is_insensitive_to_eps(h1, eps):
             initial_guess={"q": list(H1_REF[:4]), "dq": list(H1_REF[4:])},
         )
     )
-    # spec 10.2 says < 1e-3; at eps = 0.05 the velocities move by 1.03e-3 (configurations by 2e-5)
+    # docs/model.md section 10.2: about 1e-3; at eps = 0.05 the velocities move by 1.03e-3 (configurations by 2e-5)
     assert_allclose(run.orbit.x_star, h1.orbit.x_star, rtol=0, atol=1.1e-3, err_msg=f"eps = {eps}")
     assert_allclose(run.orbit.x_star[:4], h1.orbit.x_star[:4], rtol=0, atol=1e-4)
     assert_allclose(abs(run.orbit.eigenvalues[0]), abs(h1.orbit.eigenvalues[0]), rtol=0, atol=1e-4)
 
 
-@pytest.mark.slow
 def test_h1_is_insensitive_to_the_integrator(h1):
-    """DOP853 at rtol 1e-8 (the design) against RK45 at rtol 1e-10: fixed points within 1e-9 (spec 10.2)."""
+    """DOP853 at rtol 1e-8 (the design) against RK45 at rtol 1e-10: fixed points within 1e-9 (docs/model.md
+    section 10.2)."""
     run = simulate_design(
         design_variant(
             DESIGNS / "paper" / "H1.yaml",
@@ -135,7 +171,7 @@ def test_literal_construction_diverges_in_hu():
     run = simulate_design(resolve_design(DESIGNS / "examples" / "literal_S1.yaml"))
     orbit = run.orbit
     assert (orbit.verdict, orbit.reason, orbit.fall.domain) == ("falls", "diverged", "HU")
-    assert orbit.fall.time < 0.05, "the literal construction runs away within milliseconds (spec 8.3)"
+    assert orbit.fall.time < 0.05, "the literal construction runs away within milliseconds (docs/model.md section 8.3)"
 
 
 def _h1_domain():

@@ -9,15 +9,16 @@ FD_SECOND = 1e-5
 ENERGY_DRIFT = 1e-8
 """Relative drift of the total energy over one second of unforced motion at rtol 1e-12 (DOP853)."""
 SPEC_FIXED_POINT = 1e-4
-"""Fixed points against the spec's published 6-digit references (section 10.2)."""
+"""Fixed points against the 6-digit references of docs/model.md section 10.2."""
 SPEC_EIGENVALUE = 1e-3
-"""The dominant eigenvalue's modulus against the spec's 4-digit references (1e-3 is the issue's bound)."""
+"""The dominant eigenvalue's modulus against the 4-digit references of docs/model.md section 10.2 (1e-3 is the
+issue's bound)."""
 SPEC_STEP = 1e-4
-"""Step durations and lengths against the spec's 4-digit references (s, m)."""
+"""Step durations and lengths against the 4-digit references of docs/model.md section 10.2 (s, m)."""
 EPS_SENSITIVITY = 1e-3
-"""How far the fixed point may move for eps in [0.01, 0.05] (spec 10.2)."""
+"""How far the fixed point may move for eps in [0.01, 0.05] (docs/model.md section 10.2)."""
 GUARD_AT_FIG5A = 3.2e-3
-"""|h| at the paper's Fig. 5a configurations, m: the table's 3-decimal rounding (spec 11.1 says 3.1 mm;
+"""|h| at the paper's Fig. 5a configurations, m: the table's 3-decimal rounding (docs/model.md section 11.1 says 3.1 mm;
 P1 gives 3.105 mm)."""
 ENGINE_STATE = 1e-9
 """Post-impact states between the compiled engine and the reference path (same method and tolerance)."""
@@ -47,3 +48,19 @@ transient amplify that."""
 MOMENTUM_BALANCE = 1e-4
 """Over one period, (integral of F dt + the strikes' impulses) against (0, m g T), relative to m g T: the
 trapezoid on the dense grid; measured 3.5e-5 (H1) and 7.9e-6 (P1), each step alone at most 3.5e-5."""
+SECTION_EIGENVALUE = 1e-6
+"""The dominant eigenvalue of a prosthetic orbit on the HU section against the PR section: the two two-step maps
+are conjugate (B after A, A after B) and share their eigenvalues; both Jacobians by central differences (step
+1e-6) with the compiled engine. P1: 1.1e-7."""
+FAST_EIGENVALUES = 1e-5
+"""Bound on the moduli of a healthy orbit's six non-dominant eigenvalues: truly ~exp(-T/eps) ~ 1e-13, seen
+through the finite-difference noise (about 1e-7 at step 1e-6). H1: 1.9e-7."""
+WORK_SUBSTEPS = 1e-4
+"""Change of the metrics' work integrals between 8 and 16 Hermite sub-steps, relative to the period's total
+absolute work. Not 1e-6: the trapezoid on the sub-steps converges as their width squared (measured: H1 6.2e-5,
+P1 1.8e-5, both on the total absolute work; each doubling divides the change by 4, so 1e-6 would take about 256
+sub-steps or a higher-order rule)."""
+WORK_DENSE = 2e-4
+"""The metrics' work integrals against the same integrals on the integrator's own dense output (scipy DOP853,
+64 trapezoid points a step), relative to the period's total absolute work: the Hermite sub-steps' quadrature
+error. Measured: P1 2.0e-5; H1 1.35e-4 (its total absolute work), hence 2e-4, not 1e-4."""

@@ -25,7 +25,7 @@ from prosim.model._generated import (
 )
 
 GRAVITY = 9.81
-"""Gravitational acceleration (m/s^2), spec section 1."""
+"""Gravitational acceleration (m/s^2), docs/model.md section 1."""
 
 LINK_OFFSETS = {
     "stance_calf": P_STANCE_CALF,
