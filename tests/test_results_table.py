@@ -42,3 +42,4 @@ def test_the_stored_results_are_what_the_designs_give_now():
     for path in tool.shipped_designs():
         row = tool.design_row(path)
         assert row == stored[row["design"]], row["design"]
+    assert tool.terminal_text() == json.loads(tool.DATA.read_text())["terminal"], "the README's terminal example"

@@ -67,12 +67,39 @@ def design_row(path: Path) -> dict:
     return row
 
 
+TERMINAL_DESIGN = "designs/paper/H1.yaml"
+TERMINAL_COLUMNS = "100"
+
+
+def terminal_text() -> str:
+    """What ``prosim simulate designs/paper/H1.yaml --no-figures`` prints on a 100-column terminal: its verdict
+    table and its contact table (the README's example)."""
+    import os
+    import subprocess
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        env = {**os.environ, "COLUMNS": TERMINAL_COLUMNS, "NO_COLOR": "1", "TERM": "dumb"}
+        done = subprocess.run(
+            [sys.executable, "-m", "prosim", "simulate", TERMINAL_DESIGN, "--no-figures", "--out", tmp],
+            capture_output=True,
+            text=True,
+            cwd=ROOT,
+            env=env,
+        )
+    lines = [line.rstrip() for line in done.stdout.splitlines()]
+    head = lines[: next(i for i, line in enumerate(lines) if line.startswith("└")) + 1]
+    start = next(i for i, line in enumerate(lines) if line.startswith("contact with the ground"))
+    stop = next(i for i in range(start + 1, len(lines)) if lines[i].startswith("gait and device metrics"))
+    return "\n".join([f"$ prosim simulate {TERMINAL_DESIGN} --no-figures", *head, "...", *lines[start:stop], "..."])
+
+
 def run_all() -> dict:
     rows = []
     for path in shipped_designs():
         rows.append(design_row(path))
         print(f"{rows[-1]['design']}: {rows[-1]['verdict']}", flush=True)
-    return {"generated_by": "python tools/results_table.py", "designs": rows}
+    return {"generated_by": "python tools/results_table.py", "designs": rows, "terminal": terminal_text()}
 
 
 def _cell(value, fmt: str) -> str:
@@ -114,7 +141,11 @@ def designs_table(data: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-BLOCKS = {"designs": designs_table}
+def terminal_block(data: dict) -> str:
+    return "```text\n" + data["terminal"] + "\n```\n"
+
+
+BLOCKS = {"designs": designs_table, "simulate-h1": terminal_block}
 """The generated blocks by name."""
 
 

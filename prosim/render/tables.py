@@ -39,7 +39,8 @@ def result_tables(run: RunResult) -> list[Table]:
     nw = rec.newton
     head.add_row(
         "search",
-        f"{nw.forward_maps} forward maps, {nw.iterations} Newton iterations, "
+        f"{nw.forward_maps} forward map{'s' * (nw.forward_maps != 1)}, {nw.iterations} Newton "
+        f"iteration{'s' * (nw.iterations != 1)}, "
         f"residual {nw.residual:.2e}; initial guess: {rec.initial_guess}",
     )
     if rec.fall is not None:
