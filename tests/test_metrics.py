@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -118,6 +119,9 @@ def orbit_run(request):
 
 
 def _work(m):
+    """The work integrals of a metrics document or record (``GaitMetrics``), by (group, key)."""
+    if not isinstance(m, dict):
+        m = {k: v for k, v in dataclasses.asdict(m).items() if v is not None}
     return {(group, key): m[group][key] for group, key in WORK_KEYS if group in m}
 
 
