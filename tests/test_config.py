@@ -443,12 +443,13 @@ def test_design_hash_is_stable_and_sensitive() -> None:
     assert design_hash(other_subject) != digest, "the subject's content is part of the hash"
 
 
-#: The hashes of two shipped designs, as computed at commit 7d44ad3. Sweep stores are keyed by this hash, so a
-#: change of the hashing (not of the design or subject files) silently orphans every stored result: change
-#: these only together with the files, or on purpose.
+#: The hashes of two shipped designs. Sweep stores are keyed by this hash, so a change of the hashing (not of the
+#: design or subject files) silently orphans every stored result: change these only together with the files, or
+#: on purpose. Changed on purpose with result schema 2: every resolved design carries its limits (with their
+#: defaults) and prosthetic foot, and the subjects' notes refer to docs/model.md.
 PINNED_HASHES = {
-    "designs/paper/P1.yaml": "b270381fcfc49611c7413329a2d317c769ebbe2bcf7860838c876ac903173140",
-    "designs/paper/H1.yaml": "efb0dd8f64b417cc08a2219b0737b89a0817acd5254e0b50e306a8ccd6b5760f",
+    "designs/paper/P1.yaml": "9cfe7be4c1e587bfaefa1b87aa101f3fbc0f03c19eca79d5c490b328e638bd55",
+    "designs/paper/H1.yaml": "88fee91e49e2f2c70fae743a4cca1bdb400a5658d71485603325db96d1c00e16",
 }
 
 

@@ -10,7 +10,7 @@ import pytest
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
-from prosim.analysis import metrics
+from prosim.analysis import dense
 from prosim.analysis.metrics import _owner, gait_metrics
 from prosim.analysis.run import body_mass, simulate_design
 from prosim.analysis.trajectory import trajectory_arrays
@@ -134,14 +134,15 @@ def _assert_work_close(got, expected, tolerance, what):
 
 
 def test_work_integrals_are_converged_in_the_hermite_sub_steps(orbit_run, monkeypatch):
-    """Doubling the sub-steps (metrics.SUBDIVISIONS, 8 to 16) barely changes the work (tolerances.WORK_SUBSTEPS
+    """Doubling the sub-steps (dense.SUBDIVISIONS, 8 to 16) barely changes the work (tolerances.WORK_SUBSTEPS
     says why not to 1e-6)."""
     run = orbit_run
     mass = body_mass(run.system)
 
     def work(subdivisions):
-        monkeypatch.setattr(metrics, "SUBDIVISIONS", subdivisions)
-        return _work(gait_metrics(run.system, run.orbit.trajectory, mass, compiled.closed_loop_along))
+        monkeypatch.setattr(dense, "SUBDIVISIONS", subdivisions)
+        fine = dense.period_dense(run.system, run.orbit.trajectory, compiled.contact_along)
+        return _work(gait_metrics(run.system, run.orbit.trajectory, mass, fine))
 
     eight = work(8)
     assert eight == _work(run.record.to_json()["metrics"]), "8 is the metrics' own setting"

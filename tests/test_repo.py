@@ -36,15 +36,11 @@ OUTSIDE_REFERENCE = re.compile(r"\bspec (section )?\d|\bspec\ssection|\bthe\sspe
 is docs/model.md now) or the shared folder beside the repository."""
 SELF_EXPLAINING = ("prosim", "tests", "tools", "docs")
 KEPT = {
-    ("prosim/analysis/fit/output.py", "Table I's offset (spec 7.2)"),
-    ("prosim/analysis/fit/output.py", "(spec sections 4 and 11.5)"),
-    ("prosim/analysis/fit/output.py", "Conventions (spec sections 3, 7)"),
     ("prosim/config/sweep.py", "relative to the spec's folder or absolute"),
 }
 """Known exceptions, each a string literal that reaches users as it is and so is changed by its module's owner,
-not by a documentation pass: field descriptions that ``prosim schema`` prints (design.py; the sweep spec's own
-folder in sweep.py, no outside document), and notes ``prosim fit`` writes into subject files (output.py, which
-tests/test_fit.py compares with the shipped subjects/fukuchi2018). Remove an entry when its string is fixed."""
+not by a documentation pass: the sweep spec's own folder in sweep.py (no outside document). Remove an entry when
+its string is fixed."""
 
 
 def _text_files():

@@ -1,4 +1,4 @@
-# The paper's prosthetic model (spec 8.3) on a subject fitted from a real person's walking: `prosim fit` on one
+# The paper's prosthetic model (docs/model.md section 8.3) on a subject fitted from a real person's walking: `prosim fit` on one
 # overground trial of Fukuchi et al. 2018 (CC BY 4.0; subjects/fukuchi2018/, docs/fit.md). The prosthesis has
 # the fitted leg's masses and lengths. Expected: stable (spectral radius about 0.02).
 subject: fukuchi2018
@@ -6,7 +6,7 @@ model: prosthetic
 prosthesis:
   # thigh and shank omitted: the prosthesis is the subject's own leg, the paper's case.
   ankle: {mode: passive}
-  knee: {kp: 1000.0, kd: 50.0}   # N m/rad, N m s/rad (spec 8.3)
+  knee: {kp: 1000.0, kd: 50.0}   # N m/rad, N m s/rad (docs/model.md section 8.3)
 controller:
   construction: override
   # prosim's sound-side push-off, as designs/paper/P1.yaml: with 1.0 (the paper as printed) this walker falls

@@ -1,5 +1,5 @@
 # H2: the paper's healthy model for subject S2 (Sinnet, Zhao and Ames, Fig. 5a, column H2).
 # One domain, feedback linearization of the hip velocity, stance knee, swing slope and swing knee through all
-# four joints (spec 8.2). Everything but the subject is prosim's default (eps 0.02 s, DOP853, rtol 1e-8).
+# four joints (docs/model.md section 8.2). Everything but the subject is prosim's default (eps 0.02 s, DOP853, rtol 1e-8).
 subject: S2
 model: healthy

@@ -1,16 +1,16 @@
 # P3: the paper's prosthetic model for subject S3 (Sinnet, Zhao and Ames, Fig. 5a, column P3), as prosim runs it.
 # Two domains: HU (standing on the human leg, the prosthesis swinging) and PR (standing on the prosthesis), with
-# a passive prosthetic ankle and a PD-controlled prosthetic knee (spec 8.3). Expected to walk (a stable orbit).
+# a passive prosthetic ankle and a PD-controlled prosthetic knee (docs/model.md section 8.3). Expected to walk (a stable orbit).
 subject: S3
 model: prosthetic
 prosthesis:
   # thigh and shank omitted: the prosthesis has the subject's own leg's masses and lengths, the paper's case
   # ("both models have the same mass and length distribution").
   ankle: {mode: passive}
-  knee: {kp: 1000.0, kd: 50.0}   # N m/rad, N m s/rad (spec 8.3; values the paper does not give)
+  knee: {kp: 1000.0, kd: 50.0}   # N m/rad, N m s/rad (docs/model.md section 8.3; values the paper does not give)
 controller:
-  construction: override       # the healthy torque, the prosthetic knee's replaced by its PD torque (spec 8.3)
+  construction: override       # the healthy torque, the prosthetic knee's replaced by its PD torque (docs/model.md section 8.3)
   # prosim's construction, not the paper's: the sound (human) side pushes the hip 2.5x faster in HU so the
-  # passive-ankle prosthetic step can vault; with 1.0 (the paper as printed) the walker falls back (spec 8.3).
+  # passive-ankle prosthetic step can vault; with 1.0 (the paper as printed) the walker falls back (docs/model.md section 8.3).
   # See designs/paper-as-printed/P3.yaml for the paper's own setting.
   hip_velocity_scale: 2.5

@@ -1,12 +1,12 @@
 """The ground's force on the stance foot along a trajectory, and its impulse on the striking foot at impact.
 
-The model's stance foot is pinned (spec 3), so the ground supplies whatever force holds it: the pin's
+The model's stance foot is pinned (docs/model.md section 3), so the ground supplies whatever force holds it: the pin's
 constraint force, which is the rate of change of the walker's linear momentum plus its weight,
 
     F = m (a_com + g e_z),      a_com = J_com(q) q'' + d/dt(J_com) q'        (Newton for the whole walker)
 
 with q'' the closed loop's accelerations. In single support only the stance foot touches the ground, so F is
-the ground reaction force. At a foot strike (spec 6) the striking foot receives the impulse
+the ground reaction force. At a foot strike (docs/model.md section 6) the striking foot receives the impulse
 I = m (v_com+ - v_com-): in the extended model the old stance foot is free during the impact, so only the
 striking foot's impulse changes the momentum.
 
@@ -32,7 +32,7 @@ from prosim.simulate.results import DomainSegment, HybridTrajectory
 from prosim.simulate.system import Domain, DomainName, HybridSystem
 
 POST_IMPACT_WINDOW = 0.01
-"""Time after each step's start (s) whose contact forces are reported but not judged (spec 12): the
+"""Time after each step's start (s) whose contact forces are reported but not judged (docs/model.md section 12): the
 feedback-linearizing transient right after an impact."""
 
 

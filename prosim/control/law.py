@@ -1,5 +1,8 @@
 """Outputs, phase variable, feedback linearization and the prosthetic knee's PD (docs/model.md sections 7-8).
 
+One module on purpose (just over 450 lines): the closed loop, one small function per construction, compiled as
+one unit into the engine.
+
 Everything here takes the domain as plain arrays (the architecture's "engine is data"), so the reference
 path calls these functions with numpy and the compiled engine compiles the same code:
 

@@ -1,5 +1,7 @@
 """The figures of a run, drawn from its record and trajectory only (``result.json``, ``trajectory.npz``).
 
+One module on purpose (over 450 lines): the run's figures share their segment helpers, colours and layout.
+
 Each figure has a builder ``<name>_figure(run: RunData) -> Figure`` (matplotlib's object API on an Agg canvas,
 never pyplot) and :func:`write_figures` writes them all as ``run_dir/figures/<name>.png``:
 

@@ -1,5 +1,8 @@
 """The compiled engine: a whole step in compiled code, one integration call per domain.
 
+One module on purpose (over 450 lines): the integrator, its event location and the kernels compiled beside it
+share numba's cache and its no-runtime rules.
+
 The same generated model terms and the same control law as the reference path (they are ``jitable``), an
 explicit adaptive Runge-Kutta integrator that mirrors scipy's ``DOP853`` and ``RK45`` (the same tableaux, the
 same error norms, the same step-size control and initial step), the guard with the scuffing rule and the fall

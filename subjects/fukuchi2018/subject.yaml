@@ -24,8 +24,8 @@ notes:
 - 'Segment masses: body mass 70 kg from --mass, distributed by Winter''s fractions (thigh 10.0 %, shank and foot
   6.1 % of body mass per leg, the rest at the hip; Winter, Biomechanics and Motor Control of Human Movement, 4th
   ed. (2009), Table 4.1). Point masses at the segment midpoints and no segment inertia, like the paper''s subjects
-  (spec sections 4 and 11.5).'
-- 'Conventions (spec sections 3, 7): the model''s foot is a point at the ankle, so the ankle landmark is the foot;
+  (docs/model.md sections 4 and 11.5).'
+- 'Conventions (docs/model.md sections 3, 7): the model''s foot is a point at the ankle, so the ankle landmark is the foot;
   each function is measured on the chain of the leg it describes, from that leg''s own hip landmark (hip position
   and stance knee: the stance leg; slope and swing knee: the swing leg). tau = 0 at the heel strike that starts
   a step.'
@@ -54,7 +54,7 @@ human_functions:
     table_row: null
     note: 'Fitted by prosim fit (least squares, the paper''s eq. 8) to the average of 3 steps over tau in [0, 0.542]
       s: form linear (c0 + c1 t), COR 0.9992, rms residual 0.00653 m; the only form tried. Section 3''s frame: the
-      hip''s forward position relative to the stance ankle, so c0 differs from Table I''s offset (spec 7.2); c1
+      hip''s forward position relative to the stance ankle, so c0 differs from Table I''s offset (docs/model.md section 7.2); c1
       is v_hip.'
   swing_slope:
     form: sinusoid

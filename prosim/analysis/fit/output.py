@@ -32,7 +32,7 @@ def _function(result: FitResult, name: str) -> dict:
     chosen = f"chosen by COR - {PARAMETER_PENALTY:g} x coefficients over: {others}" if others else "the only form tried"
     frame = (
         " Section 3's frame: the hip's forward position relative to the stance ankle, so c0 differs from "
-        "Table I's offset (spec 7.2); c1 is v_hip."
+        "Table I's offset (docs/model.md section 7.2); c1 is v_hip."
         if name == "hip_position"
         else ""
     )
@@ -71,8 +71,8 @@ def subject_document(result: FitResult) -> dict:
         f"{lengths['shank']['mean']:.4f} m (L {lengths['shank']['L']:.4f}, R {lengths['shank']['R']:.4f}, sd "
         f"{lengths['shank']['std']:.4f}).",
         f"Segment masses: {masses['how']}. Point masses at the segment midpoints and no segment inertia, like the "
-        "paper's subjects (spec sections 4 and 11.5).",
-        "Conventions (spec sections 3, 7): the model's foot is a point at the ankle, so the ankle landmark is the "
+        "paper's subjects (docs/model.md sections 4 and 11.5).",
+        "Conventions (docs/model.md sections 3, 7): the model's foot is a point at the ankle, so the ankle landmark is the "
         "foot; each function is measured on the chain of the leg it describes, from that leg's own hip landmark "
         "(hip position and stance knee: the stance leg; slope and swing knee: the swing leg). tau = 0 at the heel "
         "strike that starts a step.",
