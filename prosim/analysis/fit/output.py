@@ -72,8 +72,8 @@ def subject_document(result: FitResult) -> dict:
         f"{lengths['shank']['std']:.4f}).",
         f"Segment masses: {masses['how']}. Point masses at the segment midpoints and no segment inertia, like the "
         "paper's subjects (docs/model.md sections 4 and 11.5).",
-        "Conventions (docs/model.md sections 3, 7): the model's foot is a point at the ankle, so the ankle landmark is the "
-        "foot; each function is measured on the chain of the leg it describes, from that leg's own hip landmark "
+        "Conventions (docs/model.md sections 3, 7): the model's foot is a point at the ankle, so the ankle landmark is "
+        "the foot; each function is measured on the chain of the leg it describes, from that leg's own hip landmark "
         "(hip position and stance knee: the stance leg; slope and swing knee: the swing leg). tau = 0 at the heel "
         "strike that starts a step.",
         *[f"Data: {note}" for note in result.notes],
