@@ -119,7 +119,7 @@ def warm_cli(repeats):
         t0 = time.perf_counter()
         done = subprocess.run(cmd, cwd=ROOT, capture_output=True)
         times.append(time.perf_counter() - t0)
-        if done.returncode != 0:
+        if done.returncode not in (0, 1):  # 1: a verdict other than stable (H1 is infeasible from result schema 2)
             raise SystemExit(f"prosim simulate failed: {done.stderr.decode()[-500:]}")
     return statistics.median(times)
 
