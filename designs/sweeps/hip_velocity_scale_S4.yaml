@@ -1,7 +1,8 @@
-# Sound-side push-off for subject S4: the smallest hip_velocity_scale c (docs/model.md section 8.3) at which P4 walks stably.
+# Sound-side push-off for subject S4: the smallest hip_velocity_scale c (docs/model.md section 8.3) with a stable orbit for P4.
 # c = 1.0 is the paper as printed (the walker falls back onto the prosthesis); the paper designs use 2.5.
-# Every design starts its orbit search from P4's fixed point (c = 2.5): the summary's "smallest stable" is
-# the answer (the spec found 1.9 for S1, 2.1 for S2, 2.2 for S4 and at most 1.9 for S3).
+# Every design starts its orbit search from P4's fixed point (c = 2.5). Since result schema 2 every orbit of
+# these sweeps is `infeasible` (the ground would have to pull on the human stance foot, docs/limits.md): the
+# smallest c with an orbit is the smallest `infeasible` row of results.csv, not the summary's \"stable\" range (the spec found 1.9 for S1, 2.1 for S2, 2.2 for S4 and at most 1.9 for S3).
 #   prosim sweep designs/sweeps/hip_velocity_scale_S4.yaml --out runs/sweeps/hip_velocity_scale_S4
 base: ../paper/P4.yaml
 axes:
