@@ -242,6 +242,7 @@ def test_addresses_in_the_inputs_do_not_reach_the_report(drawn_copy):
     assert "://" not in text and "example.org/gait" in text
 
 
+@pytest.mark.slow  # two reports with their figures drawn: about 6 s
 def test_html_special_characters_in_the_inputs_are_escaped(healthy_run, tmp_path):
     """Every value from a run folder is text: `<b>&` in a folder name, a subject, a design or a result shows
     as written and never becomes markup, in text or in an attribute."""
@@ -339,6 +340,7 @@ def test_report_shows_a_sweep_folder(tmp_path):
     assert "http://" not in text and "https://" not in text
 
 
+@pytest.mark.slow  # two sweeps and a report: about 2 s
 def test_a_sweep_folder_reused_by_another_spec_reports_only_the_last_sweep(tmp_path):
     """The store keeps every design it computed (for resuming); the report and the figures show the last
     spec's designs only, whatever axes the earlier one had."""
