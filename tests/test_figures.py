@@ -70,9 +70,8 @@ def any_run(request) -> Path:
 # Files
 
 
-@pytest.mark.parametrize(
-    "name", [n if n == "prosthetic_run" else pytest.param(n, marks=pytest.mark.slow) for n in RUNS]
-)  # saving a run's PNGs takes 2-5 s: the quick loop saves the prosthetic run's only
+@pytest.mark.slow  # saving a run's PNGs takes 2-5 s; the quick loop checks the figures' content unsaved
+@pytest.mark.parametrize("name", RUNS)
 def test_write_figures_writes_every_png_at_a_printable_size(name, drawn_runs):
     run_dir, written = drawn_runs(name)  # write_figures on a copy of the run folder, once a session
     periodic = load_run(run_dir).result.contact != ()  # the contact figure needs an orbit's contact forces
