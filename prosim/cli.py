@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import json
 import sys
 import traceback
@@ -11,11 +12,48 @@ from typing import Annotated, Any, Literal, NoReturn
 import typer
 from rich.console import Console
 from rich.markup import escape
+from typer.core import TyperCommand, TyperGroup
 
 import prosim
 from prosim.errors import DesignError, ProsimError
 
+
+def _type_label(param: Any, ctx: typer.Context) -> str | None:
+    """What the help's type column shows for ``param``: nothing for a flag, a word for a value (never a Python
+    type name such as ``<bool>``, ``<str>`` or ``<list[Path]>``)."""
+    if getattr(param, "is_flag", False):  # typer's own (vendored) click parameters
+        return None
+    label = type(param).display_type_rich(param, ctx)
+    if label is None:
+        return None
+    many = label.startswith("<list[")
+    if many:
+        label = "<" + label[len("<list[") : -len("]>")] + ">"
+    label = {"<str>": "<text>", "<Path>": "<path>"}.get(label, label)
+    return label + "..." if many else label
+
+
+class _PlainTypes:
+    """Help without Python type names (see :func:`_type_label`), for the app and each command."""
+
+    def get_params(self, ctx: typer.Context) -> list[Any]:
+        params: list[Any] = super().get_params(ctx)  # type: ignore[misc]  # a mixin before typer's classes
+        for param in params:
+            param.display_type_rich = functools.partial(_type_label, param)
+        return params
+
+
+class _Command(_PlainTypes, TyperCommand):  # type: ignore[misc]  # typer's vendored click types its params
+    pass
+
+
+class _Group(_PlainTypes, TyperGroup):  # type: ignore[misc]
+    pass
+
+
 app = typer.Typer(
+    cls=_Group,
+    context_settings={"help_option_names": ["-h", "--help"]},
     add_completion=False,
     no_args_is_help=True,
     pretty_exceptions_enable=False,
@@ -47,7 +85,7 @@ def _fail(exc: BaseException) -> NoReturn:
     raise typer.Exit(3)
 
 
-@app.command()
+@app.command(cls=_Command)
 def simulate(
     design: DesignArg,
     out: Annotated[Path | None, typer.Option(help="Run folder (default runs/<path under designs/>).")] = None,
@@ -91,7 +129,7 @@ def simulate(
     raise typer.Exit(0 if run.record.verdict == "stable" else 1)
 
 
-@app.command()
+@app.command(cls=_Command)
 def report(
     run_dirs: Annotated[list[Path], typer.Argument(help="Run folders written by `prosim simulate`.")],
     out: Annotated[Path, typer.Option(help="The HTML file to write.")] = Path("report.html"),
@@ -106,7 +144,7 @@ def report(
     out_console.print(f"report: {path}", highlight=False, markup=False)
 
 
-@app.command()
+@app.command(cls=_Command)
 def sweep(
     spec: Annotated[Path, typer.Argument(help="A sweep spec YAML file (see docs/sweep.md).")],
     out: Annotated[Path | None, typer.Option(help="Output folder (default runs/sweeps/<spec stem>).")] = None,
@@ -145,7 +183,7 @@ def sweep(
     raise typer.Exit(1 if run.interrupted else 0)
 
 
-@app.command()
+@app.command(cls=_Command)
 def fit(
     data: Annotated[Path, typer.Argument(help="Walking data: prosim's sagittal .csv, .c3d or OpenSim .trc.")],
     out: Annotated[Path, typer.Option(help="Folder for subject.yaml, fit.json and fit.png.")],
@@ -206,7 +244,7 @@ def fit(
     out_console.print("wrote " + ", ".join(str(p) for p in paths.values()), highlight=False, markup=False)
 
 
-@app.command()
+@app.command(cls=_Command)
 def validate(design: DesignArg) -> None:
     """Check a design file (and its subject) without simulating."""
     from prosim.config import resolve_design
@@ -225,7 +263,7 @@ def validate(design: DesignArg) -> None:
     )
 
 
-@app.command()
+@app.command(cls=_Command)
 def schema() -> None:
     """Print the design file's JSON Schema (with units and bounds), for editors."""
     from prosim.config import design_json_schema

@@ -228,3 +228,19 @@ def test_robustness_margins_are_printed(tmp_path):
     smallest = doc["metrics"]["robustness"]["smallest_velocity_margin_rad_per_s"]
     assert "robustness margins" in result.output and "a step down" in result.output
     assert f"{smallest:.3g} rad/s" in result.output
+
+
+COMMANDS = [[], ["simulate"], ["report"], ["sweep"], ["fit"], ["validate"], ["schema"]]
+
+
+@pytest.mark.parametrize("command", COMMANDS, ids=[" ".join(c) or "prosim" for c in COMMANDS])
+def test_short_help_of_every_command_shows_no_python_type_names(command):
+    """``-h`` is ``--help``; a flag shows no metavar (``--json`` takes no value) and no type reads like Python."""
+    result = runner.invoke(cli.app, [*command, "-h"], env={"COLUMNS": "200"})
+    assert result.exit_code == 0, result.output
+    assert "Usage:" in result.output and "--help" in result.output and "-h" in result.output
+    for python_type in ("<bool>", "<str>", "<list"):
+        assert python_type not in result.output, f"{python_type} in {command}'s help:\n{result.output}"
+    if command == ["simulate"]:
+        (line,) = [line for line in result.output.splitlines() if "--json" in line]
+        assert "<" not in line.split("Print")[0], line
