@@ -131,14 +131,24 @@ def simulate(
 
 @app.command(cls=_Command)
 def report(
-    run_dirs: Annotated[list[Path], typer.Argument(help="Run folders written by `prosim simulate`.")],
+    run_dirs: Annotated[
+        list[Path],
+        typer.Argument(help="Run folders written by `prosim simulate` and sweep folders written by `prosim sweep`."),
+    ],
     out: Annotated[Path, typer.Option(help="The HTML file to write.")] = Path("report.html"),
+    write_figures: Annotated[
+        bool,
+        typer.Option(
+            "--write-figures",
+            help="Draw the figures of a run folder without figures/ into it (default: only into the report).",
+        ),
+    ] = False,
 ) -> None:
-    """A self-contained HTML report of one or more run folders (it never simulates)."""
+    """A self-contained HTML report of run folders and sweep folders (it never simulates)."""
     try:
         from prosim.render.report import write_report
 
-        path = write_report(run_dirs, out)
+        path = write_report(run_dirs, out, write_run_figures=write_figures)
     except Exception as exc:  # noqa: BLE001
         _fail(exc)
     out_console.print(f"report: {path}", highlight=False, markup=False)

@@ -244,3 +244,10 @@ def test_short_help_of_every_command_shows_no_python_type_names(command):
     if command == ["simulate"]:
         (line,) = [line for line in result.output.splitlines() if "--json" in line]
         assert "<" not in line.split("Print")[0], line
+
+
+def test_report_help_names_run_and_sweep_folders():
+    result = runner.invoke(cli.app, ["report", "--help"], env={"COLUMNS": "200"})
+    assert result.exit_code == 0, result.output
+    text = " ".join(result.output.split())
+    assert "Run folders" in text and "sweep folders" in text and "--write-figures" in text, result.output

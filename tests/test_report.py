@@ -366,3 +366,30 @@ def test_a_sweep_folder_reused_by_another_spec_reports_only_the_last_sweep(tmp_p
     text = (tmp_path / "r.html").read_text()
     assert "3 designs over prosthesis.shank.mass" in text and "prosthesis.knee.kp" not in text
     assert text.count("data:image/png;base64,") == 1
+
+
+def _fake_figures(run_dir, gif=False, out=None):
+    """write_figures' stand-in: one small PNG where the real one would draw (into ``out`` or ``figures/``)."""
+    folder = Path(out) if out is not None else Path(run_dir) / "figures"
+    folder.mkdir(parents=True, exist_ok=True)
+    (folder / "tiles.png").write_bytes(b"\x89PNG\r\n\x1a\n drawn")
+    return [folder / "tiles.png"]
+
+
+def test_report_leaves_a_run_folder_without_figures_as_it_is(drawn_copy, tmp_path, monkeypatch):
+    """`prosim report` draws a run's missing figures for the report only; `--write-figures` puts them in it."""
+    from typer.testing import CliRunner
+
+    from prosim import cli
+
+    monkeypatch.setattr(report_module, "write_figures", _fake_figures)
+    run_dir = drawn_copy("prosthetic_run")
+    shutil.rmtree(run_dir / "figures")
+    runner = CliRunner()
+    done = runner.invoke(cli.app, ["report", str(run_dir), "--out", str(tmp_path / "r.html")])
+    assert done.exit_code == 0, done.output
+    assert not (run_dir / "figures").exists(), "the report wrote into the run folder"
+    assert (tmp_path / "r.html").read_text().count("data:image/png;base64,") == 1
+    asked = runner.invoke(cli.app, ["report", str(run_dir), "--write-figures", "--out", str(tmp_path / "w.html")])
+    assert asked.exit_code == 0, asked.output
+    assert [p.name for p in (run_dir / "figures").iterdir()] == ["tiles.png"]

@@ -4,7 +4,8 @@ One module on purpose (just over 450 lines): what the report's templates read, g
 
 The document embeds its figures as base64 data URIs and its CSS inline, and names no external address at all
 (the browser never goes to the network to show it). It never simulates: a run folder without figures gets them
-drawn from its ``trajectory.npz`` first (:func:`prosim.render.figures.write_figures`).
+drawn from its ``trajectory.npz`` (:func:`prosim.render.figures.write_figures`) in a temporary folder, or into
+its own ``figures/`` when asked (``prosim report --write-figures``).
 
 This module gathers what the report shows; the Jinja2 templates in ``prosim/render/templates/`` (shipped with
 the package) lay it out, escaping every value (autoescape) and removing any ``scheme://`` from it.
@@ -247,18 +248,22 @@ def _figure_files(folder: Path) -> list[Path]:
     return ordered + ([gif] if gif.is_file() else [])
 
 
-def _figures(run_dir: Path) -> tuple[_Figure, ...]:
-    """The run's figures as data URIs, drawing them from the trajectory when the folder has none."""
+def _figures(run_dir: Path, into_run_folder: bool = False) -> tuple[_Figure, ...]:
+    """The run's figures as data URIs. A folder without any is not written to: its figures are drawn from the
+    trajectory in a temporary folder, or, with ``into_run_folder``, into its own ``figures/`` (elsewhere when
+    that folder is read-only)."""
     files = _figure_files(run_dir / "figures")
-    if not any(p.suffix == ".png" for p in files):
+    if any(p.suffix == ".png" for p in files):
+        return tuple(_Figure(p.stem, _data_uri(p)) for p in files)
+    if into_run_folder:
         try:
             write_figures(run_dir)
+            return tuple(_Figure(p.stem, _data_uri(p)) for p in _figure_files(run_dir / "figures"))
         except OSError:  # a read-only run folder: draw them elsewhere
-            with tempfile.TemporaryDirectory() as tmp:
-                write_figures(run_dir, out=Path(tmp))
-                return tuple(_Figure(p.stem, _data_uri(p)) for p in _figure_files(Path(tmp)))
-        files = _figure_files(run_dir / "figures")
-    return tuple(_Figure(p.stem, _data_uri(p)) for p in files)
+            pass
+    with tempfile.TemporaryDirectory() as tmp:
+        write_figures(run_dir, out=Path(tmp))
+        return tuple(_Figure(p.stem, _data_uri(p)) for p in _figure_files(Path(tmp)))
 
 
 def _subject_of(run_dir: Path) -> dict:
@@ -273,11 +278,11 @@ def _subject_of(run_dir: Path) -> dict:
     return subject.model_dump(mode="json")
 
 
-def _load(run_dirs: Sequence[Path]) -> list[_Run]:
+def _load(run_dirs: Sequence[Path], into_run_folders: bool = False) -> list[_Run]:
     runs = []
     for k, run_dir in enumerate(run_dirs, start=1):
         data = load_run(Path(run_dir))
-        runs.append(_Run(data, f"run-{k}", _figures(data.run_dir), _subject_of(data.run_dir)))
+        runs.append(_Run(data, f"run-{k}", _figures(data.run_dir, into_run_folders), _subject_of(data.run_dir)))
     return runs
 
 
@@ -411,7 +416,7 @@ def _sweep(folder: Path, anchor: str) -> _Sweep:
 # The document
 
 
-def build_report(run_dirs: list[Path]) -> str:
+def build_report(run_dirs: list[Path], write_run_figures: bool = False) -> str:
     """One self-contained HTML document for the run folders ``run_dirs`` (read, never simulated).
 
     Per run: the verdict in words, the fixed point and the steps, the eigenvalues, the figures (embedded as
@@ -423,6 +428,9 @@ def build_report(run_dirs: list[Path]) -> str:
     ----------
     run_dirs
         Folders written by ``prosim simulate`` (or ``prosim sweep``).
+    write_run_figures
+        Draw the figures of a run folder that has none into its ``figures/`` (by default: in a temporary
+        folder, leaving the run folder as it is).
 
     Returns
     -------
@@ -437,7 +445,7 @@ def build_report(run_dirs: list[Path]) -> str:
     if not run_dirs:
         raise DesignError("no run folders given: pass one or more folders written by `prosim simulate`")
     sweep_dirs = [Path(d) for d in run_dirs if is_sweep_folder(Path(d))]
-    runs = _load([Path(d) for d in run_dirs if not is_sweep_folder(Path(d))])
+    runs = _load([Path(d) for d in run_dirs if not is_sweep_folder(Path(d))], write_run_figures)
     sweeps = [_sweep(d, f"sweep-{k}") for k, d in enumerate(sweep_dirs, start=1)]
     env, css = _templates()
     return env.get_template("report.html").render(
@@ -450,10 +458,10 @@ def build_report(run_dirs: list[Path]) -> str:
     )
 
 
-def write_report(run_dirs: list[Path], out: Path) -> Path:
+def write_report(run_dirs: list[Path], out: Path, write_run_figures: bool = False) -> Path:
     """Write :func:`build_report` of ``run_dirs`` to the file ``out`` (folder created); return ``out``."""
     out = Path(out)
-    text = build_report(run_dirs)
+    text = build_report(run_dirs, write_run_figures)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(text, encoding="utf-8")
     return out
