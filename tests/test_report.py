@@ -393,3 +393,20 @@ def test_report_leaves_a_run_folder_without_figures_as_it_is(drawn_copy, tmp_pat
     asked = runner.invoke(cli.app, ["report", str(run_dir), "--write-figures", "--out", str(tmp_path / "w.html")])
     assert asked.exit_code == 0, asked.output
     assert [p.name for p in (run_dir / "figures").iterdir()] == ["tiles.png"]
+
+
+def test_runs_with_the_same_folder_name_are_labelled_apart(drawn_runs, tmp_path):
+    """runs/paper/P1 and runs/paper-as-printed/P1: each labelled by the shortest path suffix that tells it apart."""
+    source = drawn_runs("prosthetic_run")[0]
+    first = Path(shutil.copytree(source, tmp_path / "runs" / "paper" / "P1"))
+    second = Path(shutil.copytree(source, tmp_path / "runs" / "paper-as-printed" / "P1"))
+    third = Path(shutil.copytree(source, tmp_path / "runs" / "paper" / "H1"))
+    text = html.unescape(build_report([first, second, third]))
+    headings = re.findall(r"<h2>([^<:]*):", text)
+    assert headings == ["paper/P1", "paper-as-printed/P1", "H1"], headings
+    assert '<a href="#run-1">paper/P1</a>' in text and '<a href="#run-2">paper-as-printed/P1</a>' in text
+    assert report_module._distinct_labels([Path("a/x/P1"), Path("b/x/P1"), Path("a/x/P1")]) == [
+        "a/x/P1",
+        "b/x/P1",
+        "a/x/P1",
+    ]

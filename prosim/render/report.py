@@ -178,15 +178,12 @@ class _Run:
     anchor: str
     figures: tuple[_Figure, ...]  # in the report's order
     subject: Mapping  # subject.yaml validated and dumped ({} when unreadable)
+    label: str  # the folder's shortest path suffix that no other run of the report shares
 
     @property
     def result(self) -> Mapping:
         """The run's record as ``result.json`` writes it."""
         return self.data.result.to_json()
-
-    @property
-    def label(self) -> str:
-        return self.data.run_dir.name or str(self.data.run_dir)
 
     @property
     def link(self) -> tuple[str, str]:
@@ -278,11 +275,27 @@ def _subject_of(run_dir: Path) -> dict:
     return subject.model_dump(mode="json")
 
 
+def _distinct_labels(folders: Sequence[Path]) -> list[str]:
+    """Each folder's shortest path suffix that no other folder's path ends with (``paper/P1`` and
+    ``paper-as-printed/P1``); a folder given twice keeps its name."""
+    parts = [Path(f).absolute().parts for f in folders]
+    labels = []
+    for i, mine in enumerate(parts):
+        others = [p for j, p in enumerate(parts) if j != i and p != mine]
+        k = 1
+        while k < len(mine) and any(p[-k:] == mine[-k:] for p in others):
+            k += 1
+        labels.append("/".join(mine[-k:]))
+    return labels
+
+
 def _load(run_dirs: Sequence[Path], into_run_folders: bool = False) -> list[_Run]:
     runs = []
-    for k, run_dir in enumerate(run_dirs, start=1):
+    labels = _distinct_labels(run_dirs)
+    for k, (run_dir, label) in enumerate(zip(run_dirs, labels, strict=True), start=1):
         data = load_run(Path(run_dir))
-        runs.append(_Run(data, f"run-{k}", _figures(data.run_dir, into_run_folders), _subject_of(data.run_dir)))
+        figures = _figures(data.run_dir, into_run_folders)
+        runs.append(_Run(data, f"run-{k}", figures, _subject_of(data.run_dir), label))
     return runs
 
 
@@ -419,10 +432,11 @@ def _sweep(folder: Path, anchor: str) -> _Sweep:
 def build_report(run_dirs: list[Path], write_run_figures: bool = False) -> str:
     """One self-contained HTML document for the run folders ``run_dirs`` (read, never simulated).
 
-    Per run: the verdict in words, the fixed point and the steps, the eigenvalues, the figures (embedded as
-    base64 PNGs; drawn from ``trajectory.npz`` when the folder has no ``figures/``), the design YAML, the
-    subject and the provenance. With several runs, a comparison table comes first. A sweep folder (written
-    by ``prosim sweep``) shows its designs per verdict, its best stable designs and its figure.
+    Per run (labelled by the shortest path suffix that tells it from the others): the verdict in words, the
+    fixed point and the steps, the eigenvalues, the figures (embedded as base64 PNGs; drawn from
+    ``trajectory.npz`` when the folder has no ``figures/``), the design YAML, the subject and the provenance.
+    With several runs, a comparison table comes first. A sweep folder (written by ``prosim sweep``) shows its
+    designs per verdict, its best stable designs and its figure.
 
     Parameters
     ----------
