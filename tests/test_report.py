@@ -410,3 +410,21 @@ def test_runs_with_the_same_folder_name_are_labelled_apart(drawn_runs, tmp_path)
         "b/x/P1",
         "a/x/P1",
     ]
+
+
+def test_sweep_tables_round_their_numbers(tmp_path, monkeypatch):
+    """The best designs' table prints 4 significant digits, not a float's 17."""
+    folder = tmp_path / "sweep"
+    folder.mkdir()
+    (folder / "results.sqlite").write_bytes(b"")  # a sweep folder; its records come from the stand-in below
+    records = [
+        {"index": 0, "verdict": "stable", "reason": "", "spectral_radius": 0.123456789012, "a": 0.30000000000000004},
+        {"index": 1, "verdict": "stable", "reason": "", "spectral_radius": 0.5, "a": 1234.56789},
+    ]
+    monkeypatch.setattr(report_module, "load_last_sweep", lambda _folder: (["a"], records))
+    monkeypatch.setattr(report_module, "sweep_figure_paths", lambda _folder: [])
+    text = build_report([folder])
+    cells = re.findall(r'<td class="num">([^<]*)</td>', text)
+    assert "0.30000000000000004" not in text and "0.123456789012" not in text
+    for shown in ("0.3", "0.1235", "1235", "0.5"):
+        assert shown in cells, (shown, cells)

@@ -111,8 +111,10 @@ _URL = re.compile(r"\b[a-z][a-z0-9+.-]*://", re.IGNORECASE)
 # Values as text (the templates' filter and finalizer)
 
 
-def _num(value: float | None, fmt: str = ".4f") -> str:
-    """A number for a table cell; None as a dash and non-finite numbers as words."""
+def _num(value: float | str | None, fmt: str = ".4f") -> str:
+    """A number for a table cell; None as a dash, non-finite numbers as words, text (and a bool) as it is."""
+    if isinstance(value, str | bool):
+        return str(value)
     if value is None:
         return "\u2014"
     if isinstance(value, float) and not math.isfinite(value):
@@ -436,7 +438,7 @@ def build_report(run_dirs: list[Path], write_run_figures: bool = False) -> str:
     fixed point and the steps, the eigenvalues, the figures (embedded as base64 PNGs; drawn from
     ``trajectory.npz`` when the folder has no ``figures/``), the design YAML, the subject and the provenance.
     With several runs, a comparison table comes first. A sweep folder (written by ``prosim sweep``) shows its
-    designs per verdict, its best stable designs and its figure.
+    designs per verdict, its best stable designs (numbers to 4 significant digits) and its figure.
 
     Parameters
     ----------
