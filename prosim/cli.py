@@ -112,7 +112,15 @@ def simulate(
             err_console.print("compiling the engine, first run only (about 16 s)")
         with err_console.status("finding the periodic orbit") as status:
             run = simulate_design(resolved, engine, lambda msg: status.update(msg), robustness=robustness)
+        earlier_figures = (folder / "figures").is_dir()  # write_run removes them: they belong to another run
         written = write_run(run, folder)
+        if earlier_figures and not figures:
+            err_console.print(
+                f"removed the earlier figures of {folder}: they belonged to another run",
+                highlight=False,
+                markup=False,
+                soft_wrap=True,
+            )
         if figures:
             from prosim.render.figures import write_figures
 

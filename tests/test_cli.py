@@ -251,3 +251,19 @@ def test_report_help_names_run_and_sweep_folders():
     assert result.exit_code == 0, result.output
     text = " ".join(result.output.split())
     assert "Run folders" in text and "sweep folders" in text and "--write-figures" in text, result.output
+
+
+def test_simulate_without_figures_says_it_removed_the_earlier_figures(tmp_path):
+    """The run folder never mixes two runs: earlier figures go, and the user is told so on stderr."""
+    out = tmp_path / "run"
+    (out / "figures").mkdir(parents=True)
+    (out / "figures" / "tiles.png").write_bytes(b"an earlier run's figure")
+    design = ROOT / "designs" / "paper" / "H1.yaml"
+    result = runner.invoke(cli.app, ["simulate", str(design), "--out", str(out), "--no-figures", "--json"])
+    assert result.exit_code == 1, result.output  # infeasible (docs/limits.md)
+    assert not (out / "figures").exists()
+    expected = f"removed the earlier figures of {out}: they belonged to another run"
+    assert expected in result.stderr.replace("\n", ""), result.stderr
+    assert "removed" not in result.stdout
+    again = runner.invoke(cli.app, ["simulate", str(design), "--out", str(out), "--no-figures", "--json"])
+    assert again.exit_code == 1 and "removed" not in again.stderr, again.stderr
