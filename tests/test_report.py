@@ -124,8 +124,8 @@ def test_report_has_every_section_of_every_run_and_the_comparison(report_html, t
 def test_report_embeds_every_figure(report_html, three_runs):
     pngs = [p for r in three_runs for p in sorted((r / "figures").glob("*.png"))]
     expected = sum(len(FIGURE_NAMES) - (load_run(r).result.contact == ()) for r in three_runs)  # contact: orbits
-    assert len(pngs) == expected, "the report drew the missing figures"
-    assert report_html.count("data:image/png;base64,") == len(pngs)
+    assert not (three_runs[1] / "figures").exists(), "the report drew P1's missing figures into its folder"
+    assert report_html.count("data:image/png;base64,") == expected, "P1's drawn for the report, the others as found"
     embedded = {base64.b64decode(m.group(0).split(",", 1)[1]) for m in DATA_URI.finditer(report_html)}
     assert all(p.read_bytes() in embedded for p in pngs), "each figure embedded byte for byte"
 
