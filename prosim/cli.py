@@ -125,7 +125,7 @@ def sweep(
     run = None
     try:
         plan = load_sweep(spec)
-        resolve_column(best, [], plan)  # a bad ':asc'/':desc' fails now; a column name needs the results
+        resolve_column(best, [], plan)  # a bad column or order fails now, from the columns the plan makes known
         folder = out if out is not None else Path("runs") / "sweeps" / spec.stem
         with SweepProgress(err_console) as bar:
             run = run_sweep(plan, folder, workers or None, dask, bar.update)

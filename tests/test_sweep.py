@@ -15,6 +15,7 @@ import sqlite3
 import subprocess
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -35,6 +36,7 @@ from prosim.analysis.sweep import (
     store_key,
     summarize,
 )
+from prosim.analysis.sweep.summary import plan_columns, resolve_column
 from prosim.config import load_sweep_spec, parse_sweep_spec
 from prosim.config.sweep import axis_field
 from prosim.errors import DesignError
@@ -588,3 +590,40 @@ def test_the_stable_boundary_is_skipped_for_samples_that_cannot_be_triangulated(
     rng = np.random.default_rng(0)
     tri = _boundary_triangulation(1 + rng.random(12), 1 + rng.random(12), True, True)
     assert tri is not None and tri.get_masked_triangles().shape[1] == 3
+
+
+# ------------------------------------------------------------------------------------------------------------
+# --best aliases, the progress bar, --dask errors
+
+
+def test_best_takes_unambiguous_aliases_and_lists_close_matches(serial_sweep):
+    _, run, _ = serial_sweep
+    records = load_records(run.plan, run.folder)
+    assert resolve_column("speed", records, run.plan) == ("metrics.speed_m_per_s", False)  # docs/sweep.md
+    assert resolve_column("speed:desc", [], run.plan) == ("metrics.speed_m_per_s", True)  # from the plan alone
+    assert resolve_column("kd", records, run.plan)[0] == "prosthesis.knee.kd"
+    assert resolve_column("period", records, run.plan)[0] == "metrics.period_s"
+    assert summarize(run.plan, records, "speed").best_column == "metrics.speed_m_per_s"
+    with pytest.raises(DesignError, match=r"--best duration: ambiguous, matches steps.HU.duration, steps.PR.duration"):
+        resolve_column("duration", records, run.plan)
+    closest = r"--best sped: no such numeric column; close matches: metrics.speed_m_per_s, "
+    with pytest.raises(DesignError, match=closest):
+        resolve_column("sped", records, run.plan)  # the closest first
+
+
+def test_plan_columns_cover_every_numeric_column_of_the_records(serial_sweep):
+    _, run, _ = serial_sweep
+    records = load_records(run.plan, run.folder)
+    numeric = {c for r in records for c, v in r.items() if isinstance(v, int | float) and not isinstance(v, bool)}
+    assert numeric <= set(plan_columns(run.plan))
+    spec = run.plan.spec.model_copy(update={"metrics": False})
+    assert not any(c.startswith("metrics.") for c in plan_columns(replace(run.plan, spec=spec)))
+
+
+def test_cli_refuses_a_misspelt_best_column_before_running(serial_sweep, tmp_path):
+    spec, _, _ = serial_sweep
+    fresh = tmp_path / "never"
+    result = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(fresh), "--best", "speediness"])
+    assert result.exit_code == 2, result.output
+    assert "--best speediness: no such numeric column; close matches: metrics.speed_m_per_s" in result.output
+    assert "Traceback" not in result.output and not fresh.exists()

@@ -3,17 +3,21 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
+import difflib
 import math
 from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, get_args, get_type_hints
 
+from prosim.analysis.record import GaitMetrics
 from prosim.analysis.sweep.compute import VERDICTS
 from prosim.analysis.sweep.plan import SweepPlan
 from prosim.analysis.sweep.store import STORE_FILE, SweepStore, last_sweep
 from prosim.errors import DesignError
+from prosim.simulate.system import DomainName
 
 __all__ = [
     "StableRange",
@@ -22,6 +26,8 @@ __all__ = [
     "export_csv",
     "load_last_sweep",
     "load_records",
+    "match_column",
+    "plan_columns",
     "rank_records",
     "resolve_column",
     "summarize",
@@ -40,6 +46,8 @@ LEADING = (
     "max_friction",
 )
 TRAILING = ("duration_s",)
+#: The leading columns that hold numbers.
+NUMERIC_LEADING = ("index", "spectral_radius", "min_fz_N", "max_friction")
 
 
 def _flatten(prefix: str, value: Any, out: dict[str, Any]) -> None:
@@ -211,39 +219,107 @@ class SweepSummary:
     guess_note: str
 
 
-def resolve_column(name: str, records: Sequence[dict[str, Any]], plan: SweepPlan) -> tuple[str, bool]:
-    """A ranking column from what a person types: ``spectral_radius``, a metric's name (``speed``, or its
-    full ``metrics.`` column), an axis; ``NAME:desc`` for largest first. Returns the column and ``descending``.
+def plan_columns(plan: SweepPlan) -> list[str]:
+    """The numeric columns a sweep's records can have, known from the plan alone (before anything runs): the
+    numeric leading columns, the number axes, ``steps.<domain>.duration`` and ``.length`` of every domain, the
+    metrics (when the spec computes them; never the robustness margins) and ``duration_s``. A superset: a run
+    may leave some of them empty."""
+    axes = [f.path for f in plan.axes if f.kind == "number"]
+    steps = [f"steps.{d}.{n}" for d in get_args(DomainName) for n in ("duration", "length")]
+    metrics = _numeric_fields("metrics", GaitMetrics) if plan.spec.metrics else []
+    metrics = [m for m in metrics if not m.startswith("metrics.robustness.")]  # a sweep never bisects margins
+    return [*NUMERIC_LEADING, *axes, *steps, *metrics, *TRAILING]
+
+
+def _numeric_fields(prefix: str, cls: type) -> list[str]:
+    """The flattened names (:func:`_flatten`) of a record dataclass's numeric fields, nested ones included."""
+    out: list[str] = []
+    hints = get_type_hints(cls)
+    for item in dataclasses.fields(cls):
+        kinds = [k for k in get_args(hints[item.name]) or (hints[item.name],) if k is not type(None)]
+        name = f"{prefix}.{item.name}"
+        for kind in kinds:
+            if dataclasses.is_dataclass(kind) and isinstance(kind, type):
+                out.extend(_numeric_fields(name, kind))
+            elif kind in (int, float) and name not in out:
+                out.append(name)
+    return out
+
+
+def _aliases(column: str) -> list[str]:
+    """The names a column answers to: itself and every dotted tail (``metrics.effort.total`` -> ``effort.total``,
+    ``total``)."""
+    parts = column.split(".")
+    return [".".join(parts[i:]) for i in range(len(parts))]
+
+
+def _words(column: str) -> list[str]:
+    """What a misspelling of ``column`` is compared with: its aliases, and each cut before an underscore
+    (``speed``, ``speed_m``, ... for ``metrics.speed_m_per_s``)."""
+    out: list[str] = []
+    for alias in _aliases(column):
+        parts = alias.split("_")
+        out.extend("_".join(parts[: i + 1]) for i in range(len(parts)))
+    return out
+
+
+def match_column(text: str, numeric: Sequence[str]) -> str:
+    """The one column of ``numeric`` that ``text`` names: the column itself, a dotted tail of it (``PR.duration``),
+    the tail without its unit suffix (``speed`` for ``metrics.speed_m_per_s``), or, failing those, the only
+    column a tail of which starts with ``text``.
 
     Raises
     ------
     DesignError
-        If no column matches (the message lists the numeric columns).
+        If no column or several match (the message lists the close matches).
+    """
+    tiers = (
+        lambda alias: alias == text,
+        lambda alias: alias.startswith(f"{text}_"),  # the name without its unit suffix
+        lambda alias: alias.startswith(text),
+    )
+    for tier in tiers:
+        found = [c for c in numeric if any(tier(a) for a in _aliases(c))]
+        if len(found) == 1:
+            return found[0]
+        if found:
+            raise DesignError(
+                f"--best {text}: ambiguous, matches {', '.join(found)}; give one of them in full",
+                [("--best", "ambiguous column")],
+            )
+    score = {c: max(difflib.SequenceMatcher(None, text, w).ratio() for w in _words(c)) for c in numeric}
+    close = sorted((c for c in numeric if score[c] >= 0.6), key=lambda c: -score[c])[:5]  # best first
+    hint = f"close matches: {', '.join(close)}" if close else f"choose one of: {', '.join(numeric)}"
+    raise DesignError(f"--best {text}: no such numeric column; {hint}", [("--best", "unknown column")])
+
+
+def resolve_column(name: str, records: Sequence[dict[str, Any]], plan: SweepPlan) -> tuple[str, bool]:
+    """A ranking column from what a person types: ``spectral_radius``, a metric's name (``speed``, or its
+    full ``metrics.`` column), an axis, any unambiguous alias (:func:`match_column`); ``NAME:desc`` for largest
+    first. Returns the column and ``descending``.
+
+    The columns are the numeric columns of ``records``; without records, those the plan makes knowable
+    (:func:`plan_columns`), so that a misspelt column is refused before a sweep runs.
+
+    Raises
+    ------
+    DesignError
+        If the order is not ``asc`` or ``desc``, or no column or several match (the close matches listed).
     """
     text, _, order = name.partition(":")
     if order not in ("", "asc", "desc"):
         raise DesignError(f"--best {name}: the order after ':' must be asc or desc")
     descending = order == "desc"
-    available = _columns(plan, records)
-    numeric = [
-        c
-        for c in available
-        if c not in ("design_hash", "verdict", "reason")
-        and any(isinstance(r.get(c), int | float) and not isinstance(r.get(c), bool) for r in records)
-    ]
-    for candidate in (text, f"metrics.{text}"):
-        if candidate in numeric:
-            return candidate, descending
-    ends = [c for c in numeric if c.endswith(f".{text}")]
-    if len(ends) == 1:
-        return ends[0], descending
-    if not records:
-        return text, descending
-    hint = f"; matches several: {', '.join(ends)}" if ends else ""
-    raise DesignError(
-        f"--best {text}: no such numeric column{hint}; choose one of: {', '.join(numeric)}",
-        [("--best", "unknown column")],
-    )
+    if records:
+        numeric = [
+            c
+            for c in _columns(plan, records)
+            if c not in ("design_hash", "verdict", "reason")
+            and any(isinstance(r.get(c), int | float) and not isinstance(r.get(c), bool) for r in records)
+        ]
+    else:
+        numeric = plan_columns(plan)
+    return match_column(text, numeric), descending
 
 
 def _range(plan: SweepPlan, position: int, records: Sequence[dict[str, Any]]) -> StableRange:
