@@ -627,3 +627,30 @@ def test_cli_refuses_a_misspelt_best_column_before_running(serial_sweep, tmp_pat
     assert result.exit_code == 2, result.output
     assert "--best speediness: no such numeric column; close matches: metrics.speed_m_per_s" in result.output
     assert "Traceback" not in result.output and not fresh.exists()
+
+
+def test_progress_counts_each_class_and_shows_the_eta_late_enough():
+    from io import StringIO
+
+    from rich.console import Console
+
+    from prosim.render.sweep_terminal import SweepProgress
+
+    now = [100.0]
+    bar = SweepProgress(Console(file=StringIO()), clock=lambda: now[0])
+    assert bar.text == "starting"
+    counts = {"stable": 0, "unstable": 0, "infeasible": 0, "no_orbit": 0, "falls": 0, "error": 0}
+    bar.update(20, 120, counts)  # 20 found in the store: 100 to compute
+    assert bar.text == "20/120 0 stable 0 infeasible 0 unstable 0 falls 0 error ETA --:--"
+    now[0] = 108.0
+    counts.update(stable=3, infeasible=2, unstable=1, no_orbit=1, falls=2, error=1)
+    bar.update(29, 120, counts)  # 9 computed: at least 5, but less than 10 % of 100
+    assert bar.text == "29/120 3 stable 2 infeasible 1 unstable 3 falls 1 error ETA --:--"
+    now[0] = 110.0
+    bar.update(30, 120, counts)  # 10 computed in 10 s: 90 left take 90 s
+    assert bar.text.endswith(" ETA 01:30")
+    small = SweepProgress(Console(file=StringIO()), clock=lambda: now[0])
+    small.update(0, 8, counts)
+    now[0] = 200.0
+    small.update(4, 8, counts)  # half done, but fewer than 5 designs computed
+    assert small.text.endswith("ETA --:--")

@@ -2,43 +2,62 @@
 :mod:`prosim.render.sweep_figures`).
 
 - :class:`SweepProgress`: a rich progress bar fed by the sweep's ``progress(done, total, counts)`` callback
-  (done / total, stable / unstable / failed counts, elapsed time and ETA);
+  (done / total, the counts by class of verdict, elapsed time and ETA);
 - :func:`summary_tables`: the summary as rich tables (counts per verdict, stable range per axis, best designs).
 """
 
 from __future__ import annotations
 
+import time
+from collections.abc import Callable
 from typing import Any
 
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+from rich.markup import escape
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from prosim.analysis.sweep import SweepRun, SweepSummary
 
-__all__ = ["FAILED", "SweepProgress", "summary_tables"]
+__all__ = ["CLASSES", "ETA_AFTER", "ETA_SHARE", "SweepProgress", "summary_tables"]
 
-#: Verdicts counted as "failed" on the progress bar.
-FAILED = ("falls", "no_orbit", "error")
+#: The bar's classes of verdicts: (label, colour, verdicts counted).
+CLASSES = (
+    ("stable", "green", ("stable",)),
+    ("infeasible", "magenta", ("infeasible",)),
+    ("unstable", "yellow", ("unstable",)),
+    ("falls", "red", ("falls", "no_orbit")),
+    ("error", "bold red", ("error",)),
+)
+#: The ETA is shown once this session has computed at least this many designs and this share of its work.
+ETA_AFTER = 5
+ETA_SHARE = 0.10
 
 
 class SweepProgress:
     """A rich progress bar for :func:`~prosim.analysis.sweep.run_sweep`; use as a context manager and pass
-    :meth:`update` as the ``progress`` callback."""
+    :meth:`update` as the ``progress`` callback.
 
-    def __init__(self, console: Console):
+    The bar shows done / total, the designs by class (stable, infeasible, unstable, falls: ``falls`` and
+    ``no_orbit``, error), the elapsed time and an ETA from this session's speed, once it has computed at least
+    :data:`ETA_AFTER` designs and :data:`ETA_SHARE` of those it has to compute (``ETA --:--`` before).
+    :attr:`text` is the last line drawn, without markup.
+    """
+
+    def __init__(self, console: Console, clock: Callable[[], float] = time.monotonic):
+        self._clock = clock
         self._progress = Progress(
             TextColumn("sweep"),
             BarColumn(),
             MofNCompleteColumn(),
             TextColumn("{task.fields[counts]}"),
             TimeElapsedColumn(),
-            TextColumn("ETA"),
-            TimeRemainingColumn(),
+            TextColumn("{task.fields[eta]}"),
             console=console,
         )
-        self._task = self._progress.add_task("sweep", total=None, counts="")
-        self._started = False
+        self.text = "starting"
+        self._task = self._progress.add_task("sweep", total=None, counts=self.text, eta="ETA --:--")
+        self._first: tuple[int, float] | None = None  # designs done and the time at the first update
 
     def __enter__(self) -> SweepProgress:
         self._progress.start()
@@ -47,19 +66,29 @@ class SweepProgress:
     def __exit__(self, *exc: object) -> None:
         self._progress.stop()
 
+    def eta(self, done: int, total: int) -> str:
+        """``ETA mm:ss`` (``h:mm:ss`` beyond an hour) from this session's speed, or ``ETA --:--`` too early."""
+        if self._first is None:
+            return "ETA --:--"
+        first_done, first_time = self._first
+        computed, to_compute = done - first_done, total - first_done
+        elapsed = self._clock() - first_time
+        if computed < ETA_AFTER or computed < ETA_SHARE * to_compute or elapsed <= 0:
+            return "ETA --:--"
+        seconds = round((total - done) * elapsed / computed)
+        hours, rest = divmod(seconds, 3600)
+        return f"ETA {hours}:{rest // 60:02d}:{rest % 60:02d}" if hours else f"ETA {rest // 60:02d}:{rest % 60:02d}"
+
     def update(self, done: int, total: int, counts: dict[str, int]) -> None:
         """``progress(done, total, counts)``: redraw the bar (the first call sets the designs already stored,
         so they do not count into the speed behind the ETA)."""
-        failed = sum(counts.get(v, 0) for v in FAILED)
-        text = (
-            f"[green]{counts.get('stable', 0)} stable[/] [magenta]{counts.get('infeasible', 0)} infeasible[/] "
-            f"[yellow]{counts.get('unstable', 0)} unstable[/] [red]{failed} failed[/]"
-        )
-        if not self._started:
-            self._progress.reset(self._task, total=total, completed=done, counts=text)
-            self._started = True
-        else:
-            self._progress.update(self._task, total=total, completed=done, counts=text)
+        if self._first is None:
+            self._first = (done, self._clock())
+        parts = [(label, colour, sum(counts.get(v, 0) for v in verdicts)) for label, colour, verdicts in CLASSES]
+        counts_text = " ".join(f"[{colour}]{n} {label}[/]" for label, colour, n in parts)
+        eta = self.eta(done, total)
+        self.text = f"{done}/{total} " + " ".join(f"{n} {label}" for label, _, n in parts) + f" {eta}"
+        self._progress.update(self._task, total=total, completed=done, counts=counts_text, eta=escape(eta))
 
 
 def _fmt(value: Any) -> str:
