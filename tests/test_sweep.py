@@ -654,3 +654,30 @@ def test_progress_counts_each_class_and_shows_the_eta_late_enough():
     now[0] = 200.0
     small.update(4, 8, counts)  # half done, but fewer than 5 designs computed
     assert small.text.endswith("ETA --:--")
+
+
+def test_dask_missing_is_refused_before_the_store_is_created(serial_sweep, tmp_path, monkeypatch):
+    spec, _, _ = serial_sweep
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)  # import fails as if not installed
+    out = tmp_path / "out"
+    result = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(out), "--dask", "local"])
+    assert result.exit_code == 2, result.output
+    assert "--dask needs dask.distributed" in result.output and "Traceback" not in result.output
+    assert not out.exists()
+
+
+def test_an_unreachable_dask_scheduler_is_an_error_even_with_everything_stored(serial_sweep, tmp_path, monkeypatch):
+    pytest.importorskip("dask.distributed")
+    import prosim.analysis.sweep.execute as execute
+
+    spec, run, _ = serial_sweep
+    out = tmp_path / "cli"
+    shutil.copytree(run.folder, out)  # every design stored: nothing would go to the scheduler
+    monkeypatch.setattr(execute, "CONNECT_TIMEOUT", 1)
+    address = "tcp://127.0.0.1:9"
+    result = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(out), "--dask", address])
+    assert result.exit_code == 2, result.output
+    assert f"--dask {address}: cannot reach a Dask scheduler there" in result.output
+    fresh = tmp_path / "fresh"
+    again = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(fresh), "--dask", address])
+    assert again.exit_code == 2 and not fresh.exists(), again.output

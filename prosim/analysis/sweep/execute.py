@@ -220,36 +220,57 @@ def _run_processes(chunks, plan, store, session, tally, workers: int) -> None:
     executor.shutdown(wait=True)
 
 
-def _run_dask(chunks, plan, store, session, tally, address: str, workers: int) -> None:
+#: Seconds to wait for a Dask scheduler at an address before giving up.
+CONNECT_TIMEOUT = 10
+
+
+def _dask() -> Any:
+    """``dask.distributed``, or a :class:`DesignError` saying how to install it."""
     try:
-        from dask.distributed import Client, LocalCluster, as_completed
+        import dask.distributed
     except ImportError as exc:
         raise DesignError(
-            "--dask needs dask.distributed: pip install 'prosim[dask]' (or 'dask[distributed]')",
+            "--dask needs dask.distributed, which is not installed: pip install 'prosim[dask]' "
+            "(or 'dask[distributed]'), or run without --dask",
             [("--dask", "dask.distributed is not installed")],
         ) from exc
+    return dask.distributed
+
+
+def _connect(address: str) -> Any:
+    """A Dask ``Client`` of the scheduler at ``address``, or a :class:`DesignError` naming it."""
+    distributed = _dask()
+    try:
+        return distributed.Client(address, timeout=CONNECT_TIMEOUT)
+    except (OSError, ValueError, TypeError) as exc:  # TimeoutError is an OSError
+        raise DesignError(
+            f"--dask {address}: cannot reach a Dask scheduler there ({type(exc).__name__}: {exc}); "
+            "check the address and that the scheduler runs, or use --dask local",
+            [("--dask", str(exc))],
+        ) from exc
+
+
+def _run_dask(chunks, plan, store, session, tally, client: Any, workers: int) -> None:
+    """The chunks on ``client`` (an address's, connected before the store was opened), or on a new
+    ``LocalCluster`` of ``workers`` processes when ``client`` is None."""
+    distributed = _dask()
     cluster = None
-    if address == "local":
-        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None)
-        client = Client(cluster)
-    else:
-        try:
-            client = Client(address, timeout=10)
-        except OSError as exc:
-            raise DesignError(
-                f"--dask {address}: cannot reach a Dask scheduler there ({exc})", [("--dask", str(exc))]
-            ) from exc
+    if client is None:
+        cluster = distributed.LocalCluster(
+            n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
+        )
+        client = distributed.Client(cluster)
     try:
         futures = client.map(run_chunk, chunks, engine=plan.engine, metrics=plan.spec.metrics, pure=False)
         try:
-            for future in as_completed(futures):
+            for future in distributed.as_completed(futures):
                 _store_rows(store, future.result(), session, tally)
         except BaseException:
             client.cancel(futures)
             raise
     finally:
-        client.close()
         if cluster is not None:
+            client.close()
             cluster.close()
 
 
@@ -293,7 +314,17 @@ def run_sweep(
     """
     started = time.perf_counter()
     folder = Path(folder)
-    store = SweepStore(folder / STORE_FILE)
+    client = None  # an address's scheduler is reached (and dask found) before the store is created
+    if dask == "local":
+        _dask()
+    elif dask is not None:
+        client = _connect(dask)
+    try:
+        store = SweepStore(folder / STORE_FILE)
+    except BaseException:
+        if client is not None:
+            client.close()
+        raise
     spec_json = plan.spec.model_dump(mode="json")
     n_workers = workers or (2 if dask == "local" else default_workers())
     backend = "dask" if dask is not None else ("serial" if n_workers == 1 else "processes")
@@ -324,7 +355,7 @@ def run_sweep(
                 elif todo:
                     chunks = make_chunks(todo, n_workers, chunk_size)
                     if backend == "dask":
-                        _run_dask(chunks, plan, store, session, tally, dask or "local", n_workers)
+                        _run_dask(chunks, plan, store, session, tally, client, n_workers)
                     else:
                         _run_processes(chunks, plan, store, session, tally, min(n_workers, len(chunks)))
             except KeyboardInterrupt:
@@ -338,6 +369,8 @@ def run_sweep(
             store.end_session(session, computed, interrupted)
     finally:
         store.close()
+        if client is not None:
+            client.close()
     return SweepRun(
         plan,
         folder,
