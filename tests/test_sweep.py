@@ -402,7 +402,8 @@ def test_killed_and_interrupted_sweeps_resume_without_loss_or_recomputation(tmp_
         second = _start(spec, out, workers=2)
         _wait_for_rows(second, out, len(after_int) + 2)
         second.kill()
-        second.communicate(timeout=30)
+        _, err = second.communicate(timeout=30)  # until the workers and the resource tracker let go of stderr
+        assert b"leaked semaphore" not in err, err.decode()
         after_kill = _snapshot(out)
         assert len(after_kill) < 12, "the kill came too late to test anything"
         workers = {int(row["worker"].split(":")[1]) for row in after_kill.values() if row["session"] == 2}

@@ -13,6 +13,7 @@ design's index.
 
 from __future__ import annotations
 
+import gc
 import json
 import multiprocessing
 import multiprocessing.connection
@@ -128,9 +129,35 @@ def _follow_parent() -> None:
 
         def watch() -> None:
             multiprocessing.connection.wait([sentinel])
+            _release_semaphores()
             os._exit(0)  # the parent is gone (killed): nothing would take this worker's results
 
         threading.Thread(target=watch, name="prosim-parent-watch", daemon=True).start()
+
+
+def _release_semaphores() -> None:
+    """In a worker whose parent was killed: unlink the pool's named semaphores (its queues' locks) and take
+    them off the resource tracker's list, which would otherwise warn of "leaked semaphore objects" when the
+    last process holding it exits. The parent unlinks them itself when it ends normally (or on Ctrl-C); a
+    killed parent cannot. Each name is unlinked once, by whichever worker gets there first, which alone
+    unregisters it (so the tracker is never told twice)."""
+    try:
+        import _multiprocessing
+        from multiprocessing import resource_tracker, synchronize
+
+        names = {
+            getattr(getattr(o, "_semlock", None), "name", None)
+            for o in gc.get_objects()
+            if isinstance(o, synchronize.SemLock)
+        }
+        for name in sorted(n for n in names if n):
+            try:
+                _multiprocessing.sem_unlink(name)
+            except OSError:  # gone already (another worker)
+                continue
+            resource_tracker.unregister(name, "semaphore")
+    except Exception:  # noqa: BLE001, S110 - best effort on the way out; the tracker cleans up anyway
+        pass
 
 
 def _worker_init(engine: str) -> None:
