@@ -15,6 +15,7 @@ import sqlite3
 import subprocess
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -35,6 +36,7 @@ from prosim.analysis.sweep import (
     store_key,
     summarize,
 )
+from prosim.analysis.sweep.summary import plan_columns, resolve_column
 from prosim.config import load_sweep_spec, parse_sweep_spec
 from prosim.config.sweep import axis_field
 from prosim.errors import DesignError
@@ -400,7 +402,8 @@ def test_killed_and_interrupted_sweeps_resume_without_loss_or_recomputation(tmp_
         second = _start(spec, out, workers=2)
         _wait_for_rows(second, out, len(after_int) + 2)
         second.kill()
-        second.communicate(timeout=30)
+        _, err = second.communicate(timeout=30)  # until the workers and the resource tracker let go of stderr
+        assert b"leaked semaphore" not in err, err.decode()
         after_kill = _snapshot(out)
         assert len(after_kill) < 12, "the kill came too late to test anything"
         workers = {int(row["worker"].split(":")[1]) for row in after_kill.values() if row["session"] == 2}
@@ -588,3 +591,94 @@ def test_the_stable_boundary_is_skipped_for_samples_that_cannot_be_triangulated(
     rng = np.random.default_rng(0)
     tri = _boundary_triangulation(1 + rng.random(12), 1 + rng.random(12), True, True)
     assert tri is not None and tri.get_masked_triangles().shape[1] == 3
+
+
+# ------------------------------------------------------------------------------------------------------------
+# --best aliases, the progress bar, --dask errors
+
+
+def test_best_takes_unambiguous_aliases_and_lists_close_matches(serial_sweep):
+    _, run, _ = serial_sweep
+    records = load_records(run.plan, run.folder)
+    assert resolve_column("speed", records, run.plan) == ("metrics.speed_m_per_s", False)  # docs/sweep.md
+    assert resolve_column("speed:desc", [], run.plan) == ("metrics.speed_m_per_s", True)  # from the plan alone
+    assert resolve_column("kd", records, run.plan)[0] == "prosthesis.knee.kd"
+    assert resolve_column("period", records, run.plan)[0] == "metrics.period_s"
+    assert summarize(run.plan, records, "speed").best_column == "metrics.speed_m_per_s"
+    with pytest.raises(DesignError, match=r"--best duration: ambiguous, matches steps.HU.duration, steps.PR.duration"):
+        resolve_column("duration", records, run.plan)
+    closest = r"--best sped: no such numeric column; close matches: metrics.speed_m_per_s, "
+    with pytest.raises(DesignError, match=closest):
+        resolve_column("sped", records, run.plan)  # the closest first
+
+
+def test_plan_columns_cover_every_numeric_column_of_the_records(serial_sweep):
+    _, run, _ = serial_sweep
+    records = load_records(run.plan, run.folder)
+    numeric = {c for r in records for c, v in r.items() if isinstance(v, int | float) and not isinstance(v, bool)}
+    assert numeric <= set(plan_columns(run.plan))
+    spec = run.plan.spec.model_copy(update={"metrics": False})
+    assert not any(c.startswith("metrics.") for c in plan_columns(replace(run.plan, spec=spec)))
+
+
+def test_cli_refuses_a_misspelt_best_column_before_running(serial_sweep, tmp_path):
+    spec, _, _ = serial_sweep
+    fresh = tmp_path / "never"
+    result = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(fresh), "--best", "speediness"])
+    assert result.exit_code == 2, result.output
+    assert "--best speediness: no such numeric column; close matches: metrics.speed_m_per_s" in result.output
+    assert "Traceback" not in result.output and not fresh.exists()
+
+
+def test_progress_counts_each_class_and_shows_the_eta_late_enough():
+    from io import StringIO
+
+    from rich.console import Console
+
+    from prosim.render.sweep_terminal import SweepProgress
+
+    now = [100.0]
+    bar = SweepProgress(Console(file=StringIO()), clock=lambda: now[0])
+    assert bar.text == "starting"
+    counts = {"stable": 0, "unstable": 0, "infeasible": 0, "no_orbit": 0, "falls": 0, "error": 0}
+    bar.update(20, 120, counts)  # 20 found in the store: 100 to compute
+    assert bar.text == "20/120 0 stable 0 infeasible 0 unstable 0 falls 0 error ETA --:--"
+    now[0] = 108.0
+    counts.update(stable=3, infeasible=2, unstable=1, no_orbit=1, falls=2, error=1)
+    bar.update(29, 120, counts)  # 9 computed: at least 5, but less than 10 % of 100
+    assert bar.text == "29/120 3 stable 2 infeasible 1 unstable 3 falls 1 error ETA --:--"
+    now[0] = 110.0
+    bar.update(30, 120, counts)  # 10 computed in 10 s: 90 left take 90 s
+    assert bar.text.endswith(" ETA 01:30")
+    small = SweepProgress(Console(file=StringIO()), clock=lambda: now[0])
+    small.update(0, 8, counts)
+    now[0] = 200.0
+    small.update(4, 8, counts)  # half done, but fewer than 5 designs computed
+    assert small.text.endswith("ETA --:--")
+
+
+def test_dask_missing_is_refused_before_the_store_is_created(serial_sweep, tmp_path, monkeypatch):
+    spec, _, _ = serial_sweep
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)  # import fails as if not installed
+    out = tmp_path / "out"
+    result = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(out), "--dask", "local"])
+    assert result.exit_code == 2, result.output
+    assert "--dask needs dask.distributed" in result.output and "Traceback" not in result.output
+    assert not out.exists()
+
+
+def test_an_unreachable_dask_scheduler_is_an_error_even_with_everything_stored(serial_sweep, tmp_path, monkeypatch):
+    pytest.importorskip("dask.distributed")
+    import prosim.analysis.sweep.execute as execute
+
+    spec, run, _ = serial_sweep
+    out = tmp_path / "cli"
+    shutil.copytree(run.folder, out)  # every design stored: nothing would go to the scheduler
+    monkeypatch.setattr(execute, "CONNECT_TIMEOUT", 1)
+    address = "tcp://127.0.0.1:9"
+    result = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(out), "--dask", address])
+    assert result.exit_code == 2, result.output
+    assert f"--dask {address}: cannot reach a Dask scheduler there" in result.output
+    fresh = tmp_path / "fresh"
+    again = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(fresh), "--dask", address])
+    assert again.exit_code == 2 and not fresh.exists(), again.output
