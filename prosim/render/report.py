@@ -1,6 +1,6 @@
 """A self-contained HTML report of one or more run folders, built from their files only.
 
-One module on purpose (just over 450 lines): what the report's templates read, gathered in one place.
+One module on purpose (over 450 lines): what the report's templates read, gathered in one place.
 
 The document embeds its figures as base64 data URIs and its CSS inline, and names no external address at all
 (the browser never goes to the network to show it). It never simulates: a run folder without figures gets them
