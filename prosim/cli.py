@@ -44,11 +44,11 @@ class _PlainTypes:
 
 
 class _Command(_PlainTypes, TyperCommand):  # type: ignore[misc]  # typer's vendored click types its params
-    pass
+    """A typer command whose help shows no Python type names."""
 
 
 class _Group(_PlainTypes, TyperGroup):  # type: ignore[misc]
-    pass
+    """The typer app's group whose help shows no Python type names."""
 
 
 app = typer.Typer(
@@ -109,7 +109,7 @@ def simulate(
         folder = out if out is not None else default_run_dir(design)
         folder.mkdir(parents=True, exist_ok=True)  # fail on an unwritable folder before the work, not after
         if engine == "compiled" and not compiled_engine_cached():
-            err_console.print("compiling the engine, first run only (about 16 s)")
+            err_console.print("compiling the engine, first run only (up to a minute on a 2-core machine)")
         with err_console.status("finding the periodic orbit") as status:
             run = simulate_design(resolved, engine, lambda msg: status.update(msg), robustness=robustness)
         earlier_figures = (folder / "figures").is_dir()  # write_run removes them: they belong to another run

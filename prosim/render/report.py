@@ -14,6 +14,7 @@ the package) lay it out, escaping every value (autoescape) and removing any ``sc
 from __future__ import annotations
 
 import base64
+import contextlib
 import dataclasses
 import math
 import re
@@ -255,11 +256,9 @@ def _figures(run_dir: Path, into_run_folder: bool = False) -> tuple[_Figure, ...
     if any(p.suffix == ".png" for p in files):
         return tuple(_Figure(p.stem, _data_uri(p)) for p in files)
     if into_run_folder:
-        try:
+        with contextlib.suppress(OSError):  # a read-only run folder: drawn in a temporary folder below
             write_figures(run_dir)
             return tuple(_Figure(p.stem, _data_uri(p)) for p in _figure_files(run_dir / "figures"))
-        except OSError:  # a read-only run folder: draw them elsewhere
-            pass
     with tempfile.TemporaryDirectory() as tmp:
         write_figures(run_dir, out=Path(tmp))
         return tuple(_Figure(p.stem, _data_uri(p)) for p in _figure_files(Path(tmp)))

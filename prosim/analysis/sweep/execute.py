@@ -156,8 +156,8 @@ def _release_semaphores() -> None:
             except OSError:  # gone already (another worker)
                 continue
             resource_tracker.unregister(name, "semaphore")
-    except Exception:  # noqa: BLE001, S110 - best effort on the way out; the tracker cleans up anyway
-        pass
+    except (ImportError, AttributeError, ValueError):  # private multiprocessing details changed: the tracker
+        return  # will warn, nothing worse; this is best effort on the way out of a worker whose parent is gone
 
 
 def _worker_init(engine: str) -> None:
