@@ -162,7 +162,7 @@ def test_force_is_mass_times_the_centre_of_mass_acceleration_plus_weight(orbit):
         dom = next(d for d in system.domains if d.name == seg.domain)
 
         def rhs(t, x, dom=dom, seg=seg):
-            return np.concatenate((x[4:], closed_loop_along(dom, x[None], seg.hip_x0)[1][0]))
+            return np.concatenate((x[4:], closed_loop_along(dom, x[None], seg.step)[1][0]))
 
         sol = solve_ivp(rhs, (0.0, seg.duration), seg.x[0], method="DOP853", rtol=1e-12, atol=1e-12, dense_output=True)
         h = 2e-5
@@ -176,9 +176,7 @@ def test_force_is_mass_times_the_centre_of_mass_acceleration_plus_weight(orbit):
         a_com = (4 * second(h / 2) - second(h)) / 3  # Richardson: truncation O(h^4)
         m, g = total_mass(dom.p), dom.p[17]
         xs = sol.sol(ts).T
-        force = np.stack(
-            ground_reaction(xs[:, :4], xs[:, 4:], closed_loop_along(dom, xs, seg.hip_x0)[1], dom.p), axis=1
-        )
+        force = np.stack(ground_reaction(xs[:, :4], xs[:, 4:], closed_loop_along(dom, xs, seg.step)[1], dom.p), axis=1)
         assert_allclose(
             force,
             m * (a_com + [0.0, g]),

@@ -15,12 +15,20 @@ from prosim.control import forms
 from prosim.control.law import (
     ALL4,
     ALPHA,
+    EPS,
     HEALTHY,
     HIP_STK_NSL,
     HU_LITERAL,
     HU_OVERRIDE,
+    KD,
+    KP,
+    N_CTRL,
+    N_STEP,
     NSL_NSK,
     PR,
+    S_HIP_X0,
+    U_MAX,
+    V_HIP,
     V_TARGET,
     _condition,
     control_law,
@@ -44,7 +52,16 @@ S1_COEFFS = np.array(
         [-1.015, 0.243, 0.119, -0.149],
     ]
 )
-CTRL = np.array([1.177, 1.177 * 2.5, 0.02, 1000.0, 50.0, 0.0])
+CTRL = np.zeros(N_CTRL)
+CTRL[[V_HIP, V_TARGET, EPS, KP, KD]] = 1.177, 1.177 * 2.5, 0.02, 1000.0, 50.0
+CTRL[U_MAX : U_MAX + 4] = np.inf
+
+
+def at(hip_x0):
+    """A step without blending that started with the hip at ``hip_x0`` (m): prosim.control.law's ``step``."""
+    step = np.zeros(N_STEP)
+    step[S_HIP_X0] = hip_x0
+    return step
 
 
 @pytest.mark.parametrize(
@@ -98,7 +115,7 @@ def test_output_rows_give_the_outputs_second_derivatives(q, dq, ddq, p):
     differences."""
     assume(gen.hip_z(q, p) - gen.joint_points(q, p)[3, 1] > 0.4)
     p0 = gen.hip_x(q, p) - 0.2
-    J, extra, _, y, dy = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0)
+    J, extra, _, y, dy = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, at(p0))
     h = 1e-4 / max(1.0, np.abs(dq).max(), np.abs(ddq).max() ** 0.5)
 
     def path(s):
@@ -120,7 +137,7 @@ def test_the_output_jacobian_is_block_triangular(q, dq, p):
     """The structure the closed loop's solve relies on: the hip speed and the stance knee involve only the stance
     leg's joints, the swing knee adds its own; exactly, for any legs."""
     p0 = gen.hip_x(q, p) - 0.1
-    J = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0)[0]
+    J = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, at(p0))[0]
     assert J[0, 2] == J[0, 3] == J[1, 2] == J[1, 3] == J[3, 2] == 0.0
     assert J[3, 3] == 1.0
 
@@ -130,9 +147,9 @@ def test_feedback_linearization_imposes_the_error_dynamics(q, dq, p):
     """With the healthy FL torque, y1' = -y1/eps and psi'' = -2/eps psi' - psi/eps^2 (paper eq. 11)."""
     assume(gen.hip_z(q, p) - gen.joint_points(q, p)[3, 1] > 0.4)
     p0 = gen.hip_x(q, p) - 0.1
-    u, ddq, cond = control_law(q, dq, p, HEALTHY, S1_CODES, S1_COEFFS, CTRL, p0)
+    u, ddq, cond = control_law(q, dq, p, HEALTHY, S1_CODES, S1_COEFFS, CTRL, at(p0))
     assume(cond < 1e8)
-    J, extra, v, _, _ = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0)
+    J, extra, v, _, _ = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, at(p0))
     assert_allclose(J @ ddq + extra, v, rtol=1e-8, atol=1e-8 * (1 + np.abs(v).max()))
     # and the torques are what produces those accelerations
     assert_allclose(gen.mass_matrix(q, p) @ ddq + gen.bias(q, dq, p), u, rtol=1e-9, atol=1e-9)
@@ -144,28 +161,28 @@ def test_prosthetic_constructions_put_the_pd_torque_on_the_prosthetic_knee(q, dq
     assume(gen.hip_z(q, p) - gen.joint_points(q, p)[3, 1] > 0.4)
     p0 = gen.hip_x(q, p) - 0.1
     for mode, joint, function in ((HU_OVERRIDE, 3, 3), (HU_LITERAL, 3, 3), (PR, 1, 1)):
-        u, ddq, cond = control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, CTRL, p0)
+        u, ddq, cond = control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, CTRL, at(p0))
         assume(cond < 1e8)
-        u_p = knee_pd(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0, function)
+        u_p = knee_pd(q, dq, p, S1_CODES, S1_COEFFS, CTRL, at(p0), function)
         assert_allclose(u[joint], u_p, rtol=tol.ALGEBRA, atol=tol.ALGEBRA)
         # the accelerations are the ones these torques produce (the override corrects the FL ones by M^-1 e3)
         scale = 1 + np.abs(u).max()
         assert_allclose(gen.mass_matrix(q, p) @ ddq + gen.bias(q, dq, p), u, rtol=0, atol=1e-9 * scale)
-        J, extra, v, _, _ = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0)
+        J, extra, v, _, _ = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, at(p0))
         held = {HU_OVERRIDE: [0, 1, 2], HU_LITERAL: [0, 1, 2], PR: [2, 3]}[mode]
         if mode == HU_OVERRIDE:
             held = []  # the override replaces one FL torque: no output is held exactly
         for i in held:
             assert_allclose(J[i] @ ddq + extra[i], v[i], rtol=1e-7, atol=1e-7 * (1 + abs(v[i])))
     # PR with a passive ankle applies no ankle torque
-    u, _, _ = control_law(q, dq, p, PR, S1_CODES, S1_COEFFS, CTRL, p0)
+    u, _, _ = control_law(q, dq, p, PR, S1_CODES, S1_COEFFS, CTRL, at(p0))
     assert u[0] == 0.0
 
 
 def _expected_condition(q, dq, p, mode, rows, ctrl, p0):
     """numpy's 1-norm condition number of the decoupling matrix A = (J M^-1)[outputs, inputs] (docs/model.md
     section 8.1); PR with a powered ankle also inverts the healthy 4x4 one."""
-    J = output_rows(q, dq, p, S1_CODES, S1_COEFFS, ctrl, p0)[0]
+    J = output_rows(q, dq, p, S1_CODES, S1_COEFFS, ctrl, at(p0))[0]
     JMinv = J @ np.linalg.inv(gen.mass_matrix(q, p))
     expected = np.linalg.cond(JMinv[np.ix_(rows, rows)], 1)
     if mode == PR and ctrl[ALPHA] != 0.0:
@@ -188,11 +205,11 @@ def test_compiled_closed_loop_and_condition_number_match_numpy(q, dq, p, alpha):
     ctrl[ALPHA] = alpha
     x = np.concatenate((q, dq))[None]
     for mode, rows in CONSTRUCTIONS:
-        u, ddq, cond = control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, ctrl, p0)
+        u, ddq, cond = control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, ctrl, at(p0))
         expected = _expected_condition(q, dq, p, mode, rows, ctrl, p0)
         assume(expected < 1e8)
         assert_allclose(cond, expected, rtol=1e-7, atol=0, err_msg=f"mode {mode}: Python")
-        u_c, ddq_c = (a[0] for a in compiled.closed_loop_many(x, p, mode, S1_CODES, S1_COEFFS, ctrl, p0))
+        u_c, ddq_c = (a[0] for a in compiled.closed_loop_many(x, p, mode, S1_CODES, S1_COEFFS, ctrl, at(p0)))
         scale = 1 + np.abs(u).max()
         assert_allclose(u_c, u, rtol=0, atol=1e-10 * scale, err_msg=f"mode {mode}: torques")
         assert_allclose(ddq_c, ddq, rtol=0, atol=1e-10 * (1 + np.abs(ddq).max()), err_msg=f"mode {mode}: ddq")
@@ -213,7 +230,7 @@ def test_compiled_condition_number_matches_numpy(q, dq, p, alpha):
     for mode, rows in CONSTRUCTIONS:
         expected = _expected_condition(q, dq, p, mode, rows, ctrl, p0)
         assume(expected < 1e8)
-        cond_c = _compiled_control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, ctrl, p0)[2]
+        cond_c = _compiled_control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, ctrl, at(p0))[2]
         assert_allclose(cond_c, expected, rtol=1e-7, atol=0, err_msg=f"mode {mode}: compiled")
 
 
@@ -238,7 +255,7 @@ def test_a_singular_decoupling_matrix_is_never_a_finite_condition(defect, output
     dq = np.array([6.2, -11.4, 3.9, -4.4])
     p = SYMMETRIC
     R = np.zeros((4, 8))
-    R[:, :4] = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, gen.hip_x(q, p) - 0.05)[0]
+    R[:, :4] = output_rows(q, dq, p, S1_CODES, S1_COEFFS, CTRL, at(gen.hip_x(q, p) - 0.05))[0]
     if defect.startswith("hip speed"):
         R[1, :2] = 2.0 * R[0, :2]
     elif defect.startswith("swing slope independent"):
@@ -265,10 +282,10 @@ def test_knee_pd_rate_includes_the_phase_rate():
     dtau = gen.hip_x_jacobian(q, p) @ dq / CTRL[0]
     yd, yd1, _ = forms.evaluate(S1_CODES[3], S1_COEFFS[3], tau)
     expected = -1000.0 * (q[3] - yd) - 50.0 * (dq[3] - yd1 * dtau)
-    assert_allclose(knee_pd(q, dq, p, S1_CODES, S1_COEFFS, CTRL, p0, 3), expected, rtol=1e-13, atol=1e-10)
+    assert_allclose(knee_pd(q, dq, p, S1_CODES, S1_COEFFS, CTRL, at(p0), 3), expected, rtol=1e-13, atol=1e-10)
 
 
 def test_outputs_report_the_hip_target_of_the_domain():
     q = np.array([-0.37, -0.15, -2.33, -0.27])
-    ya, yd, tau = outputs(q, np.zeros(4), SYMMETRIC, S1_CODES, S1_COEFFS, CTRL, gen.hip_x(q, SYMMETRIC))
+    ya, yd, tau = outputs(q, np.zeros(4), SYMMETRIC, S1_CODES, S1_COEFFS, CTRL, at(gen.hip_x(q, SYMMETRIC)))
     assert yd[0] == CTRL[V_TARGET] and tau == 0.0 and ya[1] == q[1]

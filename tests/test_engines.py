@@ -100,8 +100,8 @@ def test_engines_give_the_same_torques_along_a_step(name):
     system, settings, x = _orbit(name)
     for domain in system.domains:
         seg = compiled.integrate_domain(domain, x, settings)
-        u_c, a_c = compiled.closed_loop_along(domain, seg.x, seg.hip_x0)
-        u_r, a_r = reference.closed_loop_along(domain, seg.x, seg.hip_x0)
+        u_c, a_c = compiled.closed_loop_along(domain, seg.x, seg.step)
+        u_r, a_r = reference.closed_loop_along(domain, seg.x, seg.step)
         assert_allclose(u_c, u_r, rtol=tol.ENGINE_CLOSED_LOOP, atol=1e-8, err_msg="torques (N m)")
         assert_allclose(a_c, a_r, rtol=tol.ENGINE_CLOSED_LOOP, atol=1e-8, err_msg="accelerations (rad/s^2)")
         x = seg.x_plus

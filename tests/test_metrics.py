@@ -161,7 +161,7 @@ def test_work_integrals_match_the_integrators_dense_output(orbit_run):
     for seg in run.orbit.trajectory.segments:
         domain = run.system.domains[names.index(seg.domain)]
 
-        def rhs(t, x, domain=domain, p0=seg.hip_x0):
+        def rhs(t, x, domain=domain, p0=seg.step):
             return np.concatenate((x[4:], reference.closed_loop_along(domain, x[None], p0)[1][0]))
 
         sol = solve_ivp(
@@ -171,7 +171,7 @@ def test_work_integrals_match_the_integrators_dense_output(orbit_run):
         fraction = np.linspace(0.0, 1.0, 65)[:-1]
         t = np.concatenate([*(a + fraction * (b - a) for a, b in zip(sol.t[:-1], sol.t[1:], strict=True)), sol.t[-1:]])
         x = sol.sol(t).T
-        power = compiled.closed_loop_along(domain, x, seg.hip_x0)[0] * x[:, 4:]
+        power = compiled.closed_loop_along(domain, x, seg.step)[0] * x[:, 4:]
         absolute = np.trapezoid(np.abs(power), t, axis=0)
         dense[("effort", "net_joint_work_J")] += np.trapezoid(power.sum(axis=1), t)
         dense[("effort", "total_absolute_work_J")] += absolute.sum()

@@ -43,7 +43,7 @@ def dense_segment(domain: Domain, seg: DomainSegment, contact_along: ContactAlon
     """``seg`` of ``domain`` on the Hermite sub-steps, with an engine's ``contact_along`` evaluated there."""
     x, t = seg.x, seg.t
     keep = np.flatnonzero(np.diff(t) > 0.0)  # intervals of positive length
-    _, ddq, _ = contact_along(domain, x, seg.hip_x0)
+    _, ddq, _ = contact_along(domain, x, seg.step)
     f = np.concatenate((x[:, 4:], ddq), axis=1)  # dx/dt at the steps
     # The Hermite basis by hand, not scipy's CubicHermiteSpline: that one (power basis, Horner) gives other last
     # bits (metrics up to 7e-15 relative apart on H1, 6e-15 on P1), and the published metrics would change.
@@ -59,7 +59,7 @@ def dense_segment(domain: Domain, seg: DomainSegment, contact_along: ContactAlon
     ts = t[keep][:, None] + s[None, :] * h[:, :, 0]
     xs = np.concatenate((xs.reshape(-1, 8), x[keep[-1] + 1][None]))
     ts = np.concatenate((ts.ravel(), [t[keep[-1] + 1]]))
-    u, ddq_dense, contact = contact_along(domain, xs, seg.hip_x0)
+    u, ddq_dense, contact = contact_along(domain, xs, seg.step)
     return DenseSegment(ts, u, xs[:, 4:], xs[:, :4], ddq_dense, contact)
 
 

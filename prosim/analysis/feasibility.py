@@ -19,6 +19,7 @@ from prosim.analysis.record import VIOLATION_CODES, Violation, ViolationCode
 from prosim.config.design import Joint, Limits
 from prosim.config.subject import Foot
 from prosim.simulate.system import Domain, HybridSystem, Leg
+from prosim.simulate.system import joint_name as system_joint_name
 
 CHECKS_ALWAYS: tuple[ViolationCode, ...] = ("ground_pull", "slips", "foot_through_ground")
 """The checks judged with every design's limits; the others only when the design switches them on."""
@@ -84,13 +85,8 @@ def _stance_violations(c: StanceContact, limits: Limits, foot: Foot | None) -> l
 
 def joint_name(system: HybridSystem, domain: Domain, coordinate: int) -> Joint:
     """The physical joint that coordinate ``coordinate`` (0 ankle, 1 stance knee, 2 hip, 3 swing knee) drives in
-    ``domain``: the hip is the torque between the thighs; the others belong to the stance or the swing leg."""
-    if coordinate == 2:
-        return "hip"
-    leg: Leg = domain.stance_leg if coordinate in (0, 1) else domain.swing_leg
-    if system.kind == "prosthetic" and leg == "prosthesis":
-        return "prosthetic_ankle" if coordinate == 0 else "prosthetic_knee"
-    return "ankle" if coordinate == 0 else "knee"
+    ``domain`` (prosim.simulate.system.joint_name, which the torque saturation uses too)."""
+    return system_joint_name(system.kind, domain.stance_leg, domain.swing_leg, coordinate)
 
 
 def _torque_violations(

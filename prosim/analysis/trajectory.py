@@ -34,10 +34,10 @@ def trajectory_arrays(system: HybridSystem, traj: HybridTrajectory, engine: str)
         d = names.index(seg.domain)
         dom = system.domains[d]
         pros_knee = {"human": 3, "prosthesis": 1}.get(dom.stance_leg) if system.kind == "prosthetic" else None
-        torques, _ = closed_loop_along(dom, seg.x, seg.hip_x0)
+        torques, _ = closed_loop_along(dom, seg.x, seg.step)
         for t, x, u in zip(seg.t, seg.x, torques, strict=True):
             q, dq = x[:4], x[4:]
-            ya, yd, tau = outputs(q, dq, dom.p, dom.codes, dom.coeffs, dom.ctrl, seg.hip_x0)
+            ya, yd, tau = outputs(q, dq, dom.p, dom.codes, dom.coeffs, dom.ctrl, seg.step)
             pts = np.vstack(([0.0, 0.0], joint_points(q, dom.p)))
             pts[:, 0] += foot_x
             for key, value in (

@@ -14,6 +14,7 @@ from prosim.config.subject import Foot, FrozenModel, Real, Segment, rule_error
 
 __all__ = [
     "Ankle",
+    "Blend",
     "Controller",
     "Design",
     "InitialGuess",
@@ -109,6 +110,31 @@ class Prosthesis(FrozenModel):
     foot: ProsthesisFoot = Field(default_factory=ProsthesisFoot, description="The prosthetic foot")
 
 
+class Blend(FrozenModel):
+    """Impact-smooth outputs (docs/model.md section 8.4): after each impact the outputs track the human functions
+    plus the post-impact error, blended away over a fraction of the step; off (fraction 0) by default, the
+    paper's controller."""
+
+    fraction: Real = Field(
+        default=0.0,
+        ge=0,
+        le=2,
+        description="Blending span as a fraction of the step's nominal phase span 2 |p_hip(q+)| / v_hip; 0 is off "
+        "(the paper's controller)",
+        json_schema_extra={"units": "fraction of the step's phase span"},
+    )
+    rates: bool = Field(
+        default=False,
+        description="Also blend the post-impact output rates (not only the positions); measured harmful on H1 "
+        "(docs/model.md section 8.4), an option only",
+    )
+    prosthetic_knee_rate: bool = Field(
+        default=False,
+        description="Also blend the rate the prosthetic knee's PD tracks (its position always is), which removes "
+        "its post-impact torque spike (docs/model.md section 8.4); prosthetic designs only",
+    )
+
+
 class Controller(FrozenModel):
     """Settings of the human-inspired controller (docs/model.md section 8)."""
 
@@ -132,6 +158,12 @@ class Controller(FrozenModel):
         description="Factor c on the hip-velocity target in HU (y1 = p_hip' - c v_hip; docs/model.md section 8.3); "
         "1.0 is the paper as printed; prosthetic designs only",
         json_schema_extra={"units": "dimensionless"},
+    )
+    blend: Blend = Field(default_factory=Blend, description="Impact-smooth outputs (off by default)")
+    saturate: bool = Field(
+        default=False,
+        description="Clip each joint's torque to its limits.torque and recompute the accelerations (docs/model.md "
+        "section 8.5; a departure from exact feedback linearization); needs limits.torque",
     )
 
 
@@ -265,7 +297,16 @@ class Design(FrozenModel):
 
     @model_validator(mode="after")
     def _check_fields_apply(self) -> Design:
-        """Reject settings that have no meaning for a healthy design."""
+        """Reject settings that have no meaning for this design."""
+        if self.controller.saturate and not self.limits.torque:
+            raise rule_error(
+                [
+                    (
+                        "controller.saturate",
+                        "clips each torque to limits.torque, which is empty; add limits.torque, or set saturate: false",
+                    )
+                ]
+            )
         if self.model != "healthy":
             return self
         why = "applies only to model: prosthetic"

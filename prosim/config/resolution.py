@@ -10,7 +10,7 @@ from pathlib import Path
 import yaml
 from pydantic import BaseModel
 
-from prosim.config.design import Design
+from prosim.config.design import Controller, Design
 from prosim.config.loading import load_design, load_subject
 from prosim.config.subject import Segment, Subject
 from prosim.config.subject_lookup import looks_like_path, resolve_subject_path
@@ -115,6 +115,12 @@ def resolve_design(path: str | Path) -> ResolvedDesign:
 # Hash and dump
 
 
+_HASHED_ONLY_WHEN_ON = (("controller", "blend"), ("controller", "saturate"))
+"""Settings added after the sweep stores' hash was pinned (tests/test_config.py), left out of the hash while they
+have their default (off) value, so that a design which does not use them keeps its hash and its stored results."""
+_DEFAULT_CONTROLLER = Controller().model_dump(mode="json")
+
+
 def design_hash(resolved: ResolvedDesign) -> str:
     """Content hash of a resolved design, the subject's content included.
 
@@ -127,10 +133,15 @@ def design_hash(resolved: ResolvedDesign) -> str:
     -------
     str
         sha256, 64 hex digits, of the canonical JSON (sorted keys, no spaces) of
-        ``{"design": ..., "subject": ...}``, each as ``model_dump(mode="json")`` (defaults filled in).
+        ``{"design": ..., "subject": ...}``, each as ``model_dump(mode="json")`` (defaults filled in, except the
+        settings of ``_HASHED_ONLY_WHEN_ON`` while off).
     """
+    design = resolved.design.model_dump(mode="json")
+    for section, name in _HASHED_ONLY_WHEN_ON:  # options added after 0.1, off by default: stores stay valid
+        if design[section][name] == _DEFAULT_CONTROLLER[name]:
+            del design[section][name]
     payload = {
-        "design": resolved.design.model_dump(mode="json"),
+        "design": design,
         "subject": resolved.subject.model_dump(mode="json"),
     }
     canonical = json.dumps(payload, sort_keys=True, separators=(",", ":"), ensure_ascii=True, allow_nan=False)

@@ -11,10 +11,15 @@ path calls these functions with numpy and the compiled engine compiles the same 
   ``PASSIVE``);
 - ``codes`` (4,), ``coeffs`` (4, N_COEFFS): the human functions in output order (hip position, stance knee, swing
   slope, swing knee), as packed by prosim.control.forms;
-- ``ctrl`` (6,): ``v_hip`` (Table I hip speed, m/s, for tau), ``v_target`` (the hip-velocity output's target,
+- ``ctrl`` (N_CTRL,): ``v_hip`` (Table I hip speed, m/s, for tau), ``v_target`` (the hip-velocity output's target,
   ``hip_velocity_scale * v_hip`` in HU), ``eps`` (s), ``kp`` (N m/rad), ``kd`` (N m s/rad), ``alpha`` (powered
-  ankle fraction);
-- ``hip_x0``: the hip's forward position at the step's start (m), so tau = 0 there (docs/model.md section 7.3).
+  ankle fraction), ``blend`` (the blending fraction, 0 off), ``blend_rates`` (1: blend the rates too),
+  ``blend_knee_rate`` (1: blend the prosthetic knee's rate), ``knee_output`` (the output the prosthetic knee's
+  PD tracks, ``Y_STK`` or ``Y_NSK``; 0 where no PD), ``saturate`` (1: clip the torques), ``u_max`` (4,) each
+  coordinate's torque limit (N m, inf for none);
+- ``step`` (N_STEP,): what the step's start fixes, from its post-impact state alone (``step_start``): the hip's
+  forward position (m), so tau = 0 there (docs/model.md section 7.3), and the impact-smooth blending's phase
+  span and post-impact output errors (docs/model.md section 8.4).
 """
 
 from __future__ import annotations
@@ -47,8 +52,18 @@ HEALTHY, HU_OVERRIDE, HU_LITERAL, PR, PASSIVE = 0, 1, 2, 3, 4
 MODE_NAMES = ("healthy", "HU override", "HU literal", "PR", "passive")
 
 # indices into ctrl
-V_HIP, V_TARGET, EPS, KP, KD, ALPHA = 0, 1, 2, 3, 4, 5
-N_CTRL = 6
+V_HIP, V_TARGET, EPS, KP, KD, ALPHA, BLEND, BLEND_RATES, BLEND_KNEE_RATE, KNEE_OUTPUT, SATURATE, U_MAX = range(12)
+N_CTRL = U_MAX + 4
+
+# indices into step: the hip's forward position at the step's start (m); the blending's phase span tau_b (s, 0:
+# no blending); the post-impact errors e0 of the four outputs (the hip speed's in m/s, then rad, -, rad); the
+# post-impact error rates m0 per unit of tau of the three position outputs (rates blending; 0 otherwise)
+S_HIP_X0, S_TAU_B, S_E0, S_M0 = 0, 1, 2, 6
+N_STEP = 10
+
+MIN_RATE_PHASE_SPEED = 0.05
+"""The rates are blended only when the post-impact hip moves forward at more than this fraction of the nominal
+speed (dtau/dt, dimensionless): the error rate per unit of tau divides by dtau/dt."""
 
 # output order: hip velocity, stance knee, swing slope, swing knee
 Y_HIP, Y_STK, Y_NSL, Y_NSK = 0, 1, 2, 3
@@ -95,16 +110,16 @@ def phase(q, dq, p, v_hip, hip_x0):
 
 
 @jitable
-def _rows(T, q, dq, codes, coeffs, ctrl, hip_x0):
+def _rows(T, q, dq, codes, coeffs, ctrl, step):
     """The output rows from the closed-loop terms ``T`` (see ``output_rows``), packed as (4, 8):
     columns 0-3 J, then extra, v, y, dy."""
     R = np.zeros((4, 8))
-    _rows_into(T, q, dq, codes, coeffs, ctrl, hip_x0, R)
+    _rows_into(T, q, dq, codes, coeffs, ctrl, step, R)
     return R
 
 
 @jitable
-def _rows_into(T, q, dq, codes, coeffs, ctrl, hip_x0, R):
+def _rows_into(T, q, dq, codes, coeffs, ctrl, step, R):
     """``_rows`` into the (4, 8) array ``R``."""
     v_target = ctrl[V_TARGET]
     per_v = 1.0 / ctrl[V_HIP]  # reciprocals once: divisions are the closed loop's slowest instructions
@@ -112,19 +127,33 @@ def _rows_into(T, q, dq, codes, coeffs, ctrl, hip_x0, R):
     Jp = T[T_HIP_X_JACOBIAN : T_HIP_X_JACOBIAN + 4]
     cp = T[T_HIP_X_CURVATURE]
     dp = dot(Jp, dq)
-    tau = (T[T_HIP_X] - hip_x0) * per_v
+    tau = (T[T_HIP_X] - step[S_HIP_X0]) * per_v
     dtau = dp * per_v
+    blending = step[S_TAU_B] > 0.0
+    b = db = ddb = r = dr = ddr = per_b = 0.0
+    if blending:
+        per_b = 1.0 / step[S_TAU_B]
+        b, db, ddb, r, dr, ddr = blend_weights(tau * per_b)
     # every entry is written below, none accumulated: no zeroing
-    # y1 = dp_hip/dt - v_target (relative degree 1)
+    # y1 = dp_hip/dt - v_target (relative degree 1), blended: - e0 b(s)
     for j in range(4):
         R[Y_HIP, R_J + j] = Jp[j]
     R[Y_HIP, R_EXTRA] = cp
     R[Y_HIP, R_Y] = dp - v_target
+    if blending:
+        e0 = step[S_E0 + Y_HIP]
+        R[Y_HIP, R_Y] -= e0 * b
+        R[Y_HIP, R_EXTRA] -= e0 * db * per_b * dtau
     R[Y_HIP, R_V] = -R[Y_HIP, R_Y] * per_eps
     R[Y_HIP, R_DY] = 0.0  # unused: the hip output has relative degree one
 
     for i in range(1, 4):
         yd, yd1, yd2 = evaluate(codes[i], coeffs[i], tau)
+        if blending:  # y_d(tau) + e0 b(s) + m0 tau_b r(s), differentiated in tau (s = tau / tau_b)
+            e0, m0 = step[S_E0 + i], step[S_M0 + i]
+            yd += e0 * b + m0 * step[S_TAU_B] * r
+            yd1 += e0 * db * per_b + m0 * dr
+            yd2 += (e0 * ddb * per_b + m0 * ddr) * per_b
         g = yd1 * per_v
         for j in range(4):  # docs/model.md section 7.4: J_psi = dh_a/dq - y_d'(tau) dp_hip/dq / v_hip
             R[i, R_J + j] = -g * Jp[j]
@@ -149,7 +178,59 @@ def _rows_into(T, q, dq, codes, coeffs, ctrl, hip_x0, R):
 
 
 @jitable
-def output_rows(q, dq, p, codes, coeffs, ctrl, hip_x0):
+def blend_weights(s):
+    """The blending's weights at s = (tau - tau+) / tau_b and their first two derivatives in s:
+    ``(b, b', b'', r, r', r'')``.
+
+    b(s) = 1 - 10 s^3 + 15 s^4 - 6 s^5 carries the post-impact error away (b(0) = 1, b(1) = 0, zero slope and
+    curvature at both ends); r(s) = s - 6 s^3 + 8 s^4 - 3 s^5 the post-impact error rate (r(0) = 0, r'(0) = 1,
+    r''(0) = 0, zero value, slope and curvature at 1). Both are 0 from s = 1 on; before s = 0 (the hip moving
+    back after the impact) b stays 1 and r continues as s, which keeps both twice differentiable there.
+    """
+    if s >= 1.0:
+        return 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    if s <= 0.0:
+        return 1.0, 0.0, 0.0, s, 1.0, 0.0
+    s2 = s * s
+    s3 = s2 * s
+    b = 1.0 + s3 * (-10.0 + s * (15.0 - 6.0 * s))
+    db = s2 * (-30.0 + s * (60.0 - 30.0 * s))
+    ddb = s * (-60.0 + s * (180.0 - 120.0 * s))
+    r = s + s3 * (-6.0 + s * (8.0 - 3.0 * s))
+    dr = 1.0 + s2 * (-18.0 + s * (32.0 - 15.0 * s))
+    ddr = s * (-36.0 + s * (96.0 - 60.0 * s))
+    return b, db, ddb, r, dr, ddr
+
+
+@jitable
+def step_start(x0, p, codes, coeffs, ctrl):
+    """What a step's post-impact state ``x0`` (8,) fixes for the whole step (``step``, N_STEP): the hip's
+    forward position, and with blending (``ctrl[BLEND]`` > 0) the phase span tau_b = blend 2 |p_hip(q+)| / v_hip
+    (the phase the step would take at the nominal speed), the outputs' errors e0 = y_a(q+) - y_d(0) and, with
+    ``blend_rates``, their rates per unit of tau (docs/model.md section 8.4; not when the hip barely moves forward,
+    ``MIN_RATE_PHASE_SPEED``). With the hip above the stance foot (p_hip(q+) = 0) tau_b is 0: no blending.
+
+    A function of ``x0`` alone, never of the previous step, so that the Poincare map depends on z only.
+    """
+    step = np.zeros(N_STEP)
+    q, dq = x0[:4], x0[4:]
+    step[S_HIP_X0] = hip_x(q, p)
+    if ctrl[BLEND] > 0.0:
+        R = _rows(closed_loop_terms(q, dq, p), q, dq, codes, coeffs, ctrl, step)  # tau_b = 0: unblended
+        for i in range(4):
+            step[S_E0 + i] = R[i, R_Y]
+        dtau = dot(hip_x_jacobian(q, p), dq) / ctrl[V_HIP]
+        knee = int(ctrl[KNEE_OUTPUT])
+        for i in range(1, 4):
+            rate = ctrl[BLEND_RATES] != 0.0 or (i == knee and ctrl[BLEND_KNEE_RATE] != 0.0)
+            if rate and dtau > MIN_RATE_PHASE_SPEED:
+                step[S_M0 + i] = R[i, R_DY] / dtau
+        step[S_TAU_B] = ctrl[BLEND] * 2.0 * abs(step[S_HIP_X0]) / ctrl[V_HIP]
+    return step
+
+
+@jitable
+def output_rows(q, dq, p, codes, coeffs, ctrl, step):
     """Rows of the output dynamics for all four outputs.
 
     Returns ``(J, extra, v, y, dy)``: the Jacobians ``J`` (4, 4) such that each output's highest derivative
@@ -157,7 +238,7 @@ def output_rows(q, dq, p, codes, coeffs, ctrl, hip_x0):
     ``y1' = -y1/eps``, ``psi'' = -2/eps psi' - psi/eps^2``); the errors ``y`` and their rates ``dy``
     (``dy[0]`` is unused: the hip output has relative degree one).
     """
-    R = _rows(closed_loop_terms(q, dq, p), q, dq, codes, coeffs, ctrl, hip_x0)
+    R = _rows(closed_loop_terms(q, dq, p), q, dq, codes, coeffs, ctrl, step)
     return R[:, R_J : R_J + 4], R[:, R_EXTRA], R[:, R_V], R[:, R_Y], R[:, R_DY]
 
 
@@ -169,10 +250,10 @@ def _knee_pd(R, ctrl, output):
 
 
 @jitable
-def knee_pd(q, dq, p, codes, coeffs, ctrl, hip_x0, output):
+def knee_pd(q, dq, p, codes, coeffs, ctrl, step, output):
     """PD torque toward a human knee function: u_p = -kp y_p - kd y_p' (docs/model.md section 8.3), y_p' with
     the tau' term; ``output`` is the knee's output (``Y_STK`` or ``Y_NSK``)."""
-    return _knee_pd(_rows(closed_loop_terms(q, dq, p), q, dq, codes, coeffs, ctrl, hip_x0), ctrl, output)
+    return _knee_pd(_rows(closed_loop_terms(q, dq, p), q, dq, codes, coeffs, ctrl, step), ctrl, output)
 
 
 @jitable
@@ -294,19 +375,19 @@ E2 = np.array([0.0, 0.0, 1.0, 0.0])
 
 
 @jitable
-def control_law(q, dq, p, mode, codes, coeffs, ctrl, hip_x0):
+def control_law(q, dq, p, mode, codes, coeffs, ctrl, step):
     """Joint torques and accelerations of one domain's closed loop.
 
     Returns ``(u, ddq, cond)``: torques (4,) in N m, accelerations (4,) in rad/s^2, and the condition number
     of the decoupling matrix (0 where none is inverted).
     """
     ws = new_workspace()
-    cond = control_law_into(q, dq, p, mode, codes, coeffs, ctrl, hip_x0, ws, True)
+    cond = control_law_into(q, dq, p, mode, codes, coeffs, ctrl, step, ws, True)
     return ws.u.copy(), ws.ddq.copy(), cond
 
 
 @jitable
-def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, hip_x0, ws, check):
+def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, step, ws, check):
     """``control_law`` into the workspace ``ws`` (``ws.u``, ``ws.ddq``): the model's terms, then the
     construction of ``mode``.
 
@@ -320,15 +401,44 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, hip_x0, ws, check):
         for j in range(4):
             M[i, j] = T[T_M + 4 * i + j]
     if mode == HEALTHY or mode == HU_OVERRIDE:
-        _rows_into(T, q, dq, codes, coeffs, ctrl, hip_x0, ws.R)
+        _rows_into(T, q, dq, codes, coeffs, ctrl, step, ws.R)
         cond = _healthy(T, M, ws, check)
         if mode == HU_OVERRIDE:
             _override_swing_knee(M, ctrl, ws)
-        return cond
-    if mode == PR:
-        _rows_into(T, q, dq, codes, coeffs, ctrl, hip_x0, ws.R)
-        return _prosthesis_stance(T, M, dq, ctrl, ws, check)
-    return _drift_only(T, M, q, dq, codes, coeffs, ctrl, hip_x0, mode, ws, check)
+    elif mode == PR:
+        _rows_into(T, q, dq, codes, coeffs, ctrl, step, ws.R)
+        cond = _prosthesis_stance(T, M, ctrl, ws, check)
+    else:
+        cond = _drift_only(T, M, q, dq, codes, coeffs, ctrl, step, mode, ws, check)
+    if ctrl[SATURATE] != 0.0:
+        _saturate(T, M, ctrl, ws)
+    return cond
+
+
+@jitable
+def _saturate(T, M, ctrl, ws):
+    """Torque saturation (``controller.saturate``, docs/model.md section 8.5): each torque clipped to its
+    joint's limit ``ctrl[U_MAX + j]``, and where one is clipped the accelerations recomputed from the torques
+    applied, ddq = M^-1 (u - bias). A departure from exact feedback linearization: a clipped output no longer
+    follows its target."""
+    u = ws.u
+    clipped = False
+    for j in range(4):
+        limit = ctrl[U_MAX + j]
+        if u[j] > limit:
+            u[j] = limit
+            clipped = True
+        elif u[j] < -limit:
+            u[j] = -limit
+            clipped = True
+    if not clipped:
+        return
+    X, B = ws.X, ws.B
+    for j in range(4):
+        B[0, j] = u[j] - T[T_BIAS + j]
+    spd_solve_into(M, B, X, 1, ws.gj)
+    for j in range(4):
+        ws.ddq[j] = X[0, j]
 
 
 @jitable
@@ -356,7 +466,7 @@ def _override_swing_knee(M, ctrl, ws):
 
 
 @jitable
-def _powered_ankle(T, M, dq, ctrl, ws, check):
+def _powered_ankle(T, M, ctrl, ws, check):
     """The powered prosthetic ankle's torque alpha u_H,0 into ``ws.u[0]`` (docs/model.md section 8.3): u_H the
     healthy 4-output torque at this state with the Table I hip speed. Returns the healthy decoupling matrix's
     condition number if ``check``, else 0."""
@@ -364,7 +474,7 @@ def _powered_ankle(T, M, dq, ctrl, ws, check):
     for i in range(4):
         for j in range(N_ROW):
             R_h[i, j] = R[i, j]
-    R_h[Y_HIP, R_Y] = dot(T[T_HIP_X_JACOBIAN : T_HIP_X_JACOBIAN + 4], dq) - ctrl[V_HIP]
+    R_h[Y_HIP, R_Y] = R[Y_HIP, R_Y] + (ctrl[V_TARGET] - ctrl[V_HIP])  # the Table I speed (blended as R)
     R_h[Y_HIP, R_V] = -R_h[Y_HIP, R_Y] * (1.0 / ctrl[EPS])  # as _rows_into
     _solve_outputs(R_h, ws.F_h)  # the healthy accelerations
     u_h = T[T_BIAS]
@@ -375,7 +485,7 @@ def _powered_ankle(T, M, dq, ctrl, ws, check):
 
 
 @jitable
-def _prosthesis_stance(T, M, dq, ctrl, ws, check):
+def _prosthesis_stance(T, M, ctrl, ws, check):
     """PR (docs/model.md section 8.3): the prosthetic stance knee by PD, the ankle passive or powered (known
     torques, into the drift), then feedback linearization of [y_nsl, y_nsk] through the hip and the swing knee:
     a 2x2 system."""
@@ -384,7 +494,7 @@ def _prosthesis_stance(T, M, dq, ctrl, ws, check):
     u[0] = 0.0
     cond_h = 0.0
     if ctrl[ALPHA] != 0.0:
-        cond_h = _powered_ankle(T, M, dq, ctrl, ws, check)
+        cond_h = _powered_ankle(T, M, ctrl, ws, check)
     # M^-1 of the drift (-bias with the known ankle and knee torques) and of unit hip and swing-knee torques
     X, B = ws.X, ws.B
     for j in range(4):
@@ -421,7 +531,7 @@ def _prosthesis_stance(T, M, dq, ctrl, ws, check):
 
 
 @jitable
-def _drift_only(T, M, q, dq, codes, coeffs, ctrl, hip_x0, mode, ws, check):
+def _drift_only(T, M, q, dq, codes, coeffs, ctrl, step, mode, ws, check):
     """``PASSIVE`` (no torque) and HU's construction ``literal`` (the paper's wording, docs/model.md section
     8.3: the prosthetic knee's PD into the drift, then feedback linearization of [y1, y_stk, y_nsl] through the
     ankle, the stance knee and the hip), by an explicit inverse of M."""
@@ -432,7 +542,7 @@ def _drift_only(T, M, q, dq, codes, coeffs, ctrl, hip_x0, mode, ws, check):
         u[j] = 0.0
     inv_into(M, Minv, ws.gj)
     if mode == HU_LITERAL:
-        _rows_into(T, q, dq, codes, coeffs, ctrl, hip_x0, R)
+        _rows_into(T, q, dq, codes, coeffs, ctrl, step, R)
         u[3] = _knee_pd(R, ctrl, Y_NSK)
         F[3] += u[3]
         cond = _linearize(R, M, Minv, F, HIP_STK_NSL, HIP_STK_NSL, ws, u[0:3], check)
@@ -444,15 +554,20 @@ def _drift_only(T, M, q, dq, codes, coeffs, ctrl, hip_x0, mode, ws, check):
 
 
 @jitable
-def outputs(q, dq, p, codes, coeffs, ctrl, hip_x0):
+def outputs(q, dq, p, codes, coeffs, ctrl, step):
     """Actual and desired outputs and tau: ``(y_actual (4,), y_desired (4,), tau)``.
 
-    The hip entry is the hip speed (m/s) against its target; the others are angles (rad) or the slope (-).
+    The hip entry is the hip speed (m/s) against its target; the others are angles (rad) or the slope (-). With
+    blending the desired outputs are the blended references the controller tracks.
     """
-    tau, dtau = phase(q, dq, p, ctrl[V_HIP], hip_x0)
+    tau, dtau = phase(q, dq, p, ctrl[V_HIP], step[S_HIP_X0])
     ya = np.array([dot(hip_x_jacobian(q, p), dq), q[1], slope(q, p), q[3]])
     yd = np.empty(4)
     yd[0] = ctrl[V_TARGET]
     for i in range(1, 4):
         yd[i] = evaluate(codes[i], coeffs[i], tau)[0]
+    if step[S_TAU_B] > 0.0:
+        b, _, _, r, _, _ = blend_weights(tau / step[S_TAU_B])
+        for i in range(4):
+            yd[i] += step[S_E0 + i] * b + step[S_M0 + i] * step[S_TAU_B] * r
     return ya, yd, tau

@@ -34,8 +34,20 @@ import numpy as np
 from numba import njit
 
 from prosim._jit import JIT_OPTIONS, NO_RUNTIME, use_engine_cache
-from prosim.control.law import control_law_into, new_workspace
-from prosim.model._generated import hip_x, swing_foot_x
+from prosim.control.law import (
+    EPS,
+    KD,
+    KP,
+    N_CTRL,
+    N_STEP,
+    U_MAX,
+    V_HIP,
+    V_TARGET,
+    control_law_into,
+    new_workspace,
+    step_start,
+)
+from prosim.model._generated import swing_foot_x
 from prosim.model.ground import N_CONTACT, contact_into, new_scratch
 from prosim.simulate.events import collapse_height, monitor, reset_into, strike_armed
 from prosim.simulate.limits import (
@@ -75,10 +87,10 @@ SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
 
 
 @njit(cache=True, **NO_RUNTIME)
-def _rhs(x, p, mode, codes, coeffs, ctrl, hip_x0, ws, out, check):
+def _rhs(x, p, mode, codes, coeffs, ctrl, step, ws, out, check):
     """dx/dt into ``out`` (``ws`` the closed loop's workspace); returns the decoupling matrix's condition number
     if ``check`` (at states of the walker), else 0 (at the Runge-Kutta stages)."""
-    cond = control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, hip_x0, ws, check)
+    cond = control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, step, ws, check)
     for j in range(4):
         out[j] = x[4 + j]
         out[4 + j] = ws.ddq[j]
@@ -184,9 +196,7 @@ _T_END, _NFEV, _COUNT, _COND = range(4)
 
 
 @njit(cache=True, **NO_RUNTIME)
-def _integrate_core(
-    x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, hip_x0, bufs
-):
+def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, step, bufs):
     """The integration loop of ``integrate``, compiled without numba's reference counting (no allocation, no
     array reference counts in the hot path: about 3x faster than the same code with them).
 
@@ -224,7 +234,7 @@ def _integrate_core(
     values, new_values = V[_VALUES], V[_NEW_VALUES]
     for j in range(n):
         y[j] = x0[j]
-    cond = _rhs(y, p, mode, codes, coeffs, ctrl, hip_x0, ws, f, True)
+    cond = _rhs(y, p, mode, codes, coeffs, ctrl, step, ws, f, True)
     nfev += 1
     info[_NFEV] = nfev
     if not cond < SINGULAR_CONDITION:
@@ -241,7 +251,7 @@ def _integrate_core(
     h0 = min(h0, t_bound)
     for j in range(n):
         stage[j] = y[j] + h0 * f[j]
-    _rhs(stage, p, mode, codes, coeffs, ctrl, hip_x0, ws, f1, False)
+    _rhs(stage, p, mode, codes, coeffs, ctrl, step, ws, f1, False)
     nfev += 1
     for j in range(n):
         buf[j] = f1[j] - f[j]
@@ -289,7 +299,7 @@ def _integrate_core(
                             buf[j] += a * K[r, j]
                 for j in range(n):
                     stage[j] = y[j] + buf[j] * h
-                _rhs(stage, p, mode, codes, coeffs, ctrl, hip_x0, ws, K[s], False)
+                _rhs(stage, p, mode, codes, coeffs, ctrl, step, ws, K[s], False)
                 nfev += 1
             for j in range(n):
                 buf[j] = 0.0
@@ -300,7 +310,7 @@ def _integrate_core(
                         buf[j] += b * K[r, j]
             for j in range(n):
                 y_new[j] = y[j] + h * buf[j]
-            cond = _rhs(y_new, p, mode, codes, coeffs, ctrl, hip_x0, ws, f_new, True)  # checked if accepted
+            cond = _rhs(y_new, p, mode, codes, coeffs, ctrl, step, ws, f_new, True)  # checked if accepted
             nfev += 1
             for j in range(n):
                 K[ns, j] = f_new[j]
@@ -380,7 +390,7 @@ def _integrate_core(
                                 for r in range(s):
                                     acc += K[r, j] * A[s, r]
                                 stage[j] = y_old[j] + acc * h
-                            _rhs(stage, p, mode, codes, coeffs, ctrl, hip_x0, ws, K[s], False)
+                            _rhs(stage, p, mode, codes, coeffs, ctrl, step, ws, K[s], False)
                             nfev += 1
                         for j in range(n):
                             dy = y[j] - y_old[j]
@@ -448,6 +458,12 @@ def _buffers(method, capacity):
 
 
 @njit(cache=True, **JIT_OPTIONS)
+def _step_start(x0, p, codes, coeffs, ctrl):
+    """prosim.control.law.step_start, compiled: what the post-impact state ``x0`` fixes for the step."""
+    return step_start(x0, p, codes, coeffs, ctrl)
+
+
+@njit(cache=True, **JIT_OPTIONS)
 def _reset(x_end, p):
     """The edge's reset (``prosim.simulate.events.reset_into``): the post-impact, relabeled state (8,) from the
     state at the strike."""
@@ -459,11 +475,11 @@ def _reset(x_end, p):
 def _integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, capacity):
     """``integrate`` with the recording's first capacity: the scratch, the loop (rerun with room when the
     recording fills), the impact (see the module's docstring for why this is Python)."""
-    hip_x0 = float(hip_x(x0[:4], p))
+    step = _step_start(x0, p, codes, coeffs, ctrl)
     while True:
         bufs = _buffers(method, capacity)
         status = _integrate_core(
-            x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, hip_x0, bufs
+            x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, step, bufs
         )
         if status != _FULL:
             break
@@ -472,7 +488,7 @@ def _integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, ma
     count = int(info[_COUNT])
     x_end = V[_X_END].copy()
     x_plus = _reset(x_end, p) if status == STRIKE else np.full(8, np.nan)
-    return status, info[_T_END], x_end, x_plus, int(info[_NFEV]), ts[:count], xs[:count], hip_x0, info[_COND]
+    return status, info[_T_END], x_end, x_plus, int(info[_NFEV]), ts[:count], xs[:count], step, info[_COND]
 
 
 def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop):
@@ -489,7 +505,8 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
     -------
     status : int (STATUS); t_end : float; x_end : (8,) state at the event; x_plus : (8,) post-impact,
     relabeled state (strike only); nfev : int; ts : (N,), xs : (N, 8) the accepted steps, event included;
-    hip_x0 : float; info : float (the condition number for ``singular_control``, else 0)
+    step : (N_STEP,) what the step's start fixes (prosim.control.law.step_start)
+    info : float (the condition number for ``singular_control``, else 0)
     """
     x0 = np.ascontiguousarray(x0, dtype=np.float64)
     capacity = int(4 * t_bound / max_step) + 64 if record else 2
@@ -501,7 +518,7 @@ def integrate_domain(domain, x0, settings, record: bool = True, drop: float = 0.
     from prosim.simulate.results import engine_segment, fall_detail
 
     x0 = np.ascontiguousarray(x0, dtype=np.float64)
-    status, t_end, x_end, x_plus, nfev, ts, xs, hip_x0, info = integrate(
+    status, t_end, x_end, x_plus, nfev, ts, xs, step, info = integrate(
         x0,
         domain.p,
         domain.mode,
@@ -525,7 +542,7 @@ def integrate_domain(domain, x0, settings, record: bool = True, drop: float = 0.
         float(t_end),
         x_end,
         x_plus if struck else None,
-        float(hip_x0),
+        step,
         float(swing_foot_x(x_end[:4], domain.p)) if struck else float("nan"),
         int(nfev),
         "" if struck else fall_detail(status, float(t_end), float(info), settings.max_step_time),
@@ -540,54 +557,58 @@ def warm_up() -> None:
     coeffs = np.array(
         [[0.0, 1.0, 0.0, 0.0], [0.1, 13.0, 1.57, -0.25], [-0.4, 7.5, -2.45, -0.12], [-1.0, 0.24, 0.12, -0.15]]
     )
-    ctrl = np.array([1.0, 1.0, 0.02, 1000.0, 50.0, 0.0])
+    ctrl = np.zeros(N_CTRL)
+    ctrl[[V_HIP, V_TARGET, EPS, KP, KD]] = 1.0, 1.0, 0.02, 1000.0, 50.0
+    ctrl[U_MAX : U_MAX + 4] = np.inf
     x0 = np.array([-0.37, -0.15, -2.33, -0.27, 6.0, -11.0, 3.9, -4.4])
     integrate(x0, p, 0, codes, coeffs, ctrl, DOP853, 1e-6, 1e-8, 0.01, 0.02, True, 0.0)
-    closed_loop_many(x0.reshape(1, 8), p, 0, codes, coeffs, ctrl, 0.0)  # the torques along a trajectory
+    step = np.zeros(N_STEP)
+    closed_loop_many(x0.reshape(1, 8), p, 0, codes, coeffs, ctrl, step)  # the torques along a trajectory
     n = 1
     ws, u, ddq, contact = new_workspace(), np.empty((n, 4)), np.empty((n, 4)), np.empty((n, N_CONTACT))
-    _contact_many_into(x0.reshape(1, 8), p, 0, codes, coeffs, ctrl, 0.0, ws, new_scratch(), u, ddq, contact)
+    _contact_many_into(x0.reshape(1, 8), p, 0, codes, coeffs, ctrl, step, ws, new_scratch(), u, ddq, contact)
 
 
 @njit(cache=True, **NO_RUNTIME)
-def _closed_loop_many_into(xs, p, mode, codes, coeffs, ctrl, hip_x0, ws, u, ddq):
+def _closed_loop_many_into(xs, p, mode, codes, coeffs, ctrl, step, ws, u, ddq):
     """Torques ``u`` (N, 4) and accelerations ``ddq`` (N, 4) of the closed loop at the states ``xs`` (N, 8);
     compiled like the integration loop (no reference counting), so it shares its compiled control law."""
     for i in range(xs.shape[0]):
-        control_law_into(xs[i, :4], xs[i, 4:], p, mode, codes, coeffs, ctrl, hip_x0, ws, False)
+        control_law_into(xs[i, :4], xs[i, 4:], p, mode, codes, coeffs, ctrl, step, ws, False)
         for j in range(4):
             u[i, j] = ws.u[j]
             ddq[i, j] = ws.ddq[j]
 
 
-def closed_loop_many(xs, p, mode, codes, coeffs, ctrl, hip_x0):
+def closed_loop_many(xs, p, mode, codes, coeffs, ctrl, step):
     """Torques (N, 4) and accelerations (N, 4) of the closed loop at the states ``xs`` (N, 8)."""
     n = xs.shape[0]
     u, ddq = np.empty((n, 4)), np.empty((n, 4))
-    _closed_loop_many_into(xs, p, mode, codes, coeffs, ctrl, hip_x0, new_workspace(), u, ddq)
+    _closed_loop_many_into(xs, p, mode, codes, coeffs, ctrl, step, new_workspace(), u, ddq)
     return u, ddq
 
 
-def closed_loop_along(domain, xs, hip_x0):
+def closed_loop_along(domain, xs, step):
     """``closed_loop_many`` for a ``Domain``: (torques (N, 4) N m, accelerations (N, 4) rad/s^2)."""
     xs = np.ascontiguousarray(xs, dtype=np.float64)
-    return closed_loop_many(xs, domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl, float(hip_x0))
+    step = np.ascontiguousarray(step, dtype=np.float64)
+    return closed_loop_many(xs, domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl, step)
 
 
 @njit(cache=True, **NO_RUNTIME)
-def _contact_many_into(xs, p, mode, codes, coeffs, ctrl, hip_x0, ws, scratch, u, ddq, contact):
+def _contact_many_into(xs, p, mode, codes, coeffs, ctrl, step, ws, scratch, u, ddq, contact):
     """``_closed_loop_many_into`` and, at each state, the ground force and the swing foot's height and speed
     (prosim.model.ground.contact_into, ``scratch`` its ``new_scratch``) into ``contact`` (N, N_CONTACT)."""
     J, c, Jh = scratch
     for i in range(xs.shape[0]):
-        control_law_into(xs[i, :4], xs[i, 4:], p, mode, codes, coeffs, ctrl, hip_x0, ws, False)
+        control_law_into(xs[i, :4], xs[i, 4:], p, mode, codes, coeffs, ctrl, step, ws, False)
         for j in range(4):
             u[i, j] = ws.u[j]
             ddq[i, j] = ws.ddq[j]
         contact_into(xs[i, :4], xs[i, 4:], ws.ddq, p, J, c, Jh, contact[i])
 
 
-def contact_along(domain, xs, hip_x0):
+def contact_along(domain, xs, step):
     """Torques (N, 4), accelerations (N, 4) and contact (N, N_CONTACT) of a ``Domain``'s closed loop at the
     states ``xs`` (N, 8)."""
     xs = np.ascontiguousarray(xs, dtype=np.float64)
@@ -595,5 +616,6 @@ def contact_along(domain, xs, hip_x0):
     u, ddq, contact = np.empty((n, 4)), np.empty((n, 4)), np.empty((n, N_CONTACT))
     d = domain
     ws, scratch = new_workspace(), new_scratch()
-    _contact_many_into(xs, d.p, d.mode, d.codes, d.coeffs, d.ctrl, float(hip_x0), ws, scratch, u, ddq, contact)
+    step = np.ascontiguousarray(step, dtype=np.float64)
+    _contact_many_into(xs, d.p, d.mode, d.codes, d.coeffs, d.ctrl, step, ws, scratch, u, ddq, contact)
     return u, ddq, contact

@@ -30,16 +30,19 @@ class StepFunction(Protocol):
 
 class ClosedLoop(Protocol):
     """Torques (N, 4) N m and accelerations (N, 4) rad/s^2 of a domain's closed loop at the states ``xs`` (N, 8),
-    the step having started with the hip at ``hip_x0`` (m)."""
+    ``step`` (N_STEP,) what the step's start fixed (prosim.control.law.step_start; a ``DomainSegment``'s
+    ``step``)."""
 
-    def __call__(self, domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray]: ...
+    def __call__(self, domain: Domain, xs: np.ndarray, step: np.ndarray) -> tuple[np.ndarray, np.ndarray]: ...
 
 
 class ContactAlong(Protocol):
     """``ClosedLoop``'s torques and accelerations and, at each state, the ground force and the swing foot's
     height and speed (N, N_CONTACT; columns as prosim.model.ground)."""
 
-    def __call__(self, domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
+    def __call__(
+        self, domain: Domain, xs: np.ndarray, step: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
 
 
 @dataclass(frozen=True)
@@ -59,16 +62,16 @@ def _compiled_step(domain: Domain, x0: np.ndarray, settings: SolverSettings, *, 
     return compiled.integrate_domain(domain, x0, settings, drop=drop)
 
 
-def _compiled_closed_loop(domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray]:
+def _compiled_closed_loop(domain: Domain, xs: np.ndarray, step: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     from prosim.simulate import compiled
 
-    return compiled.closed_loop_along(domain, xs, hip_x0)
+    return compiled.closed_loop_along(domain, xs, step)
 
 
-def _compiled_contact(domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _compiled_contact(domain: Domain, xs: np.ndarray, step: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     from prosim.simulate import compiled
 
-    return compiled.contact_along(domain, xs, hip_x0)
+    return compiled.contact_along(domain, xs, step)
 
 
 def _reference_step(domain: Domain, x0: np.ndarray, settings: SolverSettings, *, drop: float = 0.0) -> DomainSegment:
@@ -77,16 +80,16 @@ def _reference_step(domain: Domain, x0: np.ndarray, settings: SolverSettings, *,
     return reference.integrate_domain(domain, x0, settings, drop=drop)
 
 
-def _reference_closed_loop(domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray]:
+def _reference_closed_loop(domain: Domain, xs: np.ndarray, step: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     from prosim.simulate import reference
 
-    return reference.closed_loop_along(domain, xs, hip_x0)
+    return reference.closed_loop_along(domain, xs, step)
 
 
-def _reference_contact(domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _reference_contact(domain: Domain, xs: np.ndarray, step: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     from prosim.simulate import reference
 
-    return reference.contact_along(domain, xs, hip_x0)
+    return reference.contact_along(domain, xs, step)
 
 
 ENGINES: dict[str, Engine] = {

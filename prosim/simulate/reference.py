@@ -13,8 +13,8 @@ import numpy as np
 from scipy.integrate import DOP853, RK45
 from scipy.optimize import brentq
 
-from prosim.control.law import control_law_into, new_workspace
-from prosim.model._generated import hip_x, swing_foot_x
+from prosim.control.law import control_law_into, new_workspace, step_start
+from prosim.model._generated import swing_foot_x
 from prosim.model.ground import N_CONTACT, contact_into, new_scratch
 from prosim.simulate.events import collapse_height, monitor, reset, strike_armed
 from prosim.simulate.limits import (
@@ -33,23 +33,21 @@ from prosim.simulate.system import Domain, SolverSettings
 SOLVERS = {"DOP853": DOP853, "RK45": RK45}
 
 
-def closed_loop_along(domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray]:
+def closed_loop_along(domain: Domain, xs: np.ndarray, step: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Torques (N, 4) N m and accelerations (N, 4) rad/s^2 of the closed loop at the states ``xs`` (N, 8), with
     numpy: the reference path's counterpart of ``compiled.closed_loop_along``."""
     ws = new_workspace()
     u, ddq = np.empty((len(xs), 4)), np.empty((len(xs), 4))
     for i, x in enumerate(np.asarray(xs, dtype=float)):
-        control_law_into(
-            x[:4], x[4:], domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl, hip_x0, ws, False
-        )
+        control_law_into(x[:4], x[4:], domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl, step, ws, False)
         u[i], ddq[i] = ws.u, ws.ddq
     return u, ddq
 
 
-def contact_along(domain: Domain, xs: np.ndarray, hip_x0: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def contact_along(domain: Domain, xs: np.ndarray, step: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Torques (N, 4), accelerations (N, 4) and contact (N, N_CONTACT: ground force, swing foot's height and
     speed, prosim.model.ground) at the states ``xs`` (N, 8), with numpy: ``compiled.contact_along``'s oracle."""
-    u, ddq = closed_loop_along(domain, xs, hip_x0)
+    u, ddq = closed_loop_along(domain, xs, step)
     contact = np.empty((len(xs), N_CONTACT))
     J, c, Jh = new_scratch()
     for i, x in enumerate(np.asarray(xs, dtype=float)):
@@ -63,21 +61,21 @@ class _SingularControl(Exception):
         self.t, self.x, self.cond = t, x, cond
 
 
-def _closed_loop(domain: Domain, hip_x0: float):
+def _closed_loop(domain: Domain, step: np.ndarray):
     p, mode, codes, coeffs, ctrl = domain.p, domain.mode, domain.codes, domain.coeffs, domain.ctrl
     counter = [0]  # evaluations
     ws = new_workspace()
 
     def rhs(t, x):
         counter[0] += 1
-        control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, hip_x0, ws, False)
+        control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, step, ws, False)
         return np.concatenate((x[4:], ws.ddq))
 
     def check(t, x):
         """Raise _SingularControl if the decoupling matrix at the walker's state x is singular (the engines
         check every accepted step's state, not the Runge-Kutta stages)."""
         with np.errstate(divide="ignore", invalid="ignore"):  # a singular matrix's inf and NaN are the answer
-            cond = control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, hip_x0, ws, True)
+            cond = control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, step, ws, True)
         if not cond < SINGULAR_CONDITION:
             raise _SingularControl(t, x.copy(), cond)
 
@@ -107,8 +105,8 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, d
     """
     x0 = np.asarray(x0, dtype=float)
     p = domain.p
-    hip_x0 = float(hip_x(x0[:4], p))
-    rhs, check, counter = _closed_loop(domain, hip_x0)
+    step = step_start(x0, p, domain.codes, domain.coeffs, domain.ctrl)
+    rhs, check, counter = _closed_loop(domain, step)
     monitors = _monitors(domain, drop)
     ts, xs = [0.0], [x0.copy()]
 
@@ -124,7 +122,7 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, d
             float(t),
             x,
             reset(x, p) if struck else None,
-            hip_x0,
+            step,
             float(swing_foot_x(x[:4], p)) if struck else float("nan"),
             counter[0],
             detail,

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from prosim.control.law import S_HIP_X0
 from prosim.simulate.limits import (
     FALL_REASONS,
     NO_STRIKE,
@@ -43,7 +44,9 @@ class DomainSegment:
 
     ``t`` (N,) s since the step's start and ``x`` (N, 8) the state at the integrator's accepted steps, the
     event included; ``x_minus`` is the pre-impact state, ``x_plus`` the post-impact, relabeled state (both
-    None after a fall); ``hip_x0`` the hip's forward position the phase variable starts from (m); ``length`` the step
+    None after a fall); ``step`` (N_STEP,) what its post-impact state fixed for the step
+    (prosim.control.law.step_start: the hip's forward position the phase variable starts from, the blending's
+    span and errors); ``length`` the step
     length (m, forward position of the striking foot relative to the stance foot).
     """
 
@@ -54,9 +57,14 @@ class DomainSegment:
     fall: Fall | None
     x_minus: np.ndarray | None
     x_plus: np.ndarray | None
-    hip_x0: float
+    step: np.ndarray
     length: float
     rhs_evaluations: int
+
+    @property
+    def hip_x0(self) -> float:
+        """The hip's forward position at the step's start (m), where the phase variable tau is 0."""
+        return float(self.step[S_HIP_X0])
 
     @property
     def duration(self) -> float:
@@ -85,7 +93,7 @@ def engine_segment(
     t_end: float,
     x_end: np.ndarray,
     x_plus: np.ndarray | None,
-    hip_x0: float,
+    step: np.ndarray,
     length: float,
     rhs_evaluations: int,
     detail: str = "",
@@ -93,11 +101,11 @@ def engine_segment(
     """The ``DomainSegment`` of an engine's outcome code ``status``: a strike (with its pre- and post-impact
     states and its length) or a fall (with its reason, time, state and ``detail``)."""
     if status == STRIKE:
-        return DomainSegment(domain, t, x, STRIKE_STATUS, None, x_end.copy(), x_plus, hip_x0, length, rhs_evaluations)
+        return DomainSegment(domain, t, x, STRIKE_STATUS, None, x_end.copy(), x_plus, step, length, rhs_evaluations)
     reason = STATUS[status]
     assert reason != STRIKE_STATUS
     fall = Fall(reason, domain, float(t_end), x_end.copy(), detail)  # type: ignore[arg-type]  # a fall's status
-    return DomainSegment(domain, t, x, reason, fall, None, None, hip_x0, float("nan"), rhs_evaluations)
+    return DomainSegment(domain, t, x, reason, fall, None, None, step, float("nan"), rhs_evaluations)
 
 
 @dataclass(frozen=True)

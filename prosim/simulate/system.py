@@ -13,10 +13,31 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from prosim.config.design import PoweredAnkle
+from prosim.config.design import Joint, PoweredAnkle
 from prosim.control import forms
-from prosim.control.law import HEALTHY, HU_LITERAL, HU_OVERRIDE, N_CTRL, PR
+from prosim.control.law import (
+    ALPHA,
+    BLEND,
+    BLEND_KNEE_RATE,
+    BLEND_RATES,
+    EPS,
+    HEALTHY,
+    HU_LITERAL,
+    HU_OVERRIDE,
+    KD,
+    KNEE_OUTPUT,
+    KP,
+    N_CTRL,
+    PR,
+    SATURATE,
+    U_MAX,
+    V_HIP,
+    V_TARGET,
+    Y_NSK,
+    Y_STK,
+)
 from prosim.errors import DesignError
+from prosim.model.ground import walker_mass
 from prosim.model.parameters import LegParameters, SegmentParameters, pack_parameters
 from prosim.simulate.events import FOOT_STRIKE, GUARD_NAMES, PLASTIC_IMPACT, RESET_NAMES
 
@@ -52,6 +73,18 @@ class Domain:
     ctrl: np.ndarray
     stance_leg: Leg
     swing_leg: Leg
+
+
+def joint_name(kind: SystemKind, stance_leg: Leg, swing_leg: Leg, coordinate: int) -> Joint:
+    """The physical joint that coordinate ``coordinate`` (0 ankle, 1 stance knee, 2 hip, 3 swing knee) drives in a
+    domain standing on ``stance_leg``: the hip is the torque between the thighs; the others belong to the stance
+    or the swing leg."""
+    if coordinate == 2:
+        return "hip"
+    leg = stance_leg if coordinate in (0, 1) else swing_leg
+    if kind == "prosthetic" and leg == "prosthesis":
+        return "prosthetic_ankle" if coordinate == 0 else "prosthetic_knee"
+    return "ankle" if coordinate == 0 else "knee"
 
 
 @dataclass(frozen=True)
@@ -151,14 +184,31 @@ def build_system(resolved: ResolvedDesign) -> HybridSystem:
     human = human_leg(resolved)
     ctl = design.controller
 
-    def ctrl(v_target, kp=0.0, kd=0.0, alpha=0.0):
+    mass = walker_mass(pack_parameters(human, prosthetic_leg(resolved), hip_mass))
+
+    def ctrl(kind: SystemKind, stance: Leg, swing: Leg, v_target, kp=0.0, kd=0.0, alpha=0.0):
         c = np.zeros(N_CTRL)
-        c[:] = (v_hip, v_target, ctl.eps, kp, kd, alpha)
+        c[[V_HIP, V_TARGET, EPS, KP, KD, ALPHA]] = (v_hip, v_target, ctl.eps, kp, kd, alpha)
+        c[BLEND], c[BLEND_RATES] = ctl.blend.fraction, float(ctl.blend.rates)
+        c[BLEND_KNEE_RATE] = float(ctl.blend.prosthetic_knee_rate)
+        if kind == "prosthetic":  # the output the prosthetic knee's PD tracks
+            c[KNEE_OUTPUT] = Y_STK if stance == "prosthesis" else Y_NSK
+        c[SATURATE] = float(ctl.saturate)
+        for j in range(4):  # each coordinate's torque limit in N m (inf: none)
+            limit = design.limits.torque.get(joint_name(kind, stance, swing, j))
+            c[U_MAX + j] = np.inf if limit is None else limit.newton_metres(mass)
         return c
 
     if design.model == "healthy":
         dom = Domain(
-            "H", pack_parameters(human, human, hip_mass), HEALTHY, codes, coeffs, ctrl(v_hip), "human", "human"
+            "H",
+            pack_parameters(human, human, hip_mass),
+            HEALTHY,
+            codes,
+            coeffs,
+            ctrl("healthy", "human", "human", v_hip),
+            "human",
+            "human",
         )
         return HybridSystem((dom,), (Transition(0, 0),), "healthy")
 
@@ -174,7 +224,7 @@ def build_system(resolved: ResolvedDesign) -> HybridSystem:
         hu_mode,
         codes,
         coeffs,
-        ctrl(ctl.hip_velocity_scale * v_hip, kp, kd),
+        ctrl("prosthetic", "human", "prosthesis", ctl.hip_velocity_scale * v_hip, kp, kd),
         "human",
         "prosthesis",
     )
@@ -184,7 +234,7 @@ def build_system(resolved: ResolvedDesign) -> HybridSystem:
         PR,
         codes,
         coeffs,
-        ctrl(v_hip, kp, kd, alpha),
+        ctrl("prosthetic", "prosthesis", "human", v_hip, kp, kd, alpha),
         "prosthesis",
         "human",
     )
