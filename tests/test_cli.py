@@ -228,6 +228,9 @@ def test_robustness_margins_are_printed(tmp_path):
     smallest = doc["metrics"]["robustness"]["smallest_velocity_margin_rad_per_s"]
     assert "robustness margins" in result.output and "a step down" in result.output
     assert f"{smallest:.3g} rad/s" in result.output
+    robustness = doc["metrics"]["robustness"]
+    assert "a push at the hip" in result.output and f"{robustness['hip_speed_m_per_s']:.2f} m/s" in result.output
+    assert robustness["hip_push_plus_m_per_s"]["value"] > 0.0 and robustness["hip_push_minus_m_per_s"]["value"] > 0.0
 
 
 COMMANDS = [[], ["simulate"], ["report"], ["sweep"], ["fit"], ["validate"], ["schema"]]

@@ -11,10 +11,15 @@ from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
 from prosim.analysis import dense
-from prosim.analysis.metrics import _owner, gait_metrics
+from prosim.analysis.metrics import gait_metrics
+from prosim.analysis.record import Effort, JointMetrics, units_of
+from prosim.analysis.robustness import hip_push_direction
 from prosim.analysis.run import body_mass, simulate_design
 from prosim.analysis.trajectory import trajectory_arrays
 from prosim.config import resolve_design
+from prosim.model._generated import hip_x_jacobian, mass_matrix
+from prosim.model.ground import walker_mass
+from prosim.model.parameters import GRAVITY
 from prosim.simulate import compiled, reference
 from tests import tolerances as tol
 from tests.physics import design_variant
@@ -31,16 +36,28 @@ def _metrics(resolved, **kwargs):
     return simulate_design(resolved, **kwargs).record.to_json()["metrics"]
 
 
-def test_symmetry_sides_are_the_orbits_steps_and_swing_knees():
-    """P1's per-side values (human, prosthesis) against the orbit's steps and the swing knees' peak flexion read
-    from the trajectory at the integrator's steps (the prosthetic knee swings in HU, the human one in PR)."""
-    run = simulate_design(resolve_design(P1))
+@pytest.fixture(scope="module")
+def p1_run():
+    return simulate_design(resolve_design(P1))
+
+
+@pytest.fixture(scope="module")
+def h1_run():
+    return simulate_design(resolve_design(H1))
+
+
+def test_symmetry_is_by_the_step_ending_at_each_legs_heel_strike(p1_run):
+    """Clinical convention: a leg's step ends at its heel strike, so the prosthetic step stands on the human leg
+    (HU) and the human step on the prosthesis (PR). P1's per-leg values against the orbit's steps, and the swing
+    knees' peak flexion read from the trajectory at the integrator's steps (the prosthetic knee swings in HU)."""
+    run = p1_run
     doc = run.record.to_json()
     sym = doc["metrics"]["symmetry"]
-    steps = {s["stance_leg"]: s for s in doc["steps"]}
-    assert sym["sides"] == ["human", "prosthesis"]
-    for key, field in (("step_duration_s", "duration"), ("step_length_m", "length")):
-        expected = [steps["human"][field], steps["prosthesis"][field]]
+    steps = {s["domain"]: s for s in doc["steps"]}
+    assert sym["legs"] == ["human", "prosthesis"]
+    assert sym["heel_strike_step_domain"] == ["PR", "HU"], "the human step stands on the prosthesis"
+    for key, field in (("heel_strike_step_duration_s", "duration"), ("heel_strike_step_length_m", "length")):
+        expected = [steps["PR"][field], steps["HU"][field]]
         assert_allclose(sym[key], expected, rtol=tol.ALGEBRA, atol=0, err_msg=key)
     arrays = trajectory_arrays(run.system, run.orbit.trajectory, run.engine)
     names = list(arrays["domain_names"])
@@ -52,15 +69,22 @@ def test_symmetry_sides_are_the_orbits_steps_and_swing_knees():
         atol=0,
         err_msg="human knee (swings in PR), prosthetic knee (swings in HU)",
     )
+    # P1's prosthetic step (HU, 0.256 s) is the short one: the human step is longer, its index positive
+    assert sym["heel_strike_step_duration_s"][0] > sym["heel_strike_step_duration_s"][1]
+    assert sym["heel_strike_step_duration_pct"] > 0
 
 
-def test_symmetry_indices_vanish_for_equal_sides_and_change_sign_with_them():
-    """An index is zero only when both sides are equal (the healthy walker: one step for both legs), its sign
-    says which side is larger, and it is bounded by 200 % (docs/metrics.md)."""
-    keys = {"step_duration_pct": "step_duration_s", "step_length_pct": "step_length_m"}
-    keys["swing_knee_flexion_pct"] = "peak_swing_knee_flexion_rad"
-    healthy = _metrics(resolve_design(H1))["symmetry"]
-    prosthetic = _metrics(resolve_design(P1))["symmetry"]
+def test_symmetry_indices_vanish_for_equal_sides_and_change_sign_with_them(h1_run, p1_run):
+    """An index is zero only when both legs are equal (the healthy walker: one step for both legs), its sign
+    says which leg is larger, and it is bounded by 200 % (docs/metrics.md)."""
+    keys = {
+        "heel_strike_step_duration_pct": "heel_strike_step_duration_s",
+        "heel_strike_step_length_pct": "heel_strike_step_length_m",
+        "swing_knee_flexion_pct": "peak_swing_knee_flexion_rad",
+    }
+    healthy = h1_run.record.to_json()["metrics"]["symmetry"]
+    prosthetic = p1_run.record.to_json()["metrics"]["symmetry"]
+    assert healthy["legs"] == ["left", "right"] and healthy["heel_strike_step_domain"] == ["H", "H"]
     for index, sides in keys.items():
         assert healthy[index] == 0.0 and healthy[sides][0] == healthy[sides][1], index
         first, second = prosthetic[sides]
@@ -74,15 +98,15 @@ def test_a_heavier_prosthesis_makes_the_gait_more_asymmetric():
         _metrics(_p1_with(prosthesis__shank={"mass": m, "length": 0.436, "com": 0.5, "inertia": 0.0}))
         for m in (3.5, 5.5, 7.5)
     ]
-    for key in ("step_duration_pct", "step_length_pct", "swing_knee_flexion_pct"):
+    for key in ("heel_strike_step_duration_pct", "heel_strike_step_length_pct", "swing_knee_flexion_pct"):
         values = [abs(r["symmetry"][key]) for r in rows]
         assert values[0] < values[1] < values[2], (key, values)
 
 
-def test_prosthetic_knee_and_joint_work_match_the_torques_along_the_steps():
+def test_prosthetic_knee_and_joint_work_match_the_torques_along_the_steps(p1_run):
     """The metrics integrate power on Hermite sub-steps; the trapezoid on the stored integrator steps (torques
     and rates of trajectory_arrays) is an independent, coarser quadrature of the same work."""
-    run = simulate_design(resolve_design(P1))
+    run = p1_run
     m = run.record.to_json()["metrics"]
     arrays = trajectory_arrays(run.system, run.orbit.trajectory, run.engine)
     t, u, x, seg = arrays["time"], arrays["torque"], arrays["state"], arrays["segment"]
@@ -95,11 +119,134 @@ def test_prosthetic_knee_and_joint_work_match_the_torques_along_the_steps():
         positive += np.trapezoid(np.maximum(power[:, knee], 0.0), t[rows])
         negative += np.trapezoid(np.minimum(power[:, knee], 0.0), t[rows])
         total += np.trapezoid(np.abs(power).sum(axis=1), t[rows])
-    k = m["prosthetic_knee"]
+    k = m["joints"]["prosthetic_knee"]
     assert_allclose(k["positive_work_J"], positive, rtol=tol.WORK_QUADRATURE, atol=0)
     assert_allclose(k["negative_work_J"], negative, rtol=tol.WORK_QUADRATURE, atol=0)
     assert_allclose(m["effort"]["total_absolute_work_J"], total, rtol=tol.WORK_QUADRATURE, atol=0)
-    assert "prosthetic_ankle" not in m, "a passive ankle is not an actuator"
+    assert "prosthetic_ankle" not in m["joints"], "a passive ankle is not an actuator"
+
+
+ROLES = {
+    "H": ("ankle", "knee", "hip", "knee"),
+    "HU": ("ankle", "knee", "hip", "prosthetic_knee"),
+    "PR": ("prosthetic_ankle", "prosthetic_knee", "hip", "knee"),
+}
+"""Which physical joint each coordinate (0 stance ankle, 1 stance knee, 2 hip, 3 swing knee) is, per domain, as
+docs/metrics.md states it: written out here, independently of prosim.analysis.joints."""
+
+
+def _role_peaks(run, outside: bool):
+    """Per physical joint, the peaks |u| of the roles it is built from (a coordinate in a step), on the run's own
+    fine grid; ``outside`` from the post-impact window on."""
+    window = run.resolved.design.limits.post_impact_window
+    peaks: dict[str, list[float]] = {}
+    for seg, d in zip(run.orbit.trajectory.segments, run.dense, strict=True):
+        keep = d.t >= window if outside else np.ones_like(d.t, dtype=bool)
+        for j, joint in enumerate(ROLES[seg.domain]):
+            peaks.setdefault(joint, []).append(float(np.abs(d.u[keep, j]).max()))
+    return peaks
+
+
+@pytest.mark.parametrize("name", ["h1_run", "p1_run"])
+def test_a_physical_joints_peak_is_the_largest_of_its_roles(name, request):
+    """``joints.<joint>.peak_torque_Nm`` is the max over the role peaks it is built from (a healthy walker's
+    knee: the stance and the swing knee), overall and outside the window; outside <= overall; a coordinate never
+    counts for two joints."""
+    run = request.getfixturevalue(name)
+    joints = run.record.metrics.joints
+    overall, outside = _role_peaks(run, False), _role_peaks(run, True)
+    expected = {"ankle", "knee", "hip"} | ({"prosthetic_knee"} if name == "p1_run" else set())
+    present = {f.name for f in dataclasses.fields(joints) if getattr(joints, f.name) is not None}
+    assert present == expected
+    for joint in present:
+        got = getattr(joints, joint)
+        assert got.peak_torque_Nm == max(overall[joint]), joint
+        assert got.peak_torque_outside_Nm == max(outside[joint]), joint
+        assert got.peak_torque_outside_Nm <= got.peak_torque_Nm, joint
+        assert got.peak_positive_power_outside_W <= got.peak_positive_power_W, joint
+        assert got.peak_negative_power_outside_W >= got.peak_negative_power_W, joint
+    if name == "h1_run":
+        assert len(overall["knee"]) == 2, "both knees"
+
+
+def _per_kg_pairs(record, path=""):
+    """Every (path, value, per-kg value) of a record and the records inside it."""
+    for f in dataclasses.fields(record):
+        value = getattr(record, f.name)
+        if dataclasses.is_dataclass(value):
+            yield from _per_kg_pairs(value, f"{path}{f.name}.")
+        elif f.name.endswith("_per_kg"):
+            yield f"{path}{f.name}", getattr(record, f.name.removesuffix("_per_kg")), value
+
+
+@pytest.mark.parametrize("name", ["h1_run", "p1_run"])
+def test_per_kg_is_the_value_over_the_walkers_whole_mass(name, request):
+    """Every torque, power and work has a per-kg twin equal to it over the walker's mass (the hip and both legs,
+    prosthesis included: prosim.model.ground.walker_mass on the domain's parameters), and its units say so."""
+    run = request.getfixturevalue(name)
+    m = run.record.metrics
+    mass = walker_mass(run.system.domains[0].p)
+    assert_allclose(m.body_mass_kg, mass, rtol=tol.ALGEBRA, atol=0, err_msg="body mass")
+    assert_allclose(m.body_mass_kg * GRAVITY, run.record.body_weight_N, rtol=tol.ALGEBRA, atol=0, err_msg="weight")
+    pairs = list(_per_kg_pairs(m))
+    n_joints = sum(getattr(m.joints, f.name) is not None for f in dataclasses.fields(m.joints))
+    # per joint: 3 torques, 4 peak powers, 4 works; the effort: 9 works
+    assert len(pairs) == 11 * n_joints + 9, [path for path, _, _ in pairs]
+    for path, value, per_kg in pairs:
+        assert per_kg == value / m.body_mass_kg, path
+    for cls in (JointMetrics, Effort):
+        for f in dataclasses.fields(cls):
+            if f.name.endswith("_per_kg"):
+                assert units_of(cls, f.name) == units_of(cls, f.name.removesuffix("_per_kg")) + "/kg", f.name
+
+
+@pytest.mark.parametrize("name", ["h1_run", "p1_run"])
+def test_work_splits_into_positive_and_absorbed_and_the_cost_of_transport(name, request):
+    """Per joint: positive >= 0 >= negative (absorbed), positive + negative = net to rounding (not clipped at
+    0), absolute = positive - negative; the joints add up to the walker's work; the cost of transport is
+    positive work over m g d and never above the absolute-work form."""
+    run = request.getfixturevalue(name)
+    m = run.record.metrics
+    e = m.effort
+    joints = [getattr(m.joints, f.name) for f in dataclasses.fields(m.joints) if getattr(m.joints, f.name)]
+    for j in joints:
+        assert j.positive_work_J >= 0.0 >= j.negative_work_J
+        assert j.positive_work_J >= j.net_work_J
+        assert_allclose(j.positive_work_J + j.negative_work_J, j.net_work_J, rtol=tol.ALGEBRA, atol=0)
+        assert_allclose(j.positive_work_J - j.negative_work_J, j.absolute_work_J, rtol=tol.ALGEBRA, atol=0)
+    scale = e.total_absolute_work_J
+    for key, kind in (("total_positive_work_J", "positive"), ("total_negative_work_J", "negative")):
+        total = sum(getattr(j, f"{kind}_work_J") for j in joints)
+        assert_allclose(getattr(e, key), total, rtol=tol.ALGEBRA, atol=0, err_msg=key)
+    summed_net = sum(j.net_work_J for j in joints)
+    assert_allclose(e.net_joint_work_J, summed_net, rtol=0, atol=tol.ALGEBRA * scale, err_msg="net, to rounding")
+    assert any(j.net_work_J < 0.0 for j in joints), "net work is not clipped at 0"
+    weight_distance = m.body_mass_kg * GRAVITY * m.distance_m
+    assert_allclose(e.cost_of_transport, e.total_positive_work_J / weight_distance, rtol=tol.ALGEBRA, atol=0)
+    assert_allclose(
+        e.cost_of_transport,
+        e.human_cost_of_transport + e.prosthesis_cost_of_transport,
+        rtol=tol.ALGEBRA,
+        atol=0,
+        err_msg="human + prosthesis",
+    )
+    assert_allclose(e.absolute_work_cost_of_transport, scale / weight_distance, rtol=tol.ALGEBRA, atol=0)
+    assert 0.0 < e.cost_of_transport <= e.absolute_work_cost_of_transport
+    assert e.human_cost_of_transport <= e.human_absolute_work_cost_of_transport
+    assert e.prosthesis_cost_of_transport <= e.prosthesis_absolute_work_cost_of_transport
+    if name == "h1_run":
+        assert e.prosthesis_positive_work_J == 0.0 and e.prosthesis_cost_of_transport == 0.0
+
+
+def test_the_hip_push_changes_the_hip_speed_by_an_impulse_at_the_hip(p1_run):
+    """The push direction of the robustness margin: J dq = 1 m/s exactly, and M dq is along J^T (a horizontal
+    impulse at the hip, nothing else), at P1's fixed point."""
+    x, p = p1_run.orbit.x_star, p1_run.system.domains[0].p
+    direction = hip_push_direction(x, p)
+    J = hip_x_jacobian(x[:4], p)
+    assert_allclose(J @ direction, 1.0, rtol=tol.ALGEBRA, atol=0, err_msg="J dq")
+    impulse = mass_matrix(x[:4], p) @ direction
+    assert_allclose(impulse, (impulse @ J) / (J @ J) * J, rtol=0, atol=tol.ALGEBRA * np.abs(impulse).max())
 
 
 WORK_KEYS = (
@@ -107,10 +254,10 @@ WORK_KEYS = (
     ("effort", "total_absolute_work_J"),
     ("effort", "human_absolute_work_J"),
     ("effort", "prosthesis_absolute_work_J"),
-    ("prosthetic_knee", "positive_work_J"),
-    ("prosthetic_knee", "negative_work_J"),
+    ("joints.prosthetic_knee", "positive_work_J"),
+    ("joints.prosthetic_knee", "negative_work_J"),
 )
-"""The metrics' work integrals (docs/metrics.md); a healthy walker has no prosthetic knee."""
+"""The metrics' work integrals (docs/metrics.md), by (group, key); a healthy walker has no prosthetic knee."""
 
 
 @pytest.fixture(scope="module", params=["H1", "P1"])
@@ -121,8 +268,15 @@ def orbit_run(request):
 def _work(m):
     """The work integrals of a metrics document or record (``GaitMetrics``), by (group, key)."""
     if not isinstance(m, dict):
-        m = {k: v for k, v in dataclasses.asdict(m).items() if v is not None}
-    return {(group, key): m[group][key] for group, key in WORK_KEYS if group in m}
+        m = dataclasses.asdict(m)
+    out = {}
+    for group, key in WORK_KEYS:
+        node = m
+        for part in group.split("."):
+            node = node.get(part) or {}
+        if node:
+            out[group, key] = node[key]
+    return out
 
 
 def _assert_work_close(got, expected, tolerance, what):
@@ -142,7 +296,8 @@ def test_work_integrals_are_converged_in_the_hermite_sub_steps(orbit_run, monkey
     def work(subdivisions):
         monkeypatch.setattr(dense, "SUBDIVISIONS", subdivisions)
         fine = dense.period_dense(run.system, run.orbit.trajectory, compiled.contact_along)
-        return _work(gait_metrics(run.system, run.orbit.trajectory, mass, fine))
+        window = run.resolved.design.limits.post_impact_window
+        return _work(gait_metrics(run.system, run.orbit.trajectory, mass, fine, window))
 
     eight = work(8)
     assert eight == _work(run.record.to_json()["metrics"]), "8 is the metrics' own setting"
@@ -176,11 +331,13 @@ def test_work_integrals_match_the_integrators_dense_output(orbit_run):
         dense[("effort", "net_joint_work_J")] += np.trapezoid(power.sum(axis=1), t)
         dense[("effort", "total_absolute_work_J")] += absolute.sum()
         for joint in range(4):
-            owner = "prosthesis" if _owner(run.system, domain, joint) == "prosthesis" else "human"
+            name = ROLES[seg.domain][joint]
+            owner = "prosthesis" if name.startswith("prosthetic") else "human"
             dense[("effort", f"{owner}_absolute_work_J")] += absolute[joint]
-            if owner == "prosthesis" and joint in (1, 3):  # the prosthetic knee: stance in PR, swing in HU
-                dense[("prosthetic_knee", "positive_work_J")] += np.trapezoid(np.maximum(power[:, joint], 0.0), t)
-                dense[("prosthetic_knee", "negative_work_J")] += np.trapezoid(np.minimum(power[:, joint], 0.0), t)
+            if name == "prosthetic_knee":  # stance in PR, swing in HU
+                pk = power[:, joint]
+                dense[("joints.prosthetic_knee", "positive_work_J")] += np.trapezoid(np.maximum(pk, 0.0), t)
+                dense[("joints.prosthetic_knee", "negative_work_J")] += np.trapezoid(np.minimum(pk, 0.0), t)
     _assert_work_close(_work(run.record.to_json()["metrics"]), dense, tol.WORK_DENSE, "Hermite against dense output")
 
 

@@ -12,7 +12,9 @@ import numpy as np
 import pytest
 
 from prosim.analysis.record import (
+    Effort,
     GaitMetrics,
+    JointMetrics,
     RunRecord,
     Symmetry,
     units_of,
@@ -41,9 +43,9 @@ def test_the_record_reads_like_the_run(prosthetic_run):
     assert [s.domain for s in record.steps] == ["HU", "PR"]
     assert isinstance(record.eigenvalues[0], complex)
     assert record.spectral_radius == pytest.approx(abs(record.eigenvalues[0]), rel=1e-15)
-    assert record.metrics is not None and record.metrics.prosthetic_knee is not None
-    assert record.metrics.prosthetic_ankle is None  # a passive ankle: left out of result.json, not null
-    assert "prosthetic_ankle" not in record.to_json()["metrics"]
+    assert record.metrics is not None and record.metrics.joints.prosthetic_knee is not None
+    assert record.metrics.joints.prosthetic_ankle is None  # a passive ankle: left out of result.json, not null
+    assert "prosthetic_ankle" not in record.to_json()["metrics"]["joints"]
 
 
 def test_a_newer_or_broken_result_is_refused_with_the_file_and_the_fix(healthy_run, tmp_path):
@@ -61,13 +63,40 @@ def test_a_newer_or_broken_result_is_refused_with_the_file_and_the_fix(healthy_r
         load_run(folder)
 
 
+SCHEMA_1_METRICS = {
+    "period_s": 0.61,
+    "distance_m": 0.71,
+    "speed_m_per_s": 1.16,
+    "peak_torque_Nm": {"ankle": 1799.8, "stance_knee": 743.5, "hip": 1212.5, "swing_knee": 512.0},
+    "effort": {"net_joint_work_J": 32.9, "total_cost_of_transport": 0.667},
+    "symmetry": {"sides": ["left", "right"], "step_duration_s": [0.61, 0.61]},
+}
+"""A schema-1 (prosim 0.1) ``metrics`` in part: joints by role, the cost of transport from absolute work."""
+
+
+def test_a_schema_1_result_reads_without_its_role_metrics(healthy_run):
+    """A schema-1 file still reads (READABLE_SCHEMAS): its metrics by role have no schema-2 reading, so they read
+    as None rather than under names that now mean something else (docs/metrics.md, schema 2)."""
+    doc = json.loads((healthy_run / "result.json").read_text())
+    old = {k: v for k, v in doc.items() if k not in ("feasible", "judged", "violations", "contact", "body_weight_N")}
+    old.update(schema=1, verdict="stable", metrics=SCHEMA_1_METRICS)
+    record = RunRecord.from_json(old)
+    assert record.schema == 1 and record.metrics is None and record.contact == ()
+    with pytest.raises(
+        ValueError, match="missing field 'body_mass_kg' of GaitMetrics"
+    ):  # the same metrics under schema 2: refused
+        RunRecord.from_json({**doc, "metrics": SCHEMA_1_METRICS})
+
+
 def test_units_are_declared_on_the_fields_not_parsed_from_names():
     assert units_of(GaitMetrics, "speed_m_per_s") == "m/s"
     assert units_of(Symmetry, "peak_swing_knee_flexion_rad") == "rad"
     with pytest.raises(KeyError):
         units_of(GaitMetrics, "no_such_field")
+    assert units_of(JointMetrics, "peak_torque_Nm_per_kg") == "N m/kg"
+    assert units_of(Effort, "net_joint_work_J_per_kg") == "J/kg"
     # every numeric metric field says its units (an empty string: dimensionless)
-    for cls in (GaitMetrics, Symmetry):
+    for cls in (GaitMetrics, Symmetry, JointMetrics, Effort):
         for f in dataclasses.fields(cls):
             if f.type in ("float", "tuple[float, ...]"):
                 assert "units" in f.metadata, (cls.__name__, f.name)

@@ -31,6 +31,11 @@ def _round(value: float | None, digits: int) -> float | None:
     return None if value is None else float(f"{value:.{digits}g}")
 
 
+PEAK_JOINTS = ("ankle", "knee", "hip", "prosthetic_knee", "prosthetic_ankle")
+"""The physical joints (prosim.analysis.joints) in the table's order: the human (sound) ankle and knee, the hip,
+the prosthesis' knee and (when powered) ankle."""
+
+
 def design_row(path: Path) -> dict:
     """The numbers of one shipped design, rounded to the digits the tables print."""
     from prosim.analysis.run import simulate_design
@@ -54,15 +59,14 @@ def design_row(path: Path) -> dict:
         row["max_friction_outside"] = _round(max(mu), 3) if mu else None
         row["max_swing_penetration_mm"] = _round(1000 * max(c.max_swing_penetration_outside_m for c in rec.contact), 3)
     m = rec.metrics
-    if m is not None and rec.body_weight_N:
-        mass = rec.body_weight_N / 9.81
+    if m is not None:
+        joints = {j: getattr(m.joints, j) for j in PEAK_JOINTS if getattr(m.joints, j) is not None}
         row["speed_m_per_s"] = _round(m.speed_m_per_s, 3)
-        row["cost_of_transport"] = _round(m.effort.total_cost_of_transport, 3)
-        row["peak_torque_Nm_per_kg"] = {
-            "ankle": _round(m.peak_torque_Nm.ankle / mass, 3),
-            "stance_knee": _round(m.peak_torque_Nm.stance_knee / mass, 3),
-            "hip": _round(m.peak_torque_Nm.hip / mass, 3),
-            "swing_knee": _round(m.peak_torque_Nm.swing_knee / mass, 3),
+        row["cost_of_transport"] = _round(m.effort.cost_of_transport, 3)
+        row["absolute_work_cost_of_transport"] = _round(m.effort.absolute_work_cost_of_transport, 3)
+        row["peak_torque_Nm_per_kg"] = {j: _round(a.peak_torque_Nm_per_kg, 3) for j, a in joints.items()}
+        row["peak_torque_outside_Nm_per_kg"] = {
+            j: _round(a.peak_torque_outside_Nm_per_kg, 3) for j, a in joints.items()
         }
     return row
 
@@ -118,25 +122,38 @@ def _verdict(row: dict) -> str:
     return row["verdict"] + (f" (`{row['reason']}`)" if row["reason"] else "")
 
 
+JUDGED_WORDS = {
+    "ground_pull": "pull",
+    "slips": "friction",
+    "foot_through_ground": "dip",
+    "cop_outside_foot": "CoP",
+    "torque_limit": "torque",
+}
+"""The judged limits (docs/limits.md) by a word each, for the table's ``judged`` column."""
+
+
+def _peaks(peaks: dict | None) -> str:
+    if peaks is None:
+        return ""
+    return " / ".join("-" if peaks.get(j) is None else f"{peaks[j]:.1f}" for j in PEAK_JOINTS)
+
+
 def designs_table(data: dict) -> str:
-    """Every shipped design: verdict, spectral radius, the contact limits, speed, cost of transport, peaks."""
+    """Every shipped design: verdict, judged limits, spectral radius, the contact limits, speed, cost of transport,
+    peak torques per kg per physical joint (outside the post-impact window, and overall)."""
     lines = [
-        "| design | verdict | spectral radius | min Fz / weight | max friction | swing dip (mm) | speed (m/s) "
-        "| CoT | peak ankle / knee / hip (N m/kg) |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "| design | verdict | judged | spectral radius | min Fz / weight | max friction | swing dip (mm) | speed (m/s) "
+        "| CoT | peak torque outside the window (N m/kg) | peak torque overall (N m/kg) |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for r in data["designs"]:
-        peaks = r.get("peak_torque_Nm_per_kg")
-        peak_text = (
-            ""
-            if peaks is None
-            else f"{peaks['ankle']:.1f} / {max(peaks['stance_knee'], peaks['swing_knee']):.1f} / {peaks['hip']:.1f}"
-        )
+        judged = ", ".join(JUDGED_WORDS.get(c, c) for c in r["judged"])
         lines.append(
-            f"| `{r['design']}` | {_verdict(r)} | {_cell(r['spectral_radius'], '.4g')} "
+            f"| `{r['design']}` | {_verdict(r)} | {judged} | {_cell(r['spectral_radius'], '.4g')} "
             f"| {_cell(r.get('min_fz_body_weights'), '+.2f')} | {_friction(r.get('max_friction_outside'))} "
             f"| {_cell(r.get('max_swing_penetration_mm'), '.1f')} | {_cell(r.get('speed_m_per_s'), '.2f')} "
-            f"| {_cell(r.get('cost_of_transport'), '.2f')} | {peak_text} |"
+            f"| {_cell(r.get('cost_of_transport'), '.3f')} | {_peaks(r.get('peak_torque_outside_Nm_per_kg'))} "
+            f"| {_peaks(r.get('peak_torque_Nm_per_kg'))} |"
         )
     return "\n".join(lines) + "\n"
 

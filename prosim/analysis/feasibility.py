@@ -15,8 +15,9 @@ import numpy as np
 
 from prosim.analysis.contact import PeriodContact, StanceContact
 from prosim.analysis.dense import DenseSegment
+from prosim.analysis.joints import joint_name
 from prosim.analysis.record import VIOLATION_CODES, Violation, ViolationCode
-from prosim.config.design import Joint, Limits
+from prosim.config.design import Limits
 from prosim.config.subject import Foot
 from prosim.simulate.system import Domain, HybridSystem, Leg
 
@@ -80,17 +81,6 @@ def _stance_violations(c: StanceContact, limits: Limits, foot: Foot | None) -> l
                     )
                 )
     return found
-
-
-def joint_name(system: HybridSystem, domain: Domain, coordinate: int) -> Joint:
-    """The physical joint that coordinate ``coordinate`` (0 ankle, 1 stance knee, 2 hip, 3 swing knee) drives in
-    ``domain``: the hip is the torque between the thighs; the others belong to the stance or the swing leg."""
-    if coordinate == 2:
-        return "hip"
-    leg: Leg = domain.stance_leg if coordinate in (0, 1) else domain.swing_leg
-    if system.kind == "prosthetic" and leg == "prosthesis":
-        return "prosthetic_ankle" if coordinate == 0 else "prosthetic_knee"
-    return "ankle" if coordinate == 0 else "knee"
 
 
 def _torque_violations(

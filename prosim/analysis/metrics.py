@@ -1,7 +1,9 @@
 """What a designer sizes a prosthesis by: device requirements, effort and symmetry over one period.
 
 Definitions, units and sign conventions: ``docs/metrics.md``. Every key ends in its unit (``_Nm``, ``_W``,
-``_J``, ``_s``, ``_m``, ``_rad``, ``_pct``); dimensionless ratios have none.
+``_J``, ``_s``, ``_m``, ``_rad``, ``_pct``, ``_kg``; per kilogram of the walker's mass ``_Nm_per_kg``,
+``_W_per_kg``, ``_J_per_kg``); dimensionless ratios have none. Joints are the walker's physical ones
+(prosim.analysis.joints), each collected from the coordinates that drive it step by step.
 
 Joint work and power need the torques between the integrator's steps (the feedback-linearizing torques change
 within a step far faster than the state does), so each step is subdivided (``prosim.analysis.dense``): the
@@ -12,38 +14,79 @@ the control law is evaluated there, and the powers are integrated by the trapezo
 
 from __future__ import annotations
 
+import dataclasses
+from collections import defaultdict
+from typing import Any, TypeVar
+
 import numpy as np
 
 from prosim.analysis.dense import DenseSegment
-from prosim.analysis.record import Actuator, Effort, GaitMetrics, PeakTorques, Symmetry
+from prosim.analysis.joints import joint_name, joint_owner, joints_of
+from prosim.analysis.record import Effort, GaitMetrics, JointMetrics, Joints, Symmetry
+from prosim.config.design import Joint
 from prosim.control.law import ALPHA
 from prosim.model._generated import kinetic_energy
 from prosim.model.parameters import GRAVITY, swap_legs
 from prosim.simulate.results import HybridTrajectory
 from prosim.simulate.system import Domain, HybridSystem
 
-JOINTS = ("ankle", "stance_knee", "hip", "swing_knee")
+R = TypeVar("R")
 
 
-def _actuator(torque: list[np.ndarray], rate: list[np.ndarray], t: list[np.ndarray], period: float) -> Actuator:
-    """Requirements of one actuated joint over a period (pieces of (torque, rate, time) per segment; the
-    joint's torque is zero outside them, e.g. a prosthetic ankle while the prosthesis swings)."""
-    power = [u * w for u, w in zip(torque, rate, strict=True)]
-    integral = lambda f: float(sum(np.trapezoid(f(p), tt) for p, tt in zip(power, t, strict=True)))  # noqa: E731
-    u_all, w_all, p_all = np.concatenate(torque), np.concatenate(rate), np.concatenate(power)
-    mean_square = sum(np.trapezoid(u * u, tt) for u, tt in zip(torque, t, strict=True)) / period
+def with_per_kg(cls: type[R], mass: float, **values: float) -> R:
+    """The record ``cls`` from its values; each of its fields ``NAME_per_kg`` is ``values[NAME] / mass``."""
+    per_kg = {
+        f.name: values[f.name.removesuffix("_per_kg")] / mass
+        for f in dataclasses.fields(cls)  # type: ignore[arg-type]
+        if f.name.endswith("_per_kg")
+    }
+    return cls(**values, **per_kg)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Piece:
+    """One coordinate's time series in one step, for the joint it drives there: torque u (N m), rate dq
+    (rad/s), time t (s since the step's start)."""
+
+    u: np.ndarray
+    dq: np.ndarray
+    t: np.ndarray
+
+
+def _peak(values: list[np.ndarray]) -> float:
+    return float(max((np.abs(v).max(initial=0.0) for v in values), default=0.0))
+
+
+def joint_metrics(pieces: list[_Piece], period: float, window: float, mass: float, overlap: int = 1) -> JointMetrics:
+    """What one joint does over a period from its pieces (each coordinate that drives it in a step; zero torque
+    outside them, e.g. a prosthetic ankle while the prosthesis swings). ``window`` (s after each impact) is left
+    out of the ``*_outside`` peaks; ``overlap`` is how many of the pieces run at the same time (2 for a healthy
+    walker's knees), so that the rms is one such joint's."""
+    power = [pc.u * pc.dq for pc in pieces]
+    outside = [pc.t >= window for pc in pieces]
+
+    def integral(f) -> float:
+        return float(sum(np.trapezoid(f(p), pc.t) for p, pc in zip(power, pieces, strict=True)))
+
     positive, negative = integral(lambda p: np.maximum(p, 0.0)), integral(lambda p: np.minimum(p, 0.0))
-    return Actuator(
-        peak_torque_Nm=float(np.abs(u_all).max()),
+    mean_square = sum(np.trapezoid(pc.u * pc.u, pc.t) for pc in pieces) / (overlap * period)
+    p_all = np.concatenate(power)
+    p_out = np.concatenate([p[o] for p, o in zip(power, outside, strict=True)])
+    return with_per_kg(
+        JointMetrics,
+        mass,
+        peak_torque_Nm=_peak([pc.u for pc in pieces]),
+        peak_torque_outside_Nm=_peak([pc.u[o] for pc, o in zip(pieces, outside, strict=True)]),
         rms_torque_Nm=float(np.sqrt(mean_square)),
-        peak_speed_rad_per_s=float(np.abs(w_all).max()),
-        peak_positive_power_W=float(max(p_all.max(), 0.0)),
-        peak_negative_power_W=float(min(p_all.min(), 0.0)),
+        peak_speed_rad_per_s=_peak([pc.dq for pc in pieces]),
+        peak_positive_power_W=float(max(p_all.max(initial=0.0), 0.0)),
+        peak_negative_power_W=float(min(p_all.min(initial=0.0), 0.0)),
+        peak_positive_power_outside_W=float(max(p_out.max(initial=0.0), 0.0)),
+        peak_negative_power_outside_W=float(min(p_out.min(initial=0.0), 0.0)),
         positive_work_J=positive,
         negative_work_J=negative,
         net_work_J=positive + negative,
-        energy_without_regeneration_J=positive,
-        energy_with_ideal_regeneration_J=max(positive + negative, 0.0),
+        absolute_work_J=positive - negative,
     )
 
 
@@ -63,98 +106,112 @@ def impact_energy_loss(system: HybridSystem, traj: HybridTrajectory) -> float:
     return float(lost)
 
 
+def joint_pieces(
+    system: HybridSystem, fine: tuple[DenseSegment, ...], traj: HybridTrajectory
+) -> dict[Joint, tuple[list[_Piece], int]]:
+    """Each physical joint's pieces over the period (prosim.analysis.joints.joint_name), and per joint how many of
+    them run at once (``{joint: (pieces, overlap)}``)."""
+    names = [d.name for d in system.domains]
+    pieces: dict[Joint, list[_Piece]] = defaultdict(list)
+    overlap: dict[Joint, int] = defaultdict(int)
+    for seg, d in zip(traj.segments, fine, strict=True):
+        domain = system.domains[names.index(seg.domain)]
+        here: dict[Joint, int] = defaultdict(int)
+        for j in range(4):
+            joint = joint_name(system, domain, j)
+            pieces[joint].append(_Piece(d.u[:, j], d.dq[:, j], d.t))
+            here[joint] += 1
+        for joint, n in here.items():
+            overlap[joint] = max(overlap[joint], n)
+    return {joint: (pieces[joint], overlap[joint]) for joint in joints_of(system)}
+
+
+def _powered_ankle(system: HybridSystem) -> bool:
+    return any(dom.ctrl[ALPHA] != 0.0 for dom in system.domains)
+
+
 def gait_metrics(
-    system: HybridSystem, traj: HybridTrajectory, total_mass: float, fine: tuple[DenseSegment, ...]
+    system: HybridSystem,
+    traj: HybridTrajectory,
+    total_mass: float,
+    fine: tuple[DenseSegment, ...],
+    window: float,
 ) -> GaitMetrics:
     """The metrics of one period of a periodic orbit (``docs/metrics.md``), from its steps on their fine grids
-    (``fine``, prosim.analysis.dense.period_dense)."""
+    (``fine``, prosim.analysis.dense.period_dense); ``total_mass`` (kg) the walker's, ``window`` (s) the
+    post-impact window the ``*_outside`` peaks leave out."""
     names = [d.name for d in system.domains]
     segments = [(system.domains[names.index(s.domain)], s) for s in traj.segments]
-    dense = [(dom, seg, d) for (dom, seg), d in zip(segments, fine, strict=True)]
     period = sum(seg.duration for _, seg in segments)
     distance = sum(seg.length for _, seg in segments)
     weight_distance = total_mass * GRAVITY * distance
 
-    # who owns each joint in each domain: the prosthesis or the human
-    human_abs = prosthesis_abs = 0.0
-    net = 0.0
-    knee: dict[str, list[np.ndarray]] = {"torque": [], "rate": [], "t": []}
-    ankle: dict[str, list[np.ndarray]] = {"torque": [], "rate": [], "t": []}
-    for dom, _, d in dense:
-        power = d.u * d.dq
-        net += float(np.trapezoid(power.sum(axis=1), d.t))
-        for j in range(4):
-            owner = _owner(system, dom, j)
-            a = float(np.trapezoid(np.abs(power[:, j]), d.t))
-            if owner == "prosthesis":
-                prosthesis_abs += a
-            else:
-                human_abs += a
-            if owner == "prosthesis" and j in (1, 3):
-                knee["torque"].append(d.u[:, j])
-                knee["rate"].append(d.dq[:, j])
-                knee["t"].append(d.t)
-            if owner == "prosthesis" and j == 0:
-                ankle["torque"].append(d.u[:, j])
-                ankle["rate"].append(d.dq[:, j])
-                ankle["t"].append(d.t)
-
-    knee_needs = ankle_needs = None
-    if system.kind == "prosthetic":
-        knee_needs = _actuator(knee["torque"], knee["rate"], knee["t"], period)
-        if any(dom.ctrl[ALPHA] != 0.0 for dom in system.domains):
-            ankle_needs = _actuator(ankle["torque"], ankle["rate"], ankle["t"], period)
-    peaks = [float(max(np.abs(d.u[:, i]).max() for _, _, d in dense)) for i in range(len(JOINTS))]
+    measured = {
+        joint: joint_metrics(pieces, period, window, total_mass, overlap)
+        for joint, (pieces, overlap) in joint_pieces(system, fine, traj).items()
+    }
+    if "prosthetic_ankle" in measured and not _powered_ankle(system):
+        del measured["prosthetic_ankle"]  # a passive ankle is no actuator: its torque is zero
+    net = float(sum(np.trapezoid((d.u * d.dq).sum(axis=1), d.t) for d in fine))
+    work = {
+        (owner, kind): float(
+            sum(getattr(jm, f"{kind}_work_J") for joint, jm in measured.items() if joint_owner(joint) == owner)
+        )
+        for owner in ("human", "prosthesis")
+        for kind in ("positive", "negative", "absolute")
+    }
+    positive = work["human", "positive"] + work["prosthesis", "positive"]
+    absolute = work["human", "absolute"] + work["prosthesis", "absolute"]
+    effort = with_per_kg(
+        Effort,
+        total_mass,
+        net_joint_work_J=net,
+        impact_energy_loss_J=impact_energy_loss(system, traj),
+        total_positive_work_J=positive,
+        total_negative_work_J=work["human", "negative"] + work["prosthesis", "negative"],
+        total_absolute_work_J=absolute,
+        human_positive_work_J=work["human", "positive"],
+        prosthesis_positive_work_J=work["prosthesis", "positive"],
+        human_absolute_work_J=work["human", "absolute"],
+        prosthesis_absolute_work_J=work["prosthesis", "absolute"],
+        cost_of_transport=positive / weight_distance,
+        human_cost_of_transport=work["human", "positive"] / weight_distance,
+        prosthesis_cost_of_transport=work["prosthesis", "positive"] / weight_distance,
+        absolute_work_cost_of_transport=absolute / weight_distance,
+        human_absolute_work_cost_of_transport=work["human", "absolute"] / weight_distance,
+        prosthesis_absolute_work_cost_of_transport=work["prosthesis", "absolute"] / weight_distance,
+    )
     return GaitMetrics(
         period_s=period,
         distance_m=distance,
         speed_m_per_s=distance / period,
-        peak_torque_Nm=PeakTorques(**dict(zip(JOINTS, peaks, strict=True))),
-        effort=Effort(
-            net_joint_work_J=net,
-            impact_energy_loss_J=impact_energy_loss(system, traj),
-            human_absolute_work_J=human_abs,
-            prosthesis_absolute_work_J=prosthesis_abs,
-            total_absolute_work_J=human_abs + prosthesis_abs,
-            human_cost_of_transport=human_abs / weight_distance,
-            prosthesis_cost_of_transport=prosthesis_abs / weight_distance,
-            total_cost_of_transport=(human_abs + prosthesis_abs) / weight_distance,
-        ),
-        prosthetic_knee=knee_needs,
-        prosthetic_ankle=ankle_needs,
-        symmetry=_symmetry(system, dense),
+        body_mass_kg=total_mass,
+        window_s=window,
+        joints=Joints(**measured),
+        effort=effort,
+        symmetry=_symmetry(system, segments, fine),
     )
 
 
-def _owner(system: HybridSystem, dom: Domain, joint: int) -> str:
-    """``prosthesis`` for a joint of the prosthetic leg in this domain (its ankle when standing on it, its
-    knee always), else ``human`` (the hip torque acts between the thighs: it counts as human)."""
-    if system.kind != "prosthetic" or joint == 2:
-        return "human"
-    on_prosthesis = dom.stance_leg == "prosthesis"
-    if joint in (0, 1):
-        return "prosthesis" if on_prosthesis else "human"
-    return "human" if on_prosthesis else "prosthesis"
-
-
-def _symmetry(system: HybridSystem, dense) -> Symmetry:
-    """Per side (human, prosthesis): the step standing on it (duration, length), its knee's peak flexion in
-    swing, and the symmetry indices (human - prosthesis) / mean in percent. Healthy walkers have one domain:
-    both legs take the same step, so every index is zero."""
-    by_stance = {}
-    for dom, seg, d in dense:
-        side = dom.stance_leg if system.kind == "prosthetic" else "human"
+def _symmetry(system: HybridSystem, segments: list[tuple[Domain, Any]], fine: tuple[DenseSegment, ...]) -> Symmetry:
+    """Per leg (human, prosthesis; a healthy walker's left, right), its step in the clinical convention (the step
+    ending at its heel strike: the one in which it swings), that step's domain, duration and length, its knee's
+    peak flexion in that swing, and the indices (legs[0] - legs[1]) / mean in percent. A healthy walker has one
+    domain: both legs take the same step, so every index is zero."""
+    prosthetic = system.kind == "prosthetic"
+    by_swing = {}
+    for (dom, seg), d in zip(segments, fine, strict=True):
         swing_flexion = float(-d.q[:, 3].min())  # the swing knee, positive when flexed
-        by_stance[side] = (seg.duration, seg.length, swing_flexion)
-    a = by_stance["human"]
-    b = by_stance.get("prosthesis", a)
-    # the swing knee's flexion is measured while the other leg stands: the prosthetic knee swings in HU
+        by_swing[dom.swing_leg if prosthetic else "human"] = (dom.name, seg.duration, seg.length, swing_flexion)
+    a = by_swing["human"]
+    b = by_swing.get("prosthesis", a)
     return Symmetry(
-        sides=("human", "prosthesis") if system.kind == "prosthetic" else ("left", "right"),
-        step_duration_s=(a[0], b[0]),
-        step_length_m=(a[1], b[1]),
-        peak_swing_knee_flexion_rad=(b[2], a[2]),
-        step_duration_pct=_index(a[0], b[0]),
-        step_length_pct=_index(a[1], b[1]),
-        swing_knee_flexion_pct=_index(b[2], a[2]),
+        legs=("human", "prosthesis") if prosthetic else ("left", "right"),
+        heel_strike_step_domain=(a[0], b[0]),
+        heel_strike_step_duration_s=(a[1], b[1]),
+        heel_strike_step_length_m=(a[2], b[2]),
+        peak_swing_knee_flexion_rad=(a[3], b[3]),
+        heel_strike_step_duration_pct=_index(a[1], b[1]),
+        heel_strike_step_length_pct=_index(a[2], b[2]),
+        swing_knee_flexion_pct=_index(a[3], b[3]),
     )

@@ -28,7 +28,8 @@ RESULT_SCHEMA = 2
 """The version of ``result.json`` that this prosim writes (2: contact forces, ``feasible``, ``violations`` and
 the verdict ``infeasible``; docs/architecture.md lists what changed)."""
 READABLE_SCHEMAS = (1, 2)
-"""The versions ``from_json`` reads (schema 1 has no contact: its ``feasible`` reads as None)."""
+"""The versions ``from_json`` reads (schema 1 has no contact: its ``feasible`` reads as None; its metrics, by
+joint role and with the cost of transport from absolute work, have no schema-2 reading: they read as None)."""
 
 Verdict = Literal["stable", "unstable", "infeasible", "no_orbit", "falls"]
 """A design's verdict, by precedence: ``falls`` / ``no_orbit`` (no periodic orbit), ``unstable``, ``infeasible``
@@ -187,57 +188,100 @@ class ContactRecord:
 
 
 @dataclass(frozen=True, kw_only=True)
-class PeakTorques:
-    """The largest |torque| over the period at each joint, by role (the joint that is the ankle, the stance knee,
-    the hip, the swing knee of the step)."""
+class JointMetrics:
+    """What one physical joint does over the period (docs/metrics.md), each torque, power and work beside its
+    value per kilogram of the walker's mass (``*_per_kg``, exactly the value over ``GaitMetrics.body_mass_kg``).
 
-    ankle: float = unit("N m")
-    stance_knee: float = unit("N m")
-    hip: float = unit("N m")
-    swing_knee: float = unit("N m")
+    ``peak_*`` over the whole period and ``peak_*_outside`` from ``GaitMetrics.window_s`` after each impact to the
+    step's end (where the feasibility checks judge); powers ``u * dq`` (positive when the joint's actuator does
+    work on the body); ``negative_work_J`` the absorbed work (<= 0), ``net_work_J`` positive plus negative (what an
+    actuator with ideal regeneration needs, not clipped: below 0 it ends the period with energy to spare).
+    """
+
+    peak_torque_Nm: float = unit("N m")
+    peak_torque_Nm_per_kg: float = unit("N m/kg")
+    peak_torque_outside_Nm: float = unit("N m")
+    peak_torque_outside_Nm_per_kg: float = unit("N m/kg")
+    rms_torque_Nm: float = unit("N m")
+    rms_torque_Nm_per_kg: float = unit("N m/kg")
+    peak_speed_rad_per_s: float = unit("rad/s")
+    peak_positive_power_W: float = unit("W")
+    peak_positive_power_W_per_kg: float = unit("W/kg")
+    peak_negative_power_W: float = unit("W")
+    peak_negative_power_W_per_kg: float = unit("W/kg")
+    peak_positive_power_outside_W: float = unit("W")
+    peak_positive_power_outside_W_per_kg: float = unit("W/kg")
+    peak_negative_power_outside_W: float = unit("W")
+    peak_negative_power_outside_W_per_kg: float = unit("W/kg")
+    positive_work_J: float = unit("J")
+    positive_work_J_per_kg: float = unit("J/kg")
+    negative_work_J: float = unit("J")
+    negative_work_J_per_kg: float = unit("J/kg")
+    net_work_J: float = unit("J")
+    net_work_J_per_kg: float = unit("J/kg")
+    absolute_work_J: float = unit("J")
+    absolute_work_J_per_kg: float = unit("J/kg")
+
+
+@dataclass(frozen=True, kw_only=True)
+class Joints:
+    """Every physical joint of the walker (prosim.analysis.joints): the human (sound) ankle and knee, the hip, and
+    the prosthesis' knee and (when powered) ankle. A healthy walker's ``knee`` holds both knees (the stance and the
+    swing knee of its one step)."""
+
+    ankle: JointMetrics
+    knee: JointMetrics
+    hip: JointMetrics
+    prosthetic_knee: JointMetrics | None = field(default=None, metadata=OMIT)
+    prosthetic_ankle: JointMetrics | None = field(default=None, metadata=OMIT)
 
 
 @dataclass(frozen=True, kw_only=True)
 class Effort:
-    """Work over the period and the cost of transport (absolute joint work over weight times distance)."""
+    """Work over the period, whole walker and split human / prosthesis (by the joints each owns), and the cost of
+    transport: positive joint work over weight times distance (the usual definition, about 0.05 for people), and
+    the same with the absolute work (``*_absolute_work_cost_of_transport``)."""
 
     net_joint_work_J: float = unit("J")
+    net_joint_work_J_per_kg: float = unit("J/kg")
     impact_energy_loss_J: float = unit("J")
-    human_absolute_work_J: float = unit("J")
-    prosthesis_absolute_work_J: float = unit("J")
+    impact_energy_loss_J_per_kg: float = unit("J/kg")
+    total_positive_work_J: float = unit("J")
+    total_positive_work_J_per_kg: float = unit("J/kg")
+    total_negative_work_J: float = unit("J")
+    total_negative_work_J_per_kg: float = unit("J/kg")
     total_absolute_work_J: float = unit("J")
+    total_absolute_work_J_per_kg: float = unit("J/kg")
+    human_positive_work_J: float = unit("J")
+    human_positive_work_J_per_kg: float = unit("J/kg")
+    prosthesis_positive_work_J: float = unit("J")
+    prosthesis_positive_work_J_per_kg: float = unit("J/kg")
+    human_absolute_work_J: float = unit("J")
+    human_absolute_work_J_per_kg: float = unit("J/kg")
+    prosthesis_absolute_work_J: float = unit("J")
+    prosthesis_absolute_work_J_per_kg: float = unit("J/kg")
+    cost_of_transport: float = unit("")
     human_cost_of_transport: float = unit("")
     prosthesis_cost_of_transport: float = unit("")
-    total_cost_of_transport: float = unit("")
-
-
-@dataclass(frozen=True, kw_only=True)
-class Actuator:
-    """What one actuated prosthetic joint must deliver over a period."""
-
-    peak_torque_Nm: float = unit("N m")
-    rms_torque_Nm: float = unit("N m")
-    peak_speed_rad_per_s: float = unit("rad/s")
-    peak_positive_power_W: float = unit("W")
-    peak_negative_power_W: float = unit("W")
-    positive_work_J: float = unit("J")
-    negative_work_J: float = unit("J")
-    net_work_J: float = unit("J")
-    energy_without_regeneration_J: float = unit("J")
-    energy_with_ideal_regeneration_J: float = unit("J")
+    absolute_work_cost_of_transport: float = unit("")
+    human_absolute_work_cost_of_transport: float = unit("")
+    prosthesis_absolute_work_cost_of_transport: float = unit("")
 
 
 @dataclass(frozen=True, kw_only=True)
 class Symmetry:
-    """Per side, the step standing on it and its knee's peak swing flexion, and the symmetry indices
-    (side 0 - side 1) / mean in percent."""
+    """Per leg (``legs``), its step in the clinical convention: the step that ends at that leg's heel strike, in
+    which it swings (a prosthetic walker's prosthetic step stands on the human leg, domain ``HU``);
+    ``heel_strike_step_domain`` names each one's domain. Its knee's peak flexion in that swing, and the symmetry
+    indices (legs[0] - legs[1]) / mean in percent."""
 
-    sides: tuple[str, ...]
-    step_duration_s: tuple[float, ...] = unit("s")
-    step_length_m: tuple[float, ...] = unit("m")
+    legs: tuple[str, ...]
+    heel_strike_step_domain: tuple[str, ...]
+    heel_strike_step_duration_s: tuple[float, ...] = unit("s")
+    heel_strike_step_length_m: tuple[float, ...] = unit("m")
     peak_swing_knee_flexion_rad: tuple[float, ...] = unit("rad")
-    step_duration_pct: float = unit("%")
-    step_length_pct: float = unit("%")
+    heel_strike_step_duration_pct: float = unit("%")
+    heel_strike_step_length_pct: float = unit("%")
     swing_knee_flexion_pct: float = unit("%")
 
 
@@ -254,7 +298,9 @@ class Margin:
 @dataclass(frozen=True, kw_only=True)
 class Robustness:
     """Robustness margins (prosim.analysis.robustness): along the least stable eigenvector (max-norm on z),
-    along each velocity coordinate, and a step down."""
+    along each velocity coordinate, a step down, and in physical units a push at the hip: the change of the
+    hip's forward speed (m/s) that a horizontal impulse at the hip right after the impact makes, against the
+    fixed point's own (``hip_speed_m_per_s``)."""
 
     steps: int
     return_tol: float
@@ -271,19 +317,24 @@ class Robustness:
     dq3_minus_rad_per_s: Margin = unit("rad/s")
     step_down_m: Margin = unit("m")
     smallest_velocity_margin_rad_per_s: float = unit("rad/s")
+    hip_speed_m_per_s: float = unit("m/s")
+    hip_push_plus_m_per_s: Margin = unit("m/s")
+    hip_push_minus_m_per_s: Margin = unit("m/s")
 
 
 @dataclass(frozen=True, kw_only=True)
 class GaitMetrics:
-    """The metrics of one period of a periodic orbit (docs/metrics.md)."""
+    """The metrics of one period of a periodic orbit (docs/metrics.md): ``body_mass_kg`` the walker's whole mass
+    that every ``*_per_kg`` divides by; ``window_s`` the post-impact window (``limits.post_impact_window``) that
+    the ``*_outside`` peaks leave out."""
 
     period_s: float = unit("s")
     distance_m: float = unit("m")
     speed_m_per_s: float = unit("m/s")
-    peak_torque_Nm: PeakTorques = unit("N m")
+    body_mass_kg: float = unit("kg")
+    window_s: float = unit("s")
+    joints: Joints
     effort: Effort
-    prosthetic_knee: Actuator | None = field(default=None, metadata=OMIT)
-    prosthetic_ankle: Actuator | None = field(default=None, metadata=OMIT)
     symmetry: Symmetry
     robustness: Robustness | None = field(default=None, metadata=OMIT)
 
@@ -348,6 +399,8 @@ class RunRecord:
                 f"{source}: result schema {schema!r} is not one this prosim reads ({READABLE_SCHEMAS}); "
                 "re-run `prosim simulate` or use the prosim that wrote it"
             )
+        if schema == 1:  # schema 1's metrics are by role (docs/metrics.md, "Schema 2"): not read
+            doc = {**doc, "metrics": None}
         try:
             return _from_json(cls, doc)
         except (KeyError, TypeError, ValueError) as exc:

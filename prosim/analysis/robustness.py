@@ -7,7 +7,13 @@ survived set along a direction is an interval from zero; it is known to within `
 
 - along the least stable eigenvector of dP/dz (unit max-norm, both signs, in the section's coordinates);
 - along each velocity coordinate dq0..dq3 of z (both signs, rad/s), with q0 kept on the guard;
-- a step down: the ground at the next strike lies ``drop`` below the stance foot (m), then level again.
+- a step down: the ground at the next strike lies ``drop`` below the stance foot (m), then level again;
+- a push at the hip (m/s, both signs): a horizontal impulse at the hip right after the impact, the stance foot
+  held, sized to change the hip's forward speed by the margin's value (``hip_push_direction``).
+
+The margins re-simulate the design's own closed loop, so whatever the control law does (torque saturation
+included, when the design's controller clips its torques) they include: with saturation on, they are the
+margins under the torque limits.
 """
 
 from __future__ import annotations
@@ -18,6 +24,7 @@ import numpy as np
 
 from prosim.analysis.orbit import PeriodicOrbit, expand_state, reduce_state
 from prosim.analysis.record import Margin, Robustness
+from prosim.model._generated import hip_x_jacobian, mass_matrix
 from prosim.simulate.engines import StepFunction
 from prosim.simulate.system import HybridSystem, SolverSettings
 
@@ -25,8 +32,18 @@ STEPS = 15
 """Map applications allowed for the return (for a prosthetic walker each is two steps)."""
 RETURN_TOL = 1e-3
 BISECTIONS = 7
-LIMITS = {"eigenvector": 0.5, "velocity": 5.0, "step_down": 0.2}
-"""Upper ends of the bisections: max-norm on z for the eigenvector (rad, rad/s), rad/s, m."""
+LIMITS = {"eigenvector": 0.5, "velocity": 5.0, "step_down": 0.2, "hip_push": 1.0}
+"""Upper ends of the bisections: max-norm on z for the eigenvector (rad, rad/s), rad/s, m, m/s."""
+
+
+def hip_push_direction(x: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """The change of the joint rates dq (4,) per m/s of hip forward speed that a horizontal impulse at the hip
+    makes in state ``x`` (8,), the stance foot held (the model's pinned coordinates): an impulse I gives
+    M ddq = J^T I with J = dp_hip/dq, so dq changes by M^-1 J^T / (J M^-1 J^T) per unit change of J dq."""
+    q = np.asarray(x[:4], dtype=float)
+    J = np.asarray(hip_x_jacobian(q, p), dtype=float)  # shorthand: J = dp_hip/dq
+    w = np.linalg.solve(np.asarray(mass_matrix(q, p), dtype=float), J)
+    return w / float(J @ w)
 
 
 def _returns(system, z_star, x0, settings, step, first_drop=0.0) -> bool:
@@ -89,11 +106,21 @@ def robustness_margins(
             out[f"dq{j}_{name}_rad_per_s"] = m
     m = _bisect(lambda d: _returns(system, z_star, orbit.x_star, settings, step, first_drop=d), LIMITS["step_down"])
     out["step_down_m"] = m
+    p = system.domains[0].p
+    push = np.concatenate((np.zeros(3), hip_push_direction(orbit.x_star, p)))  # on z: velocities only
+    for sign, name in ((1.0, "plus"), (-1.0, "minus")):
+
+        def pushed(a: float, s: float = sign) -> bool:
+            return _returns(system, z_star, perturbed(s * a * push), settings, step)
+
+        out[f"hip_push_{name}_m_per_s"] = _bisect(pushed, LIMITS["hip_push"])
     smallest = float(min(out[f"dq{j}_{s}_rad_per_s"].value for j in range(4) for s in ("plus", "minus")))
+    hip_speed = float(hip_x_jacobian(orbit.x_star[:4], p) @ orbit.x_star[4:])
     return Robustness(
         steps=STEPS,
         return_tol=RETURN_TOL,
         bisections=BISECTIONS,
         smallest_velocity_margin_rad_per_s=smallest,
+        hip_speed_m_per_s=hip_speed,
         **out,
     )

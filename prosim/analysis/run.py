@@ -78,13 +78,14 @@ def run_metrics(
     system: HybridSystem,
     orbit: PeriodicOrbit,
     dense: tuple[DenseSegment, ...],
+    window: float,
     robustness: Robustness | None = None,
 ) -> GaitMetrics | None:
-    """The metrics of a periodic orbit's period from its fine grids (None without an orbit), with its robustness
-    margins if given."""
+    """The metrics of a periodic orbit's period from its fine grids (None without an orbit), their ``*_outside``
+    peaks from ``window`` (s) after each impact, with its robustness margins if given."""
     if not orbit_steps(system, orbit) or orbit.trajectory is None:
         return None
-    metrics = gait_metrics(system, orbit.trajectory, body_mass(system), dense)
+    metrics = gait_metrics(system, orbit.trajectory, body_mass(system), dense, window)
     if robustness is None:
         return metrics
     return replace(metrics, robustness=robustness)
@@ -223,7 +224,8 @@ def simulate_design(
         dense = period_dense(system, orbit.trajectory, chosen.contact_along)
         contact = period_contact(system, orbit.trajectory, dense, limits.post_impact_window)
         found = violations(system, contact, dense, limits, feet(resolved), body_mass(system))
-    measured = run_metrics(system, orbit, dense, margins) if metrics and dense is not None else None
+    window = resolved.design.limits.post_impact_window
+    measured = run_metrics(system, orbit, dense, window, margins) if metrics and dense is not None else None
     record = run_record(resolved, system, orbit, chosen.name, settings, source, measured, contact, found, dense)
     return RunResult(resolved, system, orbit, chosen.name, settings, record, dense, contact)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from prosim.analysis.contact import PeriodContact
+from prosim.analysis.joints import joint_name
 from prosim.control.law import outputs
 from prosim.model._generated import joint_points
 from prosim.simulate.engines import get_engine
@@ -33,7 +34,7 @@ def trajectory_arrays(system: HybridSystem, traj: HybridTrajectory, engine: str)
     for k, seg in enumerate(traj.segments):
         d = names.index(seg.domain)
         dom = system.domains[d]
-        pros_knee = {"human": 3, "prosthesis": 1}.get(dom.stance_leg) if system.kind == "prosthetic" else None
+        pros_knee = next((j for j in range(4) if joint_name(system, dom, j) == "prosthetic_knee"), None)
         torques, _ = closed_loop_along(dom, seg.x, seg.hip_x0)
         for t, x, u in zip(seg.t, seg.x, torques, strict=True):
             q, dq = x[:4], x[4:]

@@ -91,6 +91,7 @@ _UNITS = (
     ("_m_per_s", "m/s"),
     ("_pct", "%"),
     ("_rad", "rad"),
+    ("_kg", "kg"),
     ("_Nm", "N m"),
     ("_W", "W"),
     ("_J", "J"),
@@ -99,11 +100,27 @@ _UNITS = (
 )
 #: Comparison rows from the metrics: (path in ``metrics``, row name, number format).
 _COMPARED_METRICS = (
-    (("prosthetic_knee", "rms_torque_Nm"), "prosthetic knee rms torque (N m)", ".1f"),
-    (("prosthetic_knee", "energy_without_regeneration_J"), "prosthetic knee energy per stride (J)", ".2f"),
-    (("symmetry", "step_duration_pct"), "step-duration symmetry index (%)", "+.1f"),
-    (("symmetry", "step_length_pct"), "step-length symmetry index (%)", "+.1f"),
-    (("effort", "total_cost_of_transport"), "mechanical cost of transport", ".3f"),
+    *(
+        (("joints", joint, "peak_torque_outside_Nm_per_kg"), f"{words}: peak torque outside the window (N m/kg)", ".2f")
+        for joint, words in (
+            ("ankle", "ankle"),
+            ("knee", "knee"),
+            ("hip", "hip"),
+            ("prosthetic_knee", "prosthetic knee"),
+            ("prosthetic_ankle", "prosthetic ankle"),
+        )
+    ),
+    (("joints", "prosthetic_knee", "rms_torque_Nm"), "prosthetic knee rms torque (N m)", ".1f"),
+    (("joints", "prosthetic_knee", "positive_work_J"), "prosthetic knee positive work per stride (J)", ".2f"),
+    (("joints", "prosthetic_knee", "net_work_J"), "prosthetic knee net work per stride (J)", ".2f"),
+    (
+        ("symmetry", "heel_strike_step_duration_pct"),
+        "step-duration symmetry index, human - prosthetic step (%)",
+        "+.1f",
+    ),
+    (("symmetry", "heel_strike_step_length_pct"), "step-length symmetry index, human - prosthetic step (%)", "+.1f"),
+    (("effort", "cost_of_transport"), "cost of transport (positive work)", ".3f"),
+    (("effort", "absolute_work_cost_of_transport"), "cost of transport (absolute work)", ".3f"),
 )
 _URL = re.compile(r"\b[a-z][a-z0-9+.-]*://", re.IGNORECASE)
 
@@ -340,22 +357,28 @@ def _cell(value: Any) -> str:
 
 
 def _metric_rows(metrics: GaitMetrics | None) -> list[tuple[str, str]]:
-    """Rows (name, value with unit) of a run's metrics (docs/metrics.md), units from the record's fields."""
+    """Rows (name, value with unit) of a run's metrics (docs/metrics.md), units from the record's fields; a value
+    with a per-kilogram twin (``NAME_per_kg``) shows it beside, in parentheses."""
     if metrics is None:
         return []
-    rows = []
-    for f in dataclasses.fields(metrics):
-        value, units = getattr(metrics, f.name), f.metadata.get("units") or ""
-        if value is None or f.name == "robustness":
-            continue
-        if not dataclasses.is_dataclass(value):
-            rows.append((_words(f.name, units), f"{_cell(value)} {units}".strip()))
-            continue
-        group = _words(f.name, units)
-        for g in dataclasses.fields(value):
-            unit = g.metadata.get("units") or units
-            name = _words(g.name, unit) + (" symmetry index" if unit == "%" else "")
-            rows.append((f"{group}: {name}", f"{_cell(getattr(value, g.name))} {unit}".strip()))
+    rows: list[tuple[str, str]] = []
+
+    def add(record: Any, prefix: str, inherited: str) -> None:
+        names = {f.name for f in dataclasses.fields(record)}
+        for f in dataclasses.fields(record):
+            value, units = getattr(record, f.name), f.metadata.get("units") or inherited
+            if value is None or f.name == "robustness" or f.name.endswith("_per_kg"):
+                continue
+            words = _words(f.name, units) + (" symmetry index" if units == "%" else "")
+            if dataclasses.is_dataclass(value):
+                add(value, f"{prefix}{words}: ", units)
+                continue
+            text = f"{_cell(value)} {units}".strip()
+            if f"{f.name}_per_kg" in names:
+                text += f" ({_cell(getattr(record, f'{f.name}_per_kg'))} {units}/kg)"
+            rows.append((f"{prefix}{words}", text))
+
+    add(metrics, "", "")
     if metrics.robustness is not None:
         for f in dataclasses.fields(metrics.robustness):
             margin, unit = getattr(metrics.robustness, f.name), f.metadata.get("units") or ""

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 from rich.markup import escape
 from rich.table import Table
 
-from prosim.analysis.record import Margin, Robustness
+from prosim.analysis.record import GaitMetrics, JointMetrics, Margin, Robustness
 from prosim.analysis.run import RunResult
 from prosim.model.parameters import GRAVITY
 
@@ -87,54 +89,118 @@ def result_tables(run: RunResult) -> list[Table]:
         tables.append(contact_table(run))
     m = rec.metrics
     if m:
-        t = Table(
-            title="gait and device metrics (one period; docs/metrics.md)", title_justify="left", show_header=False
-        )
-        t.add_column("metric")
-        t.add_column("value", justify="right")
-        t.add_row("walking speed", f"{m.speed_m_per_s:.3f} m/s")
-        t.add_row("period", f"{m.period_s:.4f} s")
-        sym = m.symmetry
-        side_a, side_b = sym.sides
-        if side_a != "left":
-            t.add_row(
-                f"step duration on the {side_a} / {side_b} leg",
-                f"{sym.step_duration_s[0]:.3f} / {sym.step_duration_s[1]:.3f} s ({sym.step_duration_pct:+.1f} %)",
-            )
-            t.add_row(
-                f"step length on the {side_a} / {side_b} leg",
-                f"{sym.step_length_m[0]:.3f} / {sym.step_length_m[1]:.3f} m ({sym.step_length_pct:+.1f} %)",
-            )
-            t.add_row(
-                f"peak swing knee flexion, {side_a} / {side_b}",
-                f"{sym.peak_swing_knee_flexion_rad[0]:.3f} / {sym.peak_swing_knee_flexion_rad[1]:.3f}"
-                f" rad ({sym.swing_knee_flexion_pct:+.1f} %)",
-            )
-        e = m.effort
-        if side_a != "left":
-            t.add_row(
-                "absolute joint work, human / prosthesis",
-                f"{e.human_absolute_work_J:.1f} / {e.prosthesis_absolute_work_J:.1f} J",
-            )
-        else:
-            t.add_row("absolute joint work", f"{e.total_absolute_work_J:.1f} J")
-        t.add_row("mechanical cost of transport", f"{e.total_cost_of_transport:.3f}")
-        for k, label in ((m.prosthetic_knee, "prosthetic knee"), (m.prosthetic_ankle, "prosthetic ankle")):
-            if k is not None:
-                t.add_row(f"{label}: peak / rms torque", f"{k.peak_torque_Nm:.1f} / {k.rms_torque_Nm:.1f} N m")
-                t.add_row(f"{label}: peak speed", f"{k.peak_speed_rad_per_s:.2f} rad/s")
-                t.add_row(
-                    f"{label}: peak power + / -", f"{k.peak_positive_power_W:.0f} / {k.peak_negative_power_W:.0f} W"
-                )
-                t.add_row(f"{label}: work + / - per stride", f"{k.positive_work_J:.2f} / {k.negative_work_J:.2f} J")
-                t.add_row(
-                    f"{label}: energy per stride (no regen / ideal regen)",
-                    f"{k.energy_without_regeneration_J:.2f} / {k.energy_with_ideal_regeneration_J:.2f} J",
-                )
-        tables.append(t)
+        tables.append(metrics_table(m))
+        tables.append(joints_table(m))
     if m and m.robustness is not None:
         tables.append(_robustness_table(m.robustness))
     return tables
+
+
+JOINT_WORDS = {
+    "healthy": {"ankle": "ankle (stance)", "knee": "knees (stance, swing)", "hip": "hip"},
+    "prosthetic": {
+        "ankle": "sound ankle",
+        "knee": "sound knee",
+        "hip": "hip",
+        "prosthetic_knee": "prosthetic knee",
+        "prosthetic_ankle": "prosthetic ankle",
+    },
+}
+"""The physical joints (prosim.analysis.joints) in words, for a healthy and a prosthetic walker."""
+
+
+def _kg(value: float, per_kg: float, fmt: str = ".1f", fmt_kg: str = ".2f") -> str:
+    """``value (value per kg)``."""
+    return f"{value:{fmt}} ({per_kg:{fmt_kg}})"
+
+
+def metrics_table(m: GaitMetrics) -> Table:
+    """Speed, symmetry (clinical: a leg's step ends at its heel strike), work and cost of transport."""
+    t = Table(title="gait and device metrics (one period; docs/metrics.md)", title_justify="left", show_header=False)
+    t.add_column("metric")
+    t.add_column("value", justify="right")
+    t.add_row("walking speed", f"{m.speed_m_per_s:.3f} m/s")
+    t.add_row("period", f"{m.period_s:.4f} s")
+    t.add_row("walker's mass (the per-kg numbers' divisor)", f"{m.body_mass_kg:.1f} kg")
+    sym = m.symmetry
+    leg_a, leg_b = sym.legs
+    if leg_a != "left":
+        steps = f"{sym.heel_strike_step_domain[0]} / {sym.heel_strike_step_domain[1]}"
+        t.add_row(
+            f"{leg_a} / {leg_b} step (ends at its heel strike: {steps}): duration",
+            f"{sym.heel_strike_step_duration_s[0]:.3f} / {sym.heel_strike_step_duration_s[1]:.3f} s"
+            f" ({sym.heel_strike_step_duration_pct:+.1f} %)",
+        )
+        t.add_row(
+            f"{leg_a} / {leg_b} step: length",
+            f"{sym.heel_strike_step_length_m[0]:.3f} / {sym.heel_strike_step_length_m[1]:.3f} m"
+            f" ({sym.heel_strike_step_length_pct:+.1f} %)",
+        )
+        t.add_row(
+            f"peak swing knee flexion, {leg_a} / {leg_b}",
+            f"{sym.peak_swing_knee_flexion_rad[0]:.3f} / {sym.peak_swing_knee_flexion_rad[1]:.3f}"
+            f" rad ({sym.swing_knee_flexion_pct:+.1f} %)",
+        )
+    e = m.effort
+    t.add_row(
+        "joint work + / - / net, J (J/kg)",
+        f"{_kg(e.total_positive_work_J, e.total_positive_work_J_per_kg)} / "
+        f"{_kg(e.total_negative_work_J, e.total_negative_work_J_per_kg)} / "
+        f"{_kg(e.net_joint_work_J, e.net_joint_work_J_per_kg)}",
+    )
+    if leg_a != "left":
+        t.add_row(
+            "positive joint work, human / prosthesis, J (J/kg)",
+            f"{_kg(e.human_positive_work_J, e.human_positive_work_J_per_kg)} / "
+            f"{_kg(e.prosthesis_positive_work_J, e.prosthesis_positive_work_J_per_kg)}",
+        )
+        t.add_row(
+            "cost of transport (positive work), whole / human / prosthesis",
+            f"{e.cost_of_transport:.3f} / {e.human_cost_of_transport:.3f} / {e.prosthesis_cost_of_transport:.3f}",
+        )
+    else:
+        t.add_row("cost of transport (positive work)", f"{e.cost_of_transport:.3f}")
+    t.add_row("cost of transport from absolute work", f"{e.absolute_work_cost_of_transport:.3f}")
+    return t
+
+
+JOINT_ROWS = (
+    ("peak |torque|", "peak_torque_Nm", "N m", ".1f"),
+    ("peak |torque| outside the window", "peak_torque_outside_Nm", "N m", ".1f"),
+    ("rms torque", "rms_torque_Nm", "N m", ".1f"),
+    ("peak speed", "peak_speed_rad_per_s", "rad/s", ".2f"),
+    ("peak power +", "peak_positive_power_W", "W", ".0f"),
+    ("peak power -", "peak_negative_power_W", "W", ".0f"),
+    ("peak power + outside the window", "peak_positive_power_outside_W", "W", ".0f"),
+    ("peak power - outside the window", "peak_negative_power_outside_W", "W", ".0f"),
+    ("positive work", "positive_work_J", "J", ".1f"),
+    ("negative (absorbed) work", "negative_work_J", "J", ".1f"),
+    ("net work (ideal regeneration)", "net_work_J", "J", ".1f"),
+)
+"""The joints table's rows: (words, JointMetrics field, units, format); a field with a ``_per_kg`` twin gets a
+``per kg`` row under it."""
+
+
+def joints_table(m: GaitMetrics) -> Table:
+    """Per physical joint (a column each): torque peaks (overall and outside the post-impact window), rms, speed,
+    power, work; under each torque, power and work its value per kilogram of the walker's mass."""
+    words = JOINT_WORDS["prosthetic" if m.symmetry.legs[0] == "human" else "healthy"]
+    present = {name: getattr(m.joints, name) for name in words if getattr(m.joints, name) is not None}
+    t = Table(
+        title=f"joints over one period (per kg: of the walker's {m.body_mass_kg:.1f} kg; the window: "
+        f"{1000 * m.window_s:g} ms after each impact)",
+        title_justify="left",
+    )
+    t.add_column("")
+    for name in present:
+        t.add_column(words[name], justify="right")
+    names = {f.name for f in dataclasses.fields(JointMetrics)}
+    for label, key, units, fmt in JOINT_ROWS:
+        t.add_row(f"{label} ({units})", *(format(getattr(j, key), fmt) for j in present.values()))
+        if f"{key}_per_kg" in names:
+            per_kg = (format(getattr(j, f"{key}_per_kg"), ".2f") for j in present.values())
+            t.add_row(f"  per kg ({units}/kg)", *per_kg, style="dim")
+    return t
 
 
 def _margin(margin: Margin, unit: str) -> str:
@@ -161,6 +227,8 @@ def _robustness_table(r: Robustness) -> Table:
         t.add_row(f"dq{j}, + / -", " / ".join(_margin(mg, "rad/s") for mg in margins))
     t.add_row("a step down", _margin(r.step_down_m, "m"))
     t.add_row("smallest velocity margin", f"{r.smallest_velocity_margin_rad_per_s:.3g} rad/s")
+    push = f"{_margin(r.hip_push_plus_m_per_s, 'm/s')} / {_margin(r.hip_push_minus_m_per_s, 'm/s')}"
+    t.add_row(f"a push at the hip (its speed {r.hip_speed_m_per_s:.2f} m/s), + / -", push)
     return t
 
 
@@ -245,10 +313,14 @@ def point_foot_note(run: RunResult) -> str:
                 f"the ankle, where a foot reaches {-100 * foot.heel:+.0f} to {100 * foot.toe:+.0f} cm"
             )
     if rec.metrics is not None and mass > 0:
-        per_kg = rec.metrics.peak_torque_Nm.ankle / mass
+        joints = rec.metrics.joints
+        ankles = [a for a in (joints.ankle, joints.prosthetic_ankle) if a is not None]
+        per_kg = max(a.peak_torque_Nm_per_kg for a in ankles)
+        outside = max(a.peak_torque_outside_Nm_per_kg for a in ankles)
         if per_kg > PUBLISHED_PEAKS["ankle"]:
             parts.append(
-                f"the ankle peaks at {per_kg:.1f} N m/kg (people walking: about {PUBLISHED_PEAKS['ankle']:g} N m/kg)"
+                f"the ankle peaks at {per_kg:.1f} N m/kg, {outside:.1f} outside the post-impact window (people "
+                f"walking: about {PUBLISHED_PEAKS['ankle']:g} N m/kg)"
             )
     if not parts:
         return ""
