@@ -603,6 +603,25 @@ def test_best_takes_unambiguous_aliases_and_lists_close_matches(serial_sweep):
         resolve_column("sped", records, run.plan)  # the closest first
 
 
+def test_best_ranks_by_the_per_joint_and_cost_of_transport_columns(serial_sweep):
+    """The metrics' schema-2 names reach the CSV and --best (docs/sweep.md): the cost of transport from positive
+    work, a physical joint's per-kg peak outside the window; a bare per-joint name is ambiguous."""
+    _, run, _ = serial_sweep
+    records = load_records(run.plan, run.folder)
+    for rows in (records, []):  # from the records, and from the plan alone
+        assert resolve_column("cost_of_transport", rows, run.plan)[0] == "metrics.effort.cost_of_transport"
+        column = "metrics.joints.prosthetic_knee.peak_torque_outside_Nm_per_kg"
+        assert resolve_column("prosthetic_knee.peak_torque_outside_Nm_per_kg", rows, run.plan)[0] == column
+        assert resolve_column("knee.peak_torque_outside_Nm_per_kg", rows, run.plan)[0] == column.replace(
+            "prosthetic_knee", "knee"
+        )
+        with pytest.raises(DesignError, match="ambiguous, matches metrics.joints.ankle.peak_torque_outside_Nm_per_kg"):
+            resolve_column("peak_torque_outside_Nm_per_kg", rows, run.plan)
+    ranked = summarize(run.plan, records, "cost_of_transport").best
+    values = [r["metrics.effort.cost_of_transport"] for r in ranked]
+    assert values == sorted(values) and all(isinstance(v, float) for v in values)
+
+
 def test_plan_columns_cover_every_numeric_column_of_the_records(serial_sweep):
     _, run, _ = serial_sweep
     records = load_records(run.plan, run.folder)
