@@ -233,6 +233,27 @@ def test_robustness_margins_are_printed(tmp_path):
     assert robustness["hip_push_plus_m_per_s"]["value"] > 0.0 and robustness["hip_push_minus_m_per_s"]["value"] > 0.0
 
 
+def test_the_joints_table_has_every_physical_joint_with_its_per_kg_values(prosthetic_run):
+    """The terminal's joints table (prosim.render.tables): a column per physical joint, the per-kg row under each
+    torque, power and work, the numbers of the record."""
+    from rich.console import Console
+
+    from prosim.render.run_folder import load_run
+    from prosim.render.tables import joints_table
+
+    metrics = load_run(prosthetic_run).result.metrics
+    console = Console(width=200, record=True, color_system=None)
+    console.print(joints_table(metrics))
+    text = console.export_text()
+    for header in ("sound ankle", "sound knee", "hip", "prosthetic knee"):
+        assert header in text
+    assert "prosthetic ankle" not in text, "a passive ankle"
+    knee = metrics.joints.prosthetic_knee
+    line = next(row for row in text.splitlines() if "peak |torque| outside the window" in row)
+    assert f"{knee.peak_torque_outside_Nm:.1f}" in line
+    assert text.count("per kg (") == 10 and f"{knee.peak_torque_outside_Nm_per_kg:.2f}" in text
+
+
 COMMANDS = [[], ["simulate"], ["report"], ["sweep"], ["fit"], ["validate"], ["schema"]]
 
 

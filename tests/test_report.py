@@ -181,9 +181,25 @@ def test_comparison_table_has_the_peak_prosthetic_knee_torque(report_html, three
         "spectral radius",
         "step on the human leg: duration (s)",
         "step on the prosthesis: length (m)",
+        "cost of transport (positive work)",
+        "prosthetic knee: peak torque outside the window (N m/kg)",
     ):
         assert row in comparison
     assert "falls (fell_back)" in comparison
+
+
+def test_metric_rows_show_the_per_kg_value_beside_each_torque_power_and_work(prosthetic_run):
+    """A metric with a per-kg twin is one row, the twin in parentheses (docs/metrics.md); per physical joint."""
+    metrics = load_run(prosthetic_run).result.metrics
+    rows = dict(report_module._metric_rows(metrics))
+    knee = metrics.joints.prosthetic_knee
+    text = rows["joints: prosthetic knee: peak torque outside"]
+    assert text == f"{knee.peak_torque_outside_Nm:.4g} N m ({knee.peak_torque_outside_Nm_per_kg:.4g} N m/kg)"
+    assert rows["joints: knee: net work"].endswith(f"({metrics.joints.knee.net_work_J_per_kg:.4g} J/kg)")
+    assert rows["effort: cost of transport"] == f"{metrics.effort.cost_of_transport:.4g}"
+    assert rows["body mass"] == f"{metrics.body_mass_kg:.4g} kg"
+    assert not any(name.endswith("per kg") for name in rows), "the twins are not rows of their own"
+    assert "symmetry: heel strike step duration symmetry index" in rows
 
 
 def test_single_run_report_has_no_comparison(drawn_copy):
