@@ -15,11 +15,11 @@ import numpy as np
 
 from prosim.analysis.contact import PeriodContact, StanceContact
 from prosim.analysis.dense import DenseSegment
+from prosim.analysis.joints import joint_name
 from prosim.analysis.record import VIOLATION_CODES, Violation, ViolationCode
-from prosim.config.design import Joint, Limits
+from prosim.config.design import Limits
 from prosim.config.subject import Foot
 from prosim.simulate.system import Domain, HybridSystem, Leg
-from prosim.simulate.system import joint_name as system_joint_name
 
 CHECKS_ALWAYS: tuple[ViolationCode, ...] = ("ground_pull", "slips", "foot_through_ground")
 """The checks judged with every design's limits; the others only when the design switches them on."""
@@ -81,12 +81,6 @@ def _stance_violations(c: StanceContact, limits: Limits, foot: Foot | None) -> l
                     )
                 )
     return found
-
-
-def joint_name(system: HybridSystem, domain: Domain, coordinate: int) -> Joint:
-    """The physical joint that coordinate ``coordinate`` (0 ankle, 1 stance knee, 2 hip, 3 swing knee) drives in
-    ``domain`` (prosim.simulate.system.joint_name, which the torque saturation uses too)."""
-    return system_joint_name(system.kind, domain.stance_leg, domain.swing_leg, coordinate)
 
 
 def _torque_violations(
