@@ -138,15 +138,15 @@ def _peaks(peaks: dict | None) -> str:
     return " / ".join("-" if peaks.get(j) is None else f"{peaks[j]:.1f}" for j in PEAK_JOINTS)
 
 
-def designs_table(data: dict) -> str:
-    """Every shipped design: verdict, judged limits, spectral radius, the contact limits, speed, cost of transport,
-    peak torques per kg per physical joint (outside the post-impact window, and overall)."""
+def designs_table(data: dict, under: str = "designs/") -> str:
+    """Every shipped design (under ``under``): verdict, judged limits, spectral radius, the contact limits, speed,
+    cost of transport, peak torques per kg per physical joint (outside the post-impact window, and overall)."""
     lines = [
         "| design | verdict | judged | spectral radius | min Fz / weight | max friction | swing dip (mm) | speed (m/s) "
         "| CoT | peak torque outside the window (N m/kg) | peak torque overall (N m/kg) |",
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
-    for r in data["designs"]:
+    for r in (r for r in data["designs"] if r["design"].startswith(under)):
         judged = ", ".join(JUDGED_WORDS.get(c, c) for c in r["judged"])
         lines.append(
             f"| `{r['design']}` | {_verdict(r)} | {judged} | {_cell(r['spectral_radius'], '.4g')} "
@@ -162,7 +162,12 @@ def terminal_block(data: dict) -> str:
     return "```text\n" + data["terminal"] + "\n```\n"
 
 
-BLOCKS = {"designs": designs_table, "simulate-h1": terminal_block}
+def walking_table(data: dict) -> str:
+    """The designs that walk feasibly (designs/walking/), as ``designs_table``."""
+    return designs_table(data, "designs/walking/")
+
+
+BLOCKS = {"designs": designs_table, "walking": walking_table, "simulate-h1": terminal_block}
 """The generated blocks by name."""
 
 
