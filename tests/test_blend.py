@@ -249,3 +249,17 @@ def test_position_blending_earns_h1_a_feasible_gait_and_rate_blending_does_not(b
         data["controller"] = {"blend": blend}
     record = simulate_design(_design(data), "compiled", metrics=False).record
     assert (record.verdict, record.reason) == (verdict, reason)
+
+
+@pytest.mark.parametrize("limit, verdict, reason", [(3.0, "stable", None), (2.5, "falls", "fell_back")])
+def test_a_torque_limited_prosthetic_knee_walks_at_3_n_m_per_kg_and_falls_at_2_5(limit, verdict, reason):
+    """designs/walking/S1_saturated.yaml and the same design with a lower limit (docs/walking.md): saturation
+    earns a verdict with a limit the walker can live with, not below it; the clipped knee never exceeds it."""
+    path = DESIGNS / "walking" / "S1_saturated.yaml"
+    data = resolve_design(path).design.model_dump(mode="json")
+    data["limits"]["torque"]["prosthetic_knee"]["value"] = limit
+    run = simulate_design(resolve(parse_design(data, str(path)), path), "compiled")
+    assert (run.record.verdict, run.record.reason) == (verdict, reason)
+    if verdict == "stable":
+        knee = run.record.metrics.joints.prosthetic_knee
+        assert knee.peak_torque_Nm_per_kg == pytest.approx(limit, rel=1e-9)
