@@ -563,3 +563,12 @@ MAX_MODULE_LINES = 450
 def test_config_modules_are_short(module: Path) -> None:
     lines = len(module.read_text(encoding="utf-8").splitlines())
     assert lines <= MAX_MODULE_LINES, f"{module.name} has {lines} lines; split it by job"
+
+
+def test_the_readme_design_file_is_a_valid_design() -> None:
+    """The README's "A design file" block, as a user would copy it (unquoted `cop: off` included)."""
+    text = (REPO_ROOT / "README.md").read_text(encoding="utf-8")
+    section = text[text.index("## A design file") :]
+    start = section.index("```yaml\n") + len("```yaml\n")
+    design = parse_design(yaml.safe_load(section[start : section.index("```", start)]))
+    assert design.limits.cop == "off" and design.controller.blend.fraction == 0.6

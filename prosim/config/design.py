@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import Field, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from prosim.config.subject import Foot, FrozenModel, Real, Segment, rule_error
 
@@ -263,6 +263,16 @@ class Limits(FrozenModel):
         default_factory=dict,
         description="Torque limits per joint (ankle, knee, hip, prosthetic_knee, prosthetic_ankle); none by default",
     )
+
+    @field_validator("cop", mode="before")
+    @classmethod
+    def _yaml_switch(cls, value: Any) -> Any:
+        """YAML 1.1 reads an unquoted ``off`` / ``on`` as false / true: take them as the words written."""
+        if value is False:
+            return "off"
+        if value is True:
+            return "on"
+        return value
 
 
 class Design(FrozenModel):
