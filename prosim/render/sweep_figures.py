@@ -13,14 +13,14 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from matplotlib import colormaps
 from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
 from matplotlib.colors import ListedColormap, Normalize
-from matplotlib.figure import Figure
+from matplotlib.figure import Figure, FigureBase
 from matplotlib.legend_handler import HandlerTuple
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
@@ -45,10 +45,14 @@ _CATEGORY = {"falls": 0, "no_orbit": 1, "error": 2, "unstable": 3, "infeasible":
 _CATEGORY_COLORS = ListedColormap([FALLS_COLOR, NO_ORBIT_COLOR, ERROR_COLOR, UNSTABLE_COLOR, INFEASIBLE_COLOR])
 
 
-def _title(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> str:
+def _sweep_name(plan: SweepPlan) -> str:
     name = Path(plan.spec_path).stem if plan.spec_path is not None else "sweep"
+    return f"{name} (base {Path(plan.spec.base).stem})"
+
+
+def _title(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> str:
     n_stable = sum(r["verdict"] == "stable" for r in records)
-    return f"{name} (base {Path(plan.spec.base).stem}): {n_stable} of {len(records)} designs stable"
+    return f"{_sweep_name(plan)}: {n_stable} of {len(records)} designs stable"
 
 
 def _label(field: AxisField) -> str:
@@ -115,6 +119,23 @@ def _legend_handles(present: set[str]) -> list[Any]:
     return handles
 
 
+def _add_legend(fig: FigureBase, present: set[str], boundary: Literal["solid", "dashed"] | None) -> None:
+    """The legend of a stability map below the axes: the categories ``present``, and the stable boundary drawn
+    in the line style ``boundary`` (None: not drawn)."""
+    handles = _legend_handles(present)
+    if boundary is not None:
+        handles.append(Line2D([], [], color="black", label="stable boundary", linestyle=boundary, linewidth=0.8))
+    labels = [h[0].get_label() if isinstance(h, tuple) else h.get_label() for h in handles]
+    fig.legend(
+        handles=handles,
+        labels=labels,
+        loc="outside lower center",
+        ncols=3,
+        frameon=False,
+        handler_map={tuple: HandlerTuple(ndivide=1)},
+    )
+
+
 def _positions(plan: SweepPlan, path: str, values: Sequence[Any]) -> tuple[np.ndarray, list[Any], bool, bool]:
     """Sorted distinct values of an axis as plot positions: (positions, labels, is_numeric, log)."""
     distinct = list(dict.fromkeys(values))
@@ -139,8 +160,11 @@ def _boundary(stable: np.ndarray, x_edges: np.ndarray, y_edges: np.ndarray) -> l
     return segments
 
 
-def _grid_map(ax: Axes, plan: SweepPlan, records: Sequence[dict[str, Any]]) -> tuple[Any, set[str]]:
-    fx, fy = plan.axes[0], plan.axes[1]
+def _grid_map(
+    ax: Axes, plan: SweepPlan, records: Sequence[dict[str, Any]], fx: AxisField, fy: AxisField
+) -> tuple[Any, set[str], bool]:
+    """The grid of ``fx`` x ``fy`` cells (every value of the two axes) with ``records`` drawn in their cells:
+    (the radius mesh, the categories present, whether the stable boundary was drawn)."""
     xs, x_labels, x_num, x_log = _positions(plan, fx.path, plan.spec.axes[fx.path].grid())
     ys, y_labels, y_num, y_log = _positions(plan, fy.path, plan.spec.axes[fy.path].grid())
     radius = np.full((ys.size, xs.size), np.nan)
@@ -184,7 +208,8 @@ def _grid_map(ax: Axes, plan: SweepPlan, records: Sequence[dict[str, Any]]) -> t
         markersize=size,
         markeredgewidth=0.6,
     )
-    if 0 < stable.sum() < stable.size:
+    boundary = bool(0 < stable.sum() < stable.size)
+    if boundary:
         segments = _boundary(stable, x_edges, y_edges)
         ax.add_collection(LineCollection(segments, colors=BOUNDARY_COLOR, linewidths=1.8, capstyle="round"))
         ax.add_collection(LineCollection(segments, colors="black", linewidths=0.8, capstyle="round"))
@@ -199,7 +224,7 @@ def _grid_map(ax: Axes, plan: SweepPlan, records: Sequence[dict[str, Any]]) -> t
             set_labels([str(v) for v in labels])
     ax.set_xlim(x_edges[0], x_edges[-1])
     ax.set_ylim(y_edges[0], y_edges[-1])
-    return mesh, present
+    return mesh, present, boundary
 
 
 def _scatter_map(ax: Axes, plan: SweepPlan, records: Sequence[dict[str, Any]]) -> tuple[Any, set[str]]:
@@ -267,31 +292,20 @@ def stability_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figu
     with figure_style():
         fig = new_figure(COLUMN_WIDTH * 1.45, COLUMN_WIDTH * 1.35)
         ax = fig.add_subplot()
-        draw = _grid_map if plan.grid_shape is not None else _scatter_map
-        mesh, present = draw(ax, plan, records)
+        if plan.grid_shape is not None:
+            mesh, present, _ = _grid_map(ax, plan, records, plan.axes[0], plan.axes[1])
+        else:
+            mesh, present = _scatter_map(ax, plan, records)
         ax.set_xlabel(_label(plan.axes[0]))
         ax.set_ylabel(_label(plan.axes[1]))
         n_stable = sum(r["verdict"] == "stable" for r in records)
         ax.set_title(_title(plan, records))
         bar = fig.colorbar(mesh, ax=ax, extend="max", shrink=0.9)
         bar.set_label("spectral radius (stable < 1)")
-        handles = _legend_handles(present)
+        boundary: Literal["solid", "dashed"] | None = None
         if 0 < n_stable < len(records):
-            style: dict[str, Any] = (
-                {"linestyle": "solid", "linewidth": 0.8}
-                if plan.grid_shape is not None
-                else {"linestyle": "dashed", "linewidth": 0.8}
-            )
-            handles.append(Line2D([], [], color="black", label="stable boundary", **style))
-        labels = [h[0].get_label() if isinstance(h, tuple) else h.get_label() for h in handles]
-        fig.legend(
-            handles=handles,
-            labels=labels,
-            loc="outside lower center",
-            ncols=3,
-            frameon=False,
-            handler_map={tuple: HandlerTuple(ndivide=1)},
-        )
+            boundary = "solid" if plan.grid_shape is not None else "dashed"
+        _add_legend(fig, present, boundary)
     return fig
 
 
