@@ -509,7 +509,7 @@ def test_cli_sweep_writes_store_csv_figure_and_summary(serial_sweep, tmp_path):
 def _fake_records(plan, verdicts):
     records = []
     for planned, verdict in zip(plan.designs, verdicts, strict=True):
-        radius = {"stable": 0.1 + 0.05 * planned.index, "unstable": 1.3}.get(verdict)
+        radius = {"stable": min(0.1 + 0.05 * planned.index, 0.95), "unstable": 1.3, "infeasible": 0.4}.get(verdict)
         records.append({"index": planned.index, "verdict": verdict, "spectral_radius": radius, **planned.params})
     return records
 
@@ -566,6 +566,179 @@ def test_one_axis_figure_plots_radius_against_the_parameter(tmp_path):
     assert ax.get_ylabel() == "spectral radius"
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
     assert {"stable", "unstable", "falls", "no orbit", "stability limit (radius 1)"} <= set(labels)
+
+
+#: Every verdict a map draws, cycled over the designs of the facet-map tests.
+ALL_VERDICTS = ("stable", "infeasible", "unstable", "falls", "no_orbit", "error", "stable")
+
+
+def _facet_plan(tmp_path, axes, **extra):
+    return plan_sweep(parse_sweep_spec({"base": str(P1), "axes": axes, **extra}), tmp_path / "facets.yaml")
+
+
+def _panels(fig):
+    """The panels of a facet map (the colour bar is the one axes without a title)."""
+    return [ax for ax in fig.axes if ax.get_title()]
+
+
+def _expected_cell_colours(plan, panel_records):
+    """What each cell of a panel must show, from the verdicts alone: {(row, column): hex colour}."""
+    from matplotlib import colormaps
+    from matplotlib.colors import to_hex
+
+    from prosim.render import sweep_figures as sf
+
+    fx, fy = plan.axes[-2], plan.axes[-1]
+    xs = sorted(plan.spec.axes[fx.path].grid())
+    ys = sorted(plan.spec.axes[fy.path].grid())
+    colour = {
+        "infeasible": sf.INFEASIBLE_COLOR,
+        "unstable": sf.UNSTABLE_COLOR,
+        "falls": sf.FALLS_COLOR,
+        "no_orbit": sf.NO_ORBIT_COLOR,
+        "error": sf.ERROR_COLOR,
+    }
+    out = {}
+    for record in panel_records:
+        cell = (ys.index(record[fy.path]), xs.index(record[fx.path]))
+        if record["verdict"] == "stable":
+            out[cell] = to_hex(colormaps["viridis"](record["spectral_radius"]))
+        else:
+            out[cell] = colour[record["verdict"]].lower()
+    return out, len(xs)
+
+
+def _drawn_cell_colours(ax, nx):
+    """The colour each cell of a panel is drawn in: the category mesh over the radius mesh, where not masked."""
+    from matplotlib.collections import QuadMesh
+    from matplotlib.colors import to_hex
+
+    radius, category = [c for c in ax.collections if isinstance(c, QuadMesh)]
+    out = {}
+    for mesh in (radius, category):  # the category mesh is drawn on top
+        mesh.update_scalarmappable()
+        for k, rgba in enumerate(mesh.get_facecolor()):
+            if rgba[3] > 0:
+                out[(k // nx, k % nx)] = to_hex(rgba)
+    return out
+
+
+@pytest.mark.images
+def test_four_axis_grid_map_has_a_panel_per_pair_of_the_first_two_axes_coloured_by_verdict(tmp_path):
+    from prosim.render.sweep_figures import facet_figure
+
+    plan = _facet_plan(
+        tmp_path,
+        {
+            "controller.hip_velocity_scale": {"values": [2.0, 2.5, 3.0]},
+            "prosthesis.shank.mass": {"values": [1.0, 3.3]},
+            "prosthesis.knee.kp": {"start": 100, "stop": 10000, "num": 3, "scale": "log"},
+            "prosthesis.knee.kd": {"values": [5, 50]},
+        },
+    )
+    records = _fake_records(plan, [ALL_VERDICTS[i % len(ALL_VERDICTS)] for i in range(len(plan.designs))])
+    fig = facet_figure(plan, records)
+    panels = _panels(fig)
+    assert len(panels) == 3 * 2
+    titles = [ax.get_title() for ax in panels]
+    expected = [f"hip_velocity_scale = {c:g}, mass = {m:g} kg" for c in (2.0, 2.5, 3.0) for m in (1.0, 3.3)]
+    assert titles == expected, titles  # rows: the first axis; columns: the second; units where short
+    for ax, (c, m) in zip(panels, [(c, m) for c in (2.0, 2.5, 3.0) for m in (1.0, 3.3)], strict=True):
+        mine = [r for r in records if r["controller.hip_velocity_scale"] == c and r["prosthesis.shank.mass"] == m]
+        want, nx = _expected_cell_colours(plan, mine)
+        assert _drawn_cell_colours(ax, nx) == want, ax.get_title()
+        marks = {m: sum(len(line.get_xdata()) for line in ax.lines if line.get_marker() == m) for m in "xo"}
+        assert marks == {
+            "x": sum(r["verdict"] == "falls" for r in mine),
+            "o": sum(r["verdict"] == "no_orbit" for r in mine),
+        }
+        assert ax.get_xscale() == "log" and ax.get_yscale() == "linear"
+    fig.canvas.draw()
+    with_y_labels = [ax.get_title() for ax in panels if ax.get_yticklabels()]
+    with_x_labels = [ax.get_title() for ax in panels if ax.get_xticklabels()]
+    assert with_y_labels == expected[0::2] and with_x_labels == expected[4:], (with_y_labels, with_x_labels)
+    top, strip = fig.subfigs
+    texts = [t.get_text() for t in top.texts]
+    n_stable = sum(r["verdict"] == "stable" for r in records)
+    n_infeasible = sum(r["verdict"] == "infeasible" for r in records)
+    header = next(t for t in texts if "designs stable and feasible" in t)
+    assert f"{n_stable} of 36 designs stable and feasible, {n_infeasible} stable but infeasible" in header
+    assert "rows: controller.hip_velocity_scale (dimensionless)" in header
+    assert "columns: prosthesis.shank.mass (kg)" in header
+    assert {"prosthesis.knee.kp (N m/rad)", "prosthesis.knee.kd (N m s/rad)"} <= set(texts)
+    labels = [t.get_text() for t in strip.legends[0].get_texts()]
+    for words in ("stable (colour: spectral radius)", "infeasible", "unstable", "falls", "no orbit", "error"):
+        assert any(words in label for label in labels), words
+    assert "stable boundary" in labels
+    bars = [ax for ax in fig.axes if not ax.get_title()]
+    assert len(bars) == 1 and "spectral radius" in bars[0].get_ylabel()  # one colour bar for every panel
+
+
+@pytest.mark.images
+def test_three_axis_grid_map_wraps_the_first_axis_into_rows_and_is_the_sweeps_stability_map(tmp_path):
+    from matplotlib.image import imread
+
+    from prosim.render.sweep_figures import SWEEP_FIGURES, sweep_figure_paths, write_sweep_figure
+
+    kd = [2.0, 5.0, 20.0, 50.0, 200.0]
+    plan = _facet_plan(
+        tmp_path,
+        {
+            "prosthesis.knee.kd": {"values": kd},
+            "prosthesis.knee.kp": {"start": 100, "stop": 10000, "num": 3, "scale": "log"},
+            "prosthesis.shank.mass": {"values": [1.0, 3.3]},
+        },
+    )
+    records = _fake_records(plan, [ALL_VERDICTS[i % len(ALL_VERDICTS)] for i in range(len(plan.designs))])
+    (tmp_path / "spectral_radius.png").write_bytes(b"stale")  # an earlier spec's figure goes
+    path = write_sweep_figure(plan, records, tmp_path)
+    assert path == tmp_path / "stability_map.png" == tmp_path / SWEEP_FIGURES[0]
+    assert sweep_figure_paths(tmp_path) == [path]  # what the report embeds
+    height, width = imread(path).shape[:2]
+    assert width > height > 0, (width, height)  # 5 panels: 4 a row, then 1
+
+    from prosim.render.sweep_figures import facet_figure
+
+    fig = facet_figure(plan, records)
+    panels = _panels(fig)
+    assert [ax.get_title() for ax in panels] == [f"kd = {v:g} N m s/rad" for v in kd]
+    for ax, value in zip(panels, kd, strict=True):
+        want, nx = _expected_cell_colours(plan, [r for r in records if r["prosthesis.knee.kd"] == value])
+        assert _drawn_cell_colours(ax, nx) == want, ax.get_title()
+    fig.canvas.draw()
+    # x tick labels on every panel with none below it: the first row's last three and the second row's one
+    assert [bool(ax.get_xticklabels()) for ax in panels] == [False, True, True, True, True]
+    assert [bool(ax.get_yticklabels()) for ax in panels] == [True, False, False, False, True]
+
+
+def test_sampled_or_five_axis_sweeps_draw_no_facet_map(tmp_path):
+    from prosim.render.sweep_figures import facet_figure, write_sweep_figure
+
+    sampled = _facet_plan(
+        tmp_path,
+        {
+            "prosthesis.knee.kd": {"start": 1, "stop": 100},
+            "prosthesis.knee.kp": {"start": 100, "stop": 10000, "scale": "log"},
+            "prosthesis.shank.mass": {"start": 1, "stop": 4},
+        },
+        samples={"n": 6, "seed": 1},
+    )
+    records = _fake_records(sampled, ["stable"] * 6)
+    assert write_sweep_figure(sampled, records, tmp_path) is None
+    assert not (tmp_path / "stability_map.png").exists()
+    with pytest.raises(ValueError, match="grid sweep of 3 or 4 axes"):
+        facet_figure(sampled, records)
+    five = _facet_plan(
+        tmp_path,
+        {
+            "prosthesis.knee.kd": {"values": [5, 50]},
+            "prosthesis.knee.kp": {"values": [100, 1000]},
+            "prosthesis.shank.mass": {"values": [1, 3]},
+            "prosthesis.thigh.mass": {"values": [4, 6]},
+            "controller.hip_velocity_scale": {"values": [2, 3]},
+        },
+    )
+    assert write_sweep_figure(five, _fake_records(five, ["stable"] * 32), tmp_path) is None
 
 
 def test_load_sweep_spec_reads_a_file(tmp_path):

@@ -3,7 +3,9 @@
 
 - :func:`write_sweep_figure`: ``stability_map.png`` for a sweep over two axes (the spectral radius as a heat
   map, falls and no-orbit marked distinctly, the stable boundary contoured) or ``spectral_radius.png`` for one
-  axis (the spectral radius against the parameter, with verdict markers).
+  axis (the spectral radius against the parameter, with verdict markers); for a grid of three or four axes,
+  ``stability_map.png`` as small multiples (:func:`facet_figure`: one 2-axis map of the last two axes per value of
+  the first, or of the first two).
 
 Figures use the object API on the Agg canvas (:mod:`prosim.render.style`), never pyplot.
 """
@@ -31,7 +33,14 @@ from prosim.analysis.sweep import SweepPlan
 from prosim.config.sweep import AxisField
 from prosim.render.style import COLUMN_WIDTH, figure_style, new_figure, save_figure
 
-__all__ = ["SWEEP_FIGURES", "radius_figure", "stability_figure", "sweep_figure_paths", "write_sweep_figure"]
+__all__ = [
+    "SWEEP_FIGURES",
+    "facet_figure",
+    "radius_figure",
+    "stability_figure",
+    "sweep_figure_paths",
+    "write_sweep_figure",
+]
 
 #: Colours and markers of the verdicts that have no spectral radius below 1 (Okabe-Ito).
 UNSTABLE_COLOR = "#D55E00"
@@ -309,6 +318,124 @@ def stability_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figu
     return fig
 
 
+#: Panels a row of a three-axis facet map (its one facet axis wraps onto further rows).
+FACET_COLUMNS = 4
+#: Units longer than this are left out of the panel titles (the header names every facet axis with its units).
+_SHORT_UNITS = 12
+#: Inches a character of a panel title takes (5.5 pt sans-serif), so that neighbouring titles do not run together.
+_TITLE_CHAR_WIDTH = 0.045
+#: The height of the legend's strip below the panels, and the least width of a facet map (that of the 2-axis map).
+_LEGEND_HEIGHT = 0.45
+_MIN_WIDTH = COLUMN_WIDTH * 1.45
+
+
+def _short_names(paths: Sequence[str]) -> dict[str, str]:
+    """Each dotted path's shortest tail that no other of ``paths`` ends in (``prosthesis.knee.kp`` -> ``kp``)."""
+    out = {}
+    for path in paths:
+        parts = path.split(".")
+        for i in range(len(parts) - 1, -1, -1):
+            tail = ".".join(parts[i:])
+            if not any(other != path and (other == tail or other.endswith(f".{tail}")) for other in paths):
+                break
+        out[path] = tail
+    return out
+
+
+def _show_value(value: Any) -> str:
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
+
+
+def _panel_title(fields: Sequence[AxisField], values: Sequence[Any], short: dict[str, str]) -> str:
+    """``kp = 234.1 N m/rad, fraction = 0.3``: a facet panel's fixed values, with their units where short."""
+    parts = []
+    for field, value in zip(fields, values, strict=True):
+        units = field.units if field.units and field.units != "dimensionless" else ""
+        unit = f" {units}" if units and len(units) <= _SHORT_UNITS else ""
+        parts.append(f"{short[field.path]} = {_show_value(value)}{unit}")
+    return ", ".join(parts)
+
+
+def _facet_layout(plan: SweepPlan) -> tuple[int, int, list[tuple[int, int, tuple[Any, ...]]]]:
+    """Rows, columns and the panels ``(row, column, fixed values)`` of a 3- or 4-axis grid: with four axes the
+    first axis's values are the rows and the second's the columns; with three the first axis's values run in
+    reading order, :data:`FACET_COLUMNS` a row. Values in the order the 2-axis map draws them (sorted numbers)."""
+    fixed = plan.axes[:-2]
+    levels = [_positions(plan, f.path, plan.spec.axes[f.path].grid())[1] for f in fixed]
+    if len(fixed) == 2:
+        rows, cols = levels
+        return len(rows), len(cols), [(r, c, (a, b)) for r, a in enumerate(rows) for c, b in enumerate(cols)]
+    ncols = min(len(levels[0]), FACET_COLUMNS)
+    nrows = math.ceil(len(levels[0]) / ncols)
+    return nrows, ncols, [(k // ncols, k % ncols, (a,)) for k, a in enumerate(levels[0])]
+
+
+def facet_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figure:
+    """The stability map of a three- or four-axis grid sweep as small multiples: one panel per value (pair) of
+    the first axis (and second), each drawing the last two axes exactly as :func:`stability_figure` draws a
+    two-axis grid (radius heat, the categories, the stable boundary), titled with its fixed values. One shared
+    colour bar and legend, the axis labels once (x below, y at the left), tick labels on the outer panels only;
+    the header names the sweep, the counts of stable (and feasible) and stable-but-infeasible designs, and the
+    facet axes with their units. The figure grows with the panel count (about 1 in a panel of 5 x 5 cells).
+
+    Raises
+    ------
+    ValueError
+        If ``plan`` is not a grid sweep of three or four axes.
+    """
+    if plan.grid_shape is None or len(plan.axes) not in (3, 4):
+        raise ValueError(f"{plan.source}: a facet map needs a grid sweep of 3 or 4 axes, not {len(plan.axes)}")
+    fixed, (fx, fy) = plan.axes[:-2], plan.axes[-2:]
+    short = _short_names([f.path for f in plan.axes])
+    nrows, ncols, panels = _facet_layout(plan)
+    titles = {values: _panel_title(fixed, values, short) for _, _, values in panels}
+    cells = max(plan.grid_shape[-2:])
+    height = min(1.5, max(0.85, 0.2 * cells))  # inches a panel
+    width = max(height, _TITLE_CHAR_WIDTH * max(len(t) for t in titles.values()) + 0.1)
+    by_panel: dict[tuple[Any, ...], list[dict[str, Any]]] = {}
+    for record in records:
+        by_panel.setdefault(tuple(record[f.path] for f in fixed), []).append(record)
+    n_stable = sum(r["verdict"] == "stable" for r in records)
+    n_infeasible = sum(r["verdict"] == "infeasible" for r in records)
+    header = f"{_sweep_name(plan)}: {n_stable} of {len(records)} designs stable and feasible"
+    if n_infeasible:
+        header += f", {n_infeasible} stable but infeasible"
+    if len(fixed) == 2:
+        header += f"\npanel rows: {_label(fixed[0])}\npanel columns: {_label(fixed[1])}"
+    else:
+        header += f"\npanels: {_label(fixed[0])}"
+    with figure_style():
+        fig_height = nrows * (height + 0.12) + 1.3 + _LEGEND_HEIGHT
+        fig = new_figure(max(_MIN_WIDTH, ncols * width + 1.3), fig_height)
+        # the legend in a strip of its own: a figure legend and supxlabel would both sit at the bottom edge
+        (top,), (strip,) = fig.subfigures(
+            2, 1, squeeze=False, height_ratios=[fig_height - _LEGEND_HEIGHT, _LEGEND_HEIGHT]
+        )
+        grid = top.add_gridspec(nrows, ncols)
+        axes: list[Axes] = []
+        present: set[str] = set()
+        boundary = False
+        mesh = None
+        taken = {(r, c) for r, c, _ in panels}
+        for row, col, values in panels:
+            # not shared axes: _grid_map gives every panel the same cells and limits
+            ax = top.add_subplot(grid[row, col])
+            mesh, kinds, drawn = _grid_map(ax, plan, by_panel.get(values, []), fx, fy)
+            present |= kinds
+            boundary |= drawn
+            ax.set_title(titles[values], fontsize=5.5, pad=2)
+            ax.minorticks_off()  # clutter at this size, and half the drawing time of a log-log facet map
+            ax.tick_params(labelsize=5, labelleft=col == 0, labelbottom=(row + 1, col) not in taken, length=1.5)
+            axes.append(ax)
+        top.supxlabel(_label(fx), fontsize=7)
+        top.supylabel(_label(fy), fontsize=7)
+        top.suptitle(header, fontsize=7)
+        bar = top.colorbar(mesh, ax=axes, extend="max", shrink=min(0.6, 4.0 / nrows + 0.2), aspect=30)
+        bar.set_label("spectral radius (stable < 1)")
+        _add_legend(strip, present, "solid" if boundary else None)
+    return fig
+
+
 def radius_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figure:
     """A one-axis sweep: the spectral radius against the parameter, stable and unstable designs marked, falls
     and no-orbit designs marked along the bottom, the stability limit (radius 1) drawn."""
@@ -394,7 +521,8 @@ def radius_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figure:
 
 
 SWEEP_FIGURES = ("stability_map.png", "spectral_radius.png")
-"""The figures ``write_sweep_figure`` may write into a sweep folder (one, by the number of axes)."""
+"""The figures ``write_sweep_figure`` may write into a sweep folder (one, by the number of axes: the stability
+map for two axes and for a 3- or 4-axis grid, the radius plot for one)."""
 
 
 def sweep_figure_paths(folder: Path) -> list[Path]:
@@ -403,8 +531,9 @@ def sweep_figure_paths(folder: Path) -> list[Path]:
 
 
 def write_sweep_figure(plan: SweepPlan, records: Sequence[dict[str, Any]], folder: str | Path) -> Path | None:
-    """``folder/stability_map.png`` (two axes) or ``folder/spectral_radius.png`` (one axis); ``None`` for
-    more axes or no stored design."""
+    """``folder/stability_map.png`` (two axes: :func:`stability_figure`; a grid of three or four axes:
+    :func:`facet_figure`) or ``folder/spectral_radius.png`` (one axis); ``None`` for a sampled sweep of more than
+    two axes, more than four axes, or no stored design."""
     folder = Path(folder)
     for stale in sweep_figure_paths(folder):  # an earlier spec's figure must not stand beside this one's
         stale.unlink()
@@ -414,4 +543,6 @@ def write_sweep_figure(plan: SweepPlan, records: Sequence[dict[str, Any]], folde
         return save_figure(stability_figure(plan, records), folder / "stability_map.png")
     if len(plan.axes) == 1:
         return save_figure(radius_figure(plan, records), folder / "spectral_radius.png")
+    if len(plan.axes) in (3, 4) and plan.grid_shape is not None:
+        return save_figure(facet_figure(plan, records), folder / "stability_map.png")
     return None
