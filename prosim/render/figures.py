@@ -353,7 +353,11 @@ def outputs_figure(run: RunData) -> Figure:
             )
             for d in domains
         ]
-        handles += [Line2D([], [], color="black", ls="--", lw=0.9, label="desired (human function)")]
+        blended = run.design is not None and run.design.controller.blend.fraction > 0.0
+        desired = (
+            "desired (human function + the impact's error, blended away)" if blended else "desired (human function)"
+        )
+        handles += [Line2D([], [], color="black", ls="--", lw=0.9, label=desired)]
         if run.prosthetic:
             handles.append(Line2D([], [], color=PROSTHESIS_COLOR, lw=1.4, label="prosthetic knee (PD)"))
         if run.fell:
