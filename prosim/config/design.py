@@ -229,7 +229,7 @@ class TorqueLimit(FrozenModel):
 class Limits(FrozenModel):
     """What a physically possible gait must respect, judged on the converged orbit outside a short window after
     each impact (docs/limits.md). Thresholds and switches only: limits never end a step or change the orbit
-    search."""
+    search, except that ``controller.saturate`` clips the torques to ``torque`` inside the closed loop."""
 
     friction: Real = Field(
         default=0.6,
