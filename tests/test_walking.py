@@ -8,7 +8,14 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from prosim.analysis.orbit import FD_STEP, map_jacobian, poincare_map, reduce_state, run_cycle
+from prosim.analysis.orbit import (
+    FD_STEP,
+    _sorted_eigenvalues,
+    map_jacobian,
+    poincare_map,
+    reduce_state,
+    run_cycle,
+)
 from prosim.analysis.run import simulate_design
 from prosim.config import resolve_design
 from prosim.control.law import PASSIVE
@@ -234,3 +241,47 @@ def test_settle_seeds_only_with_a_settled_gait(monkeypatch):
     monkeypatch.setattr(orbit, "poincare_map", lambda system, z, settings, step: Flip(0.5 * z))
     z = orbit.settle(None, np.ones(7), None, None)
     assert z is not None and np.max(np.abs(z)) < 2 * orbit.SETTLE_TOL
+
+
+def _reported_and_fresh(run, engine):
+    """The run's reported dominant eigenvalue and that of a fresh central-difference Jacobian at its fixed point."""
+    fresh = map_jacobian(run.system, reduce_state(run.orbit.x_star), run.settings, get_engine(engine).step)
+    return run.orbit.eigenvalues[0], _sorted_eigenvalues(fresh)[0]
+
+
+def test_the_reported_eigenvalues_are_a_fresh_jacobians_at_the_fixed_point_whatever_the_path():
+    """P2 (compiled) from its own guess and from a sweep-like start (P1's fixed point): each reports the dominant
+    eigenvalue of a fresh Jacobian at its own converged fixed point, never Newton's last one (issue 13)."""
+    path = DESIGNS / "paper" / "P2.yaml"
+    own = simulate_design(resolve_design(path), metrics=False)
+    other = simulate_design(design_variant(path, initial_guess={"q": list(P1_REF[:4]), "dq": list(P1_REF[4:])}))
+    for name, run in (("own guess", own), ("P1's fixed point", other)):
+        reported, fresh = _reported_and_fresh(run, "compiled")
+        assert_allclose(reported, fresh, rtol=0, atol=tol.REPORTED_EIGENVALUE, err_msg=name)
+    assert_allclose(other.orbit.x_star, own.orbit.x_star, rtol=0, atol=tol.ENGINE_STATE, err_msg="fixed points")
+    assert_allclose(
+        other.orbit.eigenvalues[0],
+        own.orbit.eigenvalues[0],
+        rtol=0,
+        atol=tol.ILL_CONDITIONED_EIGENVALUE,
+        err_msg="dominant eigenvalue by path (ill-conditioned: see the tolerance)",
+    )
+
+
+@pytest.mark.slow
+def test_both_engines_report_p2s_eigenvalue_from_a_fresh_jacobian():
+    """simulate_design on P2 with each engine: the reported dominant eigenvalue is a fresh Jacobian's at the fixed
+    point (to 1e-7); between the engines they agree to P2's noise floor (about 90 s on the reference path)."""
+    resolved = resolve_design(DESIGNS / "paper" / "P2.yaml")
+    reported = {}
+    for engine in ("compiled", "reference"):
+        run = simulate_design(resolved, engine, metrics=False)
+        reported[engine], fresh = _reported_and_fresh(run, engine)
+        assert_allclose(reported[engine], fresh, rtol=0, atol=tol.REPORTED_EIGENVALUE, err_msg=engine)
+    assert_allclose(
+        reported["compiled"],
+        reported["reference"],
+        rtol=0,
+        atol=tol.ILL_CONDITIONED_EIGENVALUE,
+        err_msg="compiled against reference (ill-conditioned: see the tolerance)",
+    )

@@ -64,3 +64,11 @@ WORK_DENSE = 2e-4
 """The metrics' work integrals against the same integrals on the integrator's own dense output (scipy DOP853,
 64 trapezoid points a step), relative to the period's total absolute work: the Hermite sub-steps' quadrature
 error. Measured: P1 2.0e-5; H1 1.35e-4 (its total absolute work), hence 2e-4, not 1e-4."""
+REPORTED_EIGENVALUE = 1e-7
+"""The reported dominant eigenvalue against a fresh central-difference Jacobian at the run's own fixed point with
+the same engine (the same computation: measured 0 on P2, compiled and reference)."""
+ILL_CONDITIONED_EIGENVALUE = 5e-5
+"""P2's dominant eigenvalue (modulus 0.0032) between fixed points 1e-12 apart (two engines, or two paths to the
+orbit). Not 1e-7: its eigenvalue condition number is about 8.5e3, so the Jacobian's rounding noise (the maps agree
+to 5e-13 between the engines, each entry to 3.4e-7 at step 1e-6) moves it by 0.6-1.4e-5 (measured on the compiled
+engine, points moved by 1e-12; compiled against reference 5.8e-6)."""

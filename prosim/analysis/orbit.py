@@ -34,11 +34,6 @@ NEWTON_ITERATIONS = 20
 FD_STEP = 1e-6
 """Central-difference step on z (rad, rad/s): truncation ~ step^2 * z''' ~ 1e-12, noise ~ rtol / step."""
 
-JACOBIAN_REUSE = 1e-5
-"""If Newton's last accepted step is shorter than this (max-norm), the Jacobian it used, taken that close to
-the fixed point, gives the eigenvalues (their error is of the order of the step, far below what a verdict
-needs); otherwise a fresh Jacobian is taken at the fixed point."""
-
 
 def reduce_state(x: np.ndarray) -> np.ndarray:
     """z (7,) from a post-impact state x (8,): drop q0."""
@@ -231,8 +226,6 @@ def find_periodic_orbit(
     F = current.z_next - z
     its = 0
     message = ""
-    Jac = None
-    last_step = np.inf
     while res >= NEWTON_TOL and its < NEWTON_ITERATIONS:
         its += 1
         try:
@@ -254,7 +247,6 @@ def find_periodic_orbit(
                 r_trial = float(np.max(np.abs(F_trial)))
                 if r_trial < res:
                     z, F, res, current, accepted = z + lam * dz, F_trial, r_trial, trial, True
-                    last_step = float(np.max(np.abs(lam * dz)))
                     break
             lam /= 2
         say(f"Newton {its}: |P(z) - z| = {res:.2e}")
@@ -280,10 +272,11 @@ def find_periodic_orbit(
             explanation=text,
             last_state=x_last,
         )
-    # 3. stability: eigenvalues of dP/dz at (or within JACOBIAN_REUSE of) the fixed point
+    # 3. stability: eigenvalues of a fresh dP/dz at the converged fixed point, never Newton's last Jacobian
+    # (taken one step before it): the same scheme at the same point whatever the path there, so the reported
+    # eigenvalues depend on the orbit only (with Newton's, P2's radius differed in the 4th digit by path)
     try:
-        if Jac is None or last_step >= JACOBIAN_REUSE:
-            Jac = map_jacobian(system, z, settings, step)
+        Jac = map_jacobian(system, z, settings, step)
     except _Fell as exc:
         f = exc.result.fall
         assert f is not None  # _Fell carries a map that fell
