@@ -95,13 +95,116 @@ def prune_engine_caches(folder: Path, now: float | None = None) -> list[Path]:
     return removed
 
 
+PACKAGE_ROOT = Path(__file__).resolve().parent
+"""The folder of this prosim package (a checkout's ``prosim/`` or an install's)."""
+
+
+def _shared_locator() -> type | None:
+    """numba's cache locator for prosim's own files, or None where this numba cannot share a cache across paths.
+
+    numba's own locator for ``NUMBA_CACHE_DIR`` puts each source folder's cache under a SHA-1 of its absolute
+    path, so another checkout or install of the same prosim compiled the engine again (45-90 s on 2 cores).
+    This one (a subclass of numba's public ``UserProvidedCacheLocator``, put first through numba's documented
+    ``NUMBA_CACHE_LOCATOR_CLASSES`` setting) names the folder by its place in the package instead
+    (``prosim_simulate``): the engine folder is already keyed on the content of every engine source, and numba
+    stamps each index with a hash of the source file's content, so every checkout of the same engine shares
+    one cache. Where numba's stamp is not a content hash (older numba stamped mtime and size, which differ per
+    checkout and would make checkouts overwrite each other's index) it declines and numba's own locators apply.
+    """
+    try:
+        from numba.core.caching import UserProvidedCacheLocator
+    except ImportError:  # pragma: no cover - a numba without this public locator
+        return None
+
+    class EngineCacheLocator(UserProvidedCacheLocator):
+        @classmethod
+        def from_function(cls, py_func: Any, py_file: str) -> Any:
+            try:
+                inside = Path(py_file).resolve().is_relative_to(PACKAGE_ROOT)
+            except OSError:
+                inside = False
+            if not inside:
+                return None  # not prosim's: numba's own locators
+            locator = super().from_function(py_func, py_file)
+            if locator is None or not isinstance(locator.get_source_stamp(), bytes):
+                return None  # no cache folder, or an mtime stamp (not shareable): numba's own locators
+            return locator
+
+        @classmethod
+        def get_suitable_cache_subpath(cls, py_file: str) -> str:
+            folder = Path(py_file).resolve().parent.relative_to(PACKAGE_ROOT.parent)
+            return "_".join(folder.parts)  # prosim_simulate: the same in every checkout
+
+    EngineCacheLocator.__module__, EngineCacheLocator.__qualname__ = __name__, "EngineCacheLocator"
+    return EngineCacheLocator
+
+
+EngineCacheLocator = _shared_locator()
+"""The locator class (None where numba cannot share; see ``_shared_locator``)."""
+
+
+def _share_across_paths() -> bool:
+    """Put ``EngineCacheLocator`` before numba's own locators (unless the user chose locators through
+    ``NUMBA_CACHE_LOCATOR_CLASSES``, or this numba has no such setting); whether prosim's files use it."""
+    from numba.core import caching
+
+    config: Any = numba.config
+    if EngineCacheLocator is None or not hasattr(config, "CACHE_LOCATOR_CLASSES"):
+        return False
+    ours = f"{__name__}.EngineCacheLocator"
+    current = config.CACHE_LOCATOR_CLASSES
+    if current:
+        return current.split(",")[0].strip() == ours
+    defaults = getattr(caching.CacheImpl, "_locator_classes", None)
+    if not defaults:
+        return False
+    config.CACHE_LOCATOR_CLASSES = ",".join([ours, *(f"{c.__module__}.{c.__qualname__}" for c in defaults)])
+    return True
+
+
 def use_engine_cache() -> Path:
-    """Point numba's cache at ``engine_cache_dir()`` (call before the engine's functions are decorated), and
-    prune stale engine caches beside it."""
+    """Point numba's cache at ``engine_cache_dir()`` (call before the engine's functions are decorated), shared
+    by every checkout and install where numba allows it (``EngineCacheLocator``), and prune stale engine caches
+    beside it."""
     folder = engine_cache_dir()
     numba.config.CACHE_DIR = str(folder)  # type: ignore[attr-defined]  # set at runtime, not in the stubs
+    _share_across_paths()
     prune_engine_caches(folder)
     return folder
 
 
-__all__ = ["engine_cache_dir", "jitable", "prune_engine_caches", "use_engine_cache"]
+def cache_entry_ready(dispatcher: Any, folder: Path | None = None) -> bool | None:
+    """Whether numba's cache index of ``dispatcher`` (an ``@njit(cache=True)`` function) in ``folder``
+    (default: where numba looks for it) holds an entry this process can load: an index of this numba version,
+    stamped with this source file's current content (or stat, by numba's version), with a key of this machine's
+    CPU and this function's bytecode. None where numba's cache classes do not say (another numba version).
+
+    What numba itself checks when it loads (``numba.core.caching``), read without compiling anything.
+    """
+    try:
+        from numba.core.caching import IndexDataCacheFile
+
+        cache = dispatcher._cache
+        path = Path(cache._cache_path)
+        if folder is not None:
+            path = Path(folder) / path.name
+        index = IndexDataCacheFile(
+            cache_path=str(path),
+            filename_base=cache._impl.filename_base,
+            source_stamp=cache._impl.locator.get_source_stamp(),
+        )
+        overloads = index._load_index()  # {} when missing, of another numba version or stale
+        codegen = dispatcher.targetctx.codegen()
+        return any(cache._index_key(key[0], codegen) == key for key in overloads)
+    except Exception:  # noqa: BLE001 - numba's private layout changed: cannot tell
+        return None
+
+
+__all__ = [
+    "EngineCacheLocator",
+    "cache_entry_ready",
+    "engine_cache_dir",
+    "jitable",
+    "prune_engine_caches",
+    "use_engine_cache",
+]

@@ -85,6 +85,34 @@ def _fail(exc: BaseException) -> NoReturn:
     raise typer.Exit(3)
 
 
+COMPILE_NOTICE = {
+    "compiles": "compiling the engine (numba): this prosim and numba version's first run on this machine, about "
+    "1-2 minutes on 2 cores, once; later runs, checkouts and installs of the same version load it in about a second",
+    "unknown": "the engine may compile first (numba's cache index could not be read): up to 1-2 minutes on 2 cores",
+}
+"""What the terminal says before numba compiles the engine, by ``prosim.simulate.engines.compile_forecast``."""
+
+
+def _compile_engine() -> None:
+    """Compile (or load) the compiled engine before the work, announced and with a live spinner and elapsed time,
+    when numba's cache index says it will compile (or cannot say); nothing when it loads."""
+    import time
+
+    from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
+
+    from prosim.simulate.engines import compile_forecast, warm_compiled
+
+    forecast = compile_forecast()
+    if forecast == "loads":
+        return
+    err_console.print(COMPILE_NOTICE[forecast], highlight=False, markup=False, soft_wrap=True)
+    started = time.perf_counter()
+    columns = (SpinnerColumn(), TextColumn("compiling the engine"), TimeElapsedColumn())
+    with Progress(*columns, console=err_console, transient=True):
+        warm_compiled()
+    err_console.print(f"engine ready in {time.perf_counter() - started:.0f} s", highlight=False)
+
+
 @app.command(cls=_Command)
 def simulate(
     design: DesignArg,
@@ -102,14 +130,13 @@ def simulate(
     from prosim.config import resolve_design
     from prosim.render.run_folder import default_run_dir, write_run
     from prosim.render.tables import result_tables
-    from prosim.simulate.engines import compiled_engine_cached
 
     try:
         resolved = resolve_design(design)
         folder = out if out is not None else default_run_dir(design)
         folder.mkdir(parents=True, exist_ok=True)  # fail on an unwritable folder before the work, not after
-        if engine == "compiled" and not compiled_engine_cached():
-            err_console.print("compiling the engine, first run only (up to a minute on a 2-core machine)")
+        if engine == "compiled":
+            _compile_engine()
         with err_console.status("finding the periodic orbit") as status:
             run = simulate_design(resolved, engine, lambda msg: status.update(msg), robustness=robustness)
         earlier_figures = (folder / "figures").is_dir()  # write_run removes them: they belong to another run
@@ -184,7 +211,14 @@ def sweep(
         resolve_column(best, [], plan)  # a bad column or order fails now, from the columns the plan makes known
         folder = out if out is not None else Path("runs") / "sweeps" / spec.stem
         with SweepProgress(err_console) as bar:
-            run = run_sweep(plan, folder, workers or None, dask, bar.update)
+
+            def compiling(stage: str) -> None:  # the parent compiles once; its workers then load the cache
+                if stage in COMPILE_NOTICE:
+                    bar.note(COMPILE_NOTICE[stage], "compiling the engine")
+                else:
+                    bar.note("engine ready; starting the workers", None)
+
+            run = run_sweep(plan, folder, workers or None, dask, bar.update, compiling=compiling)
         records = load_records(run.plan, folder)
         paths = [export_csv(run.plan, records, folder / "results.csv"), write_sweep_figure(run.plan, records, folder)]
         summary = summarize(run.plan, records, best)  # after the exports: a bad --best loses nothing

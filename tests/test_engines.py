@@ -190,3 +190,64 @@ def test_a_recording_that_outgrows_its_buffers_is_run_again_with_the_same_result
     assert full[5].size > 4
     for a, b in zip(full, grown, strict=True):
         assert np.array_equal(a, b)
+
+
+def test_a_fresh_cache_folder_is_predicted_to_compile_and_a_warm_one_to_load(tmp_path):
+    """numba's own cache index decides (prosim.simulate.engines.compile_forecast): an empty folder has none; the
+    engine's folder, once this process has loaded (or compiled and written) the engine, has an entry for every
+    one of its functions. No second compile: the fresh folder is only read."""
+    from prosim._jit import engine_cache_dir
+    from prosim.simulate.engines import compile_forecast, compiled_functions
+
+    compiled.warm_up()
+    assert compile_forecast(tmp_path) == "compiles"
+    assert compile_forecast() == "loads" == compile_forecast(engine_cache_dir())
+    assert {f.__name__ for f in compiled_functions()} >= {"_integrate_core", "_reset", "_contact_many_into"}
+
+
+def test_the_engine_cache_does_not_depend_on_the_checkout_path():
+    """The cache folder of each engine file is named by its place in the package (``prosim_simulate``), not by a
+    hash of its absolute path, so another checkout or install of the same sources loads the same cache."""
+    from prosim._jit import EngineCacheLocator, engine_cache_dir
+    from prosim.simulate.engines import compiled_functions
+
+    if EngineCacheLocator is None:  # pragma: no cover - a numba without shareable (content) stamps
+        pytest.skip("this numba cannot share a cache across paths")
+    paths = {Path(f._cache._cache_path) for f in compiled_functions()}
+    assert paths == {engine_cache_dir() / "prosim_simulate"}, paths
+
+
+@pytest.mark.slow
+def test_the_compile_forecast_matches_what_numba_does(tmp_path):
+    """In fresh processes on an empty cache folder: the forecast says ``compiles`` and numba then misses its cache
+    for every function; after that, a copy of the package at another path (another checkout) is forecast to
+    ``load`` and numba hits its cache for every function (one real compile, about a minute)."""
+    import json
+    import shutil
+    import subprocess
+    import sys
+
+    probe = (
+        "import json, prosim; from prosim.simulate.engines import compile_forecast, compiled_functions, "
+        "warm_compiled\nbefore = compile_forecast(); warm_compiled(); fs = compiled_functions()\n"
+        "print(json.dumps({'before': before, 'file': prosim.__file__, "
+        "'hits': sum(sum(f.stats.cache_hits.values()) for f in fs), "
+        "'misses': sum(sum(f.stats.cache_misses.values()) for f in fs)}))"
+    )
+    env = dict(os.environ, PROSIM_CACHE_DIR=str(tmp_path / "cache"))
+
+    def run(cwd: Path) -> dict:
+        done = subprocess.run(
+            [sys.executable, "-c", probe], cwd=cwd, env=env, capture_output=True, text=True, check=True, timeout=900
+        )
+        return json.loads(done.stdout.strip().splitlines()[-1])
+
+    package = Path(__file__).resolve().parents[1] / "prosim"
+    cold = run(package.parent)
+    assert cold["before"] == "compiles" and cold["misses"] > 0 and cold["hits"] == 0, cold
+    other = tmp_path / "other-checkout"
+    # new modification times (shutil.copy): numba stamps by content, the folder by the place in the package
+    shutil.copytree(package, other / "prosim", ignore=shutil.ignore_patterns("__pycache__"), copy_function=shutil.copy)
+    warm = run(other)
+    assert Path(warm["file"]).resolve().parent == (other / "prosim").resolve(), warm
+    assert warm["before"] == "loads" and warm["misses"] == 0 and warm["hits"] > 0, warm

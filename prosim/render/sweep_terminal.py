@@ -66,6 +66,13 @@ class SweepProgress:
     def __exit__(self, *exc: object) -> None:
         self._progress.stop()
 
+    def note(self, text: str, status: str | None) -> None:
+        """Print ``text`` above the bar (plain, never markup) and show ``status`` in the bar while it lasts (the
+        elapsed time keeps ticking), or ``starting`` again for None."""
+        self._progress.console.print(text, highlight=False, markup=False, soft_wrap=True)
+        self.text = status or "starting"
+        self._progress.update(self._task, counts=escape(self.text))
+
     def eta(self, done: int, total: int) -> str:
         """``ETA mm:ss`` (``h:mm:ss`` beyond an hour) from this session's speed, or ``ETA --:--`` too early."""
         if self._first is None:

@@ -550,8 +550,9 @@ def integrate_domain(domain, x0, settings, record: bool = True, drop: float = 0.
 
 
 def warm_up() -> None:
-    """Compile (or load from the cache) the engine by integrating a short stretch of a toy domain and
-    evaluating the closed loop along it."""
+    """Compile (or load from the cache) every function of the engine (what
+    ``prosim.simulate.engines.compile_forecast`` checks) by integrating a short stretch of a toy domain, applying
+    the impact and evaluating the closed loop and the contact kernel along it."""
     p = np.array([60.0, 5.0, 0.4, 0.5, 0.0, 9.0, 0.4, 0.5, 0.0, 9.0, 0.4, 0.5, 0.0, 5.0, 0.4, 0.5, 0.0, 9.81])
     codes = np.array([0, 1, 1, 2], dtype=np.int64)
     coeffs = np.array(
@@ -562,6 +563,7 @@ def warm_up() -> None:
     ctrl[U_MAX : U_MAX + 4] = np.inf
     x0 = np.array([-0.37, -0.15, -2.33, -0.27, 6.0, -11.0, 3.9, -4.4])
     integrate(x0, p, 0, codes, coeffs, ctrl, DOP853, 1e-6, 1e-8, 0.01, 0.02, True, 0.0)
+    _reset(x0.copy(), p)  # the impact: the stretch above ends before the strike, and every function is compiled
     step = np.zeros(N_STEP)
     closed_loop_many(x0.reshape(1, 8), p, 0, codes, coeffs, ctrl, step)  # the torques along a trajectory
     n = 1

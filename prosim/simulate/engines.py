@@ -8,7 +8,8 @@ or compiles it then); ``reference`` runs the same model, control law and hybrid 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal, Protocol, get_args
+from pathlib import Path
+from typing import Any, Literal, Protocol, get_args
 
 import numpy as np
 
@@ -107,9 +108,42 @@ def get_engine(name: str) -> Engine:
         raise ValueError(f"unknown engine {name!r}; choose one of {', '.join(ENGINE_NAMES)}") from None
 
 
-def compiled_engine_cached() -> bool:
-    """Whether numba's cache already holds the compiled engine for these sources."""
-    from prosim._jit import engine_cache_dir
+CompileForecast = Literal["loads", "compiles", "unknown"]
+"""What numba will do for the compiled engine in this process: load it from its cache, compile it (about a
+minute), or ``unknown`` (numba's cache classes do not say: it may compile)."""
 
-    folder = engine_cache_dir()
-    return folder.is_dir() and any(folder.rglob("*.nbi"))
+
+def compiled_functions() -> list[Any]:
+    """The compiled engine's numba functions (every ``@njit`` of prosim.simulate.compiled); importing that
+    module compiles nothing."""
+    from numba.core.registry import CPUDispatcher
+
+    from prosim.simulate import compiled
+
+    return [
+        f
+        for f in vars(compiled).values()
+        if isinstance(f, CPUDispatcher)
+        and getattr(f, "py_func", None) is not None
+        and f.py_func.__module__ == compiled.__name__
+    ]
+
+
+def compile_forecast(folder: Path | None = None) -> CompileForecast:
+    """Whether this process will compile the compiled engine, from numba's own cache index of each of its
+    functions (``prosim._jit.cache_entry_ready``) in ``folder`` (default: the engine's cache folder for these
+    sources, ``prosim._jit.engine_cache_dir()``): ``loads`` if every function has an entry this process can
+    load, ``compiles`` if one has none, else ``unknown``."""
+    from prosim._jit import cache_entry_ready
+
+    ready = [cache_entry_ready(f, folder) for f in compiled_functions()]
+    if not ready or any(r is None for r in ready):
+        return "unknown"
+    return "loads" if all(ready) else "compiles"
+
+
+def warm_compiled() -> None:
+    """Load (or compile, and write to numba's cache) the compiled engine in this process."""
+    from prosim.simulate import compiled
+
+    compiled.warm_up()

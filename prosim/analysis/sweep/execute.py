@@ -1,7 +1,8 @@
 """Running a sweep: the designs not yet stored, on this process, on worker processes or on Dask, into the store.
 
 Workers are long-lived: a ``ProcessPoolExecutor`` on the ``spawn`` context (never ``fork``: the parent has
-numba and its LLVM loaded), each worker warming the compiled engine once (about 1 s from numba's cache), then
+numba and its LLVM loaded), each worker warming the compiled engine once (about 1 s from numba's cache; if numba's
+cache index says the engine would compile, the parent compiles it first, once, announced), then
 computing chunks of designs (:func:`~prosim.analysis.sweep.compute.run_chunk`). Workers only compute and
 return rows; the parent inserts each chunk's rows into the store and commits, so a killed sweep keeps every
 chunk that came back. With ``--dask`` the same chunks go to a Dask cluster through ``Client.map``. Ctrl-C or
@@ -247,6 +248,20 @@ def _run_processes(chunks, plan, store, session, tally, workers: int) -> None:
     executor.shutdown(wait=True)
 
 
+def _compile_here(compiling: Callable[[str], None] | None) -> None:
+    """Compile the compiled engine in this process, announced, if numba's cache index says it would compile."""
+    from prosim.simulate.engines import compile_forecast
+
+    forecast = compile_forecast()
+    if forecast == "loads":
+        return  # the workers (and the base's solve, if any) load it
+    if compiling is not None:
+        compiling(forecast)
+    ensure_engine("compiled")
+    if compiling is not None:
+        compiling("done")
+
+
 #: Seconds to wait for a Dask scheduler at an address before giving up.
 CONNECT_TIMEOUT = 10
 
@@ -308,6 +323,7 @@ def run_sweep(
     dask: str | None = None,
     progress: Progress | None = None,
     chunk_size: int | None = None,
+    compiling: Callable[[str], None] | None = None,
 ) -> SweepRun:
     """Run every design of ``plan`` not yet in ``folder``'s store, in parallel, committing each chunk's rows.
 
@@ -328,6 +344,11 @@ def run_sweep(
     chunk_size
         Designs per chunk (default: at least 32 chunks per worker where there are enough designs, at most 4
         designs a chunk).
+    compiling
+        Called with ``compiles`` or ``unknown`` (:func:`~prosim.simulate.engines.compile_forecast`) before this
+        process compiles the compiled engine, and with ``done`` after: on this machine (no Dask address) the
+        engine is loaded here first, compiled if numba's cache lacks it, so the workers load it from the cache
+        instead of each compiling it. Not called when the cache holds it.
 
     Returns
     -------
@@ -359,6 +380,8 @@ def run_sweep(
     try:
         with _interrupts_stop_the_sweep():
             try:
+                if plan.engine == "compiled" and (dask is None or dask == "local"):
+                    _compile_here(compiling)
                 guess, note = base_guess(plan, store)
                 plan = plan.with_guess(guess, note)
                 store.set_meta(
