@@ -86,11 +86,23 @@ def _fail(exc: BaseException) -> NoReturn:
 
 
 COMPILE_NOTICE = {
-    "compiles": "compiling the engine (numba): this prosim and numba version's first run on this machine, about "
-    "1-2 minutes on 2 cores, once; later runs, checkouts and installs of the same version load it in about a second",
+    "compiles": "compiling the engine (numba): the first run of these engine sources and this numba on this "
+    "machine, about 1-2 minutes on 2 cores, once; later runs load it in about a second",
     "unknown": "the engine may compile first (numba's cache index could not be read): up to 1-2 minutes on 2 cores",
 }
 """What the terminal says before numba compiles the engine, by ``prosim.simulate.engines.compile_forecast``."""
+SHARED_NOTICE = {
+    True: ", and so do other checkouts and installs of the same version",
+    False: "; another checkout or install compiles its own (this numba keys its cache by the source path)",
+}
+"""How the notice ends, by ``prosim.simulate.engines.cache_shared_across_paths``."""
+
+
+def compile_notice(forecast: str) -> str:
+    """The line printed before the engine compiles (``forecast``: ``compiles`` or ``unknown``)."""
+    from prosim.simulate.engines import cache_shared_across_paths
+
+    return COMPILE_NOTICE[forecast] + (SHARED_NOTICE[cache_shared_across_paths()] if forecast == "compiles" else "")
 
 
 def _compile_engine() -> None:
@@ -105,7 +117,7 @@ def _compile_engine() -> None:
     forecast = compile_forecast()
     if forecast == "loads":
         return
-    err_console.print(COMPILE_NOTICE[forecast], highlight=False, markup=False, soft_wrap=True)
+    err_console.print(compile_notice(forecast), highlight=False, markup=False, soft_wrap=True)
     started = time.perf_counter()
     columns = (SpinnerColumn(), TextColumn("compiling the engine"), TimeElapsedColumn())
     with Progress(*columns, console=err_console, transient=True):
@@ -214,7 +226,7 @@ def sweep(
 
             def compiling(stage: str) -> None:  # the parent compiles once; its workers then load the cache
                 if stage in COMPILE_NOTICE:
-                    bar.note(COMPILE_NOTICE[stage], "compiling the engine")
+                    bar.note(compile_notice(stage), "compiling the engine")
                 else:
                     bar.note("engine ready; starting the workers", None)
 

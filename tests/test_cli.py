@@ -305,6 +305,8 @@ def test_a_compile_is_announced_before_it_starts_and_nothing_is_said_when_numba_
         cli._compile_engine()
         assert cli.COMPILE_NOTICE[forecast] in said_before[-1].replace("\n", " "), said_before
         assert "minutes" in said_before[-1], said_before
+        if forecast == "compiles":  # what a new checkout costs, by how numba finds the cache
+            assert "checkout" in said_before[-1] and "install" in said_before[-1], said_before
         assert "engine ready in" in capsys.readouterr().err
     monkeypatch.setattr(engines, "compile_forecast", lambda folder=None: "loads")
     cli._compile_engine()
@@ -330,7 +332,7 @@ def test_a_sweep_compiles_the_engine_once_in_its_parent_announced(monkeypatch):
     assert len(seen) == 3
     console = Console(record=True, width=200)
     with SweepProgress(console) as bar:
-        bar.note(cli.COMPILE_NOTICE["compiles"], "compiling the engine")
+        bar.note(cli.compile_notice("compiles"), "compiling the engine")
         assert bar.text == "compiling the engine"
         bar.note("engine ready", None)
         assert bar.text == "starting"

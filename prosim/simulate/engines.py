@@ -129,6 +129,19 @@ def compiled_functions() -> list[Any]:
     ]
 
 
+def cache_shared_across_paths() -> bool:
+    """Whether numba finds the engine's cache by the files' place in the package (``prosim._jit.EngineCacheLocator``),
+    so that every checkout and install of the same sources shares it, rather than by the checkout's path."""
+    from prosim._jit import EngineCacheLocator
+
+    functions = compiled_functions()
+    return (
+        EngineCacheLocator is not None
+        and bool(functions)
+        and all(Path(f._cache._cache_path).name == "prosim_simulate" for f in functions)
+    )
+
+
 def compile_forecast(folder: Path | None = None) -> CompileForecast:
     """Whether this process will compile the compiled engine, from numba's own cache index of each of its
     functions (``prosim._jit.cache_entry_ready``) in ``folder`` (default: the engine's cache folder for these
