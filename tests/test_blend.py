@@ -151,9 +151,9 @@ def test_engines_agree_with_blending_on(name, blend):
     for _ in system.domains:
         a = compiled.integrate_domain(system.domains[d], x, settings)
         b = reference.integrate_domain(system.domains[d], x, settings)
-        assert a.status == b.status
-        if system.kind == "healthy":  # PR's powered ankle (LAPACK against compiled solves) may differ by an ulp
-            assert a.rhs_evaluations == b.rhs_evaluations  # at an accept/reject boundary, which changes a step
+        assert a.status == b.status  # the step counts may differ: a 1-ulp difference of the closed loop (LAPACK
+        # against compiled solves) at an accept/reject boundary changes a step; the states agree all the same
+        assert abs(a.rhs_evaluations - b.rhs_evaluations) <= 0.02 * a.rhs_evaluations
         assert_allclose(a.t[-1], b.t[-1], rtol=0, atol=tol.ENGINE_TIME)
         assert_allclose(a.x_plus, b.x_plus, rtol=0, atol=tol.ENGINE_STATE)
         u_c, ddq_c = compiled.closed_loop_along(system.domains[d], a.x, a.step)
@@ -177,7 +177,7 @@ def test_engines_agree_with_saturation_on_and_the_torques_stay_within_the_limits
     _, _, x = _orbit("paper/H1", H1_BLEND)  # the unsaturated orbit: its first milliseconds need more
     a = compiled.integrate_domain(dom, x, settings)
     b = reference.integrate_domain(dom, x, settings)
-    assert a.status == b.status and a.rhs_evaluations == b.rhs_evaluations
+    assert a.status == b.status and abs(a.rhs_evaluations - b.rhs_evaluations) <= 0.02 * a.rhs_evaluations
     assert_allclose(a.x_plus, b.x_plus, rtol=0, atol=tol.ENGINE_STATE)
     u, _ = compiled.closed_loop_along(dom, a.x, a.step)
     limits = dom.ctrl[U_MAX : U_MAX + 4]

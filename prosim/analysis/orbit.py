@@ -11,6 +11,7 @@ them are ~exp(-T/eps), below the finite-difference noise; the dominant one decid
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -30,6 +31,10 @@ lies ~0.1 away), so converging it further buys nothing: at 1e-3 the paper's P1-P
 forward maps and 1-3 more healthy ones. A healthy gait still changing by less than this from step to step (a
 slow drift, a small period-2 flip) also passes: it is only the prosthetic search's starting point."""
 NEWTON_TOL = 1e-9
+FORWARD_FINISH = 8
+"""Most forward maps spent past FORWARD_TOL to reach NEWTON_TOL without Newton (whose Jacobian costs 14)."""
+FORWARD_RATE = 0.8
+"""Past FORWARD_TOL, forward maps go on only while each shrinks the residual at least this much."""
 NEWTON_ITERATIONS = 20
 FD_STEP = 1e-6
 """Central-difference step on z (rad, rad/s): truncation ~ step^2 * z''' ~ 1e-12, noise ~ rtol / step."""
@@ -177,6 +182,15 @@ def settle(
     return None
 
 
+def _forward_finishes(res: float, previous: float) -> bool:
+    """Whether forward maps contracting as the last two did (|P(z) - z| from ``previous`` to ``res``) reach
+    NEWTON_TOL within FORWARD_FINISH more maps."""
+    rate = res / previous
+    if not 0.0 < rate < FORWARD_RATE:
+        return False
+    return math.log(NEWTON_TOL / res) / math.log(rate) <= FORWARD_FINISH
+
+
 def find_periodic_orbit(
     system: HybridSystem,
     z0: np.ndarray,
@@ -208,7 +222,9 @@ def find_periodic_orbit(
             explanation=f.explanation,
         )
 
-    # 1. forward iteration: the walker's own convergence, and where it falls if it does
+    # 1. forward iteration: the walker's own convergence, and where it falls if it does; past FORWARD_TOL it goes
+    # on to NEWTON_TOL while the observed contraction gets there in at most FORWARD_FINISH more maps (cheaper than
+    # Newton's Jacobian of 2 x 7 maps, and the eigenvalues' Jacobian is taken at the fixed point either way)
     res = float("inf")
     maps = 0
     current = poincare_map(system, z, settings, step)
@@ -216,9 +232,11 @@ def find_periodic_orbit(
         maps += 1
         if current.z_next is None:
             return fell(current, maps, 0, res)
-        res = float(np.max(np.abs(current.z_next - z)))
+        res, previous = float(np.max(np.abs(current.z_next - z))), res
         say(f"forward map {maps}: |P(z) - z| = {res:.2e}")
-        if res < FORWARD_TOL or maps >= FORWARD_MAPS:
+        if res < NEWTON_TOL or maps >= FORWARD_MAPS:
+            break
+        if res < FORWARD_TOL and not _forward_finishes(res, previous):
             break
         z = current.z_next
         current = poincare_map(system, z, settings, step)
