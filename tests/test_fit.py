@@ -99,9 +99,11 @@ def write_c3d(
     mass: float | None = None,
     units: str = "mm",
     first_frame: int = 1,
+    contexts: bool = True,
 ) -> Path:
     """A C3D file with the ``c3d`` library's own writer: points (n, 3) in ``units``, NaN as gaps (residual -1),
-    events ``(label, context, time)`` in the EVENT group, the body mass in PROCESSING:BODYMASS."""
+    events ``(label, context, time)`` in the EVENT group (``contexts=False``: no EVENT:CONTEXTS, as Qualisys
+    writes), the body mass in PROCESSING:BODYMASS."""
     import c3d
 
     labels = list(points)
@@ -122,8 +124,10 @@ def write_c3d(
     writer.add_frames(frames)
     if events:
         group = writer.get_create("EVENT")
-        names, contexts = [e[0] for e in events], [e[1] for e in events]
-        for key, values in (("LABELS", names), ("CONTEXTS", contexts)):
+        columns = {"LABELS": [e[0] for e in events]}
+        if contexts:
+            columns["CONTEXTS"] = [e[1] for e in events]
+        for key, values in columns.items():
             width = max(len(v) for v in values)
             group.add_str(key, "", "".join(v.ljust(width) for v in values), width, len(values))
         times = np.array([[0.0, e[2]] for e in events], dtype=np.float32)  # (minutes, seconds) per event

@@ -17,7 +17,7 @@ from prosim.cli import app
 from prosim.config import load_subject
 from prosim.errors import DesignError
 from prosim.render.fit_figure import fit_figure, write_fit_figure
-from tests.test_fit import CSV, read_csv_columns, write_csv
+from tests.test_fit import CSV, read_csv_columns, write_c3d, write_csv
 
 ROOT = Path(__file__).resolve().parents[1]
 runner = CliRunner()
@@ -73,6 +73,8 @@ def test_fit_prints_file_names_with_brackets_as_they_are(tmp_path):
         ("no_mass", "no body mass"),
         ("missing", "no such file"),
         ("bad_markers", "--markers"),
+        ("empty_c3d", "the file is empty (0 bytes)"),
+        ("truncated_c3d", "the file ends too early"),
     ],
 )
 def test_bad_data_exits_2_with_a_message_and_no_traceback(case, match, tmp_path):
@@ -88,6 +90,11 @@ def test_bad_data_exits_2_with_a_message_and_no_traceback(case, match, tmp_path)
         path = write_csv(tmp_path / "d.csv", time, pts)
     elif case == "mm":
         path = write_csv(tmp_path / "d.csv", time, pts, scale=1000.0)
+    elif case in ("empty_c3d", "truncated_c3d"):
+        lab = {f"{k[0]}{k[2:].upper()}": np.column_stack((p[:, 0], np.zeros(len(p)), p[:, 1])) for k, p in pts.items()}
+        whole = write_c3d(tmp_path / "whole.c3d", 150.0, lab).read_bytes()
+        path = tmp_path / "d.c3d"
+        path.write_bytes(b"" if case == "empty_c3d" else whole[:700])
     else:
         path = CSV if case != "missing" else tmp_path / "nothing.c3d"
         args = {"no_mass": [], "missing": ["--mass", "70"], "bad_markers": ["--mass", "70", "--markers", "hip"]}[case]

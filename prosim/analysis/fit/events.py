@@ -9,8 +9,12 @@ Methods:
 - ``heel-height``: heel strike where the heel, coming down from a swing, comes within 5 mm of its height in
   the stance that follows (the heel marker glides in over its last centimetre, so this is about 20 ms before
   Zeni's event on the shipped trial).
-- ``file``: the events the file records.
-- ``auto`` (the default): the file's events if it has plausible ones, else ``zeni``.
+- ``file``: the events the file records; an error if it has none, or none that can be used.
+- ``auto`` (the default): the file's events if it has plausible ones, else ``zeni``, with a note saying why
+  (no events, events whose labels, sides and times do not fit together, or implausible ones).
+
+``zeni`` and ``heel-height`` never read the file's events (:func:`~prosim.analysis.fit.readers.read_recording`
+with ``events=False``), so a file with broken events can still be fitted.
 
 A step runs from one leg's heel strike to the next heel strike of the other leg. The heel strikes are checked:
 they alternate between the legs, and every step lasts between :data:`STEP_RANGE` and within
@@ -26,7 +30,7 @@ from typing import Literal
 import numpy as np
 from scipy.signal import find_peaks
 
-from prosim.analysis.fit.readers import SIDES, FileEvent, bad_file
+from prosim.analysis.fit.readers import EVENT_FIX, SIDES, FileEvent, bad_file
 from prosim.analysis.fit.trial import Trial
 from prosim.errors import DesignError
 
@@ -155,7 +159,11 @@ def gait_events(trial: Trial, method: str = "auto") -> Events:
     file_to = tuple(e for e in trial.events if e.kind == "toe_off")
     chosen: Events | None = None
     if method in ("auto", "file"):
-        if file_hs:
+        if trial.event_problem is not None:
+            if method == "file":
+                raise bad_file(trial.path, trial.event_problem, EVENT_FIX)
+            notes.append(f"{trial.event_problem}; events from the markers instead (Zeni et al. 2008)")
+        elif file_hs:
             problems = check_heel_strikes(file_hs)
             if not problems and len(file_hs) >= 2:
                 chosen = Events(file_hs, file_to, "file")

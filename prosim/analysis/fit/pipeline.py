@@ -178,7 +178,7 @@ def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str |
         )
         raise DesignError(message, [("mass", message)])
     subject_id = _subject_id(options, path, Path(out_dir) if out_dir is not None else None)
-    recording = read_recording(path)
+    recording = read_recording(path, events=options.events in ("auto", "file"))
     raw = sagittal_trial(
         recording,
         markers=options.markers,

@@ -72,7 +72,16 @@ MIN_SPEED = 0.1
 """Slowest mean forward speed of the hip (m/s) taken for walking; below it the data are treadmill data without
 the belt's speed, or the forward axis is wrong."""
 
+MAX_LISTED = 200
+"""Most labels an error message lists; beyond, it gives the count of the rest."""
+
 _AXIS = re.compile(r"^([+-]?)([A-Za-z])$")
+
+
+def listing(names: list[str], limit: int = MAX_LISTED) -> str:
+    """``"a, b, c"``: every name up to ``limit``, then ``"(and N more)"``."""
+    shown = ", ".join(names[:limit])
+    return shown + (f" (and {len(names) - limit} more)" if len(names) > limit else "")
 
 
 @dataclass(frozen=True, eq=False)
@@ -97,6 +106,8 @@ class Trial:
         The length unit the coordinates were read in.
     notes
         What was detected, trimmed or filled, in words.
+    event_problem
+        Why the file's events cannot be used, or None (:attr:`Recording.event_problem`).
     """
 
     path: Path
@@ -110,6 +121,7 @@ class Trial:
     axes: tuple[str, str]
     units: str
     notes: tuple[str, ...]
+    event_problem: str | None = None
 
     @property
     def rate(self) -> float:
@@ -138,6 +150,7 @@ class Trial:
             self.axes,
             self.units,
             (*self.notes, note),
+            self.event_problem,
         )
 
 
@@ -184,8 +197,8 @@ def _find_labels(recording: Recording, markers: Mapping[str, str]) -> dict[tuple
             else:
                 found[(side, landmark)] = match
     if missing:
-        lines = [f"{'left' if s == 'L' else 'right'} {lm} (tried {', '.join(names[:6])})" for s, lm, names in missing]
-        available = ", ".join(list(recording.points)[:40]) or "none"
+        lines = [f"{'left' if s == 'L' else 'right'} {lm} (tried {', '.join(names)})" for s, lm, names in missing]
+        available = listing(list(recording.points)) or "none"
         raise bad_file(
             recording.path,
             "missing landmark(s): " + "; ".join(lines) + f". Labels in the file: {available}",
@@ -408,4 +421,5 @@ def sagittal_trial(
         (fname, vname),
         unit,
         tuple(notes),
+        recording.event_problem,
     )

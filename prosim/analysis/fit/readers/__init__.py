@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from prosim.analysis.fit.readers.base import SIDES, UNIT_SCALE, FileEvent, Reader, Recording, bad_file
+from prosim.analysis.fit.readers.base import EVENT_FIX, SIDES, UNIT_SCALE, FileEvent, Reader, Recording, bad_file
 from prosim.analysis.fit.readers.c3d_reader import read_c3d
 from prosim.analysis.fit.readers.sagittal_csv import read_sagittal_csv
 from prosim.analysis.fit.readers.trc import read_trc
@@ -17,8 +17,9 @@ READERS: dict[str, Reader] = {".csv": read_sagittal_csv, ".c3d": read_c3d, ".trc
 """Reader by file suffix (lower case)."""
 
 
-def read_recording(path: str | Path) -> Recording:
-    """Read a walking-data file with the reader its suffix names.
+def read_recording(path: str | Path, *, events: bool = True) -> Recording:
+    """Read a walking-data file with the reader its suffix names; ``events=False`` leaves the file's events
+    unread (``--events zeni`` and ``heel-height`` never look at them).
 
     Raises
     ------
@@ -35,7 +36,7 @@ def read_recording(path: str | Path) -> Recording:
             f"unknown data format {path.suffix!r}",
             f"give one of {', '.join(READERS)} (prosim's sagittal CSV, C3D, OpenSim TRC)",
         )
-    return reader(path)
+    return reader(path, events=events)
 
 
-__all__ = ["READERS", "SIDES", "UNIT_SCALE", "FileEvent", "Recording", "bad_file", "read_recording"]
+__all__ = ["EVENT_FIX", "READERS", "SIDES", "UNIT_SCALE", "FileEvent", "Recording", "bad_file", "read_recording"]

@@ -7,18 +7,22 @@ landmarks happen afterwards, once for every format (:mod:`prosim.analysis.fit.tr
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Protocol
 
 import numpy as np
 
 from prosim.errors import DesignError
 
-__all__ = ["FileEvent", "Recording", "bad_file"]
+__all__ = ["EVENT_FIX", "FileEvent", "Reader", "Recording", "bad_file", "check_time"]
 
 SIDES = ("L", "R")
 """The two sides, as prosim names them everywhere."""
+
+EVENT_FIX = "fix the events in the motion-capture software, or detect them with --events zeni or heel-height"
+"""What to do about a file's events that cannot be used."""
 
 UNIT_SCALE = {"m": 1.0, "cm": 1e-2, "mm": 1e-3}
 """Metres per file unit, for the units a reader may declare."""
@@ -53,6 +57,12 @@ class Recording:
         The length unit the file declares (``m``, ``cm``, ``mm``), or None when it declares none.
     events
         Gait events the file records (possibly none; they are checked before use).
+    events_read
+        Whether the reader was asked for the file's events (``--events zeni`` and ``heel-height`` do not).
+    event_problem
+        Why the file's events cannot be used (labels, contexts and times that do not fit together), in words;
+        None when they can or when there are none. Not an error here: ``--events file`` makes it one,
+        ``auto`` takes the events from the markers and says why.
     mass, height
         Body mass (kg) and height (m) if the file records them.
     layout_axes
@@ -71,6 +81,8 @@ class Recording:
     height: float | None = None
     layout_axes: tuple[str, str] | None = None
     notes: tuple[str, ...] = field(default_factory=tuple)
+    events_read: bool = True
+    event_problem: str | None = None
 
     @property
     def rate(self) -> float:
@@ -105,4 +117,8 @@ def check_time(path: Path, time: np.ndarray) -> np.ndarray:
     return time
 
 
-Reader = Callable[[Path], Recording]
+class Reader(Protocol):
+    """A reader: ``reader(path, events=...)`` -> :class:`Recording`; ``events=False`` leaves the file's events
+    unread (formats without events ignore it)."""
+
+    def __call__(self, path: Path, *, events: bool = True) -> Recording: ...

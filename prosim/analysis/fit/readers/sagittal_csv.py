@@ -15,8 +15,8 @@ import numpy as np
 from prosim.analysis.fit.readers.base import Recording, bad_file, check_time
 
 
-def read_sagittal_csv(path: Path) -> Recording:
-    """Read a sagittal CSV file (see the module docstring)."""
+def read_sagittal_csv(path: Path, *, events: bool = True) -> Recording:
+    """Read a sagittal CSV file (see the module docstring); ``events`` is ignored (the layout has none)."""
     with path.open(newline="", encoding="utf-8-sig") as handle:
         rows = list(csv.reader(handle))
     rows = [row for row in rows if row and any(cell.strip() for cell in row)]

@@ -9,12 +9,19 @@ Layout (OpenSim documentation, "Marker (.trc) Files")::
             X1  Y1  Z1  X2  Y2  Z2 ...
     1  0.000  ...
 
+Lines 2 and 3 (the header's keys and values) may separate their cells by any run of tabs (OpenSim's own
+files use two in places): they are matched by position after the runs are collapsed (or, when that leaves
+different counts, one tab a cell, for a header with an empty value). The marker names of
+line 4 and the data rows stay positional (one tab a cell, an empty cell a gap). A file that holds fewer rows
+than its ``NumFrames`` was cut short: an error.
+
 OpenSim's own convention is X forward and Y up, but files differ; the axes are detected or given afterwards.
 TRC has no events and no anthropometrics.
 """
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -26,17 +33,41 @@ def _cells(line: str) -> list[str]:
     return [cell.strip() for cell in line.rstrip("\r\n").split("\t")]
 
 
-def read_trc(path: Path) -> Recording:
-    """Read an OpenSim TRC file (see the module docstring)."""
+def _header_cells(line: str) -> list[str]:
+    """Cells of header lines 2-3: separated by any run of tabs (or spaces), none of them empty."""
+    return [cell for cell in re.split(r"[\t ]+", line.strip()) if cell]
+
+
+def read_trc(path: Path, *, events: bool = True) -> Recording:
+    """Read an OpenSim TRC file (see the module docstring); ``events`` is ignored (TRC has none)."""
     lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
-    if len(lines) < 6 or not lines[0].startswith("PathFileType"):
+    if not any(line.strip() for line in lines):
+        raise bad_file(path, "the file is empty", "give the TRC file OpenSim (or the lab's software) wrote")
+    if not lines[0].startswith("PathFileType"):
         raise bad_file(
             path,
             "not a TRC file (its first line is not 'PathFileType ...')",
             "give an OpenSim .trc file, a .c3d file or prosim's sagittal .csv",
         )
-    keys, values = _cells(lines[1]), _cells(lines[2])
-    header = dict(zip(keys, values, strict=False))
+    if len(lines) < 5:
+        raise bad_file(
+            path,
+            f"the file ends after {len(lines)} line(s), inside the header (a TRC file has 5 header lines, then "
+            "the samples)",
+            "copy or export the file again (it was cut short)",
+        )
+    keys, values = _header_cells(lines[1]), _header_cells(lines[2])
+    if len(keys) != len(values):  # a value cell left empty: the single-tab layout, by position
+        keys, values = _cells(lines[1].rstrip("\t")), _cells(lines[2].rstrip("\t"))
+    if len(keys) != len(values):
+        raise bad_file(
+            path,
+            f"header line 2 names {len(keys)} fields ({', '.join(keys)}) but line 3 holds {len(values)} values "
+            f"({', '.join(values)})",
+            "give one value per field, e.g. line 2 'DataRate  CameraRate  NumFrames  NumMarkers  Units ...' and "
+            "line 3 '100  100  250  12  mm ...'",
+        )
+    header = dict(zip(keys, values, strict=True))
     units = header.get("Units", "").strip().lower() or None
     names = _cells(lines[3])
     if len(names) < 3 or names[0] != "Frame#" or names[1] != "Time":
@@ -63,6 +94,16 @@ def read_trc(path: Path) -> Recording:
         rows.append(values_[:width])
     if not rows:
         raise bad_file(path, "no samples after the header", "the file must contain marker data")
+    try:
+        declared = int(float(header.get("NumFrames", "nan")))
+    except (ValueError, OverflowError):
+        declared = 0
+    if declared > len(rows):
+        raise bad_file(
+            path,
+            f"the file is truncated: line 3 declares NumFrames = {declared} but it holds {len(rows)} samples",
+            "copy or export the file again (it was cut short)",
+        )
     data = np.array(rows)
     points = {label: data[:, 2 + 3 * i : 5 + 3 * i] for i, label in enumerate(labels)}
     time = check_time(path, data[:, 1])
