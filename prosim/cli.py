@@ -227,6 +227,10 @@ def fit(
     hip_point: Annotated[
         Literal["leg", "midpoint"] | None, typer.Option(help="leg (default: each leg's own hip) or midpoint.")
     ] = None,
+    hip_centre: Annotated[
+        Literal["harrington", "davis"] | None,
+        typer.Option(help="Hip centres from the pelvis, for files without hip markers: harrington (default), davis."),
+    ] = None,
 ) -> None:
     """Fit the human functions to walking data and write a subject (the paper's eq. 8, Table I, Fig. 3)."""
     from prosim.analysis import fit as fitting
@@ -234,7 +238,13 @@ def fit(
 
     try:
         # given, or FitOptions' own (one source)
-        defaults: dict[str, Any] = {"cutoff_hz": cutoff, "max_gap": max_gap, "events": events, "hip_point": hip_point}
+        defaults: dict[str, Any] = {
+            "cutoff_hz": cutoff,
+            "max_gap": max_gap,
+            "events": events,
+            "hip_point": hip_point,
+            "hip_centre": hip_centre,
+        }
         options = fitting.FitOptions(
             **{name: value for name, value in defaults.items() if value is not None},
             mass=mass,

@@ -125,16 +125,21 @@ def test_fit_without_options_uses_fit_options_own_defaults(monkeypatch):
     assert result.exit_code == 2 and seen == [FitOptions()], result.output
 
 
-def test_fit_passes_the_events_and_hip_point_chosen(monkeypatch):
-    result, seen = _options_passed(monkeypatch, "--events", "heel-height", "--hip-point", "midpoint")
+def test_fit_passes_the_events_hip_point_and_hip_centre_chosen(monkeypatch):
+    args = ("--events", "heel-height", "--hip-point", "midpoint", "--hip-centre", "davis")
+    result, seen = _options_passed(monkeypatch, *args)
     assert result.exit_code == 2 and len(seen) == 1, result.output
-    assert (seen[0].events, seen[0].hip_point) == ("heel-height", "midpoint")
-    assert type(seen[0].events) is str and type(seen[0].hip_point) is str
+    assert (seen[0].events, seen[0].hip_point, seen[0].hip_centre) == ("heel-height", "midpoint", "davis")
+    assert type(seen[0].events) is str and type(seen[0].hip_point) is str and type(seen[0].hip_centre) is str
 
 
 @pytest.mark.parametrize(
     "option, value, choices",
-    [("--events", "guess", "'auto', 'file', 'zeni', 'heel-height'"), ("--hip-point", "pelvis", "'leg', 'midpoint'")],
+    [
+        ("--events", "guess", "'auto', 'file', 'zeni', 'heel-height'"),
+        ("--hip-point", "pelvis", "'leg', 'midpoint'"),
+        ("--hip-centre", "bell", "'harrington', 'davis'"),
+    ],
 )
 def test_a_bad_choice_exits_2_on_one_line_before_fitting(monkeypatch, option, value, choices):
     result, seen = _options_passed(monkeypatch, option, value)
@@ -161,10 +166,11 @@ def test_an_option_out_of_bounds_exits_2_on_one_line(monkeypatch, option, value,
 def test_the_choices_are_the_fits_own():
     from prosim.analysis.fit.events import EVENT_METHODS
     from prosim.analysis.fit.kinematics import HIP_POINTS
+    from prosim.analysis.fit.pelvis import HIP_CENTRE_METHODS
     from prosim.cli import fit
 
     hints = typing.get_type_hints(fit, include_extras=True)
-    for name, choices in (("events", EVENT_METHODS), ("hip_point", HIP_POINTS)):
+    for name, choices in (("events", EVENT_METHODS), ("hip_point", HIP_POINTS), ("hip_centre", HIP_CENTRE_METHODS)):
         literal = next(arg for arg in typing.get_args(typing.get_args(hints[name])[0]) if arg is not type(None))
         assert typing.get_args(literal) == tuple(choices), name
 

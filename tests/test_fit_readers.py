@@ -303,6 +303,15 @@ def test_docs_list_every_recognised_landmark_label():
             assert f"`{template}`" in text, (landmark, template)
 
 
+def test_docs_list_every_recognised_pelvis_label():
+    from prosim.analysis.fit.pelvis import PELVIS_LABELS
+
+    text = _documented()
+    for marker, templates in PELVIS_LABELS.items():
+        for template in templates:
+            assert f"`{template}`" in text, (marker, template)
+
+
 def test_docs_list_every_recognised_event_label():
     text = _documented()
     for word in EVENT_KINDS:

@@ -13,6 +13,7 @@ from pydantic import Field, ModelWrapValidatorHandler, ValidationError, field_va
 from prosim.analysis.fit.anthropometrics import MASS_RANGE
 from prosim.analysis.fit.events import EventMethod
 from prosim.analysis.fit.kinematics import CUTOFF_HZ, HipPoint
+from prosim.analysis.fit.pelvis import HipCentreMethod
 from prosim.analysis.fit.trial import MAX_GAP
 from prosim.config.subject import FrozenModel, Real
 from prosim.config.validation import design_error
@@ -108,6 +109,12 @@ class FitOptions(FrozenModel):
     forms: Mapping[str, tuple[str, ...]] = Field(
         default_factory=dict,
         description="Human function -> the forms to try for it. Functions not named: every candidate form",
+    )
+    hip_centre: HipCentreMethod = Field(
+        default="harrington",
+        description="How hip joint centres are predicted from the pelvis markers (both ASIS, both PSIS or the "
+        "sacrum) in a file with no hip or trochanter landmark: harrington (Harrington et al. 2007) or davis "
+        "(Davis et al. 1991)",
     )
     hip_point: HipPoint = Field(
         default="leg",

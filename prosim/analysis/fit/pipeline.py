@@ -187,6 +187,7 @@ def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str |
         units=options.units,
         treadmill_speed=options.treadmill_speed,
         max_gap=options.max_gap,
+        hip_centre=options.hip_centre,
     )
     masses = _masses(options, raw)
     trial = lowpass(raw, options.cutoff_hz)

@@ -5,6 +5,10 @@
   markers such as ``LGTR``, ``LKNE``, ``LANK``, ``LHEE``, ``LTOE``, prosim's ``L_hip``); case, separators and a
   ``Subject:`` prefix are ignored. A map such as ``hip={side}FEP,knee={side}FEO`` overrides them per landmark,
   ``{side}`` standing for ``L`` and ``R``.
+- **Hips from the pelvis.** A 3-D file with no hip or trochanter landmark but with both ASIS and both PSIS (or
+  the sacrum) gets hip joint centres predicted from the pelvis, in 3-D before the projection
+  (:func:`hip_centres_from_pelvis`, :mod:`prosim.analysis.fit.pelvis`: Harrington et al. 2007 by default,
+  Davis et al. 1991 as an option).
 - **Axes.** ``forward`` and ``vertical`` name a file axis with an optional sign (``x``, ``-z``, ...). When not
   given: the layout's (prosim's CSV), else vertical is the axis along which the hips are highest above the
   ankles, forward the horizontal axis along which the toes are ahead of the heels (so treadmill data work too).
@@ -18,7 +22,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 import re
+import typing
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,10 +32,21 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import CubicSpline
 
+from prosim.analysis.fit.pelvis import (
+    CITATIONS,
+    DAVIS_MARKER_RADIUS,
+    PELVIS_LABELS,
+    PLAUSIBLE_PELVIS_WIDTH,
+    SHORT_NAMES,
+    HipCentreMethod,
+    HipCentres,
+    davis_hip_centres,
+    harrington_hip_centres,
+)
 from prosim.analysis.fit.readers import SIDES, UNIT_SCALE, FileEvent, Recording, bad_file
 from prosim.errors import DesignError
 
-__all__ = ["DEFAULT_LABELS", "LANDMARKS", "Trial", "parse_marker_map", "sagittal_trial"]
+__all__ = ["DEFAULT_LABELS", "LANDMARKS", "Trial", "hip_centres_from_pelvis", "parse_marker_map", "sagittal_trial"]
 
 LANDMARKS = ("hip", "knee", "ankle", "heel", "toe")
 """The landmarks of each leg the fit needs. The model's foot is a point at the ankle."""
@@ -182,16 +199,28 @@ def parse_marker_map(text: str | None) -> dict[str, str]:
     return out
 
 
-def _find_labels(recording: Recording, markers: Mapping[str, str]) -> dict[tuple[str, str], str]:
+def _by_normal(recording: Recording) -> dict[str, str]:
+    """The file's labels by their reduced form (:func:`_normal`); the first of equal ones wins."""
     by_normal: dict[str, str] = {}
     for label in recording.points:
         by_normal.setdefault(_normal(label), label)
+    return by_normal
+
+
+def _lookup(by_normal: Mapping[str, str], templates: tuple[str, ...], side: str) -> str | None:
+    """The file's label for the first template that names one (``{side}`` replaced), or None."""
+    names = [t.replace("{side}", side) for t in templates]
+    return next((by_normal[_normal(n)] for n in names if _normal(n) in by_normal), None)
+
+
+def _find_labels(recording: Recording, markers: Mapping[str, str]) -> dict[tuple[str, str], str]:
+    by_normal = _by_normal(recording)
     found, missing = {}, []
     for landmark in LANDMARKS:
         templates = (markers[landmark],) if landmark in markers else DEFAULT_LABELS[landmark]
         for side in SIDES:
             names = [t.replace("{side}", side) for t in templates]
-            match = next((by_normal[_normal(n)] for n in names if _normal(n) in by_normal), None)
+            match = _lookup(by_normal, templates, side)
             if match is None:
                 missing.append((side, landmark, names))
             else:
@@ -199,13 +228,131 @@ def _find_labels(recording: Recording, markers: Mapping[str, str]) -> dict[tuple
     if missing:
         lines = [f"{'left' if s == 'L' else 'right'} {lm} (tried {', '.join(names)})" for s, lm, names in missing]
         available = listing(list(recording.points)) or "none"
+        pelvis = ""
+        if any(lm == "hip" for _, lm, _ in missing) and "hip" not in markers:
+            pelvis = (
+                "; for hip joint centres from the pelvis (Harrington et al. 2007) the file needs both ASIS and both "
+                f"PSIS (or the sacrum): {', '.join(t for ts in PELVIS_LABELS.values() for t in ts)}"
+            )
         raise bad_file(
             recording.path,
             "missing landmark(s): " + "; ".join(lines) + f". Labels in the file: {available}",
             "map each landmark to a label with --markers, e.g. "
-            "--markers hip={side}FEP,knee={side}FEO,ankle={side}TIO,heel={side}HEE,toe={side}TOE",
+            "--markers hip={side}FEP,knee={side}FEO,ankle={side}TIO,heel={side}HEE,toe={side}TOE" + pelvis,
         )
     return found
+
+
+def _pelvis_scale(recording: Recording, width: float, units: str | None) -> float:
+    """Metres per file unit for the pelvis regression: the unit given or declared, else the one that makes the
+    ASIS markers a plausible width apart (the units are checked again against the thigh afterwards)."""
+    unit = (units or recording.units or "").strip().lower()
+    if unit in UNIT_SCALE:
+        return UNIT_SCALE[unit]
+    for scale in UNIT_SCALE.values():
+        if PLAUSIBLE_PELVIS_WIDTH[0] <= width * scale <= PLAUSIBLE_PELVIS_WIDTH[1]:
+            return scale
+    raise bad_file(
+        recording.path,
+        f"the file declares no unit and its ASIS markers are {width:.4g} units apart, a pelvis width in none of "
+        f"{', '.join(UNIT_SCALE)} ({PLAUSIBLE_PELVIS_WIDTH[0]}-{PLAUSIBLE_PELVIS_WIDTH[1]} m)",
+        "check the pelvis markers, or give --units",
+    )
+
+
+def _check_pelvis_up(recording: Recording, by_normal, markers, centres: HipCentres, scale: float, used: str) -> None:
+    """The pelvis frame's superior axis must point from the knees towards the hips: pointing down, it means the
+    left and right pelvis markers are swapped (or the lab's axes are left-handed), and the hips would be
+    predicted above the pelvis."""
+    templates = (markers["knee"],) if "knee" in markers else DEFAULT_LABELS["knee"]
+    knees = [_lookup(by_normal, templates, side) for side in SIDES]
+    if None in knees:
+        return  # the missing-landmark error follows
+    knee_mid = 0.5 * (recording.points[typing.cast(str, knees[0])] + recording.points[typing.cast(str, knees[1])])
+    hip_mid = 0.5 * (centres.left + centres.right)
+    if _nanmean(np.sum(centres.superior * (hip_mid - knee_mid * scale), axis=-1)) < 0:
+        raise bad_file(
+            recording.path,
+            f"the pelvis markers {used} put the pelvis upside down (its superior axis points to the knees)",
+            "check that the left and right pelvis markers are not swapped (the lab's axes must be right-handed)",
+        )
+
+
+def hip_centres_from_pelvis(
+    recording: Recording,
+    markers: Mapping[str, str],
+    method: HipCentreMethod = "harrington",
+    units: str | None = None,
+    notes: list[str] | None = None,
+) -> tuple[Recording, dict[str, str]]:
+    """The recording with predicted hip joint centres added, and the marker map that names them as the hip.
+
+    Only for a 3-D recording with no hip or trochanter landmark (:data:`DEFAULT_LABELS` ``hip``, on either
+    side) and no ``hip`` in ``markers``, whose pelvis markers (:data:`~prosim.analysis.fit.pelvis.PELVIS_LABELS`:
+    both ASIS, both PSIS or the sacrum) are all there; otherwise the recording and ``markers`` unchanged. The
+    centres are predicted in 3-D, in the file's axes (:mod:`prosim.analysis.fit.pelvis`), labelled e.g.
+    ``LHJC (Harrington 2007)``; a note says so.
+    """
+    markers = dict(markers)
+    if "hip" in markers or len(recording.axes) != 3:
+        return recording, markers
+    by_normal = _by_normal(recording)
+    if any(_lookup(by_normal, DEFAULT_LABELS["hip"], side) for side in SIDES):
+        return recording, markers
+    asis = {side: _lookup(by_normal, PELVIS_LABELS["asis"], side) for side in SIDES}
+    psis = {side: _lookup(by_normal, PELVIS_LABELS["psis"], side) for side in SIDES}
+    sacrum = _lookup(by_normal, PELVIS_LABELS["sacrum"], "")
+    if asis["L"] is None or asis["R"] is None or (None in psis.values() and sacrum is None):
+        return recording, markers
+    pts = recording.points
+    left_asis, right_asis = pts[asis["L"]], pts[asis["R"]]
+    if psis["L"] is not None and psis["R"] is not None:
+        posterior, back = 0.5 * (pts[psis["L"]] + pts[psis["R"]]), f"{psis['L']}, {psis['R']}"
+    else:
+        posterior, back = pts[typing.cast(str, sacrum)], f"{sacrum}"
+    width = np.linalg.norm(right_asis - left_asis, axis=-1)
+    if not np.any(np.isfinite(width)):
+        raise bad_file(
+            recording.path,
+            f"the pelvis markers {asis['L']} and {asis['R']} are never both present",
+            "fill the pelvis markers' gaps, or give hip labels with --markers",
+        )
+    scale = _pelvis_scale(recording, float(np.nanmedian(width)), units)
+    used = f"{asis['L']}, {asis['R']}, {back}"
+    if method == "davis":
+        legs = {}
+        for side in SIDES:
+            knee_label = _lookup(by_normal, (markers["knee"],) if "knee" in markers else DEFAULT_LABELS["knee"], side)
+            ankle_label = _lookup(
+                by_normal, (markers["ankle"],) if "ankle" in markers else DEFAULT_LABELS["ankle"], side
+            )
+            if knee_label is None or ankle_label is None:
+                return recording, markers  # the missing-landmark error follows
+            knee, ankle = pts[knee_label] * scale, pts[ankle_label] * scale
+            thigh = np.linalg.norm(knee - pts[typing.cast(str, asis[side])] * scale, axis=-1)
+            legs[side] = float(np.nanmedian(thigh + np.linalg.norm(ankle - knee, axis=-1)))
+        centres = davis_hip_centres(left_asis * scale, right_asis * scale, posterior * scale, legs)
+        how = (
+            f"leg length {legs['L'] * 1e3:.1f} mm left, {legs['R'] * 1e3:.1f} mm right (ASIS to knee to ankle), "
+            f"pelvis width {centres.dimensions['width'] * 1e3:.1f} mm, marker radius {DAVIS_MARKER_RADIUS * 1e3:g} mm"
+        )
+    else:
+        centres = harrington_hip_centres(left_asis * scale, right_asis * scale, posterior * scale)
+        how = (
+            f"pelvis width {centres.dimensions['width'] * 1e3:.1f} mm, depth {centres.dimensions['depth'] * 1e3:.1f} mm"
+        )
+    _check_pelvis_up(recording, by_normal, markers, centres, scale, used)
+    template = f"{{side}}HJC ({SHORT_NAMES[method]})"
+    points = dict(pts)
+    points[template.replace("{side}", "L")] = centres.left / scale
+    points[template.replace("{side}", "R")] = centres.right / scale
+    if notes is not None:
+        notes.append(
+            f"hip joint centres: the file has no hip or trochanter landmark; predicted in 3-D from the pelvis "
+            f"markers {used} by {CITATIONS[method]} ({how})"
+        )
+    markers["hip"] = template
+    return dataclasses.replace(recording, points=points), markers
 
 
 def _parse_axis(text: str, axes: tuple[str, ...], what: str) -> tuple[int, float, str]:
@@ -372,6 +519,7 @@ def sagittal_trial(
     units: str | None = None,
     treadmill_speed: float = 0.0,
     max_gap: float = MAX_GAP,
+    hip_centre: HipCentreMethod = "harrington",
 ) -> Trial:
     """The recording's landmarks in the sagittal plane, in metres, x forward and y up (module docstring).
 
@@ -381,7 +529,8 @@ def sagittal_trial(
         For a missing landmark, an axis or unit that does not fit the data, or a gap longer than ``max_gap``.
     """
     notes: list[str] = list(recording.notes)
-    labels = _find_labels(recording, markers or {})
+    recording, markers = hip_centres_from_pelvis(recording, markers or {}, hip_centre, units, notes)
+    labels = _find_labels(recording, markers)
     (kf, sf, fname), (kv, sv, vname) = _choose_axes(recording, labels, forward, vertical, notes)
     raw = {key: recording.points[label] for key, label in labels.items()}
     sagittal = {key: np.column_stack((sf * p[:, kf], sv * p[:, kv])) for key, p in raw.items()}
