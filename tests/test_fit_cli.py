@@ -17,7 +17,7 @@ from prosim.cli import app
 from prosim.config import load_subject
 from prosim.errors import DesignError
 from prosim.render.fit_figure import fit_figure, write_fit_figure
-from tests.test_fit import CSV, read_csv_columns, write_csv
+from tests.test_fit import CSV, read_csv_columns, write_c3d, write_csv
 
 ROOT = Path(__file__).resolve().parents[1]
 runner = CliRunner()
@@ -73,6 +73,8 @@ def test_fit_prints_file_names_with_brackets_as_they_are(tmp_path):
         ("no_mass", "no body mass"),
         ("missing", "no such file"),
         ("bad_markers", "--markers"),
+        ("empty_c3d", "the file is empty (0 bytes)"),
+        ("truncated_c3d", "the file ends too early"),
     ],
 )
 def test_bad_data_exits_2_with_a_message_and_no_traceback(case, match, tmp_path):
@@ -88,6 +90,11 @@ def test_bad_data_exits_2_with_a_message_and_no_traceback(case, match, tmp_path)
         path = write_csv(tmp_path / "d.csv", time, pts)
     elif case == "mm":
         path = write_csv(tmp_path / "d.csv", time, pts, scale=1000.0)
+    elif case in ("empty_c3d", "truncated_c3d"):
+        lab = {f"{k[0]}{k[2:].upper()}": np.column_stack((p[:, 0], np.zeros(len(p)), p[:, 1])) for k, p in pts.items()}
+        whole = write_c3d(tmp_path / "whole.c3d", 150.0, lab).read_bytes()
+        path = tmp_path / "d.c3d"
+        path.write_bytes(b"" if case == "empty_c3d" else whole[:700])
     else:
         path = CSV if case != "missing" else tmp_path / "nothing.c3d"
         args = {"no_mass": [], "missing": ["--mass", "70"], "bad_markers": ["--mass", "70", "--markers", "hip"]}[case]
@@ -118,16 +125,21 @@ def test_fit_without_options_uses_fit_options_own_defaults(monkeypatch):
     assert result.exit_code == 2 and seen == [FitOptions()], result.output
 
 
-def test_fit_passes_the_events_and_hip_point_chosen(monkeypatch):
-    result, seen = _options_passed(monkeypatch, "--events", "heel-height", "--hip-point", "midpoint")
+def test_fit_passes_the_events_hip_point_and_hip_centre_chosen(monkeypatch):
+    args = ("--events", "heel-height", "--hip-point", "midpoint", "--hip-centre", "davis")
+    result, seen = _options_passed(monkeypatch, *args)
     assert result.exit_code == 2 and len(seen) == 1, result.output
-    assert (seen[0].events, seen[0].hip_point) == ("heel-height", "midpoint")
-    assert type(seen[0].events) is str and type(seen[0].hip_point) is str
+    assert (seen[0].events, seen[0].hip_point, seen[0].hip_centre) == ("heel-height", "midpoint", "davis")
+    assert type(seen[0].events) is str and type(seen[0].hip_point) is str and type(seen[0].hip_centre) is str
 
 
 @pytest.mark.parametrize(
     "option, value, choices",
-    [("--events", "guess", "'auto', 'file', 'zeni', 'heel-height'"), ("--hip-point", "pelvis", "'leg', 'midpoint'")],
+    [
+        ("--events", "guess", "'auto', 'file', 'zeni', 'heel-height'"),
+        ("--hip-point", "pelvis", "'leg', 'midpoint'"),
+        ("--hip-centre", "bell", "'harrington', 'davis'"),
+    ],
 )
 def test_a_bad_choice_exits_2_on_one_line_before_fitting(monkeypatch, option, value, choices):
     result, seen = _options_passed(monkeypatch, option, value)
@@ -154,10 +166,11 @@ def test_an_option_out_of_bounds_exits_2_on_one_line(monkeypatch, option, value,
 def test_the_choices_are_the_fits_own():
     from prosim.analysis.fit.events import EVENT_METHODS
     from prosim.analysis.fit.kinematics import HIP_POINTS
+    from prosim.analysis.fit.pelvis import HIP_CENTRE_METHODS
     from prosim.cli import fit
 
     hints = typing.get_type_hints(fit, include_extras=True)
-    for name, choices in (("events", EVENT_METHODS), ("hip_point", HIP_POINTS)):
+    for name, choices in (("events", EVENT_METHODS), ("hip_point", HIP_POINTS), ("hip_centre", HIP_CENTRE_METHODS)):
         literal = next(arg for arg in typing.get_args(typing.get_args(hints[name])[0]) if arg is not type(None))
         assert typing.get_args(literal) == tuple(choices), name
 

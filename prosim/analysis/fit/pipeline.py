@@ -178,7 +178,7 @@ def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str |
         )
         raise DesignError(message, [("mass", message)])
     subject_id = _subject_id(options, path, Path(out_dir) if out_dir is not None else None)
-    recording = read_recording(path)
+    recording = read_recording(path, events=options.events in ("auto", "file"))
     raw = sagittal_trial(
         recording,
         markers=options.markers,
@@ -187,6 +187,7 @@ def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str |
         units=options.units,
         treadmill_speed=options.treadmill_speed,
         max_gap=options.max_gap,
+        hip_centre=options.hip_centre,
     )
     masses = _masses(options, raw)
     trial = lowpass(raw, options.cutoff_hz)
