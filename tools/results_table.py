@@ -167,7 +167,42 @@ def walking_table(data: dict) -> str:
     return designs_table(data, "designs/walking/")
 
 
-BLOCKS = {"designs": designs_table, "walking": walking_table, "simulate-h1": terminal_block}
+BENCHMARK = ROOT / "benchmarks" / "results.json"
+
+
+def speed_table(data: dict) -> str:
+    """The speed benchmark's last run (``benchmarks/results.json``, written by ``python benchmarks/run.py``), with
+    the machine it ran on: not a number typed by hand."""
+    bench = json.loads(BENCHMARK.read_text())
+    m = bench["machine"]
+    d = bench["designs"]
+    lines = [
+        f"`benchmarks/results.json`: `python benchmarks/run.py` on `{m['node']}` ({m['cores']} cores, Python "
+        f"{m['python']}), medians of {bench['repeats']} runs:",
+        "",
+        "| | H1 | P1 |",
+        "| --- | --- | --- |",
+        f"| compiled engine, ms per step | {d['H1']['compiled_ms_per_step']:.3f} "
+        f"| {d['P1']['compiled_ms_per_step']:.3f} |",
+        f"| reference path, ms per step | {d['H1']['reference_ms_per_step']:.1f} "
+        f"| {d['P1']['reference_ms_per_step']:.1f} |",
+        f"| compiled / reference | {d['H1']['ratio']:.0f}x | {d['P1']['ratio']:.0f}x |",
+        f"| right-hand-side evaluations per step | {d['H1']['rhs_evaluations_per_step']:.0f} "
+        f"| {d['P1']['rhs_evaluations_per_step']:.0f} |",
+        f"| us per evaluation | {d['H1']['compiled_us_per_rhs_evaluation']:.3f} "
+        f"| {d['P1']['compiled_us_per_rhs_evaluation']:.3f} |",
+        f"| ms per design (orbit, Jacobian, eigenvalues, contact, limits) | {d['H1']['ms_per_design']:.1f} "
+        f"| {d['P1']['ms_per_design']:.1f} |",
+        f"| ms per design with the metrics | {d['H1']['ms_per_design_with_metrics']:.1f} "
+        f"| {d['P1']['ms_per_design_with_metrics']:.1f} |",
+        "",
+        f"A warm `prosim simulate designs/paper/H1.yaml --no-figures` took {bench['warm_simulate_s']:.2f} s (whole "
+        f"process) and the first compile {bench['first_compile_s']:.1f} s.",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+BLOCKS = {"designs": designs_table, "walking": walking_table, "simulate-h1": terminal_block, "speed": speed_table}
 """The generated blocks by name."""
 
 
