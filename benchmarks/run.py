@@ -4,9 +4,10 @@
 
 Prints, for H1 and P1 (designs/paper/): ms per step of the reference path and of the compiled engine (same
 design, method and tolerances) and their ratio; RHS evaluations per step; ms per design (initial guess, fixed
-point, Jacobian, eigenvalues); steps per second over 1000 steps; then the wall time of a warm
-``prosim simulate designs/paper/H1.yaml --no-figures`` in a fresh process and the engine's first compile in a
-fresh process with an empty cache. Times are medians over the repeats, after a warm-up run. Writes the same as
+point, Jacobian, eigenvalues) and in periods (ms a design / ms a period, a period every domain once); steps per
+second over 1000 steps; then the wall time of a warm ``prosim simulate designs/paper/H1.yaml --no-figures`` in a
+fresh process, of the README's first design with and without figures, and the engine's first compile in a fresh
+process with an empty cache. Times are medians over the repeats, after a warm-up run. Writes the same as
 JSON. Single process, single thread (NUMBA_NUM_THREADS=1).
 """
 
@@ -39,7 +40,11 @@ TARGETS = {
     "H1 ms/design": 20.0,
     "P1 ms/design": 40.0,
     "warm simulate s": 2.0,
-    "first compile s": 20.0,
+    "first compile s": 10.0,
+    "warm simulate with figures s": 2.0,
+    "figures / no figures": 1.3,
+    "H1 periods/design": 12.0,
+    "P1 periods/design": 12.0,
 }
 
 
@@ -84,6 +89,7 @@ def bench_design(name, repeats):
             xs, d = seg.x_plus, system.next_domain(d)
 
     t_1000 = median_time(thousand, max(1, repeats // 2))
+    period_ms = 1e3 * t_cmp  # one period: every domain once, from the fixed point
     return {
         "design": f"designs/paper/{name}.yaml",
         "method": settings.method,
@@ -96,23 +102,22 @@ def bench_design(name, repeats):
         "compiled_us_per_rhs_evaluation": 1e6 * t_cmp / nfev,
         "ms_per_design": 1e3 * t_design,
         "ms_per_design_with_metrics": 1e3 * t_metrics,
+        "periods_per_design": 1e3 * t_design / period_ms,
         "steps_per_second": 1000 / t_1000,
         "verdict": run.record.verdict,
         "spectral_radius": run.orbit.spectral_radius,
     }
 
 
-def warm_cli(repeats):
-    cmd = [
-        sys.executable,
-        "-m",
-        "prosim",
-        "simulate",
-        "designs/paper/H1.yaml",
-        "--no-figures",
-        "--out",
-        tempfile.mkdtemp(),
-    ]
+FIRST_DESIGN = "designs/walking/S1.yaml"
+"""The README's first command's design."""
+
+
+def warm_cli(repeats, design="designs/paper/H1.yaml", figures=False):
+    """Median whole-process wall time of a warm ``prosim simulate DESIGN`` (the process ends after its figures)."""
+    cmd = [sys.executable, "-m", "prosim", "simulate", design, "--out", tempfile.mkdtemp()]
+    if not figures:
+        cmd.append("--no-figures")
     subprocess.run(cmd, cwd=ROOT, check=False, capture_output=True)  # make sure the cache is warm
     times = []
     for _ in range(repeats):
@@ -142,6 +147,8 @@ def main(argv=None):
     compiled.warm_up()
     rows = {name: bench_design(name, args.repeats) for name in ("H1", "P1")}
     cli_s = warm_cli(args.repeats)
+    first_s = warm_cli(args.repeats, FIRST_DESIGN, figures=False)
+    first_figures_s = warm_cli(args.repeats, FIRST_DESIGN, figures=True)
     compile_s = first_compile()
     print(
         f"prosim benchmark on {platform.node()} ({os.cpu_count()} cores), {platform.python_version()}, "
@@ -157,10 +164,12 @@ def main(argv=None):
         ("compiled_us_per_rhs_evaluation", "{:14.3f}"),
         ("ms_per_design", "{:14.1f}"),
         ("ms_per_design_with_metrics", "{:14.1f}"),
+        ("periods_per_design", "{:14.1f}"),
         ("steps_per_second", "{:14.0f}"),
     ):
         print(f"{key:22.22s}" + "".join(fmt.format(r[key]) for r in rows.values()))
     print(f"warm `prosim simulate designs/paper/H1.yaml --no-figures`: {cli_s:.2f} s wall")
+    print(f"warm `prosim simulate {FIRST_DESIGN}`: {first_figures_s:.2f} s wall with figures, {first_s:.2f} s without")
     print(f"first compile (fresh process, empty cache): {compile_s:.1f} s")
     measured = {
         "ratio": min(r["ratio"] for r in rows.values()),
@@ -169,6 +178,10 @@ def main(argv=None):
         "P1 ms/design": rows["P1"]["ms_per_design"],
         "warm simulate s": cli_s,
         "first compile s": compile_s,
+        "warm simulate with figures s": first_figures_s,
+        "figures / no figures": first_figures_s / first_s,
+        "H1 periods/design": rows["H1"]["periods_per_design"],
+        "P1 periods/design": rows["P1"]["periods_per_design"],
     }
     print("targets:")
     for key, target in TARGETS.items():
@@ -182,6 +195,9 @@ def main(argv=None):
         "repeats": args.repeats,
         "designs": rows,
         "warm_simulate_s": cli_s,
+        "first_design": FIRST_DESIGN,
+        "warm_simulate_first_design_s": first_s,
+        "warm_simulate_first_design_with_figures_s": first_figures_s,
         "first_compile_s": compile_s,
         "targets": TARGETS,
         "measured": measured,

@@ -195,9 +195,13 @@ def speed_table(data: dict) -> str:
         f"| {d['P1']['ms_per_design']:.1f} |",
         f"| ms per design with the metrics | {d['H1']['ms_per_design_with_metrics']:.1f} "
         f"| {d['P1']['ms_per_design_with_metrics']:.1f} |",
+        f"| periods per design (ms a design / ms a period) | {d['H1']['periods_per_design']:.1f} "
+        f"| {d['P1']['periods_per_design']:.1f} |",
         "",
         f"A warm `prosim simulate designs/paper/H1.yaml --no-figures` took {bench['warm_simulate_s']:.2f} s (whole "
-        f"process) and the first compile {bench['first_compile_s']:.1f} s.",
+        f"process), `prosim simulate {bench['first_design']}` {bench['warm_simulate_first_design_with_figures_s']:.2f} "
+        f"s with its figures and {bench['warm_simulate_first_design_s']:.2f} s without, and the first compile "
+        f"{bench['first_compile_s']:.1f} s.",
     ]
     return "\n".join(lines) + "\n"
 
