@@ -263,3 +263,8 @@ def test_a_torque_limited_prosthetic_knee_walks_at_3_n_m_per_kg_and_falls_at_2_5
     if verdict == "stable":
         knee = run.record.metrics.joints.prosthetic_knee
         assert knee.peak_torque_Nm_per_kg == pytest.approx(limit, rel=1e-9)
+
+
+def test_the_prosthetic_knee_rate_on_a_healthy_design_is_an_error_that_names_the_field():
+    with pytest.raises(DesignError, match="controller.blend.prosthetic_knee_rate"):
+        _design({"subject": "S1", "model": "healthy", "controller": {"blend": {"prosthetic_knee_rate": True}}})

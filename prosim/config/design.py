@@ -327,6 +327,8 @@ class Design(FrozenModel):
             problems.append(("controller.construction", f"{why}; remove it, or set model: prosthetic"))
         if self.controller.hip_velocity_scale != 1.0:
             problems.append(("controller.hip_velocity_scale", f"{why}; remove it (or set 1.0)"))
+        if self.controller.blend.prosthetic_knee_rate:
+            problems.append(("controller.blend.prosthetic_knee_rate", f"{why}; remove it (or set false)"))
         for joint in ("prosthetic_knee", "prosthetic_ankle"):
             if joint in self.limits.torque:
                 problems.append((f"limits.torque.{joint}", f"{why}; remove it, or set model: prosthetic"))
