@@ -277,6 +277,13 @@ def fit(
         Literal["harrington", "davis"] | None,
         typer.Option(help="Hip centres from the pelvis, for files without hip markers: harrington (default), davis."),
     ] = None,
+    allow_implausible: Annotated[
+        bool, typer.Option(help="Write the subject even if a leg fails the physiological checks (warns).")
+    ] = False,
+    prosthetic_side: Annotated[
+        Literal["left", "right"] | None,
+        typer.Option(help="The prosthetic leg, checked against prosthetic ranges (its knee may hyperextend)."),
+    ] = None,
 ) -> None:
     """Fit the human functions to walking data and write a subject (the paper's eq. 8, Table I, Fig. 3)."""
     from prosim.analysis import fit as fitting
@@ -304,6 +311,8 @@ def fit(
             units=units,
             treadmill_speed=treadmill_speed,
             forms=fitting.parse_forms(forms),
+            allow_implausible=allow_implausible,
+            prosthetic_side=prosthetic_side,
         )
         with err_console.status("fitting the human functions"):
             result = fitting.fit_data(data, options, out)
@@ -313,6 +322,10 @@ def fit(
         _fail(exc)
     for table in fit_tables(result):
         out_console.print(table)
+    for problem in result.implausible:
+        err_console.print(
+            f"warning: implausible (--allow-implausible): {problem.message}", highlight=False, markup=False
+        )
     for note in result.notes:  # notes and paths hold the user's file names and labels: no markup
         out_console.print(f"note: {note}", highlight=False, markup=False)
     out_console.print("wrote " + ", ".join(str(p) for p in paths.values()), highlight=False, markup=False)

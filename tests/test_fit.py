@@ -483,7 +483,7 @@ def test_write_fit_writes_a_valid_subject_and_fit_json(real, tmp_path):
         assert len(fn["coefficients"]) == len(forms.FORMS[fn["form"]].coefficients) == len(fn["coefficient_names"])
         assert 0.95 <= fn["cor"] <= 1.0, name
         assert fn["form"] == getattr(subject.human_functions, name).form
-    assert doc["source"]["path"] == str(CSV) and doc["steps"]["count"] == 3
+    assert doc["source"]["name"] == CSV.name and doc["steps"]["count"] == 3
 
 
 # ----------------------------------------------------------------------------------------------------------

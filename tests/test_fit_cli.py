@@ -44,7 +44,7 @@ def test_fit_prints_the_table_and_writes_subject_fit_json_and_figure(tmp_path):
     assert subject.id == "me" and subject.height == 1.7
     doc = json.loads((out / "fit.json").read_text())
     assert {"functions", "steps", "source"} <= set(doc)
-    assert doc["steps"]["count"] == 3 and doc["source"]["path"] == str(CSV)
+    assert doc["steps"]["count"] == 3 and doc["source"]["name"] == CSV.name
     png = (out / "fit.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
     width, height = struct.unpack(">II", png[16:24])
@@ -197,7 +197,8 @@ def test_the_example_designs_on_the_fitted_subject_walk(design):
 
 @pytest.mark.slow
 def test_write_fit_figure_writes_a_png(tmp_path):
-    forms = {"swing_slope": ("sinusoid",), "stance_knee": ("cwf", "fourier2"), "swing_knee": ("cwf",)}
+    # (the swing knee's cwf leaves the data's range beyond the step on this trial: rejected, so not asked for)
+    forms = {"swing_slope": ("sinusoid",), "stance_knee": ("cwf", "fourier2"), "swing_knee": ("sinusoid",)}
     result = fit_data(CSV, FitOptions(mass=70.0, forms=forms))
     for name, wanted in forms.items():  # the forms asked for, and only they, were tried
         assert tuple(f.form for f in result.fits[name].tried) == wanted, name

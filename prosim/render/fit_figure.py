@@ -17,7 +17,8 @@ from rich.markup import escape
 from rich.table import Table
 
 from prosim.analysis.fit import FitResult
-from prosim.analysis.fit.fitting import PARAMETER_PENALTY
+from prosim.analysis.fit.anthropometrics import segment_inertias
+from prosim.analysis.fit.fitting import EXTRAPOLATION, PARAMETER_PENALTY
 from prosim.analysis.fit.kinematics import BEHAVIOURS
 from prosim.render.style import COLUMN_WIDTH, figure_style, new_figure, save_figure
 
@@ -35,7 +36,7 @@ STEP_COLORS = {"L": "#0072B2", "R": "#009E73"}
 MEAN_COLOR = "#1a1a1a"
 FIT_COLOR = "#d62728"
 #: How far beyond the mean step the fitted function is drawn (fraction of the step).
-EXTRAPOLATE = 0.25
+EXTRAPOLATE = EXTRAPOLATION - 1.0
 
 
 def _coefficients(coefficients) -> str:
@@ -45,7 +46,7 @@ def _coefficients(coefficients) -> str:
 def fit_tables(result: FitResult) -> list[Table]:
     """The Table I-like table (form, every coefficient, COR per function), the forms tried, the segments."""
     title = (
-        f"prosim fit: {result.subject_id} from {Path(result.source.path).name} - "
+        f"prosim fit: {result.subject_id} from {result.source.name} - "
         f"{len(result.averaged.steps)} steps averaged, mean step {result.averaged.duration:.3f} s"
     )
     # file names and marker labels are the user's: never rich markup ("walk[left].csv" must print as it is)
@@ -55,6 +56,8 @@ def fit_tables(result: FitResult) -> list[Table]:
         ("form", "left"),
         ("coefficients (t in s)", "left"),
         ("COR", "right"),
+        ("NRMSE", "right"),
+        ("steps' CMC", "right"),
         ("rms", "right"),
     )
     for name, justify in columns:
@@ -63,11 +66,18 @@ def fit_tables(result: FitResult) -> list[Table]:
         best = result.fits[name].best
         unit = PANELS[name][2]
         main.add_row(
-            name, best.form, _coefficients(best.coefficients), f"{best.cor:.4f}", f"{best.rms:.2g} {unit}".strip()
+            name,
+            best.form,
+            _coefficients(best.coefficients),
+            f"{best.cor:.4f}",
+            f"{best.nrmse:.3f}",
+            f"{result.averaged.cmc[name]:.3f}",
+            f"{best.rms:.2g} {unit}".strip(),
         )
 
     tried = Table(
-        title=f"forms tried: COR (chosen by the highest COR - {PARAMETER_PENALTY:g} x coefficients, marked *)",
+        title=f"forms tried: COR (chosen by the highest COR - {PARAMETER_PENALTY:g} x coefficients, marked *; "
+        f"rejected, marked x: a coefficient at its bound, or out of the data's range over [T, {EXTRAPOLATION:g} T])",
         title_justify="left",
     )
     tried.add_column("function", no_wrap=True)
@@ -76,20 +86,33 @@ def fit_tables(result: FitResult) -> list[Table]:
         tried.add_column(form, justify="right", no_wrap=True)
     for name in BEHAVIOURS:
         fit = result.fits[name]
-        cells = {f.form: f"{f.cor:.4f}" + ("*" if f is fit.best else "") for f in fit.tried}
+        cells = {f.form: f"{f.cor:.4f}" + ("*" if f is fit.best else "x" if f.rejected else "") for f in fit.tried}
         tried.add_row(name, *(cells.get(form, "") for form in forms))
 
-    seg = Table(title="segments (each leg)", title_justify="left")
+    seg = Table(
+        title="segments (each leg; com from the proximal joint, I about the com: Winter's Table 4.1)",
+        title_justify="left",
+    )
     seg_columns: tuple[tuple[str, JustifyMethod], ...] = (
         ("segment", "left"),
-        ("length (m)", "right"),
-        ("mass (kg)", "right"),
+        ("length m", "right"),
+        ("mass kg", "right"),
+        ("com/length", "right"),
+        ("I kg m^2", "right"),
     )
     for name, justify in seg_columns:
-        seg.add_column(name, justify=justify)
-    seg.add_row("thigh (hip to knee)", f"{result.lengths['thigh']['mean']:.4f}", f"{result.masses['thigh']:.2f}")
-    seg.add_row("shank (knee to ankle)", f"{result.lengths['shank']['mean']:.4f}", f"{result.masses['shank']:.2f}")
-    seg.add_row("hip point mass", "", f"{result.masses['hip']:.2f}")
+        seg.add_column(name, justify=justify, no_wrap=True)
+    lengths = {k: result.lengths[k]["mean"] for k in ("thigh", "shank")}
+    inertias = segment_inertias({k: float(result.masses[k]) for k in ("thigh", "shank")}, lengths)
+    for name, label in (("thigh", "thigh (hip to knee)"), ("shank", "shank (knee to ankle)")):
+        seg.add_row(
+            label,
+            f"{lengths[name]:.4f}",
+            f"{result.masses[name]:.2f}",
+            f"{inertias[name]['com']:.3f}",
+            f"{inertias[name]['inertia']:.4f}",
+        )
+    seg.add_row("hip point mass", "", f"{result.masses['hip']:.2f}", "", "")
     return [main, tried, seg]
 
 
@@ -111,7 +134,11 @@ def fit_figure(result: FitResult) -> Figure:
             ax.plot(t_fit[inside], best.values(t_fit[inside]), color=FIT_COLOR, lw=1.1, ls="--")
             ax.plot(t_fit[~inside], best.values(t_fit[~inside]), color=FIT_COLOR, lw=0.9, ls=":")
             ax.axvline(T, color="0.6", lw=0.5)
-            ax.set_title(f"{title}: {best.form}, COR {best.cor:.4f}", loc="left")
+            ax.set_title(
+                f"{title}: {best.form}, COR {best.cor:.4f}, NRMSE {best.nrmse:.3f}\nCMC of the steps "
+                f"{av.cmc[name]:.3f}",
+                loc="left",
+            )
             ax.set_ylabel(label)
             ax.grid(True)
         for ax in axes[1]:
@@ -124,7 +151,7 @@ def fit_figure(result: FitResult) -> Figure:
             Line2D([], [], color=FIT_COLOR, lw=0.9, ls=":", label="fitted function beyond the mean step"),
         ]
         fig.legend(handles=handles, loc="outside lower center", ncols=3)
-        fig.suptitle(f"{result.subject_id}: human functions fitted to {Path(result.source.path).name}")
+        fig.suptitle(f"{result.subject_id}: human functions fitted to {result.source.name}")
     return fig
 
 

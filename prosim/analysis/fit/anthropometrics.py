@@ -1,9 +1,14 @@
-"""Segment masses of the model from the body mass: Winter's segment fractions, as the paper's Fig. 2b.
+"""Segment masses, centres of mass and inertias of the model from the body mass: Winter's tables.
 
 D. A. Winter, Biomechanics and Motor Control of Human Movement, 4th ed., Wiley 2009, Table 4.1: thigh 0.100,
 leg 0.0465 and foot 0.0145 of body mass, so shank plus foot 0.061 per leg; the rest (head, arms, trunk:
 1 - 2 (0.100 + 0.061) = 0.678) is the model's hip point mass. The paper's four subjects (docs/model.md section 2) follow
-these fractions.
+these fractions (with their masses at the segment midpoints and no inertia; a fitted subject is not the
+paper's, so it gets Winter's centres of mass and radii of gyration instead, :func:`segment_inertias`).
+
+Winter's Table 4.1 also gives, as fractions of the segment length, each centre of mass from the proximal joint
+and the radius of gyration about it: thigh 0.433 and 0.323, leg 0.433 and 0.302. The model's foot is a point at
+the ankle, so the model's shank is Winter's leg plus the foot's mass at its distal end (the ankle).
 """
 
 from __future__ import annotations
@@ -12,10 +17,18 @@ from collections.abc import Mapping
 
 from prosim.errors import DesignError
 
-__all__ = ["WINTER_FRACTIONS", "parse_segment_masses", "segment_masses"]
+__all__ = ["WINTER_FRACTIONS", "WINTER_SEGMENTS", "parse_segment_masses", "segment_inertias", "segment_masses"]
 
 WINTER_FRACTIONS: Mapping[str, float] = {"thigh": 0.100, "shank": 0.061}
 """Fraction of body mass per leg (Winter 2009, Table 4.1; shank = leg + foot)."""
+
+WINTER_SEGMENTS: Mapping[str, Mapping[str, float]] = {
+    "thigh": {"mass": 0.100, "com": 0.433, "gyration": 0.323},
+    "leg": {"mass": 0.0465, "com": 0.433, "gyration": 0.302},
+    "foot": {"mass": 0.0145},
+}
+"""Winter 2009, Table 4.1: mass / body mass, centre of mass from the proximal joint and radius of gyration about
+it (both / segment length)."""
 
 WINTER_SOURCE = "Winter, Biomechanics and Motor Control of Human Movement, 4th ed. (2009), Table 4.1"
 
@@ -57,3 +70,34 @@ def parse_segment_masses(text: str | None) -> dict[str, float] | None:
         message = "--segment-masses needs hip, thigh and shank (kg; thigh and shank each leg)"
         raise DesignError(message, [("segment_masses", message)])
     return out
+
+
+def segment_inertias(masses: Mapping[str, float], lengths: Mapping[str, float]) -> dict[str, dict[str, float]]:
+    """Centre of mass (fraction of the length from the proximal joint) and inertia about it (kg m^2) of the
+    model's thigh and shank, from Winter's Table 4.1 (module docstring).
+
+    The shank's mass ``masses["shank"]`` is split between Winter's leg and foot in their proportion (0.0465 :
+    0.0145), the leg's at 0.433 of the length with radius of gyration 0.302, the foot's a point at the ankle.
+
+    Parameters
+    ----------
+    masses
+        ``thigh`` and ``shank`` (kg, each leg).
+    lengths
+        ``thigh`` and ``shank`` (m).
+
+    Returns
+    -------
+    dict
+        ``{"thigh": {"com": ..., "inertia": ...}, "shank": {...}}``.
+    """
+    w = WINTER_SEGMENTS
+    m_t, L_t = masses["thigh"], lengths["thigh"]
+    thigh = {"com": w["thigh"]["com"], "inertia": m_t * (w["thigh"]["gyration"] * L_t) ** 2}
+    m_s, L_s = masses["shank"], lengths["shank"]
+    m_leg = m_s * w["leg"]["mass"] / (w["leg"]["mass"] + w["foot"]["mass"])
+    m_foot = m_s - m_leg
+    x_leg, x_foot = w["leg"]["com"] * L_s, L_s  # from the knee (m)
+    c = (m_leg * x_leg + m_foot * x_foot) / m_s
+    inertia = m_leg * (w["leg"]["gyration"] * L_s) ** 2 + m_leg * (x_leg - c) ** 2 + m_foot * (x_foot - c) ** 2
+    return {"thigh": thigh, "shank": {"com": c / L_s, "inertia": inertia}}

@@ -4,17 +4,29 @@ For each candidate form: a grid over the form's nonlinear coefficients (frequenc
 with the linear ones solved exactly at each grid point (variable projection), then the best few grid points
 polished by bounded :func:`scipy.optimize.least_squares` (several starts; the bounds, :func:`bounds`, scale
 with the step duration T). The fit's quality is the paper's coefficient of correlation (COR, Pearson's r
-between the fitted and the averaged curve) and the rms residual.
+between the fitted and the averaged curve), the rms residual and the NRMSE (the rms residual over the averaged
+curve's range). The spread of the steps themselves is their coefficient of multiple correlation (CMC, Kadaba et
+al. 1989; :func:`prosim.analysis.fit.kinematics.cmc`).
 
-**Which form.** Per function, the candidate with the highest ``COR - PARAMETER_PENALTY x (number of
+**Which form.** A candidate is *rejected* when
+
+- a coefficient sits at its bound (:func:`bounds`; within :data:`AT_BOUND` of the bound's width): the least
+  squares stopped at an arbitrary wall, not at a minimum, and the form is not an honest description of the data;
+- it leaves the data's range by more than :data:`EXTRAPOLATION_MARGIN` over [T, :data:`EXTRAPOLATION` T]: the
+  model's step can last longer than the person's (0.61 s against 0.542 s on the shipped trial), and there the
+  walker follows the function where no data constrain it. The hip position (linear) is exempt: it is meant to
+  go on rising.
+
+Of the others, per function, the candidate with the highest ``COR - PARAMETER_PENALTY x (number of
 coefficients)`` wins: each extra coefficient has to buy at least :data:`PARAMETER_PENALTY` of correlation.
-The hip position is always ``linear`` (the phase variable divides by its slope, docs/model.md section 7.3).
+If every candidate is rejected the fit is an error naming why. The hip position is always ``linear`` (the phase
+variable divides by its slope, docs/model.md section 7.3).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import partial
 
 import numpy as np
@@ -26,7 +38,10 @@ from prosim.control.forms import FORMS, evaluate
 from prosim.errors import DesignError
 
 __all__ = [
+    "AT_BOUND",
     "CANDIDATES",
+    "EXTRAPOLATION",
+    "EXTRAPOLATION_MARGIN",
     "PARAMETER_PENALTY",
     "FormFit",
     "FunctionFit",
@@ -34,6 +49,7 @@ __all__ = [
     "fit_form",
     "fit_function",
     "form_values",
+    "overshoot",
 ]
 
 PARAMETER_PENALTY = 0.001
@@ -52,6 +68,20 @@ STARTS = 4
 
 LINEAR_BOUND = 10.0
 """Bound on amplitudes and offsets (rad, m or dimensionless; real curves are below 2)."""
+
+AT_BOUND = 1e-6
+"""A coefficient within this fraction of its bounds' width from a bound is at the bound."""
+
+EXTRAPOLATION = 1.3
+"""The fitted function is checked over [T, EXTRAPOLATION x T], T the mean step (the model's step is longer)."""
+
+EXTRAPOLATION_MARGIN: Mapping[str, tuple[float, str]] = {
+    "swing_slope": (0.1, "range"),
+    "stance_knee": (0.1, "absolute"),
+    "swing_knee": (0.1, "absolute"),
+}
+"""How far beyond the data's range [min, max] a function may go over [T, EXTRAPOLATION T]: the knees 0.1 rad,
+the slope 10 % of the data's range (peak to peak); the hip position is not checked."""
 
 use_engine_cache()  # before the @njit(cache=True) below: its cache is keyed on the engine's sources (forms.py)
 
@@ -165,12 +195,33 @@ def _canonical(form: str, c: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class FormFit:
-    """One form fitted to one curve: its coefficients by name, COR, rms residual and selection score."""
+    """One form fitted to one curve: its coefficients by name, COR, rms residual, NRMSE and selection score.
+
+    ``at_bound`` names the coefficients at a bound; ``overshoot`` is how far (the function's units) it leaves
+    the data's range by more than ``margin`` over [T, EXTRAPOLATION T] (0 when it stays inside, or unchecked).
+    """
 
     form: str
     coefficients: Mapping[str, float]
     cor: float
     rms: float
+    nrmse: float = float("nan")
+    at_bound: tuple[str, ...] = ()
+    overshoot: float = 0.0
+    margin: float = float("inf")
+
+    @property
+    def rejected(self) -> str | None:
+        """Why the form may not be chosen (module docstring), or None."""
+        why = []
+        if self.at_bound:
+            why.append(f"{', '.join(self.at_bound)} at {'its bound' if len(self.at_bound) == 1 else 'their bounds'}")
+        if self.overshoot > 0:
+            why.append(
+                f"leaves the data's range by {self.margin + self.overshoot:.3g} (more than {self.margin:.3g}) over "
+                f"[T, {EXTRAPOLATION:g} T]"
+            )
+        return "; ".join(why) or None
 
     @property
     def n_coefficients(self) -> int:
@@ -234,20 +285,59 @@ def fit_form(form: str, tau: np.ndarray, y: np.ndarray, duration: float | None =
         if result.cost < best_cost:
             best_c, best_cost = result.x, result.cost
     assert best_c is not None, f"no finite least-squares cost fitting {form!r}"
+    names = FORMS[form].coefficients
+    wall = AT_BOUND * width
+    at_bound = tuple(
+        n for n, v, a, b, tol in zip(names, best_c, lo, hi, wall, strict=True) if v - a <= tol or b - v <= tol
+    )
     c = _canonical(form, best_c)
     fitted = form_values(form, c, tau)
-    names = FORMS[form].coefficients
+    rms = float(np.sqrt(np.mean((fitted - y) ** 2)))
+    span = float(np.ptp(y))
     return FormFit(
         form,
         {k: float(v) for k, v in zip(names, c, strict=True)},
         _cor(fitted, y),
-        float(np.sqrt(np.mean((fitted - y) ** 2))),
+        rms,
+        rms / span if span > 0 else float("inf"),
+        at_bound,
     )
 
 
+def overshoot(name: str, fit: FormFit, y: np.ndarray, duration: float) -> tuple[float, float]:
+    """(overshoot, margin): how far ``fit`` leaves the range of the curve ``y`` beyond the allowed margin over
+    [T, EXTRAPOLATION T] (0 inside it), and the margin (:data:`EXTRAPOLATION_MARGIN`; inf when unchecked)."""
+    if name not in EXTRAPOLATION_MARGIN:
+        return 0.0, float("inf")
+    size, how = EXTRAPOLATION_MARGIN[name]
+    margin = size * float(np.ptp(y)) if how == "range" else size
+    beyond = fit.values(np.linspace(duration, EXTRAPOLATION * duration, 61))
+    excess = max(float(np.max(beyond)) - float(np.max(y)), float(np.min(y)) - float(np.min(beyond))) - margin
+    return max(0.0, excess), margin
+
+
 def fit_function(name: str, tau: np.ndarray, y: np.ndarray, candidates: Sequence[str] | None = None) -> FunctionFit:
-    """Fit every candidate form (default :data:`CANDIDATES`) and choose by the criterion of the module."""
+    """Fit every candidate form (default :data:`CANDIDATES`) and choose by the criterion of the module.
+
+    Raises
+    ------
+    DesignError
+        If every candidate is rejected (a coefficient at its bound, or out of range beyond the step).
+    """
     forms = tuple(candidates) if candidates else CANDIDATES[name]
-    tried = tuple(fit_form(form, tau, y) for form in forms)
-    best = max(tried, key=lambda f: (f.score, -f.n_coefficients))
-    return FunctionFit(name, best, tried)
+    duration = float(tau[-1] - tau[0])
+    tried = []
+    for form in forms:
+        fitted = fit_form(form, tau, y)
+        excess, margin = overshoot(name, fitted, y, duration)
+        tried.append(replace(fitted, overshoot=excess, margin=margin))
+    allowed = [f for f in tried if f.rejected is None]
+    if not allowed:
+        why = "; ".join(f"{f.form}: {f.rejected}" for f in tried)
+        message = (
+            f"{name}: no form fits honestly ({why}); the averaged curve is likely distorted: check the filter "
+            f"(--cutoff, default 6 Hz) and the events (--events), or try other forms (--forms {name}=...)"
+        )
+        raise DesignError(message, [(f"forms.{name}", message)])
+    best = max(allowed, key=lambda f: (f.score, -f.n_coefficients))
+    return FunctionFit(name, best, tuple(tried))

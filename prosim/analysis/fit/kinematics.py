@@ -19,9 +19,12 @@ slope and the swing knee place the swing foot from the hip). Measuring the hip p
 midpoint of the two hips instead (``hip_point="midpoint"``) mixes the chains; on the Fukuchi trial it makes the
 model's swing foot strike before the slope's most forward point and the walker has no periodic orbit
 (docs/fit.md). The landmarks are low-pass filtered first (:func:`lowpass`: a second-order Butterworth run forward
-and backward, so zero lag and a fourth-order roll-off; 6 Hz by default). Each step's curves are resampled on a
-common grid of the step's fraction s in [0, 1] and averaged; the average is a function of tau = s T, T the
-mean step duration (the paper averages several steps and trials).
+and backward, so zero lag and a fourth-order roll-off; 6 Hz by default). Run twice, the filter's -3 dB point
+falls to 0.802 of its design cutoff (Winter 2009, section 3.4.4.3: (2^(1/2) - 1)^(1/4) for two passes of a
+second-order filter), so the filter is designed at cutoff / 0.802 and the combined -3 dB point is the cutoff
+asked for; :func:`effective_cutoff` measures it from the digital filter's response. Each step's curves are
+resampled on a common grid of the step's fraction s in [0, 1] and averaged; the average is a function of
+tau = s T, T the mean step duration (the paper averages several steps and trials).
 """
 
 from __future__ import annotations
@@ -33,7 +36,8 @@ from typing import Literal
 
 import numpy as np
 from scipy.interpolate import CubicSpline
-from scipy.signal import butter, filtfilt
+from scipy.optimize import brentq
+from scipy.signal import butter, filtfilt, freqz
 
 from prosim.analysis.fit.events import Events
 from prosim.analysis.fit.readers import SIDES
@@ -46,7 +50,10 @@ __all__ = [
     "HIP_POINTS",
     "HipPoint",
     "AveragedSteps",
+    "DUAL_PASS_CORRECTION",
     "Step",
+    "cmc",
+    "effective_cutoff",
     "lowpass",
     "segment_lengths",
     "step_curves",
@@ -57,6 +64,10 @@ BEHAVIOURS = ("hip_position", "swing_slope", "stance_knee", "swing_knee")
 
 CUTOFF_HZ = 6.0
 """Default low-pass cutoff (Hz)."""
+
+DUAL_PASS_CORRECTION = (np.sqrt(2.0) - 1.0) ** 0.25
+"""-3 dB point of a second-order Butterworth run forward and backward, as a fraction of its design cutoff
+(0.802; Winter 2009, section 3.4.4.3)."""
 
 HipPoint = Literal["leg", "midpoint"]
 """Where the hip position and the slope are measured from: each leg's own hip landmark, or their midpoint."""
@@ -79,11 +90,58 @@ def lowpass(trial: Trial, cutoff_hz: float | None = CUTOFF_HZ) -> Trial:
     if not 0 < cutoff_hz < nyquist:
         message = f"--cutoff {cutoff_hz:g} Hz: must be between 0 and the Nyquist frequency {nyquist:g} Hz"
         raise DesignError(message, [("cutoff", message)])
-    b, a = butter(2, cutoff_hz / nyquist)
+    design = cutoff_hz / DUAL_PASS_CORRECTION
+    if not design < nyquist:
+        message = (
+            f"--cutoff {cutoff_hz:g} Hz: the filter is designed at {design:.3g} Hz (the cutoff / "
+            f"{DUAL_PASS_CORRECTION:.3f}, for the two passes), which must be below the Nyquist frequency "
+            f"{nyquist:g} Hz; give a cutoff below {nyquist * DUAL_PASS_CORRECTION:.3g} Hz"
+        )
+        raise DesignError(message, [("cutoff", message)])
+    b, a = butter(2, design / nyquist)
     filtered = {key: filtfilt(b, a, p, axis=0) for key, p in trial.landmarks.items()}
+    real = effective_cutoff(design, trial.rate)
     return trial.replace_landmarks(
-        filtered, f"low-pass: Butterworth, 2nd order forward and backward (zero lag), {cutoff_hz:g} Hz"
+        filtered,
+        f"low-pass: Butterworth, 2nd order forward and backward (zero lag), {cutoff_hz:g} Hz: designed at "
+        f"{design:.3f} Hz (/ {DUAL_PASS_CORRECTION:.3f}, Winter's two-pass correction), -3 dB of the two passes "
+        f"at {real:.3f} Hz",
     )
+
+
+def effective_cutoff(design_hz: float, rate: float) -> float:
+    """The -3 dB frequency (Hz) of a 2nd-order digital Butterworth designed at ``design_hz`` for samples at
+    ``rate`` (Hz), run forward and backward (its gain squared), from the filter's frequency response."""
+    b, a = butter(2, design_hz / (0.5 * rate))
+
+    def excess(f: float) -> float:
+        return float(np.abs(freqz(b, a, worN=[f], fs=rate)[1][0]) ** 2 - np.sqrt(0.5))
+
+    return float(brentq(excess, 1e-6 * rate, 0.5 * rate * (1 - 1e-9)))
+
+
+def cmc(curves: np.ndarray) -> float:
+    """Coefficient of multiple correlation of G curves on a common grid of T points (Kadaba et al. 1989,
+    "Repeatability of kinematic, kinetic, and electromyographic data in normal adult gait", J Orthop Res 7:849,
+    the within-day form): 1 for identical curves, about 0 for unrelated ones.
+
+    CMC = sqrt(1 - [sum (Y_gt - Ybar_t)^2 / (T (G - 1))] / [sum (Y_gt - Ybar)^2 / (T G - 1)]), Ybar_t the mean
+    over the curves at t, Ybar the grand mean. When the spread between curves exceeds the total (the root's
+    argument is negative) the CMC is not a real number; it is reported as 0. NaN for fewer than two curves
+    or constant curves.
+
+    Parameters
+    ----------
+    curves
+        (G, T) the curves (any unit).
+    """
+    Y = np.asarray(curves, dtype=float)
+    G, T = Y.shape
+    total = np.sum((Y - Y.mean()) ** 2) / (T * G - 1)
+    if G < 2 or total == 0:
+        return float("nan")
+    within = np.sum((Y - Y.mean(axis=0)) ** 2) / (T * (G - 1))
+    return float(np.sqrt(max(0.0, 1.0 - within / total)))
 
 
 def _angle(top: np.ndarray, bottom: np.ndarray) -> np.ndarray:
@@ -145,6 +203,11 @@ class AveragedSteps:
     def duration(self) -> float:
         """The mean step duration T (s)."""
         return float(self.tau[-1])
+
+    @property
+    def cmc(self) -> dict[str, float]:
+        """Per behaviour, the CMC between the steps (:func:`cmc`, Kadaba et al. 1989)."""
+        return {name: cmc(np.array([s.curves[name] for s in self.steps])) for name in BEHAVIOURS}
 
     @property
     def spread(self) -> dict[str, float]:

@@ -6,7 +6,7 @@ The command line's defaults are these fields' own (``prosim fit`` passes only th
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 from pydantic import Field, ModelWrapValidatorHandler, ValidationError, field_validator, model_validator
 
@@ -120,6 +120,17 @@ class FitOptions(FrozenModel):
         default="leg",
         description="Where the hip position and the slope are measured from: leg (each leg's own hip landmark) "
         "or midpoint (of the two hips)",
+    )
+
+    allow_implausible: bool = Field(
+        default=False,
+        description="Write the subject even when a leg fails the physiological checks (a warning, not an "
+        "error; prosim.analysis.fit.plausibility)",
+    )
+    prosthetic_side: Literal["left", "right"] | None = Field(
+        default=None,
+        description="The leg that is a prosthesis, checked against the prosthetic ranges (its knee may "
+        "hyperextend); None: both legs are human",
     )
 
     @model_validator(mode="wrap")

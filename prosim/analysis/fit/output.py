@@ -7,7 +7,8 @@ from pathlib import Path
 
 import yaml
 
-from prosim.analysis.fit.fitting import PARAMETER_PENALTY
+from prosim.analysis.fit.anthropometrics import segment_inertias
+from prosim.analysis.fit.fitting import EXTRAPOLATION, PARAMETER_PENALTY
 from prosim.analysis.fit.kinematics import BEHAVIOURS
 from prosim.analysis.fit.pipeline import FitResult
 from prosim.config import parse_subject
@@ -28,7 +29,11 @@ def _round(x: float, digits: int = 6) -> float:
 def _function(result: FitResult, name: str) -> dict:
     fit = result.fits[name]
     best = fit.best
-    others = ", ".join(f"{f.form} {f.cor:.4f}" for f in fit.tried if f is not best)
+    others = ", ".join(
+        f"{f.form} {f.cor:.4f}" + (f" (rejected: {f.rejected})" if f.rejected else "")
+        for f in fit.tried
+        if f is not best
+    )
     chosen = f"chosen by COR - {PARAMETER_PENALTY:g} x coefficients over: {others}" if others else "the only form tried"
     frame = (
         " Section 3's frame: the hip's forward position relative to the stance ankle, so c0 differs from "
@@ -41,7 +46,8 @@ def _function(result: FitResult, name: str) -> dict:
     note = (
         f"Fitted by prosim fit (least squares, the paper's eq. 8) to the average of {len(result.averaged.steps)} "
         f"steps over tau in [0, {result.averaged.duration:.3f}] s: form {best.form} ({formula}),"
-        f" COR {best.cor:.4f}, rms residual {best.rms:.3g}{' ' + unit if unit else ''}; {chosen}.{frame}"
+        f" COR {best.cor:.4f}, rms residual {best.rms:.3g}{' ' + unit if unit else ''}, NRMSE {best.nrmse:.3f}; "
+        f"CMC between the steps {result.averaged.cmc[name]:.3f}; {chosen}.{frame}"
     )
     return {
         "form": best.form,
@@ -57,12 +63,14 @@ def subject_document(result: FitResult) -> dict:
     src, opts = result.source, result.options
     lengths, masses = result.lengths, result.masses
     quality = ", ".join(
-        f"{name} {result.fits[name].best.form} COR {result.fits[name].best.cor:.4f}" for name in BEHAVIOURS
+        f"{name} {result.fits[name].best.form} COR {result.fits[name].best.cor:.4f} NRMSE "
+        f"{result.fits[name].best.nrmse:.3f} (steps' CMC {result.averaged.cmc[name]:.3f})"
+        for name in BEHAVIOURS
     )
     given = {k: v for k, v in opts.as_dict().items() if v not in (None, {}, 0.0, "") and k != "source"}
     notes = [
-        f"Provenance: prosim {result.prosim_version} `prosim fit` on {result.created}; source file {src.path} "
-        f"({src.format}, {src.bytes} bytes, sha256 {src.sha256}); options {json.dumps(given, sort_keys=True)}.",
+        f"Provenance: prosim {result.prosim_version} `prosim fit` on {result.created}; source file {src.describe()}; "
+        f"options {json.dumps(given, sort_keys=True)}.",
         f"Fit quality: {quality}; every candidate form, the steps and the curves are in fit.json beside this file.",
         f"Steps: {result.step_summary}.",
         f"Segment lengths measured from the markers in the sagittal plane, averaged over frames and legs: thigh "
@@ -70,18 +78,23 @@ def subject_document(result: FitResult) -> dict:
         f"{lengths['thigh']['R']:.4f}, sd {lengths['thigh']['std']:.4f}), shank (knee to ankle) "
         f"{lengths['shank']['mean']:.4f} m (L {lengths['shank']['L']:.4f}, R {lengths['shank']['R']:.4f}, sd "
         f"{lengths['shank']['std']:.4f}).",
-        f"Segment masses: {masses['how']}. Point masses at the segment midpoints and no segment inertia, like the "
-        "paper's subjects (docs/model.md sections 4 and 11.5).",
+        f"Segment masses: {masses['how']}. Centres of mass and inertias from Winter's Table 4.1 (thigh: centre "
+        "0.433 of the length from the hip, radius of gyration 0.323; shank: Winter's leg, 0.433 and 0.302, plus the "
+        "foot's mass as a point at the ankle), not the paper's midpoint point masses (docs/model.md sections 4 "
+        "and 11.5).",
         "Conventions (docs/model.md sections 3, 7): the model's foot is a point at the ankle, so the ankle landmark is "
         "the foot; each function is measured on the chain of the leg it describes, from that leg's own hip landmark "
         "(hip position and stance knee: the stance leg; slope and swing knee: the swing leg). tau = 0 at the heel "
         "strike that starts a step.",
         *[f"Data: {note}" for note in result.notes],
     ]
+    inertias = segment_inertias(
+        {k: float(masses[k]) for k in ("thigh", "shank")}, {k: lengths[k]["mean"] for k in ("thigh", "shank")}
+    )
     doc = {
         "id": result.subject_id,
-        "description": f"Fitted by prosim fit from {Path(src.path).name} ({len(result.averaged.steps)} steps)",
-        "source": opts.source or f"{src.path} (sha256 {src.sha256})",
+        "description": f"Fitted by prosim fit from {src.name} ({len(result.averaged.steps)} steps)",
+        "source": opts.source or f"{src.name} ({src.bytes} bytes, sha256 {src.sha256})",
         "sex": None,
         "age": None,
         "height": _round(result.height, 4) if result.height is not None else None,
@@ -92,19 +105,19 @@ def subject_document(result: FitResult) -> dict:
             "thigh": {
                 "mass": _round(float(masses["thigh"]), 4),
                 "length": _round(lengths["thigh"]["mean"], 4),
-                "com": 0.5,
-                "inertia": 0.0,
+                "com": _round(inertias["thigh"]["com"], 4),
+                "inertia": _round(inertias["thigh"]["inertia"], 5),
             },
             "shank": {
                 "mass": _round(float(masses["shank"]), 4),
                 "length": _round(lengths["shank"]["mean"], 4),
-                "com": 0.5,
-                "inertia": 0.0,
+                "com": _round(inertias["shank"]["com"], 4),
+                "inertia": _round(inertias["shank"]["inertia"], 5),
             },
         },
         "human_functions": {name: _function(result, name) for name in BEHAVIOURS},
     }
-    subject = parse_subject(doc, f"<subject fitted from {src.path}>")
+    subject = parse_subject(doc, f"<subject fitted from {src.name}>")
     for name in BEHAVIOURS:
         fn = getattr(subject.human_functions, name)
         try:
@@ -128,8 +141,20 @@ def fit_document(result: FitResult) -> dict:
             "formula": forms.FORMS[fit.best.form].formula,
             "cor": fit.best.cor,
             "rms": fit.best.rms,
+            "nrmse": fit.best.nrmse,
+            "cmc_between_steps": result.averaged.cmc[name],
             "candidates": [
-                {"form": f.form, "coefficients": dict(f.coefficients), "cor": f.cor, "rms": f.rms, "score": f.score}
+                {
+                    "form": f.form,
+                    "coefficients": dict(f.coefficients),
+                    "cor": f.cor,
+                    "rms": f.rms,
+                    "nrmse": f.nrmse,
+                    "score": f.score,
+                    "at_bound": list(f.at_bound),
+                    "extrapolation_overshoot": f.overshoot,
+                    "rejected": f.rejected,
+                }
                 for f in fit.tried
             ],
         }
@@ -137,7 +162,11 @@ def fit_document(result: FitResult) -> dict:
         "schema": FIT_SCHEMA,
         "subject_id": result.subject_id,
         "functions": functions,
-        "selection": f"per function, the highest COR - {PARAMETER_PENALTY:g} x (number of coefficients)",
+        "selection": f"per function, the highest COR - {PARAMETER_PENALTY:g} x (number of coefficients) among the "
+        f"forms with no coefficient at a bound and within the data's range over [T, {EXTRAPOLATION:g} T] (knees "
+        "+-0.1 rad, slope +-10 % of its range)",
+        "cmc": "Kadaba et al. 1989 coefficient of multiple correlation between the steps (within-day form)",
+        "nrmse": "rms residual of the fit over the averaged curve's range (peak to peak)",
         "steps": {
             "count": len(av.steps),
             "summary": result.step_summary,
@@ -156,10 +185,15 @@ def fit_document(result: FitResult) -> dict:
             "spread": av.spread,
         },
         "source": {
-            "path": result.source.path,
+            "name": result.source.name,
             "sha256": result.source.sha256,
             "bytes": result.source.bytes,
             "format": result.source.format,
+            "relative_path": result.source.relative_path,
+        },
+        "plausibility": {
+            "allowed": result.options.allow_implausible,
+            "problems": [{"side": p.side, "check": p.check, "message": p.message} for p in result.implausible],
         },
         "options": result.options.as_dict(),
         "trial": {
@@ -182,7 +216,7 @@ def write_fit(result: FitResult, out_dir: str | Path) -> dict[str, Path]:
     out.mkdir(parents=True, exist_ok=True)
     header = (
         f"# Subject {result.subject_id}, fitted by `prosim fit` (prosim {result.prosim_version}) from "
-        f"{result.source.path}\n# on {result.created}. SI units and radians. The human functions are "
+        f"{result.source.name}\n# on {result.created}. SI units and radians. The human functions are "
         "functions of the phase variable tau (s).\n# fit.json beside this file has every candidate form, "
         "the steps and the curves; fit.png shows them (the paper's Fig. 3).\n"
     )

@@ -7,6 +7,7 @@ and ``fit.json``, :mod:`prosim.render.fit_figure` into the table and the figure.
 from __future__ import annotations
 
 import hashlib
+import os
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -19,6 +20,7 @@ from prosim.analysis.fit.events import Events, gait_events
 from prosim.analysis.fit.fitting import CANDIDATES, FunctionFit, fit_function
 from prosim.analysis.fit.kinematics import BEHAVIOURS, AveragedSteps, lowpass, segment_lengths, step_curves
 from prosim.analysis.fit.options import FitOptions
+from prosim.analysis.fit.plausibility import Problem, check_plausibility
 from prosim.analysis.fit.readers import read_recording
 from prosim.analysis.fit.trial import Trial, sagittal_trial
 from prosim.control.forms import FORMS
@@ -51,12 +53,29 @@ def parse_forms(text: str | None) -> dict[str, tuple[str, ...]]:
 
 @dataclass(frozen=True)
 class SourceFile:
-    """The data file as read: path as given, content hash, size, format."""
+    """The data file as read: its name, content hash, size and format, and its path relative to the subject's
+    folder (None when there is no folder; never absolute, so the subject file does not depend on where
+    ``prosim fit`` ran)."""
 
-    path: str
+    name: str
     sha256: str
     bytes: int
     format: str
+    relative_path: str | None = None
+
+    def describe(self) -> str:
+        """``sagittal.csv (csv, 55713 bytes, sha256 74ff...)`` and where it is from the subject's folder."""
+        where = f", at {self.relative_path} from the subject's folder" if self.relative_path else ""
+        return f"{self.name} ({self.format}, {self.bytes} bytes, sha256 {self.sha256}{where})"
+
+
+def _relative(path: Path, out_dir: Path | None) -> str | None:
+    if out_dir is None:
+        return None
+    try:
+        return Path(os.path.relpath(path.resolve(), out_dir.resolve())).as_posix()
+    except ValueError:  # pragma: no cover - another drive (Windows): no relative path exists
+        return None
 
 
 @dataclass(frozen=True, eq=False)
@@ -78,6 +97,7 @@ class FitResult:
     masses: Mapping[str, float | str]
     height: float | None
     notes: tuple[str, ...]
+    implausible: tuple[Problem, ...]
     prosim_version: str
     created: str
 
@@ -193,16 +213,41 @@ def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str |
     trial = lowpass(raw, options.cutoff_hz)
     events = gait_events(trial, options.events)
     averaged = step_curves(trial, events, options.hip_point)
-    fits = {name: fit_function(name, averaged.tau, averaged.mean[name], options.forms.get(name)) for name in BEHAVIOURS}
+    height = options.height if options.height is not None else trial.height
+    prosthetic = {"left": "L", "right": "R", None: None}[options.prosthetic_side]
+    implausible = tuple(check_plausibility(trial, events, height, prosthetic))
+    if implausible and not options.allow_implausible:
+        message = (
+            f"{path}: implausible walking data: "
+            + "; ".join(p.message for p in implausible)
+            + ". If the data are right (an unusual gait), pass --allow-implausible to fit anyway"
+        )
+        raise DesignError(message, [(f"data.{p.side}.{p.check}", p.message) for p in implausible])
+    fits = {}
+    for name in BEHAVIOURS:
+        try:
+            fits[name] = fit_function(name, averaged.tau, averaged.mean[name], options.forms.get(name))
+        except DesignError as exc:
+            raise DesignError(f"{path}: {exc}", exc.problems) from exc
     if fits["hip_position"].best.coefficients["c1"] <= 0:
         raise DesignError(
             f"{path}: the hip does not move forward over the stance foot (fitted v_hip "
             f"{fits['hip_position'].best.coefficients['c1']:.3f} m/s)",
             [("data", "hip speed <= 0")],
         )
-    height = options.height if options.height is not None else trial.height
-    source = SourceFile(str(path), _sha256(path), path.stat().st_size, recording.format)
-    notes = (*trial.notes, f"events: {events.method}" + (f" ({'; '.join(events.notes)})" if events.notes else ""))
+    source = SourceFile(
+        path.name,
+        _sha256(path),
+        path.stat().st_size,
+        recording.format,
+        _relative(path, Path(out_dir) if out_dir is not None else None),
+    )
+    warnings = tuple(f"IMPLAUSIBLE (--allow-implausible): {p.message}" for p in implausible)
+    notes = (
+        *trial.notes,
+        f"events: {events.method}" + (f" ({'; '.join(events.notes)})" if events.notes else ""),
+        *warnings,
+    )
     return FitResult(
         subject_id,
         source,
@@ -215,6 +260,7 @@ def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str |
         masses,
         height,
         notes,
+        implausible,
         prosim.__version__,
         datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
     )
