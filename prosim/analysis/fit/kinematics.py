@@ -17,9 +17,11 @@ and the stance knee on the stance leg (hip, knee, ankle of S), the slope and the
 That is how the model uses them (the hip position and the stance knee place the hip over the stance foot; the
 slope and the swing knee place the swing foot from the hip). Measuring the hip position and the slope from the
 midpoint of the two hips instead (``hip_point="midpoint"``) mixes the chains; on the Fukuchi trial it makes the
-model's swing foot strike before the slope's most forward point and the walker has no periodic orbit
-(docs/fit.md). The landmarks are low-pass filtered first (:func:`lowpass`: a second-order Butterworth run forward
-and backward, so zero lag and a fourth-order roll-off; 6 Hz by default). Run twice, the filter's -3 dB point
+model's swing foot strike before the slope's most forward point and the walker's orbit is much less stable
+(spectral radius 0.58 against 0.24) and infeasible (docs/fit.md).
+
+The landmarks are low-pass filtered first (:func:`lowpass`: a second-order Butterworth run forward and backward,
+so zero lag and a fourth-order roll-off; 6 Hz by default). Run twice, the filter's -3 dB point
 falls to 0.802 of its design cutoff (Winter 2009, section 3.4.4.3: (2^(1/2) - 1)^(1/4) for two passes of a
 second-order filter), so the filter is designed at cutoff / 0.802 and the combined -3 dB point is the cutoff
 asked for; :func:`effective_cutoff` measures it from the digital filter's response. Each step's curves are
