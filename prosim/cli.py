@@ -277,6 +277,14 @@ def fit(
         Literal["harrington", "davis"] | None,
         typer.Option(help="Hip centres from the pelvis, for files without hip markers: harrington (default), davis."),
     ] = None,
+    anthropometrics: Annotated[
+        Literal["winter", "deleva-male", "deleva-female"] | None,
+        typer.Option(help="Segment table: winter (default), deleva-male, deleva-female (de Leva 1996)."),
+    ] = None,
+    side: Annotated[
+        Literal["left", "right", "both"] | None,
+        typer.Option(help="Average the steps standing on the left, right or both (default) legs."),
+    ] = None,
     allow_implausible: Annotated[
         bool, typer.Option(help="Write the subject even if a leg fails the physiological checks (warns).")
     ] = False,
@@ -297,6 +305,8 @@ def fit(
             "events": events,
             "hip_point": hip_point,
             "hip_centre": hip_centre,
+            "anthropometrics": anthropometrics,
+            "side": side,
         }
         options = fitting.FitOptions(
             **{name: value for name, value in defaults.items() if value is not None},

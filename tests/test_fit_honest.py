@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 import hashlib
+import json
 from pathlib import Path
 
 import numpy as np
@@ -23,9 +24,11 @@ from numpy.testing import assert_allclose
 from typer.testing import CliRunner
 
 from prosim.analysis.fit import FitOptions, fit_data, subject_document
-from prosim.analysis.fit.anthropometrics import segment_inertias
+from prosim.analysis.fit.anthropometrics import segment_inertias, segment_masses
+from prosim.analysis.fit.events import Events
 from prosim.analysis.fit.fitting import EXTRAPOLATION, FormFit, fit_form, fit_function, overshoot
-from prosim.analysis.fit.kinematics import DUAL_PASS_CORRECTION, cmc, effective_cutoff, knee_angle
+from prosim.analysis.fit.kinematics import DUAL_PASS_CORRECTION, cmc, effective_cutoff, knee_angle, step_curves
+from prosim.analysis.fit.output import fit_document
 from prosim.analysis.fit.plausibility import check_plausibility
 from prosim.cli import app
 from prosim.errors import DesignError
@@ -263,3 +266,41 @@ def test_the_fitted_subject_carries_winters_segments(real):
     seg = subject_document(real)["segments"]
     assert seg["thigh"]["com"] == 0.433 and seg["shank"]["com"] == pytest.approx(0.5678, abs=1e-4)
     assert seg["thigh"]["inertia"] > 0 and seg["shank"]["inertia"] > 0
+
+
+def test_de_leva_masses_and_inertias_by_hand(tmp_path):
+    # de Leva 1996, Table 4, males: thigh 14.16 %, com 0.4095, r 0.329; leg 4.33 %, 0.4459, 0.255; foot 1.37 %
+    m = segment_masses(70.0, table="deleva-male")
+    assert_allclose([m["thigh"], m["shank"]], [9.912, 3.99], rtol=0, atol=ALGEBRA, err_msg="de Leva masses")
+    assert_allclose(m["hip"], 70.0 - 2 * (9.912 + 3.99), rtol=0, atol=ALGEBRA, err_msg="the rest at the hip")
+    out = segment_inertias({"thigh": 9.912, "shank": 3.99}, {"thigh": 0.39, "shank": 0.42}, "deleva-male")
+    assert out["thigh"]["com"] == 0.4095
+    assert_allclose(out["thigh"]["inertia"], 9.912 * (0.329 * 0.39) ** 2, rtol=0, atol=ALGEBRA, err_msg="thigh")
+    m_leg, m_foot = 70 * 0.0433, 70 * 0.0137
+    c = (m_leg * 0.4459 * 0.42 + m_foot * 0.42) / 3.99
+    about_knee = m_leg * (0.4459**2 + 0.255**2) * 0.42**2 + m_foot * 0.42**2
+    assert_allclose(out["shank"]["com"] * 0.42, c, rtol=0, atol=ALGEBRA, err_msg="shank com")
+    assert_allclose(out["shank"]["inertia"] + 3.99 * c**2, about_knee, rtol=0, atol=ALGEBRA, err_msg="about knee")
+    result = fit_data(CSV, FitOptions(mass=70, anthropometrics="deleva-female"), tmp_path)
+    assert_allclose(result.masses["thigh"], 70 * 0.1478, rtol=0, atol=ALGEBRA, err_msg="de Leva females")
+    assert subject_document(result)["segments"]["thigh"]["com"] == 0.3612
+    assert "de Leva" in str(result.masses["how"])
+
+
+def test_side_averages_only_the_steps_standing_on_that_leg(real, tmp_path):
+    left = fit_data(CSV, FitOptions(mass=70, side="left"), tmp_path)
+    right = fit_data(CSV, FitOptions(mass=70, side="right"), tmp_path)
+    assert [s.stance for s in left.averaged.steps] == ["L"]
+    assert [s.stance for s in right.averaged.steps] == ["R", "R"]
+    both = {(s.stance, s.start) for s in real.averaged.steps}
+    assert {(s.stance, s.start) for s in (*left.averaged.steps, *right.averaged.steps)} == both
+    doc = fit_document(left)  # one step: no CMC, and fit.json stays JSON (no NaN)
+    assert doc["functions"]["stance_knee"]["cmc_between_steps"] is None
+    assert "NaN" not in json.dumps(doc)
+
+
+def test_side_with_no_step_on_that_leg_is_an_error_naming_side(real):
+    first = real.events.steps()[0]  # stance R
+    events = Events(first, (), "zeni")
+    with pytest.raises(DesignError, match=r"no complete step standing on the left leg; use --side both"):
+        step_curves(real.trial, events, stance=("L",))

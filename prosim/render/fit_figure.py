@@ -17,9 +17,9 @@ from rich.markup import escape
 from rich.table import Table
 
 from prosim.analysis.fit import FitResult
-from prosim.analysis.fit.anthropometrics import segment_inertias
 from prosim.analysis.fit.fitting import EXTRAPOLATION, PARAMETER_PENALTY
 from prosim.analysis.fit.kinematics import BEHAVIOURS
+from prosim.analysis.fit.output import finite_text
 from prosim.render.style import COLUMN_WIDTH, figure_style, new_figure, save_figure
 
 __all__ = ["PANELS", "fit_figure", "fit_tables", "write_fit_figure"]
@@ -70,8 +70,8 @@ def fit_tables(result: FitResult) -> list[Table]:
             best.form,
             _coefficients(best.coefficients),
             f"{best.cor:.4f}",
-            f"{best.nrmse:.3f}",
-            f"{result.averaged.cmc[name]:.3f}",
+            finite_text(best.nrmse),
+            finite_text(result.averaged.cmc[name]),
             f"{best.rms:.2g} {unit}".strip(),
         )
 
@@ -90,7 +90,7 @@ def fit_tables(result: FitResult) -> list[Table]:
         tried.add_row(name, *(cells.get(form, "") for form in forms))
 
     seg = Table(
-        title="segments (each leg; com from the proximal joint, I about the com: Winter's Table 4.1)",
+        title=f"segments (each leg; com from the proximal joint, I about the com: {result.options.anthropometrics})",
         title_justify="left",
     )
     seg_columns: tuple[tuple[str, JustifyMethod], ...] = (
@@ -103,7 +103,7 @@ def fit_tables(result: FitResult) -> list[Table]:
     for name, justify in seg_columns:
         seg.add_column(name, justify=justify, no_wrap=True)
     lengths = {k: result.lengths[k]["mean"] for k in ("thigh", "shank")}
-    inertias = segment_inertias({k: float(result.masses[k]) for k in ("thigh", "shank")}, lengths)
+    inertias = result.segments
     for name, label in (("thigh", "thigh (hip to knee)"), ("shank", "shank (knee to ankle)")):
         seg.add_row(
             label,
@@ -135,8 +135,8 @@ def fit_figure(result: FitResult) -> Figure:
             ax.plot(t_fit[~inside], best.values(t_fit[~inside]), color=FIT_COLOR, lw=0.9, ls=":")
             ax.axvline(T, color="0.6", lw=0.5)
             ax.set_title(
-                f"{title}: {best.form}, COR {best.cor:.4f}, NRMSE {best.nrmse:.3f}\nCMC of the steps "
-                f"{av.cmc[name]:.3f}",
+                f"{title}: {best.form}, COR {best.cor:.4f}, NRMSE {finite_text(best.nrmse)}\nCMC of the steps "
+                f"{finite_text(av.cmc[name])}",
                 loc="left",
             )
             ax.set_ylabel(label)

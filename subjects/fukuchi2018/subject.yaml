@@ -1,5 +1,5 @@
 # Subject fukuchi2018, fitted by `prosim fit` (prosim 0.1.0) from sagittal.csv
-# on 2026-12-17T13:09:13Z. SI units and radians. The human functions are functions of the phase variable tau (s).
+# on 2026-12-17T13:15:08Z. SI units and radians. The human functions are functions of the phase variable tau (s).
 # fit.json beside this file has every candidate form, the steps and the curves; fit.png shows them (the paper's Fig. 3).
 id: fukuchi2018
 description: Fitted by prosim fit from sagittal.csv (3 steps)
@@ -11,10 +11,10 @@ age: null
 height: null
 weight_printed: null
 notes:
-- 'Provenance: prosim 0.1.0 `prosim fit` on 2026-12-17T13:09:13Z; source file sagittal.csv (csv, 55713 bytes, sha256
+- 'Provenance: prosim 0.1.0 `prosim fit` on 2026-12-17T13:15:08Z; source file sagittal.csv (csv, 55713 bytes, sha256
   74ffac6cef3dd05bb19130fb6f01182b524b782da68903eea913d284f70bb84a, at sagittal.csv from the subject''s folder);
-  options {"cutoff_hz": 6.0, "events": "auto", "hip_centre": "harrington", "hip_point": "leg", "mass": 70.0, "max_gap":
-  0.1}.'
+  options {"anthropometrics": "winter", "cutoff_hz": 6.0, "events": "auto", "hip_centre": "harrington", "hip_point":
+  "leg", "mass": 70.0, "max_gap": 0.1, "side": "both"}.'
 - 'Fit quality: hip_position linear COR 0.9992 NRMSE 0.012 (steps'' CMC 0.999), swing_slope sinusoid COR 0.9996
   NRMSE 0.010 (steps'' CMC 0.999), stance_knee fourier3 COR 0.9985 NRMSE 0.014 (steps'' CMC 0.959), swing_knee fourier3
   COR 0.9999 NRMSE 0.003 (steps'' CMC 0.998); every candidate form, the steps and the curves are in fit.json beside
@@ -24,11 +24,11 @@ notes:
   so few steps the average, and so the fit, rests on these alone.'
 - 'Segment lengths measured from the markers in the sagittal plane, averaged over frames and legs: thigh (hip to
   knee) 0.3898 m (L 0.3871, R 0.3926, sd 0.0062), shank (knee to ankle) 0.4167 m (L 0.4146, R 0.4187, sd 0.0065).'
-- 'Segment masses: body mass 70 kg from --mass, distributed by Winter''s fractions (thigh 10.0 %, shank and foot
-  6.1 % of body mass per leg, the rest at the hip; Winter, Biomechanics and Motor Control of Human Movement, 4th
-  ed. (2009), Table 4.1). Centres of mass and inertias from Winter''s Table 4.1 (thigh: centre 0.433 of the length
-  from the hip, radius of gyration 0.323; shank: Winter''s leg, 0.433 and 0.302, plus the foot''s mass as a point
-  at the ankle), not the paper''s midpoint point masses (docs/model.md sections 4 and 11.5).'
+- 'Segment masses: body mass 70 kg from --mass, distributed by Winter, Biomechanics and Motor Control of Human Movement,
+  4th ed. (2009), Table 4.1: thigh 10.00 %, shank and foot 6.10 % of body mass per leg, the rest at the hip. Centres
+  of mass and inertias from the same table (thigh: centre 0.433 of the length from the hip, radius of gyration 0.323;
+  shank: the table''s leg, 0.433 and 0.302, plus the foot''s mass as a point at the ankle), not the paper''s midpoint
+  point masses (docs/model.md sections 4 and 11.5).'
 - 'Conventions (docs/model.md sections 3, 7): the model''s foot is a point at the ankle, so the ankle landmark is
   the foot; each function is measured on the chain of the leg it describes, from that leg''s own hip landmark (hip
   position and stance knee: the stance leg; slope and swing knee: the swing leg). tau = 0 at the heel strike that

@@ -219,8 +219,9 @@ class AveragedSteps:
         }
 
 
-def step_curves(trial: Trial, events: Events, hip_point: str = "leg") -> AveragedSteps:
-    """Every complete step's behaviours, resampled to the mean step duration, and their average.
+def step_curves(trial: Trial, events: Events, hip_point: str = "leg", stance: tuple[str, ...] = SIDES) -> AveragedSteps:
+    """Every complete step standing on a leg of ``stance``, its behaviours resampled to the mean step duration,
+    and their average.
 
     The grid has as many points as a mean step has samples, so the average is as dense as the data. Each step
     is interpolated by a cubic spline through its own samples only (heel strike to heel strike), so nothing
@@ -229,6 +230,14 @@ def step_curves(trial: Trial, events: Events, hip_point: str = "leg") -> Average
     pairs = [(a, b) for a, b in events.steps() if trial.time[0] <= a.time and b.time <= trial.time[-1]]
     if not pairs:
         raise DesignError(f"{trial.path}: no complete step inside the data", [("data", "no complete step")])
+    pairs = [(a, b) for a, b in pairs if a.side in stance]
+    if not pairs:
+        legs = " or ".join({"L": "left", "R": "right"}[s] for s in stance)
+        message = (
+            f"{trial.path}: no complete step standing on the {legs} leg; use --side both (or the other leg), "
+            "or a trial with more steps"
+        )
+        raise DesignError(message, [("side", message)])
     duration = float(np.mean([b.time - a.time for a, b in pairs]))
     n = max(21, int(round(duration * trial.rate)) + 1)
     s = np.linspace(0.0, 1.0, n)

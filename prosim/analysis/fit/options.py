@@ -10,7 +10,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, ModelWrapValidatorHandler, ValidationError, field_validator, model_validator
 
-from prosim.analysis.fit.anthropometrics import MASS_RANGE
+from prosim.analysis.fit.anthropometrics import MASS_RANGE, AnthropometricTable
 from prosim.analysis.fit.events import EventMethod
 from prosim.analysis.fit.kinematics import CUTOFF_HZ, HipPoint
 from prosim.analysis.fit.pelvis import HipCentreMethod
@@ -122,6 +122,16 @@ class FitOptions(FrozenModel):
         "or midpoint (of the two hips)",
     )
 
+    anthropometrics: AnthropometricTable = Field(
+        default="winter",
+        description="The segment table for the masses (from the body mass), the centres of mass and the inertias: "
+        "winter (Winter 2009, Table 4.1), deleva-male or deleva-female (de Leva 1996, Table 4)",
+    )
+    side: Literal["left", "right", "both"] = Field(
+        default="both",
+        description="The steps averaged, by their stance leg: left, right or both (a step standing on a leg gives "
+        "that leg's stance functions and the other's swing functions)",
+    )
     allow_implausible: bool = Field(
         default=False,
         description="Write the subject even when a leg fails the physiological checks (a warning, not an "

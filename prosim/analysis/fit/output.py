@@ -5,9 +5,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import yaml
 
-from prosim.analysis.fit.anthropometrics import segment_inertias
+from prosim.analysis.fit.anthropometrics import TABLES
 from prosim.analysis.fit.fitting import EXTRAPOLATION, PARAMETER_PENALTY
 from prosim.analysis.fit.kinematics import BEHAVIOURS
 from prosim.analysis.fit.pipeline import FitResult
@@ -15,11 +16,21 @@ from prosim.config import parse_subject
 from prosim.control import forms
 from prosim.errors import DesignError
 
-__all__ = ["FIT_SCHEMA", "fit_document", "subject_document", "write_fit"]
+__all__ = ["FIT_SCHEMA", "finite_text", "fit_document", "subject_document", "write_fit"]
 
 FIT_SCHEMA = 1
 
 _UNITS = {"hip_position": "m", "swing_slope": "", "stance_knee": "rad", "swing_knee": "rad"}
+
+
+def _finite(x: float) -> float | None:
+    """``x``, or None when it is NaN or infinite (JSON has no NaN)."""
+    return float(x) if np.isfinite(x) else None
+
+
+def finite_text(x: float, digits: int = 3) -> str:
+    """``x`` to ``digits`` decimals, or ``-`` when undefined (a CMC of one step)."""
+    return f"{x:.{digits}f}" if np.isfinite(x) else "-"
 
 
 def _round(x: float, digits: int = 6) -> float:
@@ -46,8 +57,9 @@ def _function(result: FitResult, name: str) -> dict:
     note = (
         f"Fitted by prosim fit (least squares, the paper's eq. 8) to the average of {len(result.averaged.steps)} "
         f"steps over tau in [0, {result.averaged.duration:.3f}] s: form {best.form} ({formula}),"
-        f" COR {best.cor:.4f}, rms residual {best.rms:.3g}{' ' + unit if unit else ''}, NRMSE {best.nrmse:.3f}; "
-        f"CMC between the steps {result.averaged.cmc[name]:.3f}; {chosen}.{frame}"
+        f" COR {best.cor:.4f}, rms residual {best.rms:.3g}{' ' + unit if unit else ''}, "
+        f"NRMSE {finite_text(best.nrmse)}; CMC between the steps {finite_text(result.averaged.cmc[name])}; "
+        f"{chosen}.{frame}"
     )
     return {
         "form": best.form,
@@ -62,9 +74,10 @@ def subject_document(result: FitResult) -> dict:
     """The subject file's content, validated against prosim's subject schema."""
     src, opts = result.source, result.options
     lengths, masses = result.lengths, result.masses
+    table = TABLES[opts.anthropometrics]
     quality = ", ".join(
         f"{name} {result.fits[name].best.form} COR {result.fits[name].best.cor:.4f} NRMSE "
-        f"{result.fits[name].best.nrmse:.3f} (steps' CMC {result.averaged.cmc[name]:.3f})"
+        f"{finite_text(result.fits[name].best.nrmse)} (steps' CMC {finite_text(result.averaged.cmc[name])})"
         for name in BEHAVIOURS
     )
     given = {k: v for k, v in opts.as_dict().items() if v not in (None, {}, 0.0, "") and k != "source"}
@@ -78,19 +91,17 @@ def subject_document(result: FitResult) -> dict:
         f"{lengths['thigh']['R']:.4f}, sd {lengths['thigh']['std']:.4f}), shank (knee to ankle) "
         f"{lengths['shank']['mean']:.4f} m (L {lengths['shank']['L']:.4f}, R {lengths['shank']['R']:.4f}, sd "
         f"{lengths['shank']['std']:.4f}).",
-        f"Segment masses: {masses['how']}. Centres of mass and inertias from Winter's Table 4.1 (thigh: centre "
-        "0.433 of the length from the hip, radius of gyration 0.323; shank: Winter's leg, 0.433 and 0.302, plus the "
-        "foot's mass as a point at the ankle), not the paper's midpoint point masses (docs/model.md sections 4 "
-        "and 11.5).",
+        f"Segment masses: {masses['how']}. Centres of mass and inertias from the same table (thigh: centre "
+        f"{table['thigh']['com']:g} of the length from the hip, radius of gyration {table['thigh']['gyration']:g}; "
+        f"shank: the table's leg, {table['leg']['com']:g} and {table['leg']['gyration']:g}, plus the foot's mass "
+        "as a point at the ankle), not the paper's midpoint point masses (docs/model.md sections 4 and 11.5).",
         "Conventions (docs/model.md sections 3, 7): the model's foot is a point at the ankle, so the ankle landmark is "
         "the foot; each function is measured on the chain of the leg it describes, from that leg's own hip landmark "
         "(hip position and stance knee: the stance leg; slope and swing knee: the swing leg). tau = 0 at the heel "
         "strike that starts a step.",
         *[f"Data: {note}" for note in result.notes],
     ]
-    inertias = segment_inertias(
-        {k: float(masses[k]) for k in ("thigh", "shank")}, {k: lengths[k]["mean"] for k in ("thigh", "shank")}
-    )
+    inertias = result.segments
     doc = {
         "id": result.subject_id,
         "description": f"Fitted by prosim fit from {src.name} ({len(result.averaged.steps)} steps)",
@@ -141,15 +152,15 @@ def fit_document(result: FitResult) -> dict:
             "formula": forms.FORMS[fit.best.form].formula,
             "cor": fit.best.cor,
             "rms": fit.best.rms,
-            "nrmse": fit.best.nrmse,
-            "cmc_between_steps": result.averaged.cmc[name],
+            "nrmse": _finite(fit.best.nrmse),
+            "cmc_between_steps": _finite(result.averaged.cmc[name]),
             "candidates": [
                 {
                     "form": f.form,
                     "coefficients": dict(f.coefficients),
                     "cor": f.cor,
                     "rms": f.rms,
-                    "nrmse": f.nrmse,
+                    "nrmse": _finite(f.nrmse),
                     "score": f.score,
                     "at_bound": list(f.at_bound),
                     "extrapolation_overshoot": f.overshoot,
@@ -203,7 +214,13 @@ def fit_document(result: FitResult) -> dict:
             "labels": {f"{side}_{lm}": label for (side, lm), label in result.trial.labels.items()},
             "notes": list(result.notes),
         },
-        "anthropometrics": {"lengths": result.lengths, "masses": dict(result.masses), "height": result.height},
+        "anthropometrics": {
+            "lengths": result.lengths,
+            "masses": dict(result.masses),
+            "segments": {k: dict(v) for k, v in result.segments.items()},
+            "table": result.options.anthropometrics,
+            "height": result.height,
+        },
         "prosim_version": result.prosim_version,
         "created": result.created,
     }

@@ -15,7 +15,7 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import prosim
-from prosim.analysis.fit.anthropometrics import WINTER_SOURCE, segment_masses
+from prosim.analysis.fit.anthropometrics import SOURCES, TABLES, segment_inertias, segment_masses
 from prosim.analysis.fit.events import Events, gait_events
 from prosim.analysis.fit.fitting import CANDIDATES, FunctionFit, fit_function
 from prosim.analysis.fit.kinematics import BEHAVIOURS, AveragedSteps, lowpass, segment_lengths, step_curves
@@ -83,7 +83,9 @@ class FitResult:
     """A finished fit: the data as used, the steps, the fitted functions and the anthropometrics.
 
     ``masses`` (kg) has ``hip``, ``thigh`` and ``shank`` (each leg) and ``how`` (in words); ``lengths`` is
-    :func:`prosim.analysis.fit.kinematics.segment_lengths`.
+    :func:`prosim.analysis.fit.kinematics.segment_lengths`; ``segments`` has the thigh's and the shank's ``com``
+    (fraction of the length from the proximal joint) and ``inertia`` about it (kg m^2,
+    :func:`prosim.analysis.fit.anthropometrics.segment_inertias`).
     """
 
     subject_id: str
@@ -95,6 +97,7 @@ class FitResult:
     fits: Mapping[str, FunctionFit]
     lengths: Mapping[str, Mapping[str, float]]
     masses: Mapping[str, float | str]
+    segments: Mapping[str, Mapping[str, float]]
     height: float | None
     notes: tuple[str, ...]
     implausible: tuple[Problem, ...]
@@ -161,11 +164,12 @@ def _masses(options: FitOptions, trial: Trial) -> dict[str, float | str]:
             "masses then follow Winter's fractions) or --segment-masses hip=..,thigh=..,shank=..",
             [("mass", "no body mass")],
         )
+    t = TABLES[options.anthropometrics]
     return {
-        **segment_masses(mass, where),
-        "how": f"body mass {mass:g} kg from {'--mass' if where == '--mass' else 'the file'}, distributed by Winter's "
-        f"fractions (thigh 10.0 %, shank and foot 6.1 % of body mass per leg, the rest at the hip; "
-        f"{WINTER_SOURCE})",
+        **segment_masses(mass, where, options.anthropometrics),
+        "how": f"body mass {mass:g} kg from {'--mass' if where == '--mass' else 'the file'}, distributed by "
+        f"{SOURCES[options.anthropometrics]}: thigh {100 * t['thigh']['mass']:.2f} %, shank and foot "
+        f"{100 * (t['leg']['mass'] + t['foot']['mass']):.2f} % of body mass per leg, the rest at the hip",
     }
 
 
@@ -212,7 +216,8 @@ def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str |
     masses = _masses(options, raw)
     trial = lowpass(raw, options.cutoff_hz)
     events = gait_events(trial, options.events)
-    averaged = step_curves(trial, events, options.hip_point)
+    stance = {"left": ("L",), "right": ("R",), "both": ("L", "R")}[options.side]
+    averaged = step_curves(trial, events, options.hip_point, stance)
     height = options.height if options.height is not None else trial.height
     prosthetic = {"left": "L", "right": "R", None: None}[options.prosthetic_side]
     implausible = tuple(check_plausibility(trial, events, height, prosthetic))
@@ -235,6 +240,7 @@ def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str |
             f"{fits['hip_position'].best.coefficients['c1']:.3f} m/s)",
             [("data", "hip speed <= 0")],
         )
+    lengths = segment_lengths(trial)
     source = SourceFile(
         path.name,
         _sha256(path),
@@ -256,8 +262,13 @@ def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str |
         events,
         averaged,
         fits,
-        segment_lengths(trial),
+        lengths,
         masses,
+        segment_inertias(
+            {k: float(masses[k]) for k in ("thigh", "shank")},
+            {k: lengths[k]["mean"] for k in ("thigh", "shank")},
+            options.anthropometrics,
+        ),
         height,
         notes,
         implausible,
