@@ -304,3 +304,19 @@ def test_side_with_no_step_on_that_leg_is_an_error_naming_side(real):
     events = Events(first, (), "zeni")
     with pytest.raises(DesignError, match=r"no complete step standing on the left leg; use --side both"):
         step_curves(real.trial, events, stance=("L",))
+
+
+def test_step_length_is_checked_against_the_leg_length(real):
+    # the whole left leg 0.3 m back: lengths and knee angles unchanged, steps onto the left leg 0.3 m shorter
+    # (0.37 leg lengths, below 0.5) and onto the right 0.3 m longer (still inside 0.5-1.2)
+    back = {key: p - np.array([0.3, 0.0]) if key[0] == "L" else p for key, p in real.trial.landmarks.items()}
+    trial = real.trial.replace_landmarks(back, "left leg moved back")
+    problems = check_plausibility(trial, real.events, None)
+    assert [(p.side, p.check) for p in problems] == [("L", "step_length")], problems
+    leg = sum(
+        np.mean(np.hypot(*(real.trial.point("L", a) - real.trial.point("L", b)).T))
+        for a, b in (("hip", "knee"), ("knee", "ankle"))
+    )
+    hs = [e.time for e in real.events.heel_strikes if e.side == "L"]
+    gap = np.interp(hs, trial.time, trial.point("L", "ankle")[:, 0] - trial.point("R", "ankle")[:, 0])
+    assert f"{np.mean(gap) / leg:.2f} leg lengths" in problems[0].message
