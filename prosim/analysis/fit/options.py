@@ -6,11 +6,11 @@ The command line's defaults are these fields' own (``prosim fit`` passes only th
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 from pydantic import Field, ModelWrapValidatorHandler, ValidationError, field_validator, model_validator
 
-from prosim.analysis.fit.anthropometrics import MASS_RANGE
+from prosim.analysis.fit.anthropometrics import MASS_RANGE, AnthropometricTable
 from prosim.analysis.fit.events import EventMethod
 from prosim.analysis.fit.kinematics import CUTOFF_HZ, HipPoint
 from prosim.analysis.fit.pelvis import HipCentreMethod
@@ -120,6 +120,27 @@ class FitOptions(FrozenModel):
         default="leg",
         description="Where the hip position and the slope are measured from: leg (each leg's own hip landmark) "
         "or midpoint (of the two hips)",
+    )
+
+    anthropometrics: AnthropometricTable = Field(
+        default="winter",
+        description="The segment table for the masses (from the body mass), the centres of mass and the inertias: "
+        "winter (Winter 2009, Table 4.1), deleva-male or deleva-female (de Leva 1996, Table 4)",
+    )
+    side: Literal["left", "right", "both"] = Field(
+        default="both",
+        description="The steps averaged, by their stance leg: left, right or both (a step standing on a leg gives "
+        "that leg's stance functions and the other's swing functions)",
+    )
+    allow_implausible: bool = Field(
+        default=False,
+        description="Write the subject even when a leg fails the physiological checks (a warning, not an "
+        "error; prosim.analysis.fit.plausibility)",
+    )
+    prosthetic_side: Literal["left", "right"] | None = Field(
+        default=None,
+        description="The leg that is a prosthesis, checked against the prosthetic ranges (its knee may "
+        "hyperextend); None: both legs are human",
     )
 
     @model_validator(mode="wrap")

@@ -7,6 +7,7 @@ and ``fit.json``, :mod:`prosim.render.fit_figure` into the table and the figure.
 from __future__ import annotations
 
 import hashlib
+import os
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -14,11 +15,12 @@ from datetime import UTC, datetime
 from pathlib import Path
 
 import prosim
-from prosim.analysis.fit.anthropometrics import WINTER_SOURCE, segment_masses
+from prosim.analysis.fit.anthropometrics import SOURCES, TABLES, segment_inertias, segment_masses
 from prosim.analysis.fit.events import Events, gait_events
 from prosim.analysis.fit.fitting import CANDIDATES, FunctionFit, fit_function
 from prosim.analysis.fit.kinematics import BEHAVIOURS, AveragedSteps, lowpass, segment_lengths, step_curves
 from prosim.analysis.fit.options import FitOptions
+from prosim.analysis.fit.plausibility import Problem, check_plausibility
 from prosim.analysis.fit.readers import read_recording
 from prosim.analysis.fit.trial import Trial, sagittal_trial
 from prosim.control.forms import FORMS
@@ -51,12 +53,29 @@ def parse_forms(text: str | None) -> dict[str, tuple[str, ...]]:
 
 @dataclass(frozen=True)
 class SourceFile:
-    """The data file as read: path as given, content hash, size, format."""
+    """The data file as read: its name, content hash, size and format, and its path relative to the subject's
+    folder (None when there is no folder; never absolute, so the subject file does not depend on where
+    ``prosim fit`` ran)."""
 
-    path: str
+    name: str
     sha256: str
     bytes: int
     format: str
+    relative_path: str | None = None
+
+    def describe(self) -> str:
+        """``sagittal.csv (csv, 55713 bytes, sha256 74ff...)`` and where it is from the subject's folder."""
+        where = f", at {self.relative_path} from the subject's folder" if self.relative_path else ""
+        return f"{self.name} ({self.format}, {self.bytes} bytes, sha256 {self.sha256}{where})"
+
+
+def _relative(path: Path, out_dir: Path | None) -> str | None:
+    if out_dir is None:
+        return None
+    try:
+        return Path(os.path.relpath(path.resolve(), out_dir.resolve())).as_posix()
+    except ValueError:  # pragma: no cover - another drive (Windows): no relative path exists
+        return None
 
 
 @dataclass(frozen=True, eq=False)
@@ -64,7 +83,9 @@ class FitResult:
     """A finished fit: the data as used, the steps, the fitted functions and the anthropometrics.
 
     ``masses`` (kg) has ``hip``, ``thigh`` and ``shank`` (each leg) and ``how`` (in words); ``lengths`` is
-    :func:`prosim.analysis.fit.kinematics.segment_lengths`.
+    :func:`prosim.analysis.fit.kinematics.segment_lengths`; ``segments`` has the thigh's and the shank's ``com``
+    (fraction of the length from the proximal joint) and ``inertia`` about it (kg m^2,
+    :func:`prosim.analysis.fit.anthropometrics.segment_inertias`).
     """
 
     subject_id: str
@@ -76,8 +97,10 @@ class FitResult:
     fits: Mapping[str, FunctionFit]
     lengths: Mapping[str, Mapping[str, float]]
     masses: Mapping[str, float | str]
+    segments: Mapping[str, Mapping[str, float]]
     height: float | None
     notes: tuple[str, ...]
+    implausible: tuple[Problem, ...]
     prosim_version: str
     created: str
 
@@ -141,11 +164,12 @@ def _masses(options: FitOptions, trial: Trial) -> dict[str, float | str]:
             "masses then follow Winter's fractions) or --segment-masses hip=..,thigh=..,shank=..",
             [("mass", "no body mass")],
         )
+    t = TABLES[options.anthropometrics]
     return {
-        **segment_masses(mass, where),
-        "how": f"body mass {mass:g} kg from {'--mass' if where == '--mass' else 'the file'}, distributed by Winter's "
-        f"fractions (thigh 10.0 %, shank and foot 6.1 % of body mass per leg, the rest at the hip; "
-        f"{WINTER_SOURCE})",
+        **segment_masses(mass, where, options.anthropometrics),
+        "how": f"body mass {mass:g} kg from {'--mass' if where == '--mass' else 'the file'}, distributed by "
+        f"{SOURCES[options.anthropometrics]}: thigh {100 * t['thigh']['mass']:.2f} %, shank and foot "
+        f"{100 * (t['leg']['mass'] + t['foot']['mass']):.2f} % of body mass per leg, the rest at the hip",
     }
 
 
@@ -192,17 +216,44 @@ def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str |
     masses = _masses(options, raw)
     trial = lowpass(raw, options.cutoff_hz)
     events = gait_events(trial, options.events)
-    averaged = step_curves(trial, events, options.hip_point)
-    fits = {name: fit_function(name, averaged.tau, averaged.mean[name], options.forms.get(name)) for name in BEHAVIOURS}
+    stance = {"left": ("L",), "right": ("R",), "both": ("L", "R")}[options.side]
+    averaged = step_curves(trial, events, options.hip_point, stance)
+    height = options.height if options.height is not None else trial.height
+    prosthetic = {"left": "L", "right": "R", None: None}[options.prosthetic_side]
+    implausible = tuple(check_plausibility(trial, events, height, prosthetic))
+    if implausible and not options.allow_implausible:
+        message = (
+            f"{path}: implausible walking data: "
+            + "; ".join(p.message for p in implausible)
+            + ". If the data are right (an unusual gait), pass --allow-implausible to fit anyway"
+        )
+        raise DesignError(message, [(f"data.{p.side}.{p.check}", p.message) for p in implausible])
+    fits = {}
+    for name in BEHAVIOURS:
+        try:
+            fits[name] = fit_function(name, averaged.tau, averaged.mean[name], options.forms.get(name))
+        except DesignError as exc:
+            raise DesignError(f"{path}: {exc}", exc.problems) from exc
     if fits["hip_position"].best.coefficients["c1"] <= 0:
         raise DesignError(
             f"{path}: the hip does not move forward over the stance foot (fitted v_hip "
             f"{fits['hip_position'].best.coefficients['c1']:.3f} m/s)",
             [("data", "hip speed <= 0")],
         )
-    height = options.height if options.height is not None else trial.height
-    source = SourceFile(str(path), _sha256(path), path.stat().st_size, recording.format)
-    notes = (*trial.notes, f"events: {events.method}" + (f" ({'; '.join(events.notes)})" if events.notes else ""))
+    lengths = segment_lengths(trial)
+    source = SourceFile(
+        path.name,
+        _sha256(path),
+        path.stat().st_size,
+        recording.format,
+        _relative(path, Path(out_dir) if out_dir is not None else None),
+    )
+    warnings = tuple(f"IMPLAUSIBLE (--allow-implausible): {p.message}" for p in implausible)
+    notes = (
+        *trial.notes,
+        f"events: {events.method}" + (f" ({'; '.join(events.notes)})" if events.notes else ""),
+        *warnings,
+    )
     return FitResult(
         subject_id,
         source,
@@ -211,10 +262,16 @@ def fit_data(path: str | Path, options: FitOptions | None = None, out_dir: str |
         events,
         averaged,
         fits,
-        segment_lengths(trial),
+        lengths,
         masses,
+        segment_inertias(
+            {k: float(masses[k]) for k in ("thigh", "shank")},
+            {k: lengths[k]["mean"] for k in ("thigh", "shank")},
+            options.anthropometrics,
+        ),
         height,
         notes,
+        implausible,
         prosim.__version__,
         datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
     )
