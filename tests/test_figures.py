@@ -30,7 +30,16 @@ from prosim.render.figures import (
     write_figures,
 )
 from prosim.render.run_folder import load_run
-from prosim.render.style import FALL_COLOR, PROSTHESIS_COLOR
+from prosim.render.style import (
+    FALL_COLOR,
+    PROSTHESIS_COLOR,
+    Margins,
+    figure_style,
+    fixed_subplots,
+    new_figure,
+    subplot_params,
+)
+from tests import tolerances as tol
 
 pytestmark = pytest.mark.images
 
@@ -124,6 +133,48 @@ def test_a_broken_result_json_is_a_design_error(tmp_path):
     (tmp_path / "result.json").write_text("{not json")
     with pytest.raises(DesignError, match="result.json"):
         load_run(tmp_path)
+
+
+# ----------------------------------------------------------------------------------------------------
+# Fixed layouts
+
+
+def test_fixed_subplots_put_the_axes_where_the_margins_say():
+    margins = Margins(left=0.5, right=0.1, bottom=0.4, top=0.3, wspace=0.55, hspace=0.45)
+    width, height = 3.5, 3.3
+    with figure_style():
+        fig = new_figure(width, height, layout="fixed")
+        axes = fixed_subplots(fig, 2, 3, margins)
+    assert axes.shape == (2, 3) and fig.get_layout_engine() is None
+    box = np.array([[ax.get_position().bounds for ax in row] for row in axes]) * [width, height, width, height]
+    axes_width = (width - 0.5 - 0.1 - 2 * 0.55) / 3
+    axes_height = (height - 0.4 - 0.3 - 0.45) / 2
+    np.testing.assert_allclose(box[..., 2], axes_width, rtol=0, atol=tol.ALGEBRA, err_msg="each axes' width (in)")
+    np.testing.assert_allclose(box[..., 3], axes_height, rtol=0, atol=tol.ALGEBRA, err_msg="each axes' height (in)")
+    np.testing.assert_allclose(box[:, 0, 0], 0.5, rtol=0, atol=tol.ALGEBRA, err_msg="left margin (in)")
+    np.testing.assert_allclose(box[:, -1, 0] + axes_width, width - 0.1, rtol=0, atol=tol.ALGEBRA, err_msg="right")
+    np.testing.assert_allclose(box[-1, :, 1], 0.4, rtol=0, atol=tol.ALGEBRA, err_msg="bottom margin (in)")
+    np.testing.assert_allclose(box[0, :, 1] + axes_height, height - 0.3, rtol=0, atol=tol.ALGEBRA, err_msg="top")
+    np.testing.assert_allclose(
+        box[0, 1, 0] - (box[0, 0, 0] + axes_width), 0.55, rtol=0, atol=tol.ALGEBRA, err_msg="space between columns (in)"
+    )
+    np.testing.assert_allclose(
+        box[0, 0, 1] - (box[1, 0, 1] + axes_height), 0.45, rtol=0, atol=tol.ALGEBRA, err_msg="space between rows (in)"
+    )
+
+
+def test_margins_that_leave_no_room_are_refused():
+    with pytest.raises(ValueError, match="no room"):
+        subplot_params(2.0, 2.0, 1, 2, Margins(left=1.0, right=1.0, bottom=0.1, top=0.1))
+
+
+def test_run_figures_use_fixed_layouts(any_run):
+    """Constrained layout measures every label at saving, about half of a figure's time (issue 13)."""
+    run = load_run(any_run)
+    for name, build in figures.BUILDERS.items():
+        if name == "contact" and not figures.has_contact(run):
+            continue
+        assert build(run).get_layout_engine() is None, f"{name}: a layout engine"
 
 
 # ----------------------------------------------------------------------------------------------------

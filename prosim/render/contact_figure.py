@@ -16,7 +16,15 @@ from matplotlib.patches import Patch
 
 from prosim.config.design import Limits
 from prosim.render.run_folder import RunData
-from prosim.render.style import COLUMN_WIDTH, HUMAN_STANCE_COLOR, PROSTHESIS_COLOR, figure_style, new_figure
+from prosim.render.style import (
+    COLUMN_WIDTH,
+    HUMAN_STANCE_COLOR,
+    PROSTHESIS_COLOR,
+    Margins,
+    figure_style,
+    fixed_subplots,
+    new_figure,
+)
 
 FRICTION_TOP = 2.0
 """The friction panel's top: above it |Fx|/Fz (which grows without bound as Fz falls to 0) is clipped."""
@@ -42,8 +50,9 @@ def contact_figure(run: RunData) -> Figure:
     weight = run.result.body_weight_N
     steps = run.result.steps
     with figure_style():
-        fig = new_figure(COLUMN_WIDTH, 4.2)
-        axes = fig.subplots(3, 1, sharex=True)
+        fig = new_figure(COLUMN_WIDTH, 4.2, layout="fixed")
+        margins = Margins(left=0.68, right=0.1, bottom=0.38, top=0.45, hspace=0.12)
+        axes = fixed_subplots(fig, 3, 1, margins, sharex=True)[:, 0]
         starts = [float(t[k == i][0]) for i in range(len(steps))]
         for ax in axes:
             for start in starts:
@@ -74,7 +83,7 @@ def contact_figure(run: RunData) -> Figure:
         ]
         if run.prosthetic:
             handles.insert(1, Line2D([], [], color=PROSTHESIS_COLOR, label="prosthetic stance"))
-        fig.legend(handles=handles, loc="outside upper center", ncols=2)
+        fig.legend(handles=handles, loc="upper center", ncols=2)
         for ax in axes:
             ax.grid(True, lw=0.3)
     return fig

@@ -24,9 +24,8 @@ from types import MappingProxyType
 from typing import Any
 
 import numpy as np
-from matplotlib.animation import PillowWriter
 from matplotlib.axes import Axes
-from matplotlib.figure import Figure, SubFigure
+from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from prosim.errors import DesignError
@@ -39,9 +38,12 @@ from prosim.render.style import (
     HUMAN_SWING_COLOR,
     PAGE_WIDTH,
     PROSTHESIS_COLOR,
+    Margins,
     domain_color,
     figure_style,
+    fixed_subplots,
     new_figure,
+    row_title,
     save_figure,
 )
 
@@ -76,6 +78,8 @@ OUTPUTS = (("hip speed", "m/s"), ("stance knee", "rad"), ("swing slope dx/dz", "
 TILES_PER_ROW = 7
 _TILE_BOTTOM, _TILE_TOP = -0.2, 0.9
 _FALL_ROOM = 0.6
+#: Room (in) above a row of axes for its title.
+_TITLE_ROOM = 0.22
 #: Frames per second of the walking animation (real time), periods it shows, its resolution.
 GIF_FPS = 25
 GIF_PERIODS = 3
@@ -207,25 +211,34 @@ def tiles_figure(run: RunData) -> Figure:
     instants, spacing = _tile_layout(traj, segs)
     with figure_style():
         span = TILES_PER_ROW * spacing + (_FALL_ROOM if run.fell else 0.0)  # m of x in a row
-        row_height = 0.98 * PAGE_WIDTH * (_TILE_TOP - _TILE_BOTTOM) / span + 0.22  # in: drawing, title
-        fig = new_figure(PAGE_WIDTH, row_height * len(segs) + (0.3 if run.prosthetic else 0.05))
-        rows = fig.subfigures(len(segs), 1, squeeze=False)[:, 0]  # an array: not squeezed
-        for k, (sub, seg, at) in enumerate(zip(rows, segs, instants, strict=True)):
-            _tile_row(sub, traj, seg, at, spacing, last=k == len(segs) - 1 and run.fell, label=fall_label(run))
+        drawing = 0.98 * PAGE_WIDTH * (_TILE_TOP - _TILE_BOTTOM) / span  # in: a row's height at equal aspect
+        margins = Margins(
+            left=0.01 * PAGE_WIDTH,
+            right=0.01 * PAGE_WIDTH,
+            bottom=0.3 if run.prosthetic else 0.05,
+            top=_TITLE_ROOM,
+            hspace=_TITLE_ROOM,
+        )
+        fig = new_figure(PAGE_WIDTH, (drawing + _TITLE_ROOM) * len(segs) + margins.bottom, layout="fixed")
+        rows = fixed_subplots(fig, len(segs), 1, margins)[:, 0]
+        for k, (ax, seg, at) in enumerate(zip(rows, segs, instants, strict=True)):
+            last = k == len(segs) - 1 and run.fell
+            _tile_row(fig, ax, traj, seg, at, spacing, last=last, label=fall_label(run))
         if run.prosthetic:
             fig.legend(
                 handles=[
                     Line2D([], [], color=PROSTHESIS_COLOR, lw=1.6, label="prosthesis"),
                     Line2D([], [], color=HUMAN_STANCE_COLOR, lw=1.6, label="human leg"),
                 ],
-                loc="outside lower center",
+                loc="lower center",
                 ncols=2,
             )
     return fig
 
 
 def _tile_row(
-    sub: SubFigure,
+    fig: Figure,
+    ax: Axes,
     traj: Mapping[str, np.ndarray],
     seg: _Segment,
     at: np.ndarray,
@@ -233,7 +246,6 @@ def _tile_row(
     last: bool,
     label: str,
 ) -> None:
-    ax = sub.add_subplot()
     pts = _points_at(traj, seg, at)
     for j, p in enumerate(pts):
         dx = j * spacing - p[2, 0]
@@ -258,12 +270,8 @@ def _tile_row(
     ax.set_aspect("equal")
     ax.set_axis_off()
     duration = at[-1] - at[0]
-    sub.suptitle(
-        f"{DOMAIN_WORDS.get(seg.domain, seg.domain)}  ({duration:.3f} s" + (", until the fall)" if last else ")"),
-        fontsize=7.5,
-        x=0.01,
-        ha="left",
-    )
+    until = ", until the fall)" if last else ")"
+    row_title(fig, ax, f"{DOMAIN_WORDS.get(seg.domain, seg.domain)}  ({duration:.3f} s{until}")
 
 
 # ----------------------------------------------------------------------------------------------------
@@ -280,8 +288,9 @@ def phase_figure(run: RunData) -> Figure:
     segs = _segments(traj)
     state = traj["state"]
     with figure_style():
-        fig = new_figure(COLUMN_WIDTH, 3.3)
-        axes = fig.subplots(2, 2).ravel()
+        fig = new_figure(COLUMN_WIDTH, 3.3, layout="fixed")
+        margins = Margins(left=0.5, right=0.1, bottom=0.4, top=0.3, wspace=0.55, hspace=0.45)
+        axes = fixed_subplots(fig, 2, 2, margins).ravel()
         for i, ax in enumerate(axes):
             _phase_panel(ax, run, segs, state, i)
         _phase_legend(fig, run, segs)
@@ -322,7 +331,7 @@ def _phase_legend(fig: Figure, run: RunData, segs: list[_Segment]) -> None:
         handles.append(Line2D([], [], ls="none", marker="o", mfc="white", mec="black", label="fixed point"))
     if run.fell:
         handles.append(Line2D([], [], ls="none", marker="x", mew=1.5, color=FALL_COLOR, label=fall_label(run)))
-    fig.legend(handles=handles, loc="outside upper center", ncols=len(handles))
+    fig.legend(handles=handles, loc="upper center", ncols=len(handles))
 
 
 # ----------------------------------------------------------------------------------------------------
@@ -338,11 +347,12 @@ def outputs_figure(run: RunData) -> Figure:
     traj = _require_trajectory(run)
     segs = _segments(traj)
     with figure_style():
-        fig = new_figure(PAGE_WIDTH, 0.45 + 1.55 * len(segs))
-        rows = fig.subfigures(len(segs), 1, squeeze=False)[:, 0]  # an array: not squeezed
-        for k, (sub, seg) in enumerate(zip(rows, segs, strict=True)):
+        fig = new_figure(PAGE_WIDTH, 0.45 + 1.55 * len(segs), layout="fixed")
+        margins = Margins(left=0.5, right=0.08, bottom=0.7, top=_TITLE_ROOM, wspace=0.58, hspace=0.4 + _TITLE_ROOM)
+        rows = fixed_subplots(fig, len(segs), len(OUTPUTS), margins)
+        for k, (axes, seg) in enumerate(zip(rows, segs, strict=True)):
             fell_here = run.fell and k == len(segs) - 1
-            _outputs_row(sub, run, traj, seg, fell_here)
+            _outputs_row(fig, axes, run, traj, seg, fell_here)
         domains = dict.fromkeys(seg.domain for seg in segs)
         handles = [
             Line2D(
@@ -362,12 +372,13 @@ def outputs_figure(run: RunData) -> Figure:
             handles.append(Line2D([], [], color=PROSTHESIS_COLOR, lw=1.4, label="prosthetic knee (PD)"))
         if run.fell:
             handles.append(Line2D([], [], ls="none", marker="x", mew=1.5, color=FALL_COLOR, label=fall_label(run)))
-        fig.legend(handles=handles, loc="outside lower center", ncols=len(handles))
+        fig.legend(handles=handles, loc="lower center", ncols=len(handles))
     return fig
 
 
-def _outputs_row(sub: SubFigure, run: RunData, traj: Mapping[str, np.ndarray], seg: _Segment, fell_here: bool) -> None:
-    axes = sub.subplots(1, len(OUTPUTS))
+def _outputs_row(
+    fig: Figure, axes: np.ndarray, run: RunData, traj: Mapping[str, np.ndarray], seg: _Segment, fell_here: bool
+) -> None:
     tau = traj["tau"][seg.rows]
     for j, (ax, (name, unit)) in enumerate(zip(axes, OUTPUTS, strict=True)):
         prosthetic = seg.prosthetic_knee == j
@@ -379,7 +390,7 @@ def _outputs_row(sub: SubFigure, run: RunData, traj: Mapping[str, np.ndarray], s
         ax.set_xlabel(r"$\tau$ (s)")
         ax.set_ylabel(f"{name} ({unit})")
         ax.grid(True)
-    sub.suptitle(DOMAIN_WORDS.get(seg.domain, seg.domain), fontsize=7.5, x=0.01, ha="left")
+    row_title(fig, axes[0], DOMAIN_WORDS.get(seg.domain, seg.domain))
 
 
 # ----------------------------------------------------------------------------------------------------
@@ -395,8 +406,10 @@ def torques_figure(run: RunData) -> Figure:
     traj = _require_trajectory(run)
     segs = _segments(traj)
     with figure_style():
-        fig = new_figure(COLUMN_WIDTH, 4.4)
-        axes = fig.subplots(len(JOINTS), 1, sharex=True)
+        legend_rows = 1 if _torque_legend_size(run, segs) < 4 else 2
+        fig = new_figure(COLUMN_WIDTH, 4.4, layout="fixed")
+        margins = Margins(left=0.74, right=0.12, bottom=0.38, top=0.2 + 0.17 * legend_rows, hspace=0.1)
+        axes = fixed_subplots(fig, len(JOINTS), 1, margins, sharex=True)[:, 0]
         for j, ax in enumerate(axes):
             _torque_panel(ax, run, traj, segs, j)
         axes[-1].set_xlabel("time (s)")
@@ -408,8 +421,14 @@ def torques_figure(run: RunData) -> Figure:
             handles.append(Line2D([], [], color=PROSTHESIS_COLOR, lw=0.9, label="prosthetic ankle"))
         if run.fell:
             handles.append(Line2D([], [], ls="none", marker="x", mew=1.5, color=FALL_COLOR, label=fall_label(run)))
-        fig.legend(handles=handles, loc="outside upper center", ncols=len(handles) if len(handles) < 4 else 2)
+        assert len(handles) == _torque_legend_size(run, segs)
+        fig.legend(handles=handles, loc="upper center", ncols=len(handles) if len(handles) < 4 else 2)
     return fig
+
+
+def _torque_legend_size(run: RunData, segs: list[_Segment]) -> int:
+    """How many entries the torques' legend has (it takes two rows from four)."""
+    return 1 + run.prosthetic + any(seg.stance_is_prosthesis for seg in segs) + run.fell
 
 
 def _torque_panel(ax: Axes, run: RunData, traj: Mapping[str, np.ndarray], segs: list[_Segment], j: int) -> None:
@@ -457,9 +476,10 @@ def eigenvalues_figure(run: RunData) -> Figure:
     """
     eig = np.array(run.result.eigenvalues, dtype=complex)
     with figure_style():
-        fig = new_figure(COLUMN_WIDTH, 1.95)
+        fig = new_figure(COLUMN_WIDTH, 1.95, layout="fixed")
+        margins = Margins(left=0.42, right=0.12, bottom=0.4, top=0.1, wspace=0.6)
         if eig.size == 0:
-            ax = fig.add_subplot()
+            ax = fixed_subplots(fig, 1, 1, margins)[0, 0]
             _unit_circle(ax)
             ax.text(
                 0.0,
@@ -471,7 +491,7 @@ def eigenvalues_figure(run: RunData) -> Figure:
                 color=FALL_COLOR,
             )
             return fig
-        plane, moduli = fig.subplots(1, 2, width_ratios=(1.0, 1.1))
+        plane, moduli = fixed_subplots(fig, 1, 2, margins, width_ratios=(1.0, 1.1))[0]
         _unit_circle(plane)
         _plot_plane(plane, eig)
         _plot_moduli(moduli, eig)
@@ -568,6 +588,8 @@ def write_gif(run: RunData, path: Path) -> Path:
         fig = new_figure(PAGE_WIDTH * 0.8, 0.3 + 5.6 * 0.98 / (xlim[1] - xlim[0]))
         fig.set_dpi(GIF_DPI)
         ax = fig.add_subplot()
+        from matplotlib.animation import PillowWriter  # about 0.3 s to import: only for an animation
+
         writer = PillowWriter(fps=GIF_FPS)
         path.parent.mkdir(parents=True, exist_ok=True)
         with writer.saving(fig, str(path), GIF_DPI):

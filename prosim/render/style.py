@@ -7,12 +7,15 @@ Nothing here touches matplotlib's global state: the rc settings are applied thro
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
+from typing import Any, Literal
 
 import matplotlib
+import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
@@ -24,12 +27,16 @@ __all__ = [
     "HUMAN_STANCE_COLOR",
     "HUMAN_SWING_COLOR",
     "PAGE_WIDTH",
+    "Margins",
     "PROSTHESIS_COLOR",
     "RC",
     "domain_color",
     "figure_style",
+    "fixed_subplots",
     "new_figure",
+    "row_title",
     "save_figure",
+    "subplot_params",
 ]
 
 #: Width of one column of a two-column paper (in).
@@ -96,14 +103,87 @@ def figure_style() -> Iterator[None]:
         yield
 
 
-def new_figure(width: float, height: float) -> Figure:
-    """A white Figure of ``width`` x ``height`` inches on its own Agg canvas, with constrained layout.
+def new_figure(width: float, height: float, layout: Literal["constrained", "fixed"] = "constrained") -> Figure:
+    """A white Figure of ``width`` x ``height`` inches on its own Agg canvas.
 
-    Call it inside :func:`figure_style` so the figure picks up the prosim look.
+    ``layout="constrained"`` lets matplotlib's constrained layout place the axes when the figure is saved (it
+    measures every label, about half of a figure's saving time); ``"fixed"`` leaves the placing to the builder,
+    through :func:`fixed_subplots` (nothing measured). Call it inside :func:`figure_style` so the figure picks up
+    the prosim look.
     """
-    fig = Figure(figsize=(width, height), dpi=DPI, layout="constrained")
+    fig = Figure(figsize=(width, height), dpi=DPI, layout="constrained" if layout == "constrained" else None)
     FigureCanvasAgg(fig)
     return fig
+
+
+@dataclass(frozen=True)
+class Margins:
+    """The room (in) a fixed layout leaves around and between a grid of axes, for tick labels, axis labels, titles
+    and legends.
+
+    Attributes
+    ----------
+    left, right, bottom, top
+        From the figure's edges to the grid's outer axes (in).
+    wspace, hspace
+        Between neighbouring columns and rows of axes (in).
+    """
+
+    left: float
+    right: float
+    bottom: float
+    top: float
+    wspace: float = 0.0
+    hspace: float = 0.0
+
+
+def subplot_params(width: float, height: float, nrows: int, ncols: int, margins: Margins) -> dict[str, float]:
+    """The GridSpec parameters (figure fractions, and spaces as fractions of the mean axes' size, matplotlib's
+    convention) that put a ``nrows`` x ``ncols`` grid into a ``width`` x ``height`` (in) figure with ``margins``.
+
+    Raises
+    ------
+    ValueError
+        When the margins leave no room for the axes.
+    """
+    axes_width = (width - margins.left - margins.right - (ncols - 1) * margins.wspace) / ncols
+    axes_height = (height - margins.bottom - margins.top - (nrows - 1) * margins.hspace) / nrows
+    if axes_width <= 0 or axes_height <= 0:
+        raise ValueError(f"margins {margins} leave no room for {nrows} x {ncols} axes in {width} x {height} in")
+    return {
+        "left": margins.left / width,
+        "right": 1.0 - margins.right / width,
+        "bottom": margins.bottom / height,
+        "top": 1.0 - margins.top / height,
+        "wspace": margins.wspace / axes_width,
+        "hspace": margins.hspace / axes_height,
+    }
+
+
+def fixed_subplots(
+    fig: Figure,
+    nrows: int,
+    ncols: int,
+    margins: Margins,
+    width_ratios: Sequence[float] | None = None,
+    **subplots: Any,
+) -> np.ndarray:
+    """A ``nrows`` x ``ncols`` array of Axes placed by ``margins`` (in) in a figure of ``layout="fixed"``.
+
+    ``subplots`` go to :meth:`matplotlib.figure.Figure.subplots` (``sharex`` ...); the array is never squeezed.
+    """
+    width, height = fig.get_size_inches()
+    grid: dict[str, Any] = dict(subplot_params(float(width), float(height), nrows, ncols, margins))
+    if width_ratios is not None:
+        grid["width_ratios"] = list(width_ratios)
+    axes: np.ndarray = fig.subplots(nrows, ncols, squeeze=False, gridspec_kw=grid, **subplots)
+    return axes
+
+
+def row_title(fig: Figure, axes_of_row: Any, text: str, pad: float = 0.06, fontsize: float = 7.5) -> None:
+    """A title for a row of axes (``axes_of_row``: any of them), at the figure's left, ``pad`` (in) above it."""
+    top = axes_of_row.get_position().y1 + pad / float(fig.get_size_inches()[1])
+    fig.text(0.01, top, text, fontsize=fontsize, ha="left", va="bottom")
 
 
 def save_figure(fig: Figure, path: Path) -> Path:
