@@ -7,6 +7,7 @@ Checked for content (axes, labels with units, the prosthesis red, the fall marke
 from __future__ import annotations
 
 import json
+import os
 import struct
 import subprocess
 import sys
@@ -133,6 +134,47 @@ def test_a_broken_result_json_is_a_design_error(tmp_path):
     (tmp_path / "result.json").write_text("{not json")
     with pytest.raises(DesignError, match="result.json"):
         load_run(tmp_path)
+
+
+@pytest.mark.slow
+def test_drawing_in_parallel_writes_the_same_bytes(prosthetic_run, run_copy, tmp_path):
+    run_dir = run_copy(prosthetic_run)
+    serial = write_figures(run_dir, out=tmp_path / "serial", workers=1)
+    parallel = write_figures(run_dir, out=tmp_path / "parallel", workers=2)
+    assert [p.name for p in parallel] == [p.name for p in serial]
+    for a, b in zip(serial, parallel, strict=True):
+        assert a.read_bytes() == b.read_bytes(), f"{a.name} differs drawn in a helper process"
+
+
+def test_share_out_balances_the_figures_and_keeps_their_order():
+    groups = figures.share_out(FIGURE_NAMES, 2)
+    assert sorted(n for g in groups for n in g) == sorted(FIGURE_NAMES)
+    for group in groups:
+        assert group == [n for n in FIGURE_NAMES if n in group], "each share in the figures' order"
+    cost = [sum(figures.DRAW_COST[n] for n in g) for g in groups]
+    assert max(cost) - min(cost) <= max(figures.DRAW_COST[n] for n in FIGURE_NAMES)
+    assert figures.share_out(["eigenvalues"], 2) == [["eigenvalues"]], "no empty share"
+    assert figures.share_out(FIGURE_NAMES, 1) == [list(FIGURE_NAMES)]
+
+
+def test_a_failing_helper_process_leaves_its_share_to_this_one(tmp_path):
+    parent = os.getpid()
+
+    def write(name: str) -> Path:
+        if os.getpid() != parent:
+            raise RuntimeError("a helper fails")
+        return tmp_path / name
+
+    names = list(FIGURE_NAMES)
+    assert figures.draw_in_parallel(write, names, 2) == [tmp_path / n for n in names]
+
+
+def test_an_error_drawing_a_figure_is_raised_in_this_process():
+    def write(name: str) -> Path:
+        raise DesignError(f"cannot draw {name}")
+
+    with pytest.raises(DesignError, match="cannot draw"):
+        figures.draw_in_parallel(write, list(FIGURE_NAMES), 2)
 
 
 # ----------------------------------------------------------------------------------------------------

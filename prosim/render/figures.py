@@ -17,8 +17,14 @@ A failed run draws what it has: the trajectory up to the fall, the fall marked w
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+import contextlib
+import multiprocessing
+import os
+import sys
+import warnings
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from multiprocessing.connection import Connection
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
@@ -49,14 +55,17 @@ from prosim.render.style import (
 
 __all__ = [
     "BUILDERS",
+    "DRAW_WORKERS",
     "FIGURE_NAMES",
     "RunData",
+    "draw_in_parallel",
     "eigenvalues_figure",
     "fall_label",
     "load_run",
     "outputs_figure",
     "phase_figure",
     "tiles_figure",
+    "share_out",
     "torques_figure",
     "write_figures",
     "write_gif",
@@ -633,7 +642,9 @@ BUILDERS: Mapping[str, Callable[[RunData], Figure]] = MappingProxyType(
 FIGURE_NAMES = tuple(BUILDERS)
 
 
-def write_figures(run: RunData | Path, gif: bool = False, out: Path | None = None) -> list[Path]:
+def write_figures(
+    run: RunData | Path, gif: bool = False, out: Path | None = None, workers: int | None = None
+) -> list[Path]:
     """Draw the figures of a run into ``run_dir/figures/`` (never simulating).
 
     Parameters
@@ -645,6 +656,9 @@ def write_figures(run: RunData | Path, gif: bool = False, out: Path | None = Non
         Also write ``walking.gif``, the stick figure walking a few periods (a few seconds more).
     out
         Where to write the files instead of ``run_dir/figures`` (for a read-only run folder).
+    workers
+        Processes drawing at once (this one and forked helpers, see :func:`draw_in_parallel`); None: up to
+        :data:`DRAW_WORKERS`, as many as there are CPUs. 1 draws everything here. The files are the same.
 
     Returns
     -------
@@ -660,13 +674,102 @@ def write_figures(run: RunData | Path, gif: bool = False, out: Path | None = Non
     if not isinstance(run, RunData):
         run = load_run(Path(run))
     folder = run.run_dir / "figures" if out is None else Path(out)
-    written = []
-    for name, build in BUILDERS.items():
-        if run.trajectory is None and name != "eigenvalues":
-            continue
-        if name == "contact" and not has_contact(run):
-            continue
-        written.append(save_figure(build(run), folder / f"{name}.png"))
+    names = [
+        name
+        for name in BUILDERS
+        if (run.trajectory is not None or name == "eigenvalues") and (name != "contact" or has_contact(run))
+    ]
     if gif and run.trajectory is not None:
-        written.append(write_gif(run, folder / "walking.gif"))
-    return written
+        names.append(GIF)
+    count = min(DRAW_WORKERS, os.cpu_count() or 1) if workers is None else max(1, workers)
+    return draw_in_parallel(lambda name: _write_one(run, name, folder), names, count)
+
+
+#: The name of the animation among the drawing jobs (its file is ``walking.gif``).
+GIF = "walking.gif"
+#: The most processes :func:`write_figures` draws with by default (six figures: two halves of about 1 s).
+DRAW_WORKERS = 2
+#: Relative drawing time of each job (measured on S1), to give each process an even share.
+DRAW_COST = MappingProxyType(
+    {"tiles": 1.0, "phase": 1.3, "outputs": 3.0, "torques": 1.2, "contact": 1.2, "eigenvalues": 0.8, GIF: 12.0}
+)
+
+
+def _write_one(run: RunData, name: str, folder: Path) -> Path:
+    if name == GIF:
+        return write_gif(run, folder / GIF)
+    return save_figure(BUILDERS[name](run), folder / f"{name}.png")
+
+
+def share_out(names: Sequence[str], workers: int) -> list[list[str]]:
+    """``names`` in ``workers`` groups of about equal :data:`DRAW_COST` (longest first, each to the least loaded
+    group; empty groups dropped), each group in the order of ``names``."""
+    groups: list[list[str]] = [[] for _ in range(max(1, workers))]
+    load = [0.0] * len(groups)
+    for name in sorted(names, key=lambda n: -DRAW_COST.get(n, 1.0)):
+        k = load.index(min(load))
+        groups[k].append(name)
+        load[k] += DRAW_COST.get(name, 1.0)
+    order = {name: i for i, name in enumerate(names)}
+    return [sorted(g, key=order.__getitem__) for g in groups if g]
+
+
+def draw_in_parallel(write: Callable[[str], Path], names: Sequence[str], workers: int) -> list[Path]:
+    """``[write(name) for name in names]``, shared out (:func:`share_out`) between this process and
+    ``workers - 1`` forked ones.
+
+    Each figure is drawn on its own Agg canvas from data the fork copied, so a forked helper needs nothing
+    sent to it and nothing back but "done" (its files are the same bytes this process would write). A helper
+    runs only matplotlib and numpy: never numba or LLVM (the reason prosim's sweep workers are spawned, not
+    forked) and never the terminal (its stdout and stderr are /dev/null, so a lock a spinner thread of the
+    parent held at the fork cannot block it). Where fork is not available (not Linux), or a helper fails or
+    dies, this process draws that helper's share itself, so errors surface here as they would without helpers.
+    """
+    groups = share_out(names, workers)
+    if len(groups) == 1 or not _can_fork():
+        return [write(name) for name in names]
+    context = multiprocessing.get_context("fork")
+    helpers = []
+    try:
+        for group in groups[1:]:
+            receive, send = context.Pipe(duplex=False)
+            helper = context.Process(target=_helper, args=(write, group, send), daemon=True)
+            with warnings.catch_warnings():  # Python 3.12+ warns of fork with threads: see above
+                warnings.simplefilter("ignore", DeprecationWarning)
+                helper.start()
+            send.close()
+            helpers.append((helper, receive, group))
+        written = {name: write(name) for name in groups[0]}
+        for helper, receive, group in helpers:
+            try:
+                paths = receive.recv()
+            except EOFError:  # the helper died
+                paths = None
+            helper.join()
+            if isinstance(paths, list) and len(paths) == len(group):
+                written.update(zip(group, paths, strict=True))
+            else:  # it failed: draw its share here, so its error (if any) is raised here
+                written.update({name: write(name) for name in group})
+    finally:
+        for helper, receive, _ in helpers:
+            receive.close()
+            if helper.is_alive():
+                helper.terminate()
+                helper.join()
+    return [written[name] for name in names]
+
+
+def _can_fork() -> bool:
+    return sys.platform == "linux" and "fork" in multiprocessing.get_all_start_methods()
+
+
+def _helper(write: Callable[[str], Path], names: list[str], send: Connection) -> None:
+    """A forked helper of :func:`draw_in_parallel`: draw ``names``, send their paths (or nothing on failure)."""
+    with open(os.devnull, "w") as null, contextlib.redirect_stdout(null), contextlib.redirect_stderr(null):
+        try:
+            paths = [write(name) for name in names]
+        except BaseException:  # noqa: BLE001 - the parent draws this share again and raises the error itself
+            paths = None
+        send.send(paths)
+        send.close()
+    os._exit(0)  # no exit handlers: they would flush the parent's copied stdio, which a spinner's lock may hold
