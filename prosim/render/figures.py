@@ -17,16 +17,21 @@ A failed run draws what it has: the trajectory up to the fall, the fall marked w
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+import contextlib
+import multiprocessing
+import os
+import sys
+import warnings
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from multiprocessing.connection import Connection
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
 import numpy as np
-from matplotlib.animation import PillowWriter
 from matplotlib.axes import Axes
-from matplotlib.figure import Figure, SubFigure
+from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from prosim.errors import DesignError
@@ -39,22 +44,28 @@ from prosim.render.style import (
     HUMAN_SWING_COLOR,
     PAGE_WIDTH,
     PROSTHESIS_COLOR,
+    Margins,
     domain_color,
     figure_style,
+    fixed_subplots,
     new_figure,
+    row_title,
     save_figure,
 )
 
 __all__ = [
     "BUILDERS",
+    "DRAW_WORKERS",
     "FIGURE_NAMES",
     "RunData",
+    "draw_in_parallel",
     "eigenvalues_figure",
     "fall_label",
     "load_run",
     "outputs_figure",
     "phase_figure",
     "tiles_figure",
+    "share_out",
     "torques_figure",
     "write_figures",
     "write_gif",
@@ -76,6 +87,8 @@ OUTPUTS = (("hip speed", "m/s"), ("stance knee", "rad"), ("swing slope dx/dz", "
 TILES_PER_ROW = 7
 _TILE_BOTTOM, _TILE_TOP = -0.2, 0.9
 _FALL_ROOM = 0.6
+#: Room (in) above a row of axes for its title.
+_TITLE_ROOM = 0.22
 #: Frames per second of the walking animation (real time), periods it shows, its resolution.
 GIF_FPS = 25
 GIF_PERIODS = 3
@@ -207,25 +220,34 @@ def tiles_figure(run: RunData) -> Figure:
     instants, spacing = _tile_layout(traj, segs)
     with figure_style():
         span = TILES_PER_ROW * spacing + (_FALL_ROOM if run.fell else 0.0)  # m of x in a row
-        row_height = 0.98 * PAGE_WIDTH * (_TILE_TOP - _TILE_BOTTOM) / span + 0.22  # in: drawing, title
-        fig = new_figure(PAGE_WIDTH, row_height * len(segs) + (0.3 if run.prosthetic else 0.05))
-        rows = fig.subfigures(len(segs), 1, squeeze=False)[:, 0]  # an array: not squeezed
-        for k, (sub, seg, at) in enumerate(zip(rows, segs, instants, strict=True)):
-            _tile_row(sub, traj, seg, at, spacing, last=k == len(segs) - 1 and run.fell, label=fall_label(run))
+        drawing = 0.98 * PAGE_WIDTH * (_TILE_TOP - _TILE_BOTTOM) / span  # in: a row's height at equal aspect
+        margins = Margins(
+            left=0.01 * PAGE_WIDTH,
+            right=0.01 * PAGE_WIDTH,
+            bottom=0.3 if run.prosthetic else 0.05,
+            top=_TITLE_ROOM,
+            hspace=_TITLE_ROOM,
+        )
+        fig = new_figure(PAGE_WIDTH, (drawing + _TITLE_ROOM) * len(segs) + margins.bottom, layout="fixed")
+        rows = fixed_subplots(fig, len(segs), 1, margins)[:, 0]
+        for k, (ax, seg, at) in enumerate(zip(rows, segs, instants, strict=True)):
+            last = k == len(segs) - 1 and run.fell
+            _tile_row(fig, ax, traj, seg, at, spacing, last=last, label=fall_label(run))
         if run.prosthetic:
             fig.legend(
                 handles=[
                     Line2D([], [], color=PROSTHESIS_COLOR, lw=1.6, label="prosthesis"),
                     Line2D([], [], color=HUMAN_STANCE_COLOR, lw=1.6, label="human leg"),
                 ],
-                loc="outside lower center",
+                loc="lower center",
                 ncols=2,
             )
     return fig
 
 
 def _tile_row(
-    sub: SubFigure,
+    fig: Figure,
+    ax: Axes,
     traj: Mapping[str, np.ndarray],
     seg: _Segment,
     at: np.ndarray,
@@ -233,7 +255,6 @@ def _tile_row(
     last: bool,
     label: str,
 ) -> None:
-    ax = sub.add_subplot()
     pts = _points_at(traj, seg, at)
     for j, p in enumerate(pts):
         dx = j * spacing - p[2, 0]
@@ -258,12 +279,8 @@ def _tile_row(
     ax.set_aspect("equal")
     ax.set_axis_off()
     duration = at[-1] - at[0]
-    sub.suptitle(
-        f"{DOMAIN_WORDS.get(seg.domain, seg.domain)}  ({duration:.3f} s" + (", until the fall)" if last else ")"),
-        fontsize=7.5,
-        x=0.01,
-        ha="left",
-    )
+    until = ", until the fall)" if last else ")"
+    row_title(fig, ax, f"{DOMAIN_WORDS.get(seg.domain, seg.domain)}  ({duration:.3f} s{until}")
 
 
 # ----------------------------------------------------------------------------------------------------
@@ -280,8 +297,9 @@ def phase_figure(run: RunData) -> Figure:
     segs = _segments(traj)
     state = traj["state"]
     with figure_style():
-        fig = new_figure(COLUMN_WIDTH, 3.3)
-        axes = fig.subplots(2, 2).ravel()
+        fig = new_figure(COLUMN_WIDTH, 3.3, layout="fixed")
+        margins = Margins(left=0.5, right=0.1, bottom=0.4, top=0.3, wspace=0.55, hspace=0.45)
+        axes = fixed_subplots(fig, 2, 2, margins).ravel()
         for i, ax in enumerate(axes):
             _phase_panel(ax, run, segs, state, i)
         _phase_legend(fig, run, segs)
@@ -322,7 +340,7 @@ def _phase_legend(fig: Figure, run: RunData, segs: list[_Segment]) -> None:
         handles.append(Line2D([], [], ls="none", marker="o", mfc="white", mec="black", label="fixed point"))
     if run.fell:
         handles.append(Line2D([], [], ls="none", marker="x", mew=1.5, color=FALL_COLOR, label=fall_label(run)))
-    fig.legend(handles=handles, loc="outside upper center", ncols=len(handles))
+    fig.legend(handles=handles, loc="upper center", ncols=len(handles))
 
 
 # ----------------------------------------------------------------------------------------------------
@@ -338,11 +356,12 @@ def outputs_figure(run: RunData) -> Figure:
     traj = _require_trajectory(run)
     segs = _segments(traj)
     with figure_style():
-        fig = new_figure(PAGE_WIDTH, 0.45 + 1.55 * len(segs))
-        rows = fig.subfigures(len(segs), 1, squeeze=False)[:, 0]  # an array: not squeezed
-        for k, (sub, seg) in enumerate(zip(rows, segs, strict=True)):
+        fig = new_figure(PAGE_WIDTH, 0.45 + 1.55 * len(segs), layout="fixed")
+        margins = Margins(left=0.5, right=0.08, bottom=0.7, top=_TITLE_ROOM, wspace=0.58, hspace=0.4 + _TITLE_ROOM)
+        rows = fixed_subplots(fig, len(segs), len(OUTPUTS), margins)
+        for k, (axes, seg) in enumerate(zip(rows, segs, strict=True)):
             fell_here = run.fell and k == len(segs) - 1
-            _outputs_row(sub, run, traj, seg, fell_here)
+            _outputs_row(fig, axes, run, traj, seg, fell_here)
         domains = dict.fromkeys(seg.domain for seg in segs)
         handles = [
             Line2D(
@@ -362,12 +381,13 @@ def outputs_figure(run: RunData) -> Figure:
             handles.append(Line2D([], [], color=PROSTHESIS_COLOR, lw=1.4, label="prosthetic knee (PD)"))
         if run.fell:
             handles.append(Line2D([], [], ls="none", marker="x", mew=1.5, color=FALL_COLOR, label=fall_label(run)))
-        fig.legend(handles=handles, loc="outside lower center", ncols=len(handles))
+        fig.legend(handles=handles, loc="lower center", ncols=len(handles))
     return fig
 
 
-def _outputs_row(sub: SubFigure, run: RunData, traj: Mapping[str, np.ndarray], seg: _Segment, fell_here: bool) -> None:
-    axes = sub.subplots(1, len(OUTPUTS))
+def _outputs_row(
+    fig: Figure, axes: np.ndarray, run: RunData, traj: Mapping[str, np.ndarray], seg: _Segment, fell_here: bool
+) -> None:
     tau = traj["tau"][seg.rows]
     for j, (ax, (name, unit)) in enumerate(zip(axes, OUTPUTS, strict=True)):
         prosthetic = seg.prosthetic_knee == j
@@ -379,7 +399,7 @@ def _outputs_row(sub: SubFigure, run: RunData, traj: Mapping[str, np.ndarray], s
         ax.set_xlabel(r"$\tau$ (s)")
         ax.set_ylabel(f"{name} ({unit})")
         ax.grid(True)
-    sub.suptitle(DOMAIN_WORDS.get(seg.domain, seg.domain), fontsize=7.5, x=0.01, ha="left")
+    row_title(fig, axes[0], DOMAIN_WORDS.get(seg.domain, seg.domain))
 
 
 # ----------------------------------------------------------------------------------------------------
@@ -395,8 +415,10 @@ def torques_figure(run: RunData) -> Figure:
     traj = _require_trajectory(run)
     segs = _segments(traj)
     with figure_style():
-        fig = new_figure(COLUMN_WIDTH, 4.4)
-        axes = fig.subplots(len(JOINTS), 1, sharex=True)
+        legend_rows = 1 if _torque_legend_size(run, segs) < 4 else 2
+        fig = new_figure(COLUMN_WIDTH, 4.4, layout="fixed")
+        margins = Margins(left=0.74, right=0.12, bottom=0.38, top=0.2 + 0.17 * legend_rows, hspace=0.1)
+        axes = fixed_subplots(fig, len(JOINTS), 1, margins, sharex=True)[:, 0]
         for j, ax in enumerate(axes):
             _torque_panel(ax, run, traj, segs, j)
         axes[-1].set_xlabel("time (s)")
@@ -408,8 +430,14 @@ def torques_figure(run: RunData) -> Figure:
             handles.append(Line2D([], [], color=PROSTHESIS_COLOR, lw=0.9, label="prosthetic ankle"))
         if run.fell:
             handles.append(Line2D([], [], ls="none", marker="x", mew=1.5, color=FALL_COLOR, label=fall_label(run)))
-        fig.legend(handles=handles, loc="outside upper center", ncols=len(handles) if len(handles) < 4 else 2)
+        assert len(handles) == _torque_legend_size(run, segs)
+        fig.legend(handles=handles, loc="upper center", ncols=len(handles) if len(handles) < 4 else 2)
     return fig
+
+
+def _torque_legend_size(run: RunData, segs: list[_Segment]) -> int:
+    """How many entries the torques' legend has (it takes two rows from four)."""
+    return 1 + run.prosthetic + any(seg.stance_is_prosthesis for seg in segs) + run.fell
 
 
 def _torque_panel(ax: Axes, run: RunData, traj: Mapping[str, np.ndarray], segs: list[_Segment], j: int) -> None:
@@ -457,9 +485,10 @@ def eigenvalues_figure(run: RunData) -> Figure:
     """
     eig = np.array(run.result.eigenvalues, dtype=complex)
     with figure_style():
-        fig = new_figure(COLUMN_WIDTH, 1.95)
+        fig = new_figure(COLUMN_WIDTH, 1.95, layout="fixed")
+        margins = Margins(left=0.42, right=0.12, bottom=0.4, top=0.1, wspace=0.6)
         if eig.size == 0:
-            ax = fig.add_subplot()
+            ax = fixed_subplots(fig, 1, 1, margins)[0, 0]
             _unit_circle(ax)
             ax.text(
                 0.0,
@@ -471,7 +500,7 @@ def eigenvalues_figure(run: RunData) -> Figure:
                 color=FALL_COLOR,
             )
             return fig
-        plane, moduli = fig.subplots(1, 2, width_ratios=(1.0, 1.1))
+        plane, moduli = fixed_subplots(fig, 1, 2, margins, width_ratios=(1.0, 1.1))[0]
         _unit_circle(plane)
         _plot_plane(plane, eig)
         _plot_moduli(moduli, eig)
@@ -568,6 +597,8 @@ def write_gif(run: RunData, path: Path) -> Path:
         fig = new_figure(PAGE_WIDTH * 0.8, 0.3 + 5.6 * 0.98 / (xlim[1] - xlim[0]))
         fig.set_dpi(GIF_DPI)
         ax = fig.add_subplot()
+        from matplotlib.animation import PillowWriter  # about 0.3 s to import: only for an animation
+
         writer = PillowWriter(fps=GIF_FPS)
         path.parent.mkdir(parents=True, exist_ok=True)
         with writer.saving(fig, str(path), GIF_DPI):
@@ -611,7 +642,9 @@ BUILDERS: Mapping[str, Callable[[RunData], Figure]] = MappingProxyType(
 FIGURE_NAMES = tuple(BUILDERS)
 
 
-def write_figures(run: RunData | Path, gif: bool = False, out: Path | None = None) -> list[Path]:
+def write_figures(
+    run: RunData | Path, gif: bool = False, out: Path | None = None, workers: int | None = None
+) -> list[Path]:
     """Draw the figures of a run into ``run_dir/figures/`` (never simulating).
 
     Parameters
@@ -623,6 +656,9 @@ def write_figures(run: RunData | Path, gif: bool = False, out: Path | None = Non
         Also write ``walking.gif``, the stick figure walking a few periods (a few seconds more).
     out
         Where to write the files instead of ``run_dir/figures`` (for a read-only run folder).
+    workers
+        Processes drawing at once (this one and forked helpers, see :func:`draw_in_parallel`); None: up to
+        :data:`DRAW_WORKERS`, as many as there are CPUs. 1 draws everything here. The files are the same.
 
     Returns
     -------
@@ -638,13 +674,111 @@ def write_figures(run: RunData | Path, gif: bool = False, out: Path | None = Non
     if not isinstance(run, RunData):
         run = load_run(Path(run))
     folder = run.run_dir / "figures" if out is None else Path(out)
-    written = []
-    for name, build in BUILDERS.items():
-        if run.trajectory is None and name != "eigenvalues":
-            continue
-        if name == "contact" and not has_contact(run):
-            continue
-        written.append(save_figure(build(run), folder / f"{name}.png"))
+    names = [
+        name
+        for name in BUILDERS
+        if (run.trajectory is not None or name == "eigenvalues") and (name != "contact" or has_contact(run))
+    ]
     if gif and run.trajectory is not None:
-        written.append(write_gif(run, folder / "walking.gif"))
-    return written
+        names.append(GIF)
+    count = min(DRAW_WORKERS, os.cpu_count() or 1) if workers is None else max(1, workers)
+    return draw_in_parallel(lambda name: _write_one(run, name, folder), names, count)
+
+
+#: The name of the animation among the drawing jobs (its file is ``walking.gif``).
+GIF = "walking.gif"
+#: The most processes :func:`write_figures` draws with by default (six figures: two halves of about 1 s).
+DRAW_WORKERS = 2
+#: Relative drawing time of each job (measured on S1), to give each process an even share.
+DRAW_COST = MappingProxyType(
+    {"tiles": 1.0, "phase": 1.3, "outputs": 3.0, "torques": 1.2, "contact": 1.2, "eigenvalues": 0.8, GIF: 12.0}
+)
+
+
+def _write_one(run: RunData, name: str, folder: Path) -> Path:
+    if name == GIF:
+        return write_gif(run, folder / GIF)
+    return save_figure(BUILDERS[name](run), folder / f"{name}.png")
+
+
+def share_out(names: Sequence[str], workers: int) -> list[list[str]]:
+    """``names`` in ``workers`` groups of about equal :data:`DRAW_COST` (longest first, each to the least loaded
+    group; empty groups dropped), each group in the order of ``names``."""
+    groups: list[list[str]] = [[] for _ in range(max(1, workers))]
+    load = [0.0] * len(groups)
+    for name in sorted(names, key=lambda n: -DRAW_COST.get(n, 1.0)):
+        k = load.index(min(load))
+        groups[k].append(name)
+        load[k] += DRAW_COST.get(name, 1.0)
+    order = {name: i for i, name in enumerate(names)}
+    return [sorted(g, key=order.__getitem__) for g in groups if g]
+
+
+HELPER_TIMEOUT_S = 60.0
+"""How long ``draw_in_parallel`` waits for a forked helper's share (a run's figures take a few seconds); a helper
+that has not answered by then is stopped and its share drawn in this process."""
+
+
+def draw_in_parallel(write: Callable[[str], Path], names: Sequence[str], workers: int) -> list[Path]:
+    """``[write(name) for name in names]``, shared out (:func:`share_out`) between this process and
+    ``workers - 1`` forked ones.
+
+    Each figure is drawn on its own Agg canvas from data the fork copied, so a forked helper needs nothing
+    sent to it and nothing back but "done" (its files are the same bytes this process would write). A helper
+    runs only matplotlib and numpy: never numba or LLVM (the reason prosim's sweep workers are spawned, not
+    forked) and never the terminal (its stdout and stderr are /dev/null, so a lock a spinner thread of the
+    parent held at the fork cannot block it). Where fork is not available (not Linux), or a helper fails or
+    dies, this process draws that helper's share itself, so errors surface here as they would without helpers.
+    """
+    groups = share_out(names, workers)
+    if len(groups) == 1 or not _can_fork():
+        return [write(name) for name in names]
+    context = multiprocessing.get_context("fork")
+    helpers = []
+    try:
+        for group in groups[1:]:
+            receive, send = context.Pipe(duplex=False)
+            helper = context.Process(target=_helper, args=(write, group, send), daemon=True)
+            with warnings.catch_warnings():  # Python 3.12+ warns of fork with threads: see above
+                warnings.simplefilter("ignore", DeprecationWarning)
+                helper.start()
+            send.close()
+            helpers.append((helper, receive, group))
+        written = {name: write(name) for name in groups[0]}
+        for helper, receive, group in helpers:
+            paths = None
+            try:
+                if receive.poll(HELPER_TIMEOUT_S):  # never wait on a helper that hangs: draw its share here
+                    paths = receive.recv()
+            except EOFError:  # the helper died
+                paths = None
+            if paths is None and helper.is_alive():
+                helper.terminate()
+            helper.join()
+            if isinstance(paths, list) and len(paths) == len(group):
+                written.update(zip(group, paths, strict=True))
+            else:  # it failed: draw its share here, so its error (if any) is raised here
+                written.update({name: write(name) for name in group})
+    finally:
+        for helper, receive, _ in helpers:
+            receive.close()
+            if helper.is_alive():
+                helper.terminate()
+                helper.join()
+    return [written[name] for name in names]
+
+
+def _can_fork() -> bool:
+    return sys.platform == "linux" and "fork" in multiprocessing.get_all_start_methods()
+
+
+def _helper(write: Callable[[str], Path], names: list[str], send: Connection) -> None:
+    """A forked helper of :func:`draw_in_parallel`: draw ``names``, send their paths (or nothing on failure)."""
+    with open(os.devnull, "w") as null, contextlib.redirect_stdout(null), contextlib.redirect_stderr(null):
+        try:
+            paths = [write(name) for name in names]
+        except BaseException:  # noqa: BLE001 - the parent draws this share again and raises the error itself
+            paths = None
+        send.send(paths)
+        send.close()
+    os._exit(0)  # no exit handlers: they would flush the parent's copied stdio, which a spinner's lock may hold
