@@ -271,7 +271,10 @@ def test_two_workers_give_the_same_rows_as_one(serial_sweep, tmp_path):
     parallel = run_sweep(load_sweep(spec), tmp_path / "parallel", workers=2, chunk_size=1)
     assert (parallel.computed, parallel.backend, parallel.workers) == (4, "processes", 2)
     with SweepStore(parallel.store_path) as store:
-        assert len({row["worker"] for row in store.rows().values()}) == 2, "both workers took part"
+        workers = {row["worker"] for row in store.rows().values()}
+    # computed in the pool's processes, not here; how the pool shares 4 fast designs between its two workers is
+    # the scheduler's (one worker may take them all while the other still starts), so it is not asserted
+    assert workers and all(not w.endswith(f":{os.getpid()}") for w in workers), workers
     assert result_rows(parallel.folder) == result_rows(run.folder)
 
 
