@@ -14,11 +14,11 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import statistics
-import time
 from pathlib import Path
 
 os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+
+from run import median_time as median  # noqa: E402  (benchmarks/run.py: this script's folder is on sys.path)
 
 from prosim.analysis.run import simulate_design  # noqa: E402
 from prosim.config import parse_design, resolve, resolve_design  # noqa: E402
@@ -34,16 +34,6 @@ def variant(path: Path, blend: float, saturate: bool):
         data["controller"]["saturate"] = True
         data["limits"]["torque"] = {"hip": {"value": 1e4, "units": "N m"}}  # never reached: the cost of the check
     return resolve(parse_design(data, str(path)), path)
-
-
-def median(fn, repeats: int) -> float:
-    fn()
-    times = []
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
 
 
 def measure(resolved, x_star, repeats: int) -> tuple[float, float | None]:

@@ -20,7 +20,7 @@ from matplotlib.colors import to_hex
 from matplotlib.figure import Figure
 
 from prosim.errors import DesignError
-from prosim.render import figures
+from prosim.render import figures, parallel
 from prosim.render.figures import (
     FIGURE_NAMES,
     eigenvalues_figure,
@@ -147,14 +147,14 @@ def test_drawing_in_parallel_writes_the_same_bytes(prosthetic_run, run_copy, tmp
 
 
 def test_share_out_balances_the_figures_and_keeps_their_order():
-    groups = figures.share_out(FIGURE_NAMES, 2)
+    groups = parallel.share_out(FIGURE_NAMES, 2, figures.DRAW_COST)
     assert sorted(n for g in groups for n in g) == sorted(FIGURE_NAMES)
     for group in groups:
         assert group == [n for n in FIGURE_NAMES if n in group], "each share in the figures' order"
     cost = [sum(figures.DRAW_COST[n] for n in g) for g in groups]
     assert max(cost) - min(cost) <= max(figures.DRAW_COST[n] for n in FIGURE_NAMES)
-    assert figures.share_out(["eigenvalues"], 2) == [["eigenvalues"]], "no empty share"
-    assert figures.share_out(FIGURE_NAMES, 1) == [list(FIGURE_NAMES)]
+    assert parallel.share_out(["eigenvalues"], 2, figures.DRAW_COST) == [["eigenvalues"]], "no empty share"
+    assert parallel.share_out(FIGURE_NAMES, 1, figures.DRAW_COST) == [list(FIGURE_NAMES)]
 
 
 def test_a_failing_helper_process_leaves_its_share_to_this_one(tmp_path):
@@ -166,7 +166,7 @@ def test_a_failing_helper_process_leaves_its_share_to_this_one(tmp_path):
         return tmp_path / name
 
     names = list(FIGURE_NAMES)
-    assert figures.draw_in_parallel(write, names, 2) == [tmp_path / n for n in names]
+    assert parallel.draw_in_parallel(write, names, 2, figures.DRAW_COST) == [tmp_path / n for n in names]
 
 
 def test_an_error_drawing_a_figure_is_raised_in_this_process():
@@ -174,7 +174,7 @@ def test_an_error_drawing_a_figure_is_raised_in_this_process():
         raise DesignError(f"cannot draw {name}")
 
     with pytest.raises(DesignError, match="cannot draw"):
-        figures.draw_in_parallel(write, list(FIGURE_NAMES), 2)
+        parallel.draw_in_parallel(write, list(FIGURE_NAMES), 2, figures.DRAW_COST)
 
 
 # ----------------------------------------------------------------------------------------------------

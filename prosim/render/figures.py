@@ -17,14 +17,9 @@ A failed run draws what it has: the trajectory up to the fall, the fall marked w
 
 from __future__ import annotations
 
-import contextlib
-import multiprocessing
 import os
-import sys
-import warnings
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from multiprocessing.connection import Connection
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
@@ -36,6 +31,7 @@ from matplotlib.lines import Line2D
 
 from prosim.errors import DesignError
 from prosim.render.contact_figure import contact_figure, has_contact
+from prosim.render.parallel import draw_in_parallel
 from prosim.render.run_folder import RunData, load_run
 from prosim.render.style import (
     COLUMN_WIDTH,
@@ -65,7 +61,6 @@ __all__ = [
     "outputs_figure",
     "phase_figure",
     "tiles_figure",
-    "share_out",
     "torques_figure",
     "write_figures",
     "write_gif",
@@ -657,8 +652,8 @@ def write_figures(
     out
         Where to write the files instead of ``run_dir/figures`` (for a read-only run folder).
     workers
-        Processes drawing at once (this one and forked helpers, see :func:`draw_in_parallel`); None: up to
-        :data:`DRAW_WORKERS`, as many as there are CPUs. 1 draws everything here. The files are the same.
+        Processes drawing at once (this one and forked helpers, :func:`prosim.render.parallel.draw_in_parallel`);
+        None: up to :data:`DRAW_WORKERS`, as many as there are CPUs. 1 draws everything here. The files are the same.
 
     Returns
     -------
@@ -682,7 +677,7 @@ def write_figures(
     if gif and run.trajectory is not None:
         names.append(GIF)
     count = min(DRAW_WORKERS, os.cpu_count() or 1) if workers is None else max(1, workers)
-    return draw_in_parallel(lambda name: _write_one(run, name, folder), names, count)
+    return draw_in_parallel(lambda name: _write_one(run, name, folder), names, count, DRAW_COST)
 
 
 #: The name of the animation among the drawing jobs (its file is ``walking.gif``).
@@ -699,86 +694,3 @@ def _write_one(run: RunData, name: str, folder: Path) -> Path:
     if name == GIF:
         return write_gif(run, folder / GIF)
     return save_figure(BUILDERS[name](run), folder / f"{name}.png")
-
-
-def share_out(names: Sequence[str], workers: int) -> list[list[str]]:
-    """``names`` in ``workers`` groups of about equal :data:`DRAW_COST` (longest first, each to the least loaded
-    group; empty groups dropped), each group in the order of ``names``."""
-    groups: list[list[str]] = [[] for _ in range(max(1, workers))]
-    load = [0.0] * len(groups)
-    for name in sorted(names, key=lambda n: -DRAW_COST.get(n, 1.0)):
-        k = load.index(min(load))
-        groups[k].append(name)
-        load[k] += DRAW_COST.get(name, 1.0)
-    order = {name: i for i, name in enumerate(names)}
-    return [sorted(g, key=order.__getitem__) for g in groups if g]
-
-
-HELPER_TIMEOUT_S = 60.0
-"""How long ``draw_in_parallel`` waits for a forked helper's share (a run's figures take a few seconds); a helper
-that has not answered by then is stopped and its share drawn in this process."""
-
-
-def draw_in_parallel(write: Callable[[str], Path], names: Sequence[str], workers: int) -> list[Path]:
-    """``[write(name) for name in names]``, shared out (:func:`share_out`) between this process and
-    ``workers - 1`` forked ones.
-
-    Each figure is drawn on its own Agg canvas from data the fork copied, so a forked helper needs nothing
-    sent to it and nothing back but "done" (its files are the same bytes this process would write). A helper
-    runs only matplotlib and numpy: never numba or LLVM (the reason prosim's sweep workers are spawned, not
-    forked) and never the terminal (its stdout and stderr are /dev/null, so a lock a spinner thread of the
-    parent held at the fork cannot block it). Where fork is not available (not Linux), or a helper fails or
-    dies, this process draws that helper's share itself, so errors surface here as they would without helpers.
-    """
-    groups = share_out(names, workers)
-    if len(groups) == 1 or not _can_fork():
-        return [write(name) for name in names]
-    context = multiprocessing.get_context("fork")
-    helpers = []
-    try:
-        for group in groups[1:]:
-            receive, send = context.Pipe(duplex=False)
-            helper = context.Process(target=_helper, args=(write, group, send), daemon=True)
-            with warnings.catch_warnings():  # Python 3.12+ warns of fork with threads: see above
-                warnings.simplefilter("ignore", DeprecationWarning)
-                helper.start()
-            send.close()
-            helpers.append((helper, receive, group))
-        written = {name: write(name) for name in groups[0]}
-        for helper, receive, group in helpers:
-            paths = None
-            try:
-                if receive.poll(HELPER_TIMEOUT_S):  # never wait on a helper that hangs: draw its share here
-                    paths = receive.recv()
-            except EOFError:  # the helper died
-                paths = None
-            if paths is None and helper.is_alive():
-                helper.terminate()
-            helper.join()
-            if isinstance(paths, list) and len(paths) == len(group):
-                written.update(zip(group, paths, strict=True))
-            else:  # it failed: draw its share here, so its error (if any) is raised here
-                written.update({name: write(name) for name in group})
-    finally:
-        for helper, receive, _ in helpers:
-            receive.close()
-            if helper.is_alive():
-                helper.terminate()
-                helper.join()
-    return [written[name] for name in names]
-
-
-def _can_fork() -> bool:
-    return sys.platform == "linux" and "fork" in multiprocessing.get_all_start_methods()
-
-
-def _helper(write: Callable[[str], Path], names: list[str], send: Connection) -> None:
-    """A forked helper of :func:`draw_in_parallel`: draw ``names``, send their paths (or nothing on failure)."""
-    with open(os.devnull, "w") as null, contextlib.redirect_stdout(null), contextlib.redirect_stderr(null):
-        try:
-            paths = [write(name) for name in names]
-        except BaseException:  # noqa: BLE001 - the parent draws this share again and raises the error itself
-            paths = None
-        send.send(paths)
-        send.close()
-    os._exit(0)  # no exit handlers: they would flush the parent's copied stdio, which a spinner's lock may hold

@@ -1,0 +1,104 @@
+"""Drawing a run's figures in two processes: this one and a forked helper that runs only matplotlib.
+
+The run's figures are independent, each drawn on its own Agg canvas from data the fork copied, so a helper needs
+nothing sent to it and nothing back but the paths it wrote (the same bytes this process would write). Used by
+:func:`prosim.render.figures.write_figures`.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import multiprocessing
+import os
+import sys
+import warnings
+from collections.abc import Callable, Mapping, Sequence
+from multiprocessing.connection import Connection
+from pathlib import Path
+
+__all__ = ["HELPER_TIMEOUT_S", "draw_in_parallel", "share_out"]
+
+
+def share_out(names: Sequence[str], workers: int, cost: Mapping[str, float]) -> list[list[str]]:
+    """``names`` in ``workers`` groups of about equal ``cost`` (a job's relative time, 1 where it has none;
+    longest first, each to the least loaded group; empty groups dropped), each group in the order of ``names``."""
+    groups: list[list[str]] = [[] for _ in range(max(1, workers))]
+    load = [0.0] * len(groups)
+    for name in sorted(names, key=lambda n: -cost.get(n, 1.0)):
+        k = load.index(min(load))
+        groups[k].append(name)
+        load[k] += cost.get(name, 1.0)
+    order = {name: i for i, name in enumerate(names)}
+    return [sorted(g, key=order.__getitem__) for g in groups if g]
+
+
+HELPER_TIMEOUT_S = 60.0
+"""How long ``draw_in_parallel`` waits for a forked helper's share (a run's figures take a few seconds); a helper
+that has not answered by then is stopped and its share drawn in this process."""
+
+
+def draw_in_parallel(
+    write: Callable[[str], Path], names: Sequence[str], workers: int, cost: Mapping[str, float]
+) -> list[Path]:
+    """``[write(name) for name in names]``, shared out by ``cost`` (:func:`share_out`) between this process and
+    ``workers - 1`` forked ones.
+
+    Each figure is drawn on its own Agg canvas from data the fork copied, so a forked helper needs nothing
+    sent to it and nothing back but "done" (its files are the same bytes this process would write). A helper
+    runs only matplotlib and numpy: never numba or LLVM (the reason prosim's sweep workers are spawned, not
+    forked) and never the terminal (its stdout and stderr are /dev/null, so a lock a spinner thread of the
+    parent held at the fork cannot block it). Where fork is not available (not Linux), or a helper fails or
+    dies, this process draws that helper's share itself, so errors surface here as they would without helpers.
+    """
+    groups = share_out(names, workers, cost)
+    if len(groups) == 1 or not _can_fork():
+        return [write(name) for name in names]
+    context = multiprocessing.get_context("fork")
+    helpers = []
+    try:
+        for group in groups[1:]:
+            receive, send = context.Pipe(duplex=False)
+            helper = context.Process(target=_helper, args=(write, group, send), daemon=True)
+            with warnings.catch_warnings():  # Python 3.12+ warns of fork with threads: see above
+                warnings.simplefilter("ignore", DeprecationWarning)
+                helper.start()
+            send.close()
+            helpers.append((helper, receive, group))
+        written = {name: write(name) for name in groups[0]}
+        for helper, receive, group in helpers:
+            paths = None
+            try:
+                if receive.poll(HELPER_TIMEOUT_S):  # never wait on a helper that hangs: draw its share here
+                    paths = receive.recv()
+            except EOFError:  # the helper died
+                paths = None
+            if paths is None and helper.is_alive():
+                helper.terminate()
+            helper.join()
+            if isinstance(paths, list) and len(paths) == len(group):
+                written.update(zip(group, paths, strict=True))
+            else:  # it failed: draw its share here, so its error (if any) is raised here
+                written.update({name: write(name) for name in group})
+    finally:
+        for helper, receive, _ in helpers:
+            receive.close()
+            if helper.is_alive():
+                helper.terminate()
+                helper.join()
+    return [written[name] for name in names]
+
+
+def _can_fork() -> bool:
+    return sys.platform == "linux" and "fork" in multiprocessing.get_all_start_methods()
+
+
+def _helper(write: Callable[[str], Path], names: list[str], send: Connection) -> None:
+    """A forked helper of :func:`draw_in_parallel`: draw ``names``, send their paths (or nothing on failure)."""
+    with open(os.devnull, "w") as null, contextlib.redirect_stdout(null), contextlib.redirect_stderr(null):
+        try:
+            paths = [write(name) for name in names]
+        except BaseException:  # noqa: BLE001 - the parent draws this share again and raises the error itself
+            paths = None
+        send.send(paths)
+        send.close()
+    os._exit(0)  # no exit handlers: they would flush the parent's copied stdio, which a spinner's lock may hold
