@@ -342,6 +342,71 @@ def fit(
 
 
 @app.command(cls=_Command)
+def tune(
+    design: DesignArg,
+    out: Annotated[Path, typer.Option(help="Folder for subject.yaml, design.yaml, tune.json and tune.png.")],
+    max_radius: Annotated[
+        float, typer.Option(help="Largest spectral radius accepted (0 < r <= 1).")
+    ] = 0.8,  # TuneOptions' defaults (a test checks), not imported: numba loads only when needed
+    max_evaluations: Annotated[
+        int, typer.Option(help="Designs to evaluate at most (a rerun resumes and counts them all).")
+    ] = 600,
+    free_hip_speed: Annotated[bool, typer.Option(help="Also tune the hip speed c1.")] = False,
+    blend: Annotated[
+        bool, typer.Option(help="Position-only impact blending over 0.6 of the step (docs/model.md 8.4).")
+    ] = False,
+    phzd: Annotated[
+        bool, typer.Option(help="Also require partial hybrid zero dynamics (Ames 2014), within a tolerance.")
+    ] = False,
+) -> None:
+    """Find the human functions nearest the subject's fitted ones for which DESIGN walks (stable, feasible).
+
+    Exit 0: found (DIR/subject.yaml, DIR/design.yaml); 1: none found (the best attempt written as such, also
+    after Ctrl-C); 2: bad input, e.g. a subject without fit.json. A rerun resumes from DIR/tune.json."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from prosim.analysis.tune import TuneOptions, tune_design
+    from prosim.render.tune_figure import tune_table, write_tune_figure
+
+    try:
+        options = TuneOptions(
+            max_radius=max_radius,
+            max_evaluations=max_evaluations,
+            free_hip_speed=free_hip_speed,
+            blend=blend,
+            phzd=phzd,
+        )
+        _compile_engine()
+        columns = (
+            TextColumn("tuning"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[best]}"),
+            TimeElapsedColumn(),
+        )  # fmt: skip
+        with Progress(*columns, console=err_console, transient=True) as bar:
+            task = bar.add_task("tune", total=max_evaluations, best="")
+
+            def show(e, outcome) -> None:
+                best = outcome.best
+                text = "no walking design yet" if best is None else f"best distance {best.objective:.3f}"
+                bar.update(task, completed=len(outcome.evaluations), best=text)
+
+            result = tune_design(design, out, options, show)
+        if result.best is not None:
+            result.paths["figure"] = write_tune_figure(result, out / "tune.png")
+    except Exception as exc:  # noqa: BLE001
+        _fail(exc)
+    out_console.print(tune_table(result))
+    if result.healthy_check is not None and result.healthy_check[0] != "stable":
+        err_console.print(
+            "warning: the tuned subject does not walk stably and feasibly in its healthy design", highlight=False
+        )
+    out_console.print("wrote " + ", ".join(str(p) for p in result.paths.values()), highlight=False, markup=False)
+    if not result.found:
+        why = "interrupted" if result.outcome.interrupted else "no stable, contact-feasible walker found"
+        err_console.print(f"{why}: the best attempt is written as best_attempt_*.yaml", highlight=False)
+        raise typer.Exit(1)
+
+
+@app.command(cls=_Command)
 def validate(design: DesignArg) -> None:
     """Check a design file (and its subject) without simulating."""
     from prosim.config import resolve_design

@@ -140,10 +140,10 @@ def design_hash(resolved: ResolvedDesign) -> str:
     for section, name in _HASHED_ONLY_WHEN_ON:  # options added after 0.1, off by default: stores stay valid
         if design[section][name] == _DEFAULT_CONTROLLER[name]:
             del design[section][name]
-    payload = {
-        "design": design,
-        "subject": resolved.subject.model_dump(mode="json"),
-    }
+    subject = resolved.subject.model_dump(mode="json")
+    if subject["tuned_from"] is None:  # added after the stores' hash was pinned: hashed only when set
+        del subject["tuned_from"]
+    payload = {"design": design, "subject": subject}
     canonical = json.dumps(payload, sort_keys=True, separators=(",", ":"), ensure_ascii=True, allow_nan=False)
     return hashlib.sha256(canonical.encode("utf-8")).hexdigest()
 

@@ -23,6 +23,7 @@ __all__ = [
     "HumanFunctions",
     "Segment",
     "Subject",
+    "TunedFrom",
 ]
 
 
@@ -170,6 +171,24 @@ class HumanFunctions(FrozenModel):
     )
 
 
+class TunedFrom(FrozenModel):
+    """Where a subject tuned by ``prosim tune`` came from: the fitted subject, its file's hash, the design it was
+    tuned to walk in, the fit's data, and how far each tuned function lies from the data."""
+
+    subject: str = Field(description="Id of the fitted subject the functions were tuned from")
+    sha256: str = Field(pattern=r"^[0-9a-f]{64}$", description="sha256 of that subject's subject.yaml")
+    design: str = Field(description="The design file the subject was tuned to walk in (its name)")
+    fit_sha256: str = Field(pattern=r"^[0-9a-f]{64}$", description="sha256 of the fit.json the distance is measured to")
+    distance: dict[str, Real] = Field(
+        description="Per tuned function, the RMS over the step of its difference from the data's mean curve, in "
+        "between-step spreads (docs/fit.md)",
+        json_schema_extra={"units": "between-step spreads"},
+    )
+    evaluations: int = Field(
+        ge=1, description="Designs evaluated by the search", json_schema_extra={"units": "designs"}
+    )
+
+
 class Subject(FrozenModel):
     """A subject: who it is, where the numbers came from, the leg segments and the human functions."""
 
@@ -197,6 +216,9 @@ class Subject(FrozenModel):
         f"from the height ({FOOT_LENGTH_PER_HEIGHT} x height, a quarter of it behind the ankle; Winter 2009)",
     )
     human_functions: HumanFunctions = Field(description="The human functions of the controller")
+    tuned_from: TunedFrom | None = Field(
+        default=None, description="For a subject written by `prosim tune`: what it was tuned from (else null)"
+    )
 
     @model_validator(mode="after")
     def _check_hip_position(self) -> Subject:

@@ -1,0 +1,197 @@
+"""``prosim tune``: the scaling and the distance against hand computations, the walking constraints against the
+run's own contact record and verdict, the fall penalty, and the whole search on the shipped trial's
+``--hip-point midpoint`` subject (tests/data/tune/README.md): it walks stably and feasibly after tuning, within
+the issue's distance and CMC bounds, a rerun resumes bit for bit, an interrupted run keeps its evaluations.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from prosim.analysis.run import simulate_design
+from prosim.analysis.tune import TuneOptions, TuneProblem, evaluate, load_fit_data, run_search, tune_design
+from prosim.analysis.tune.problem import MARGINS, walking_margins
+from prosim.cli import app
+from prosim.config import resolve_design
+from prosim.errors import DesignError
+from prosim.model.parameters import GRAVITY
+
+ROOT = Path(__file__).resolve().parents[1]
+TUNE = ROOT / "tests" / "data" / "tune"
+runner = CliRunner()
+
+
+@pytest.fixture(scope="module")
+def problem() -> TuneProblem:
+    resolved = resolve_design(TUNE / "healthy.yaml")
+    return TuneProblem.build(resolved, load_fit_data(resolved.subject_path, resolved.subject), 0.8, False, False)
+
+
+@pytest.fixture(scope="module")
+def tuned(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, object]:
+    """The whole tuning of the healthy design, once for the module (about 10-20 s)."""
+    work = tmp_path_factory.mktemp("tune")
+    for name in ("healthy.yaml",):
+        shutil.copy(TUNE / name, work / name)
+    shutil.copytree(TUNE / "fukuchi2018-midpoint", work / "fukuchi2018-midpoint")
+    result = tune_design(work / "healthy.yaml", work / "out", TuneOptions())
+    return work, result
+
+
+def test_scaling_moves_each_function_by_one_weight(problem: TuneProblem) -> None:
+    """One unit of a scaled variable moves its curve by one weight, RMS over the step (an offset exactly: its
+    effect is 1 everywhere), so the trust region means the same for every coefficient."""
+    base = problem.coefficients(np.zeros(problem.size))
+    for i, p in enumerate(problem.parameters):
+        x = np.zeros(problem.size)
+        x[i] = 1e-4
+        moved = problem.coefficients(x)
+        change = problem.curve(p.function, moved[p.function]) - problem.curve(p.function, base[p.function])
+        rms = float(np.sqrt(np.mean(change**2))) / 1e-4
+        assert rms == pytest.approx(problem.data.weight(p.function), rel=1e-3), p.label
+    offset = next(p for p in problem.parameters if p.function == "stance_knee" and p.name == "a0")
+    assert offset.scale == pytest.approx(problem.data.weight("stance_knee"), rel=1e-9)
+
+
+def test_distance_at_the_start_is_the_fit_residual(problem: TuneProblem) -> None:
+    """At x = 0 a function's distance is its fit's rms residual (fit.json) over the weight; the weight is the
+    data's spread floored at 2 % of the mean curve's range."""
+    fit = json.loads((TUNE / "fukuchi2018-midpoint" / "fit.json").read_text())
+    distances = problem.distances(np.zeros(problem.size))
+    for name, d in distances.items():
+        mean = np.array(fit["curves"]["mean"][name])
+        weight = max(fit["curves"]["spread"][name], 0.02 * float(np.ptp(mean)))
+        assert problem.data.weight(name) == weight
+        assert d == pytest.approx(fit["functions"][name]["rms"] / weight, rel=1e-4), name
+
+
+def test_constraints_agree_with_the_run(problem: TuneProblem) -> None:
+    """The ground-force margin is the record's least Fz over body weight (minus the aim's margin); the friction
+    margin is negative exactly where the verdict says the foot slips."""
+    run = simulate_design(problem.resolved, metrics=False)
+    margins = walking_margins(problem, run)
+    weight = run.record.body_weight_N
+    least = min(c.min_fz_outside_N for c in run.record.contact)
+    assert margins["ground_pull"] == pytest.approx(least / weight - MARGINS["ground_pull"], rel=1e-12)
+    assert run.record.verdict == "infeasible" and run.record.reason == "slips"
+    assert margins["slips"] < -MARGINS["slips"]
+    assert margins["walks"] == 0.0 and margins["radius"] == pytest.approx(0.8 - 0.005 - run.record.spectral_radius)
+    assert weight == pytest.approx(problem.resolved.subject.total_mass * GRAVITY, rel=1e-12)
+
+
+def test_a_fall_is_penalized_by_how_early_it_falls(problem: TuneProblem) -> None:
+    """Knees told to flex far more: the walker falls; every walking constraint is the same penalty in (-2, -1),
+    any orbit beats it; the extrapolation constraints are still measured."""
+    x = np.zeros(problem.size)
+    a0 = next(i for i, p in enumerate(problem.parameters) if p.label == "stance_knee.a0")
+    x[a0] = -25.0  # 25 weights = 0.5 rad more stance-knee flexion
+    e = evaluate(problem, x, 0)
+    assert e.verdict in ("falls", "no_orbit")
+    walking = {k: v for k, v in e.constraints.items() if not k.startswith("extrapolation_")}
+    assert len(set(walking.values())) == 1
+    assert -2.0 < next(iter(walking.values())) < -1.0
+    assert e.constraints["extrapolation_stance_knee"] < 0.0  # 0.5 rad beyond the data's range
+    assert not e.accepted
+
+
+@pytest.mark.slow
+def test_tune_makes_the_midpoint_subject_walk(tuned) -> None:
+    """The issue's bar: stable and contact-feasible, every tuned function within 2 between-step spreads of the
+    data (RMS over [0, T], the data's own spread, not floored) and a CMC of the steps plus the tuned curve at
+    least the steps' CMC - 0.02; checked again by simulating the written design."""
+    work, result = tuned
+    assert result.found and result.best.accepted
+    assert result.start.verdict == "infeasible"
+    problem = result.problem
+    coefficients = result.curves("tuned")
+    for name in problem.functions:
+        curve = problem.curve(name, coefficients[name])
+        rms = float(np.sqrt(np.mean((curve - problem.data.mean[name]) ** 2)))
+        assert rms <= 2.0 * problem.data.spread[name], name
+        assert problem.data.cmc_with(name, curve) >= problem.data.steps_cmc(name) - 0.02, name
+    again = simulate_design(resolve_design(work / "out" / "design.yaml"), metrics=False).record
+    assert again.verdict == "stable" and again.feasible
+    assert again.spectral_radius == pytest.approx(result.best.spectral_radius, abs=1e-7)
+    subject = yaml.safe_load((work / "out" / "subject.yaml").read_text())
+    assert subject["id"] == "fukuchi2018-midpoint-tuned"
+    assert subject["tuned_from"]["subject"] == "fukuchi2018-midpoint"
+    assert subject["tuned_from"]["evaluations"] == len(result.outcome.evaluations)
+    doc = json.loads((work / "out" / "tune.json").read_text())
+    assert len(doc["evaluations"]) == len(result.outcome.evaluations)
+    assert doc["best_index"] == result.best.index
+
+
+@pytest.mark.slow
+def test_a_rerun_resumes_bit_for_bit(tuned) -> None:
+    """The same command again replays tune.json: no new evaluation, the same best, the same coefficients."""
+    work, first = tuned
+    again = tune_design(work / "healthy.yaml", work / "out", TuneOptions())
+    assert again.resumed == len(first.outcome.evaluations)
+    assert len(again.outcome.evaluations) == len(first.outcome.evaluations)
+    assert again.best.x == first.best.x and again.best.objective == first.best.objective
+
+
+@pytest.mark.slow
+def test_an_interrupted_search_keeps_its_evaluations_and_resumes(tuned, tmp_path: Path) -> None:
+    """Ctrl-C after 30 evaluations: the search ends with them (interrupted); a rerun replays them and then goes
+    the uninterrupted run's way to the same best."""
+    work, first = tuned
+    problem = first.problem
+    seen = []
+
+    def stop(e, outcome) -> None:
+        seen.append(e)
+        if len(seen) == 30:
+            raise KeyboardInterrupt
+
+    cut = run_search(problem, 600, on_evaluation=stop)
+    assert cut.interrupted and len(cut.evaluations) == 30
+    resumed = run_search(problem, 600, remembered=cut.evaluations)
+    assert [e.x for e in resumed.evaluations] == [e.x for e in first.outcome.evaluations]
+    assert resumed.best.x == first.best.x
+
+
+def test_no_fit_json_is_a_clear_error(tmp_path: Path) -> None:
+    """A subject that was not fitted (S1, from the paper's tables) has no data to be near: exit 2, naming fit.json."""
+    result = runner.invoke(app, ["tune", str(ROOT / "designs" / "walking" / "S1.yaml"), "--out", str(tmp_path / "t")])
+    assert result.exit_code == 2
+    assert "fit.json" in result.output and "prosim fit" in result.output
+
+
+def test_another_tuning_in_the_folder_is_refused(tuned) -> None:
+    """tune.json from other options is not silently mixed in: exit 2 naming what differs and the fix."""
+    work, _ = tuned
+    with pytest.raises(DesignError, match="max_radius"):
+        tune_design(work / "healthy.yaml", work / "out", TuneOptions(max_radius=0.5, max_evaluations=1))
+
+
+def test_a_spent_budget_writes_the_best_attempt(tmp_path: Path) -> None:
+    """One evaluation (the fitted functions, which slip): exit 1, the best attempt written as such."""
+    work = tmp_path / "w"
+    shutil.copytree(TUNE, work)
+    result = runner.invoke(
+        app, ["tune", str(work / "healthy.yaml"), "--out", str(work / "o"), "--max-evaluations", "1"]
+    )
+    assert result.exit_code == 1, result.output
+    assert (work / "o" / "best_attempt_subject.yaml").is_file() and not (work / "o" / "subject.yaml").exists()
+    assert "best attempt" in result.output
+
+
+def test_options_are_checked_and_the_cli_defaults_are_the_options() -> None:
+    with pytest.raises(DesignError, match="max-radius"):
+        TuneOptions(max_radius=0.0)
+    import inspect
+
+    from prosim import cli
+
+    signature = inspect.signature(cli.tune)
+    defaults = TuneOptions()
+    assert signature.parameters["max_radius"].default == defaults.max_radius
+    assert signature.parameters["max_evaluations"].default == defaults.max_evaluations
