@@ -47,11 +47,14 @@ def tune_table(result: TuneResult) -> Table:
         start = result.start.distances[name] if result.start else float("nan")
         after = best.distances[name] if best else float("nan")
         steps_cmc = problem.data.steps_cmc(name)
-        cmc = problem.data.cmc_with(name, problem.curve(name, tuned[name]))
+        curve = problem.curve(name, tuned[name])
+        cmc = problem.data.cmc_with(name, curve)
+        raw = float(np.sqrt(np.mean((curve - problem.data.mean[name]) ** 2))) / problem.data.spread[name]
         table.add_row(
-            f"{name}: distance (spreads of {weight:.4g})",
+            f"{name}: distance (in weights of {weight:.4g})",
             f"{start:.3f}",
-            f"{after:.3f}; CMC steps + tuned {cmc:.3f} (steps {steps_cmc:.3f})",
+            f"{after:.3f} ({raw:.2f} of the data's spread {problem.data.spread[name]:.4g}); CMC steps + tuned "
+            f"{cmc:.3f} (steps {steps_cmc:.3f})",
         )
     table.add_row("evaluations", "", f"{len(result.outcome.evaluations)} ({result.resumed} from tune.json)")
     table.add_row("search", "", escape(result.outcome.stopped))
@@ -84,7 +87,7 @@ def tune_figure(result: TuneResult) -> Figure:
             ax.plot(t, problem.curve(name, tuned[name], t), color=TUNED_COLOR, lw=1.3)
             ax.axvline(T, color="0.6", lw=0.5)
             d = result.best.distances[name] if result.best else float("nan")
-            ax.set_title(f"{title}: tuned {d:.2f} spreads from the data's mean", loc="left")
+            ax.set_title(f"{title}: distance {d:.2f} from the data's mean (in weights)", loc="left")
             ax.set_ylabel(label)
             ax.grid(True)
         axes[-1].set_xlabel(r"$\tau$, time from heel strike (s); the line marks the data's mean step T")
