@@ -158,6 +158,27 @@ def test_an_interrupted_search_keeps_its_evaluations_and_resumes(tuned, tmp_path
     assert resumed.best.x == first.best.x
 
 
+@pytest.mark.slow
+def test_a_falling_start_is_tuned_back_to_walking(tmp_path: Path) -> None:
+    """The continuation from a fall: the subject's stance knee flexed 0.12 rad more than its data (like the
+    fallers of issue 16, 25-31 deg against 17-20) falls (hip_too_low); tuning walks first, then stably and
+    feasibly, back within 2 spreads of the data."""
+    work = tmp_path / "w"
+    shutil.copytree(TUNE, work)
+    path = work / "fukuchi2018-midpoint" / "subject.yaml"
+    doc = yaml.safe_load(path.read_text())
+    doc["human_functions"]["stance_knee"]["coefficients"]["a0"] -= 0.12
+    path.write_text(yaml.safe_dump(doc, sort_keys=False))
+    result = tune_design(work / "healthy.yaml", work / "out", TuneOptions())
+    assert result.start.verdict == "falls" and result.start.reason == "hip_too_low"
+    assert result.found and result.best.verdict == "stable"
+    problem = result.problem
+    tuned = result.curves("tuned")
+    for name in problem.functions:
+        rms = float(np.sqrt(np.mean((problem.curve(name, tuned[name]) - problem.data.mean[name]) ** 2)))
+        assert rms <= 2.0 * problem.data.spread[name], name
+
+
 def test_no_fit_json_is_a_clear_error(tmp_path: Path) -> None:
     """A subject that was not fitted (S1, from the paper's tables) has no data to be near: exit 2, naming fit.json."""
     result = runner.invoke(app, ["tune", str(ROOT / "designs" / "walking" / "S1.yaml"), "--out", str(tmp_path / "t")])

@@ -38,7 +38,7 @@ def tune_table(result: TuneResult) -> Table:
     table = Table(title=escape(f"prosim tune: {problem.resolved.subject.id} in {problem.resolved.design_path}"),
                   title_justify="left")  # fmt: skip
     table.add_column("", justify="left")
-    table.add_column("fitted (start)", justify="left")
+    table.add_column("start (the subject's functions)", justify="left")
     table.add_column("tuned" if result.found else "best attempt (not walking)", justify="left")
     table.add_row("verdict", _verdict(result.start), _verdict(best))
     tuned = result.curves("tuned")
