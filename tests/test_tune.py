@@ -17,7 +17,7 @@ from typer.testing import CliRunner
 
 from prosim.analysis.run import simulate_design
 from prosim.analysis.tune import TuneOptions, TuneProblem, evaluate, load_fit_data, run_search, tune_design
-from prosim.analysis.tune.problem import MARGINS, walking_margins
+from prosim.analysis.tune.problem import MARGINS, bounded, walking_margins
 from prosim.cli import app
 from prosim.config import resolve_design
 from prosim.errors import DesignError
@@ -73,16 +73,18 @@ def test_distance_at_the_start_is_the_fit_residual(problem: TuneProblem) -> None
 
 
 def test_constraints_agree_with_the_run(problem: TuneProblem) -> None:
-    """The ground-force margin is the record's least Fz over body weight (minus the aim's margin); the friction
-    margin is negative exactly where the verdict says the foot slips."""
+    """The ground-force margin is the record's least Fz over body weight (minus the aim's margin, bounded); the
+    friction margin is negative exactly where the verdict says the foot slips; every margin lies in (-1, 1)."""
     run = simulate_design(problem.resolved, metrics=False)
     margins = walking_margins(problem, run)
     weight = run.record.body_weight_N
     least = min(c.min_fz_outside_N for c in run.record.contact)
-    assert margins["ground_pull"] == pytest.approx(least / weight - MARGINS["ground_pull"], rel=1e-12)
+    assert margins["ground_pull"] == pytest.approx(bounded(least / weight - MARGINS["ground_pull"]), rel=1e-12)
     assert run.record.verdict == "infeasible" and run.record.reason == "slips"
-    assert margins["slips"] < -MARGINS["slips"]
-    assert margins["walks"] == 0.0 and margins["radius"] == pytest.approx(0.8 - 0.005 - run.record.spectral_radius)
+    assert margins["slips"] < bounded(-MARGINS["slips"])
+    assert margins["walks"] == 0.0
+    assert margins["radius"] == pytest.approx(bounded(0.8 - 0.005 - run.record.spectral_radius))
+    assert all(-1.0 < v < 1.0 for v in margins.values())  # any orbit above any fall's penalty
     assert weight == pytest.approx(problem.resolved.subject.total_mass * GRAVITY, rel=1e-12)
 
 

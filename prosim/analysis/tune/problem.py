@@ -12,7 +12,7 @@ range: with two or three steps the spread itself is a poor estimate and may be n
 sum of the squared distances.
 
 Every constraint is a margin, feasible at >= 0, of comparable size (a fraction of body weight, of the spectral
-radius's unit, of a torque limit). A walker that falls or whose orbit search fails has no forces to measure: all
+radius's unit, of a torque limit), mapped into (-1, 1) by m / (1 + |m|) (``bounded``). A walker that falls or whose orbit search fails has no forces to measure: all
 of its walking constraints are then the same penalty, -1 - 1/(1 + walked), walked the number of periods it walked
 before falling (the orbit search's forward maps plus the part of the last one), so that walking longer is better
 and any walking orbit beats any fall. That penalty is the continuation from a falling start (the issue's second
@@ -48,6 +48,7 @@ __all__ = [
     "Parameter",
     "TuneProblem",
     "load_fit_data",
+    "bounded",
     "walking_margins",
 ]
 
@@ -373,4 +374,10 @@ def walking_margins(problem: TuneProblem, run: RunResult) -> dict[str, float]:
         y, dy = _phzd_errors(run)
         out["phzd_position"] = 1.0 - y / PHZD_TOLERANCE[0]
         out["phzd_rate"] = 1.0 - dy / PHZD_TOLERANCE[1]
-    return {k: (v if np.isfinite(v) else 1.0) for k, v in out.items()}
+    return {k: bounded(v) if np.isfinite(v) else 1.0 for k, v in out.items()}
+
+
+def bounded(margin: float) -> float:
+    """A walking orbit's margin mapped into (-1, 1), sign and order kept (m / (1 + |m|)), so that any orbit,
+    however far outside a limit, scores above any fall's penalty (below -1)."""
+    return margin / (1.0 + abs(margin))

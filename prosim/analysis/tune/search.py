@@ -147,12 +147,13 @@ class TuneOutcome:
 
     @property
     def best_attempt(self) -> Evaluation | None:
-        """The best evaluation: the best accepted one, else the least violation (ties: nearest the data)."""
+        """The best evaluation: the best accepted one, else, preferring an orbit to none, the least violation
+        (ties: nearest the data)."""
         if self.best is not None:
             return self.best
         if not self.evaluations:
             return None
-        return min(self.evaluations, key=lambda e: (e.violation, e.objective, e.index))
+        return min(self.evaluations, key=lambda e: (e.spectral_radius is None, e.violation, e.objective, e.index))
 
 
 class _Budget(Exception):
