@@ -15,8 +15,9 @@ Every constraint is a margin, feasible at >= 0, of comparable size (a fraction o
 radius's unit, of a torque limit), mapped into (-1, 1) by m / (1 + |m|) (``bounded``). A walker that falls or
 whose orbit search fails has no forces to measure: all of its walking constraints are then the same penalty,
 -1 - 1/(1 + walked), walked the number of periods it walked before falling (the orbit search's forward maps plus
-the part of the last one), so that walking longer is better and any walking orbit beats any fall. That penalty is the continuation from a falling start (the issue's second
-option; a homotopy from another subject's functions needs the same forms, which fitted subjects rarely share).
+the part of the last one), so that walking longer is better and any walking orbit beats any fall. That penalty is
+the continuation from a falling start (the issue's second option; a homotopy from another subject's functions
+needs the same forms, which fitted subjects rarely share).
 """
 
 from __future__ import annotations
