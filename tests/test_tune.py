@@ -195,6 +195,13 @@ def test_another_tuning_in_the_folder_is_refused(tuned) -> None:
         tune_design(work / "healthy.yaml", work / "out", TuneOptions(max_radius=0.5, max_evaluations=1))
 
 
+def test_the_fitted_subject_is_never_overwritten() -> None:
+    """--out the subject's own folder would replace the fitted subject.yaml with the tuned one: refused."""
+    result = runner.invoke(app, ["tune", str(TUNE / "healthy.yaml"), "--out", str(TUNE / "fukuchi2018-midpoint")])
+    assert result.exit_code == 2 and "overwritten" in result.output
+    assert not (TUNE / "fukuchi2018-midpoint" / "tune.json").exists()
+
+
 def test_a_spent_budget_writes_the_best_attempt(tmp_path: Path) -> None:
     """One evaluation (the fitted functions, which slip): exit 1, the best attempt written as such."""
     work = tmp_path / "w"

@@ -222,6 +222,9 @@ def tune_design(
     problem = TuneProblem.build(resolved, data, options.max_radius, options.free_hip_speed, options.phzd)
     subject_sha = _sha256(resolved.subject_path)
     settings = _settings(problem, options, subject_sha)
+    if (out / "subject.yaml").resolve() == resolved.subject_path.resolve():
+        message = f"--out {out} is the fitted subject's own folder: its subject.yaml would be overwritten; use another"
+        raise DesignError(message)
     out.mkdir(parents=True, exist_ok=True)
     json_path = out / TUNE_FILE
     remembered = _remembered(json_path, settings)
