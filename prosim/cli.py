@@ -395,10 +395,6 @@ def tune(
     except Exception as exc:  # noqa: BLE001
         _fail(exc)
     out_console.print(tune_table(result))
-    if result.healthy_check is not None and result.healthy_check[0] != "stable":
-        err_console.print(
-            "warning: the tuned subject does not walk stably and feasibly in its healthy design", highlight=False
-        )
     out_console.print("wrote " + ", ".join(str(p) for p in result.paths.values()), highlight=False, markup=False)
     if not result.found:
         why = "interrupted" if result.outcome.interrupted else "no stable, contact-feasible walker found"

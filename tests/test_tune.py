@@ -181,6 +181,23 @@ def test_a_falling_start_is_tuned_back_to_walking(tmp_path: Path) -> None:
         assert rms <= 2.0 * problem.data.spread[name], name
 
 
+def test_a_prosthetic_design_is_also_judged_in_its_healthy_design() -> None:
+    """A prosthetic design's evaluation runs its subject's healthy design too, with constraints of its own
+    (prefixed healthy_); at the fitted functions that design is tests/data/tune/healthy.yaml's (same subject,
+    defaults), so its verdict and radius are that design's."""
+    resolved = resolve_design(TUNE / "prosthetic.yaml")
+    problem = TuneProblem.build(resolved, load_fit_data(resolved.subject_path, resolved.subject), 0.8, False, False)
+    assert problem.healthy is not None and problem.healthy.design.model == "healthy"
+    e = evaluate(problem, np.zeros(problem.size), 0)
+    alone = simulate_design(resolve_design(TUNE / "healthy.yaml"), metrics=False).record
+    assert (e.healthy_verdict, e.healthy_reason) == (alone.verdict, alone.reason) == ("infeasible", "slips")
+    assert e.healthy_radius == alone.spectral_radius
+    healthy = {k for k in e.constraints if k.startswith("healthy_")}
+    assert healthy == {"healthy_" + n for n in ("walks", "radius", "ground_pull", "slips", "strike_slips",
+                                                 "foot_through_ground")}  # fmt: skip
+    assert e.constraints["healthy_slips"] < 0 and e.verdict == "infeasible" and not e.accepted
+
+
 def test_no_fit_json_is_a_clear_error(tmp_path: Path) -> None:
     """A subject that was not fitted (S1, from the paper's tables) has no data to be near: exit 2, naming fit.json."""
     result = runner.invoke(app, ["tune", str(ROOT / "designs" / "walking" / "S1.yaml"), "--out", str(tmp_path / "t")])

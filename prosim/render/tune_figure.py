@@ -32,6 +32,13 @@ def _verdict(e) -> str:
     return f"{e.verdict}{f' ({e.reason})' if e.reason else ''}{rho}{fz}"
 
 
+def _healthy(e) -> str:
+    if e is None or e.healthy_verdict is None:
+        return "-"
+    rho = "" if e.healthy_radius is None else f", radius {e.healthy_radius:.4f}"
+    return f"{e.healthy_verdict}{f' ({e.healthy_reason})' if e.healthy_reason else ''}{rho}"
+
+
 def tune_table(result: TuneResult) -> Table:
     """Before and after, and per function its distance and the CMC of the steps with the tuned curve."""
     problem, best = result.problem, result.best
@@ -58,10 +65,8 @@ def tune_table(result: TuneResult) -> Table:
         )
     table.add_row("evaluations", "", f"{len(result.outcome.evaluations)} ({result.resumed} from tune.json)")
     table.add_row("search", "", escape(result.outcome.stopped))
-    if result.healthy_check is not None:
-        verdict, reason, rho = result.healthy_check
-        table.add_row("tuned subject, healthy design", "", f"{verdict}{f' ({reason})' if reason else ''}"
-                      + ("" if rho is None else f", radius {rho:.4f}"))  # fmt: skip
+    if problem.healthy is not None:
+        table.add_row("its healthy design", _healthy(result.start), _healthy(best))
     return table
 
 

@@ -17,11 +17,10 @@ import numpy as np
 import yaml
 
 import prosim
-from prosim.analysis.run import simulate_design
 from prosim.analysis.tune.problem import PHZD_TOLERANCE, SPREAD_FLOOR, TuneProblem, load_fit_data
 from prosim.analysis.tune.search import Evaluation, TuneOutcome, run_search
 from prosim.config import ResolvedDesign, design_hash, dump_yaml, resolve_design
-from prosim.config.design import Blend, Design
+from prosim.config.design import Blend
 from prosim.config.subject import Subject, TunedFrom
 from prosim.errors import DesignError
 
@@ -57,15 +56,14 @@ class TuneOptions:
 @dataclass(frozen=True)
 class TuneResult:
     """What a tuning found: the problem, every evaluation, the chosen one (``best``: accepted, else the best
-    attempt), whether it walks (``found``), the start, the tuned subject's healthy check (prosthetic designs),
-    and the files written."""
+    attempt), whether it walks (``found``), the start, and the files written. For a prosthetic design every
+    evaluation also holds its subject's healthy design's verdict (``Evaluation.healthy_verdict``)."""
 
     problem: TuneProblem
     outcome: TuneOutcome
     best: Evaluation | None
     found: bool
     start: Evaluation | None
-    healthy_check: tuple[str, str | None, float | None] | None
     paths: dict[str, Path]
     resumed: int
 
@@ -168,17 +166,6 @@ def _document(problem: TuneProblem, settings: dict[str, Any], outcome: TuneOutco
     }
 
 
-def _healthy_check(problem: TuneProblem, subject: Subject, engine: str) -> tuple[str, str | None, float | None]:
-    """The tuned subject in its healthy design (the prosthetic design's solver and limits, no prosthesis)."""
-    design = problem.resolved.design
-    healthy = Design.model_validate(
-        {"subject": design.subject, "model": "healthy", "solver": design.solver, "limits": design.limits}
-    )
-    resolved = ResolvedDesign(healthy, subject, problem.resolved.design_path, problem.resolved.subject_path)
-    run = simulate_design(resolved, engine, metrics=False)
-    return run.record.verdict, run.record.reason, run.record.spectral_radius
-
-
 def _tuned_subject(problem: TuneProblem, best: Evaluation, subject_sha: str, count: int, found: bool) -> Subject:
     base = problem.resolved.subject
     design_name = Path(str(problem.resolved.design_path)).name
@@ -242,7 +229,6 @@ def tune_design(
     _write_json(json_path, _document(problem, settings, outcome))
     paths = {"tune": json_path}
     best, found = outcome.best_attempt, outcome.best is not None
-    healthy = None
     if best is not None:
         tuned = _tuned_subject(problem, best, subject_sha, len(outcome.evaluations), found)
         stem = "subject.yaml" if found else "best_attempt_subject.yaml"
@@ -264,7 +250,5 @@ def tune_design(
             + yaml.safe_dump(design.model_dump(mode="json", exclude_defaults=True), sort_keys=False, width=110),
             encoding="utf-8",
         )
-        if found and problem.resolved.design.model == "prosthetic" and not outcome.interrupted:
-            healthy = _healthy_check(problem, tuned, options.engine)
     start = outcome.evaluations[0] if outcome.evaluations else None
-    return TuneResult(problem, outcome, best, found, start, healthy, paths, len(remembered))
+    return TuneResult(problem, outcome, best, found, start, paths, len(remembered))

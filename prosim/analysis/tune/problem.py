@@ -35,6 +35,7 @@ from prosim.analysis.fit.kinematics import cmc
 from prosim.analysis.joints import joint_name
 from prosim.analysis.run import RunResult, body_mass, feet
 from prosim.config import ResolvedDesign
+from prosim.config.design import Design
 from prosim.config.subject import HumanFunction, Subject
 from prosim.control import law
 from prosim.control.forms import FORMS
@@ -49,7 +50,9 @@ __all__ = [
     "Parameter",
     "TuneProblem",
     "load_fit_data",
+    "HEALTHY",
     "bounded",
+    "healthy_design",
     "walking_margins",
 ]
 
@@ -184,6 +187,33 @@ def _extrapolation_overshoot(form: str, c: np.ndarray, data: FitData, name: str)
     return beyond - allowed
 
 
+HEALTHY = "healthy_"
+"""Prefix of the constraints of a prosthetic design's companion healthy design."""
+
+
+def _walking_names(resolved: ResolvedDesign, phzd: bool) -> list[str]:
+    """The walking constraints of one design (its judged limits decide which)."""
+    names = ["walks", "radius", "ground_pull", "slips", "strike_slips", "foot_through_ground"]
+    limits = resolved.design.limits
+    if limits.cop == "on":
+        names.append("cop_outside_foot")
+    if limits.torque:
+        names.append("torque_limit")
+    if phzd:
+        names += ["phzd_position", "phzd_rate"]
+    return names
+
+
+def healthy_design(resolved: ResolvedDesign) -> ResolvedDesign:
+    """The healthy design of a prosthetic design's subject: its solver and limits, no prosthesis, the default
+    controller (the prosthetic design's hip-speed scale and construction are the prosthesis' matter)."""
+    design = resolved.design
+    healthy = Design.model_validate(
+        {"subject": design.subject, "model": "healthy", "solver": design.solver, "limits": design.limits}
+    )
+    return ResolvedDesign(healthy, resolved.subject, resolved.design_path, resolved.subject_path)
+
+
 @dataclass(frozen=True)
 class TuneProblem:
     """One tuning: the design (its subject the fitted one), the data, the free parameters and the options."""
@@ -194,22 +224,21 @@ class TuneProblem:
     max_radius: float
     phzd: bool
     constraint_names: tuple[str, ...] = field(default=())
+    healthy: ResolvedDesign | None = None
+    """For a prosthetic design, its subject's healthy design (the same solver and limits, no prosthesis), which
+    the tuned subject must walk in too (the issue's rule: a tuned person walks without the prosthesis)."""
 
     @classmethod
     def build(
         cls, resolved: ResolvedDesign, data: FitData, max_radius: float, free_hip_speed: bool, phzd: bool
     ) -> TuneProblem:
         parameters = _parameters(resolved.subject, data, free_hip_speed)
-        names = ["walks", "radius", "ground_pull", "slips", "strike_slips", "foot_through_ground"]
-        limits = resolved.design.limits
-        if limits.cop == "on":
-            names.append("cop_outside_foot")
-        if limits.torque:
-            names.append("torque_limit")
-        if phzd:
-            names += ["phzd_position", "phzd_rate"]
+        healthy = healthy_design(resolved) if resolved.design.model == "prosthetic" else None
+        names = _walking_names(resolved, phzd)
+        if healthy is not None:
+            names += [HEALTHY + n for n in _walking_names(healthy, phzd)]
         names += [f"extrapolation_{n}" for n in TUNED_FUNCTIONS]
-        return cls(resolved, data, parameters, max_radius, phzd, tuple(names))
+        return cls(resolved, data, parameters, max_radius, phzd, tuple(names), healthy)
 
     @property
     def size(self) -> int:
@@ -284,11 +313,10 @@ class TuneProblem:
         hf = subject.human_functions.model_copy(update=functions)
         return subject.model_copy(update={"human_functions": hf, "id": subject_id or subject.id})
 
-    def resolved_at(self, x: np.ndarray) -> ResolvedDesign:
-        """The design with the subject at ``x``."""
-        return ResolvedDesign(
-            self.resolved.design, self.subject(x), self.resolved.design_path, self.resolved.subject_path
-        )
+    def resolved_at(self, x: np.ndarray, healthy: bool = False) -> ResolvedDesign:
+        """The design (or with ``healthy`` its companion healthy design) with the subject at ``x``."""
+        base = self.healthy if healthy and self.healthy is not None else self.resolved
+        return ResolvedDesign(base.design, self.subject(x), base.design_path, base.subject_path)
 
 
 def _fall_penalty(problem: TuneProblem, run: RunResult) -> float:
@@ -322,14 +350,15 @@ def _phzd_errors(run: RunResult) -> tuple[float, float]:
     return worst_y, worst_dy
 
 
-def walking_margins(problem: TuneProblem, run: RunResult) -> dict[str, float]:
+def walking_margins(problem: TuneProblem, run: RunResult, prefix: str = "") -> dict[str, float]:
     """The walking constraints of one run, by name (>= 0 feasible; module docstring), without the extrapolation
-    ones (they need no run)."""
-    names = [n for n in problem.constraint_names if not n.startswith("extrapolation_")]
+    ones (they need no run); ``prefix`` ``HEALTHY`` for the companion healthy design's run (names prefixed)."""
+    others = ("extrapolation_",) if prefix else ("extrapolation_", HEALTHY)
+    names = [n[len(prefix) :] for n in problem.constraint_names if n.startswith(prefix) and not n.startswith(others)]
     rho = run.orbit.spectral_radius
     if run.record.verdict in ("falls", "no_orbit") or rho is None or run.contact is None or run.dense is None:
         penalty = _fall_penalty(problem, run)
-        return dict.fromkeys(names, penalty)
+        return dict.fromkeys((prefix + n for n in names), penalty)
     limits = run.resolved.design.limits
     mass = body_mass(run.system)
     weight = mass * GRAVITY
@@ -375,7 +404,7 @@ def walking_margins(problem: TuneProblem, run: RunResult) -> dict[str, float]:
         y, dy = _phzd_errors(run)
         out["phzd_position"] = 1.0 - y / PHZD_TOLERANCE[0]
         out["phzd_rate"] = 1.0 - dy / PHZD_TOLERANCE[1]
-    return {k: bounded(v) if np.isfinite(v) else 1.0 for k, v in out.items()}
+    return {prefix + k: bounded(v) if np.isfinite(v) else 1.0 for k, v in out.items()}
 
 
 def bounded(margin: float) -> float:

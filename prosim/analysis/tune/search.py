@@ -25,7 +25,7 @@ import numpy as np
 from scipy.optimize import Bounds, NonlinearConstraint, minimize
 
 from prosim.analysis.run import simulate_design
-from prosim.analysis.tune.problem import TuneProblem, walking_margins
+from prosim.analysis.tune.problem import HEALTHY, TuneProblem, walking_margins
 from prosim.errors import ProsimError
 
 __all__ = ["Evaluation", "TuneOutcome", "evaluate", "run_search"]
@@ -45,8 +45,9 @@ FINAL_RADIUS = 1e-3
 class Evaluation:
     """One evaluated point: the scaled variables ``x``, the objective and each function's distance, the
     constraints by name (>= 0 feasible), and the run's verdict, reason, spectral radius and least vertical
-    ground force (N, outside the post-impact window; None without an orbit). ``accepted``: a stable, feasible orbit
-    (the run's own verdict) with every constraint of the tuning met (radius, extrapolation, PHZD)."""
+    ground force (N, outside the post-impact window; None without an orbit); for a prosthetic design also its
+    companion healthy design's verdict, reason and radius. ``accepted``: a stable, feasible orbit (the run's own
+    verdict) with every constraint of the tuning met (radius, extrapolation, PHZD), in the companion too."""
 
     index: int
     x: tuple[float, ...]
@@ -59,6 +60,9 @@ class Evaluation:
     min_fz_N: float | None
     accepted: bool
     seconds: float
+    healthy_verdict: str | None = None
+    healthy_reason: str | None = None
+    healthy_radius: float | None = None
 
     @property
     def violation(self) -> float:
@@ -78,6 +82,13 @@ class Evaluation:
             "min_fz_N": self.min_fz_N,
             "accepted": self.accepted,
             "seconds": self.seconds,
+            "healthy": None
+            if self.healthy_verdict is None
+            else {
+                "verdict": self.healthy_verdict,
+                "reason": self.healthy_reason,
+                "spectral_radius": self.healthy_radius,
+            },
         }
 
     @classmethod
@@ -94,40 +105,64 @@ class Evaluation:
             min_fz_N=None if doc["min_fz_N"] is None else float(doc["min_fz_N"]),
             accepted=bool(doc["accepted"]),
             seconds=float(doc["seconds"]),
+            healthy_verdict=None if doc["healthy"] is None else str(doc["healthy"]["verdict"]),
+            healthy_reason=None if doc["healthy"] is None else doc["healthy"]["reason"],
+            healthy_radius=None if doc["healthy"] is None else doc["healthy"]["spectral_radius"],
         )
 
 
-def evaluate(problem: TuneProblem, x: np.ndarray, index: int, engine: str = "compiled") -> Evaluation:
-    """Run the design with the functions at ``x`` and measure it (never raises for the design's own failure)."""
-    start = time.perf_counter()
-    distances = problem.distances(x)
-    objective = float(sum(d * d for d in distances.values()))
-    extrapolation = {f"extrapolation_{k}": v for k, v in problem.extrapolation(x).items()}
+@dataclass(frozen=True)
+class _Measured:
+    """One design's run at a point: its margins (prefixed), verdict, reason, radius, least Fz, and whether it
+    walks as the tuning asks (stable by its own verdict, radius below the limit, PHZD met if asked)."""
+
+    margins: dict[str, float]
+    verdict: str
+    reason: str | None
+    spectral_radius: float | None
+    min_fz_N: float | None
+    walks: bool
+
+
+def _measure(problem: TuneProblem, x: np.ndarray, healthy: bool, engine: str) -> _Measured:
+    prefix = HEALTHY if healthy else ""
     try:
-        run = simulate_design(problem.resolved_at(x), engine, metrics=False)
+        run = simulate_design(problem.resolved_at(x, healthy), engine, metrics=False)
     except ProsimError as exc:  # e.g. functions for which the controller is singular at the start
-        walking = dict.fromkeys((n for n in problem.constraint_names if not n.startswith("extrapolation_")), -2.0)
-        constraints = {**walking, **extrapolation}
-        return Evaluation(
-            index, tuple(float(v) for v in x), objective, distances, constraints, "error", str(exc), None, None,
-            False, time.perf_counter() - start,
-        )  # fmt: skip
+        own = (n for n in problem.constraint_names if n.startswith(prefix) and not n.startswith("extrapolation_"))
+        margins = {n: -2.0 for n in own if healthy or not n.startswith(HEALTHY)}
+        return _Measured(margins, "error", str(exc), None, None, False)
     except SystemError as exc:  # Ctrl-C inside compiled code
         if isinstance(exc.__cause__ or exc.__context__, KeyboardInterrupt):
             raise KeyboardInterrupt from exc
         raise
-    margins = walking_margins(problem, run)
-    constraints = {**margins, **extrapolation}
+    margins = walking_margins(problem, run, prefix)
     record = run.record
     min_fz = None
     if run.contact is not None and record.verdict not in ("falls", "no_orbit"):
         min_fz = float(min(s.min_fz_outside for s in run.contact.summaries))
     rho = record.spectral_radius
-    own = (v for k, v in constraints.items() if k.startswith(("extrapolation_", "phzd_")))
-    accepted = record.verdict == "stable" and rho is not None and rho < problem.max_radius and all(v >= 0 for v in own)
+    phzd = all(v >= 0 for k, v in margins.items() if k.startswith(prefix + "phzd_"))
+    walks = record.verdict == "stable" and rho is not None and rho < problem.max_radius and phzd
+    return _Measured(margins, record.verdict, record.reason, rho, min_fz, walks)
+
+
+def evaluate(problem: TuneProblem, x: np.ndarray, index: int, engine: str = "compiled") -> Evaluation:
+    """Run the design (and a prosthetic design's companion healthy design) with the functions at ``x`` and
+    measure it (never raises for the design's own failure)."""
+    start = time.perf_counter()
+    distances = problem.distances(x)
+    objective = float(sum(d * d for d in distances.values()))
+    extrapolation = {f"extrapolation_{k}": v for k, v in problem.extrapolation(x).items()}
+    main = _measure(problem, x, False, engine)
+    healthy = _measure(problem, x, True, engine) if problem.healthy is not None else None
+    constraints = {**main.margins, **(healthy.margins if healthy else {}), **extrapolation}
+    accepted = main.walks and (healthy is None or healthy.walks) and all(v >= 0 for v in extrapolation.values())
     return Evaluation(
-        index, tuple(float(v) for v in x), objective, distances, constraints, record.verdict, record.reason, rho,
-        min_fz, accepted, time.perf_counter() - start,
+        index, tuple(float(v) for v in x), objective, distances, constraints, main.verdict, main.reason,
+        main.spectral_radius, main.min_fz_N, accepted, time.perf_counter() - start,
+        None if healthy is None else healthy.verdict, None if healthy is None else healthy.reason,
+        None if healthy is None else healthy.spectral_radius,
     )  # fmt: skip
 
 
