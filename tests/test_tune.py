@@ -17,7 +17,7 @@ from typer.testing import CliRunner
 
 from prosim.analysis.run import simulate_design
 from prosim.analysis.tune import TuneOptions, TuneProblem, evaluate, load_fit_data, run_search, tune_design
-from prosim.analysis.tune.problem import MARGINS, bounded, walking_margins
+from prosim.analysis.tune.problem import MARGINS, bounded, healthy_design, walking_margins
 from prosim.cli import app
 from prosim.config import resolve_design
 from prosim.errors import DesignError
@@ -196,6 +196,20 @@ def test_a_prosthetic_design_is_also_judged_in_its_healthy_design() -> None:
     assert healthy == {"healthy_" + n for n in ("walks", "radius", "ground_pull", "slips", "strike_slips",
                                                  "foot_through_ground")}  # fmt: skip
     assert e.constraints["healthy_slips"] < 0 and e.verdict == "infeasible" and not e.accepted
+
+
+@pytest.mark.slow
+def test_a_prosthetic_tuning_walks_with_and_without_the_prosthesis(tmp_path: Path) -> None:
+    """tests/data/tune/powered.yaml (powered prosthetic ankle, c = 1) slips with the fitted functions; tuned, the
+    prosthetic walker and the same subject's healthy walker are both stable and feasible (each re-simulated)."""
+    work = tmp_path / "w"
+    shutil.copytree(TUNE, work)
+    result = tune_design(work / "powered.yaml", work / "out", TuneOptions())
+    assert result.start.verdict == "infeasible" and result.found
+    assert result.best.verdict == "stable" and result.best.healthy_verdict == "stable"
+    tuned = resolve_design(work / "out" / "design.yaml")
+    assert simulate_design(tuned, metrics=False).record.verdict == "stable"
+    assert simulate_design(healthy_design(tuned), metrics=False).record.verdict == "stable"
 
 
 def test_no_fit_json_is_a_clear_error(tmp_path: Path) -> None:
