@@ -120,6 +120,16 @@ def test_an_axis_that_does_not_apply_to_the_base_is_rejected(tmp_path):
         load_sweep(spec)
 
 
+def test_an_optional_number_is_an_axis():
+    """An optional number (``Real | None``, e.g. the prosthetic foot's heel) is one number, so it can be an axis;
+    before, its Annotated type hid behind the None and it was refused as "a list or mapping"."""
+    from prosim.config.sweep import axis_field
+
+    field = axis_field("prosthesis.foot.heel")
+    assert field.kind == "number" and field.units == "m"
+    assert axis_field("prosthesis.thigh.mass").kind == "number"
+
+
 def test_a_missing_base_is_rejected(tmp_path):
     spec = tmp_path / "s.yaml"
     spec.write_text("base: nowhere.yaml\naxes: {prosthesis.knee.kd: {values: [1]}}\n")

@@ -20,7 +20,7 @@ def strip_none(annotation: Any) -> Any:
     if typing.get_origin(annotation) in (typing.Union, types.UnionType):
         args = [arg for arg in typing.get_args(annotation) if arg is not type(None)]
         if len(args) == 1:
-            return args[0]
+            return strip_none(args[0])  # Real | None is Annotated[float, ...] | None
     if typing.get_origin(annotation) is typing.Annotated:
         return strip_none(typing.get_args(annotation)[0])
     return annotation
