@@ -32,6 +32,7 @@ ENGINE_SOURCES = (
     "_jit.py",
     "_linalg.py",
     "model/_generated.py",
+    "model/feet.py",
     "model/ground.py",
     "model/impact.py",
     "control/forms.py",

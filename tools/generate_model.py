@@ -29,17 +29,26 @@ TARGET = ROOT / "prosim" / "model" / "_generated.py"
 
 # Layout of the parameter vector ``p`` (see prosim.model.parameters, which must agree).
 LINKS = ("sc", "st", "wt", "wc")  # stance calf, stance thigh, swing thigh, swing calf
-N_PARAMS = 18
+FOOT_FIELDS = ("on", "radius", "forward", "up", "heel", "toe")  # a roll-over arc fixed to the shank (section 3a)
+N_PARAMS = 18 + 2 * len(FOOT_FIELDS)
 
 q = sp.symbols("q0:4", real=True)
 dq = sp.symbols("dq0:4", real=True)
 pe = sp.symbols("px pz", real=True)  # stance-foot position (extended coordinates)
 dpe = sp.symbols("dpx dpz", real=True)
-P = sp.symbols("p0:18", real=True)
+P = sp.symbols(f"p0:{N_PARAMS}", real=True)
+PSI = sp.Symbol("psi", real=True)  # a point of the swing arc: its angle in the shank's frame (rad)
 
 m_hip = P[0]
 link = {name: dict(m=P[1 + 4 * i], L=P[2 + 4 * i], c=P[3 + 4 * i], I=P[4 + 4 * i]) for i, name in enumerate(LINKS)}
 g = P[17]
+# each foot: on (1: a roll-over arc, 0: the point foot), the arc's radius R (m), its centre's offsets from the ankle
+# forward (perpendicular to the shank) and up (along the shank) in the shank's frame (m), and the arc's heel and toe
+# ends as angles in the shank's frame from the arc's bottom (rad; the contact with the shank at angle a is at a)
+foot = {
+    leg: {name: P[18 + len(FOOT_FIELDS) * i + k] for k, name in enumerate(FOOT_FIELDS)}
+    for i, leg in enumerate(("stance", "swing"))
+}
 
 
 def u(a):
@@ -195,6 +204,90 @@ def closed_loop_in_link_angles():
     return first, [sp.sympify(e).subs(trivial) for e in second]
 
 
+def stance_ankle_position():
+    """The stance ankle A(q0) (2x1) over flat ground, its foot a roll-over arc rolling without slipping.
+
+    The arc's centre sits at (forward, up) from the ankle in the shank's frame, e_up = u(q0) and
+    e_fwd = (cos q0, -sin q0), and stays R above the ground; rolling moves it forward by R dq0. The origin is
+    where the arc's bottom touched the ground with the shank vertical: C = (R q0, R), A = C - up e_up - fwd e_fwd.
+    A point foot (R = forward = up = 0) keeps the ankle at the origin (docs/model.md section 3a).
+    """
+    R, fwd, up = foot["stance"]["radius"], foot["stance"]["forward"], foot["stance"]["up"]
+    th = q[0]
+    return sp.Matrix([R * th - up * sp.sin(th) - fwd * sp.cos(th), R - up * sp.cos(th) + fwd * sp.sin(th)])
+
+
+def swing_arc_point(ch):
+    """The swing arc's material point at the shank-frame angle PSI (2x1), relative to the stance ankle."""
+    R, fwd, up = foot["swing"]["radius"], foot["swing"]["forward"], foot["swing"]["up"]
+    th = ch["angle"]["wc"]  # the swing shank's angle, its upper end (the knee) leaning forward positive
+    centre = ch["nfoot"] + up * u(th) + fwd * sp.Matrix([sp.cos(th), -sp.sin(th)])
+    return centre + R * sp.Matrix([sp.sin(PSI - th), -sp.cos(PSI - th)])
+
+
+def arc_stance_energies(ch):
+    """(dT, dV): what a rolling stance foot adds to the pinned chain's kinetic and potential energy.
+
+    Every point of the chain moves with the ankle, r = A(q0) + rho(q), so T = T_pinned + m A' dq0 . v_com_rel
+    + m |A'|^2 dq0^2 / 2 (m the walker's mass, v_com_rel the centre of mass's velocity relative to the ankle) and
+    V = V_pinned + m g A_z; link rotations do not change."""
+    A = stance_ankle_position()
+    dA = A.diff(q[0])
+    total = m_hip + sum(link[k]["m"] for k in LINKS)
+    v_com = centre_of_mass(ch).jacobian(q) * sp.Matrix(dq)
+    dT = total * dq[0] * (dA.T * v_com)[0] + sp.Rational(1, 2) * total * (dA.T * dA)[0] * dq[0] ** 2
+    return sp.expand(dT), total * g * A[1]
+
+
+def derive_arc_feet(ch):
+    """The roll-over feet's terms (docs/model.md section 3a), by generated function name."""
+    A = stance_ankle_position()
+    dA, ddA = A.diff(q[0]), A.diff(q[0], 2)
+    dT, dV = arc_stance_energies(ch)
+    dM = inertia_matrix(dT, dq)
+    grad_dT = sp.Matrix([sp.diff(dT, v) for v in dq])
+    dbias = grad_dT.jacobian(q) * sp.Matrix(dq)
+    dbias = sp.Matrix([dbias[k] - sp.diff(dT, q[k]) + sp.diff(dV, q[k]) for k in range(4)])
+    point = swing_arc_point(ch)
+    qe = (*pe, *q)
+    return {
+        "stance_ankle": (("q", "p"), A, "The stance ankle over the ground (x, z), shape (2,), m: 0 for a point foot."),
+        "stance_ankle_derivatives": (
+            ("q", "p"),
+            sp.Matrix([*dA, *ddA]),
+            "dA/dq0 (2,) and d^2A/dq0^2 (2,) of the stance ankle, shape (4,), m/rad and m/rad^2.",
+        ),
+        "arc_stance_terms": (
+            ("q", "dq", "p"),
+            sp.Matrix([*dM, *dbias]),
+            "What a rolling stance foot adds to M (16, row-major) and to bias (4), shape (20,).",
+        ),
+        "arc_kinetic_energy": (("q", "dq", "p"), dT, "What a rolling stance foot adds to the kinetic energy (J)."),
+        "arc_potential_energy": (("q", "p"), dV, "What a rolling stance foot adds to the potential energy (J)."),
+        "swing_arc_point": (
+            ("q", "p", "psi"),
+            point,
+            "The swing arc's point at shank-frame angle psi (x, z) relative to the stance ankle, shape (2,), m.",
+        ),
+        "stance_ankle_z": (("q", "p"), A[1], "The stance ankle's height over the ground (m): 0 for a point foot."),
+        "swing_arc_height": (
+            ("q", "p", "psi"),
+            point[1],
+            "The swing arc's point at shank-frame angle psi: its height over the stance ankle (m).",
+        ),
+        "swing_arc_height_jacobian": (
+            ("q", "p", "psi"),
+            sp.Matrix([point[1]]).jacobian(q).T,
+            "d (swing arc point's height) / dq at psi held, shape (4,).",
+        ),
+        "swing_arc_jacobian_ext": (
+            ("q", "p", "psi"),
+            (point + sp.Matrix(pe)).jacobian(qe),
+            "d (swing arc point at psi) / d q_e (psi held), shape (2, 6): the striking contact's Jacobian.",
+        ),
+    }
+
+
 def derive():
     """All expressions, by generated function name: (arguments, expression or matrix, docstring)."""
     origin = sp.Matrix([0, 0])
@@ -279,6 +372,7 @@ def derive():
             com_curv,
             "d/dt(J) dq = dq^T Hess(com) dq, shape (2,), m/s^2: a_com = J ddq + this.",
         ),
+        **derive_arc_feet(ch),
     }
 
 
@@ -299,6 +393,14 @@ class _Printer(PythonCodePrinter):
         return super()._print_Pow(expr, rational=rational)
 
 
+def _free_symbols(expr):
+    """Every symbol an expression (or a matrix, or closed_loop_in_link_angles' two levels) uses."""
+    if isinstance(expr, tuple):
+        first, second = expr
+        return set().union(*(_free_symbols(e) for e in (*first.values(), *second)))
+    return set(sp.sympify(expr).free_symbols)
+
+
 def emit(name, args, expr, doc):
     printer = _Printer()
     subs = {}
@@ -306,9 +408,13 @@ def emit(name, args, expr, doc):
         subs[s] = sp.Symbol(f"q_{i}")
     argmap = {"q": q, "dq": dq, "dqe": (*dpe, *dq), "p": P}
     lines = ["@jitable", f"def {name}({', '.join(args)}):", f'    """{doc}"""']
+    used = _free_symbols(expr)
     for a in args:
-        syms = argmap[a]
-        lines.append(f"    {', '.join(str(s) for s in syms)} = {', '.join(f'{a}[{i}]' for i in range(len(syms)))}")
+        if a not in argmap:  # a scalar argument (psi): its own symbol
+            continue
+        # the parameters a function uses (p has grown with the feet; the others are unpacked as always)
+        syms = [s for s in argmap[a] if s in used] if a == "p" else argmap[a]
+        lines.append(f"    {', '.join(str(s) for s in syms)} = {', '.join(f'{a}[{argmap[a].index(s)}]' for s in syms)}")
     if isinstance(expr, tuple):  # two levels (closed_loop_in_link_angles), in the link angles
         first, second = expr
         lines.extend(LINK_ANGLES)
@@ -342,9 +448,10 @@ def emit(name, args, expr, doc):
 HEADER = '''"""Generated by tools/generate_model.py from docs/model.md sections 3, 4 and 6. Do not edit by hand.
 
 Arguments: ``q`` shape coordinates (4,), rad; ``dq`` their rates (4,), rad/s; ``dqe`` extended velocities
-(dp_x, dp_z, dq0..dq3); ``p`` the parameter vector (18,) laid out in prosim.model.parameters:
-p[0] hip mass, then (mass, length, com fraction, inertia) of the stance calf, stance thigh, swing thigh and
-swing calf, and p[17] gravity.
+(dp_x, dp_z, dq0..dq3); ``psi`` an angle in a shank's frame (rad); ``p`` the parameter vector (30,) laid out
+in prosim.model.parameters: p[0] hip mass, then (mass, length, com fraction, inertia) of the stance calf, stance
+thigh, swing thigh and swing calf, p[17] gravity, then the stance and the swing foot (on, radius, forward, up,
+heel, toe; docs/model.md section 3a).
 """
 
 import math
@@ -377,6 +484,9 @@ def layout_constants():
     for name, long in zip(LINKS, ("STANCE_CALF", "STANCE_THIGH", "SWING_THIGH", "SWING_CALF"), strict=True):
         out[f"P_{long}"] = P.index(link[name]["m"])
     out["P_GRAVITY"] = P.index(g)
+    out["P_STANCE_FOOT"], out["P_SWING_FOOT"] = P.index(foot["stance"]["on"]), P.index(foot["swing"]["on"])
+    for name in FOOT_FIELDS:
+        out[f"FOOT_{name.upper()}"] = P.index(foot["stance"][name]) - P.index(foot["stance"]["on"])
     for key, field in (("m", "MASS"), ("L", "LENGTH"), ("c", "COM"), ("I", "INERTIA")):
         out[f"LINK_{field}"] = P.index(link["sc"][key]) - P.index(link["sc"]["m"])
     out["N_PARAMS"] = N_PARAMS
@@ -406,6 +516,9 @@ def render_layout():
 
 INTO = {
     "closed_loop_terms": f"({sum(size for _, size in CLOSED_LOOP_TERMS)},)",
+    "arc_stance_terms": "(20,)",
+    "stance_ankle_derivatives": "(4,)",
+    "swing_arc_height_jacobian": "(4,)",
     "swing_foot_height_jacobian": "(4,)",
     "com_jacobian": "(2, 4)",
     "com_curvature": "(2,)",

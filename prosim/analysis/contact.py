@@ -25,8 +25,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from prosim.analysis.dense import DenseSegment
-from prosim.model._generated import com_curvature, com_jacobian
-from prosim.model.ground import FX, FZ, SWING_HEIGHT, SWING_SPEED
+from prosim.model._generated import com_curvature, com_jacobian, stance_ankle_derivatives
+from prosim.model.feet import stance_arc
+from prosim.model.ground import CONTACT_X, FX, FZ, SWING_HEIGHT, SWING_SPEED
 from prosim.model.parameters import gravitational_acceleration, total_mass
 from prosim.simulate.results import DomainSegment, HybridTrajectory
 from prosim.simulate.system import Domain, DomainName, HybridSystem
@@ -37,13 +38,14 @@ feedback-linearizing transient right after an impact."""
 
 
 def ground_reaction(q: np.ndarray, dq: np.ndarray, ddq: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The ground's force on the pinned stance foot, F = m (a_com + g e_z), at each sample.
+    """The ground's force on the stance foot, F = m (a_com + g e_z), at each sample (a rolling stance foot's
+    ankle acceleration included in a_com, docs/model.md section 3a).
 
     Parameters
     ----------
     q, dq, ddq : (..., 4) arrays
         Shape coordinates (rad), their rates (rad/s) and accelerations (rad/s^2), one row a sample.
-    p : (18,) array
+    p : (N_PARAMS,) array
         The domain's parameter vector (prosim.model.parameters); its mass and gravity are used.
 
     Returns
@@ -54,10 +56,32 @@ def ground_reaction(q: np.ndarray, dq: np.ndarray, ddq: np.ndarray, p: np.ndarra
     q, dq, ddq = (np.asarray(a, dtype=float) for a in (q, dq, ddq))
     shape = q.shape[:-1]
     rows = zip(q.reshape(-1, 4), dq.reshape(-1, 4), ddq.reshape(-1, 4), strict=True)
-    a_com = np.array([com_jacobian(qi, p) @ ai + com_curvature(qi, vi, p) for qi, vi, ai in rows]).reshape(-1, 2)
+    a_com = np.array(
+        [
+            com_jacobian(qi, p) @ ai + com_curvature(qi, vi, p) + _ankle_acceleration(qi, vi, ai, p)
+            for qi, vi, ai in rows
+        ]
+    ).reshape(-1, 2)
     m, g = total_mass(p), gravitational_acceleration(p)  # shorthand
     fx, fz = m * a_com[:, 0], m * (a_com[:, 1] + g)
     return fx.reshape(shape), fz.reshape(shape)
+
+
+def _ankle_acceleration(q: np.ndarray, dq: np.ndarray, ddq: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """The stance ankle's acceleration over the ground (2,) m/s^2: 0 pinned, dA/dq0 ddq0 + d^2A/dq0^2 dq0^2
+    rolling."""
+    if not stance_arc(p):
+        return np.zeros(2)
+    d = stance_ankle_derivatives(q, p)
+    return d[:2] * ddq[0] + d[2:] * dq[0] ** 2
+
+
+def com_velocity(q: np.ndarray, dq: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """The centre of mass's velocity over the ground (2,) m/s, a rolling stance foot's ankle velocity included."""
+    v = com_jacobian(q, p) @ dq
+    if stance_arc(p):
+        v = v + stance_ankle_derivatives(q, p)[:2] * dq[0]
+    return v
 
 
 def center_of_pressure(ankle_torque: np.ndarray, fz: np.ndarray) -> np.ndarray:
@@ -118,18 +142,23 @@ class StanceContact:
     swing_speed: np.ndarray
 
 
-def stance_contact(seg: DomainSegment, dense: DenseSegment) -> StanceContact:
+def stance_contact(seg: DomainSegment, dense: DenseSegment, rolling: bool = False) -> StanceContact:
     """The ground force along ``seg`` from its fine grid ``dense`` (prosim.analysis.dense, where the engine's
-    contact kernel evaluated the ground force, prosim.model.ground)."""
+    contact kernel evaluated the ground force, prosim.model.ground). ``rolling``: the stance foot is a roll-over
+    arc, whose centre of pressure is its contact point (docs/model.md section 3a), not an ankle torque's."""
     fx, fz = dense.contact[:, FX], dense.contact[:, FZ]
     u0 = dense.u[:, 0]
+    if rolling:
+        cop = np.where(fz > 0.0, dense.contact[:, CONTACT_X], np.nan)
+    else:
+        cop = center_of_pressure(u0, fz)
     return StanceContact(
         seg.domain,
         dense.t,
         fx,
         fz,
         required_friction(fx, fz),
-        center_of_pressure(u0, fz),
+        cop,
         u0,
         dense.contact[:, SWING_HEIGHT],
         dense.contact[:, SWING_SPEED],
@@ -158,9 +187,9 @@ def strike_impulse(source: Domain, target: Domain, seg: DomainSegment) -> Strike
     x_minus, x_plus = seg.x_minus, seg.x_plus
     if x_minus is None or x_plus is None:
         raise ValueError(f"the {seg.domain} segment ends in {seg.status}, not in a strike: it has no impulse")
-    v_minus = com_jacobian(x_minus[:4], source.p) @ x_minus[4:]
-    # after: pinned at the new stance foot (the old swing foot), which the plastic impact has stopped
-    v_plus = com_jacobian(x_plus[:4], target.p) @ x_plus[4:]
+    v_minus = com_velocity(x_minus[:4], x_minus[4:], source.p)
+    # after: on the new stance foot (the old swing foot), whose contact point the plastic impact has stopped
+    v_plus = com_velocity(x_plus[:4], x_plus[4:], target.p)
     impulse = total_mass(source.p) * (v_plus - v_minus)
     ratio = float(abs(impulse[0]) / impulse[1]) if impulse[1] > 0.0 else np.inf
     return StrikeImpulse(source.name, target.name, impulse, v_minus, v_plus, ratio)
@@ -271,7 +300,7 @@ def period_contact(
     for seg, fine in zip(traj.segments, dense, strict=True):
         index = names.index(seg.domain)
         source = system.domains[index]
-        stance.append(stance_contact(seg, fine))
+        stance.append(stance_contact(seg, fine, stance_arc(source.p)))
         target = system.domains[system.next_domain(index)]
         strikes.append(strike_impulse(source, target, seg) if seg.struck else None)
     summaries = tuple(contact_summary(c, s, window) for c, s in zip(stance, strikes, strict=True))

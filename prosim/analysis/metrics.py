@@ -25,7 +25,7 @@ from prosim.analysis.joints import joint_name, joint_owner, joints_of
 from prosim.analysis.record import Effort, GaitMetrics, JointMetrics, Joints, Symmetry
 from prosim.config.design import Joint
 from prosim.control.law import ALPHA
-from prosim.model._generated import kinetic_energy
+from prosim.model.feet import total_kinetic_energy
 from prosim.model.parameters import GRAVITY, swap_legs
 from prosim.simulate.results import HybridTrajectory
 from prosim.simulate.system import Domain, HybridSystem
@@ -102,7 +102,7 @@ def impact_energy_loss(system: HybridSystem, traj: HybridTrajectory) -> float:
         p = next(d for d in system.domains if d.name == seg.domain).p
         x_m, x_p = seg.x_minus, seg.x_plus
         assert x_m is not None and x_p is not None  # a period's steps all end in a strike
-        lost += kinetic_energy(x_m[:4], x_m[4:], p) - kinetic_energy(x_p[:4], x_p[4:], swap_legs(p))
+        lost += total_kinetic_energy(x_m[:4], x_m[4:], p) - total_kinetic_energy(x_p[:4], x_p[4:], swap_legs(p))
     return float(lost)
 
 

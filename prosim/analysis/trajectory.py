@@ -7,7 +7,7 @@ import numpy as np
 from prosim.analysis.contact import PeriodContact
 from prosim.analysis.joints import joint_name
 from prosim.control.law import outputs
-from prosim.model._generated import joint_points
+from prosim.model._generated import joint_points, stance_ankle
 from prosim.simulate.engines import get_engine
 from prosim.simulate.results import HybridTrajectory
 from prosim.simulate.system import HybridSystem
@@ -39,7 +39,7 @@ def trajectory_arrays(system: HybridSystem, traj: HybridTrajectory, engine: str)
         for t, x, u in zip(seg.t, seg.x, torques, strict=True):
             q, dq = x[:4], x[4:]
             ya, yd, tau = outputs(q, dq, dom.p, dom.codes, dom.coeffs, dom.ctrl, seg.step)
-            pts = np.vstack(([0.0, 0.0], joint_points(q, dom.p)))
+            pts = np.vstack(([0.0, 0.0], joint_points(q, dom.p))) + stance_ankle(q, dom.p)  # 0 for a point foot
             pts[:, 0] += foot_x
             for key, value in (
                 ("time", t_offset + t),
@@ -56,8 +56,11 @@ def trajectory_arrays(system: HybridSystem, traj: HybridTrajectory, engine: str)
             ):
                 cols[key].append(value)
         t_offset += seg.duration
-        if seg.struck:
-            foot_x += seg.length
+        if seg.struck and seg.x_minus is not None and seg.x_plus is not None:
+            # the new stance ankle is the old swing ankle (seg.length ahead of the old stance ankle); a rolling
+            # foot's ankle is off its ground frame's origin (docs/model.md section 3a)
+            after = system.domains[system.next_domain(d)].p
+            foot_x += stance_ankle(seg.x_minus[:4], dom.p)[0] + seg.length - stance_ankle(seg.x_plus[:4], after)[0]
     return {
         "time": np.array(cols["time"]),
         "segment": np.array(cols["segment"], dtype=np.int64),

@@ -66,25 +66,93 @@ class KneePD(FrozenModel):
     )
 
 
-class ProsthesisFoot(FrozenModel):
-    """The prosthetic foot: a point at the ankle (the paper's), with the heel and toe that judge the centre of
-    pressure (null: the subject's foot)."""
+ROLLOVER_FIELDS = ("radius", "offset_forward", "offset_up")
+"""The fields of ``prosthesis.foot`` that only a roll-over foot has (left out of the design hash while null)."""
 
-    shape: Literal["point"] = Field(default="point", description="'point': the paper's point foot at the ankle")
+
+class ProsthesisFoot(FrozenModel):
+    """The prosthetic foot: a point at the ankle (the paper's), or a roll-over foot, an arc fixed to the shank that
+    rolls on the ground (docs/model.md section 3a); with the heel and toe that judge the centre of pressure (null:
+    the subject's foot), which for a roll-over foot are also the arc's ends."""
+
+    shape: Literal["point", "rollover"] = Field(
+        default="point",
+        description="'point': the paper's point foot at the ankle; 'rollover': an arc of the given radius fixed to "
+        "the shank, rolling without slipping between its heel and toe ends (a passive prosthesis)",
+    )
     heel: Real | None = Field(
         default=None,
         gt=0,
         le=0.5,
-        description="Heel behind the ankle; null: the subject's",
+        description="Heel behind the ankle; for a roll-over foot the arc's length behind its bottom point (how far "
+        "the contact can roll back along the ground); null: the subject's",
         json_schema_extra={"units": "m"},
     )
     toe: Real | None = Field(
         default=None,
         gt=0,
         le=0.5,
-        description="Toe ahead of the ankle; null: the subject's",
+        description="Toe ahead of the ankle; for a roll-over foot the arc's length ahead of its bottom point (how "
+        "far the contact can roll forward along the ground); null: the subject's",
         json_schema_extra={"units": "m"},
     )
+    radius: Real | None = Field(
+        default=None,
+        gt=0,
+        le=2,
+        description="Radius of the roll-over arc (about 0.3 of the leg's length is the cheapest to walk on, "
+        "Adamczyk, Collins and Kuo 2006); shape: rollover only, and needed there",
+        json_schema_extra={"units": "m"},
+    )
+    offset_forward: Real | None = Field(
+        default=None,
+        ge=-0.5,
+        le=0.5,
+        description="The arc centre's offset from the ankle perpendicular to the shank, forward positive; "
+        "shape: rollover only; null: 0",
+        json_schema_extra={"units": "m"},
+    )
+    offset_up: Real | None = Field(
+        default=None,
+        ge=-2,
+        le=2,
+        description="The arc centre's offset from the ankle along the shank, towards the knee positive; "
+        "shape: rollover only; null: the radius (the arc's bottom at the ankle: the leg keeps its length)",
+        json_schema_extra={"units": "m"},
+    )
+
+    @model_validator(mode="after")
+    def _check_shape(self) -> ProsthesisFoot:
+        """Roll-over fields only with a roll-over foot, and its radius given."""
+        if self.shape == "point":
+            problems = [
+                (name, "applies only to shape: rollover; remove it, or set shape: rollover")
+                for name in ROLLOVER_FIELDS
+                if getattr(self, name) is not None
+            ]
+            if problems:
+                raise rule_error(problems)
+        elif self.radius is None:
+            raise rule_error([("radius", "a roll-over foot needs its radius (m); add radius, or set shape: point")])
+        return self
+
+    @property
+    def forward(self) -> float:
+        """The arc centre's forward offset in effect (m)."""
+        return 0.0 if self.offset_forward is None else self.offset_forward
+
+    @property
+    def up(self) -> float:
+        """The arc centre's offset along the shank in effect (m): the radius where not given."""
+        assert self.radius is not None  # a roll-over foot
+        return self.radius if self.offset_up is None else self.offset_up
+
+    @property
+    def leg_length_change(self) -> float:
+        """How much longer the roll-over foot makes the leg with its shank vertical (m): radius - offset_up, 0 by
+        default (the arc's bottom at the ankle)."""
+        assert self.radius is not None  # a roll-over foot
+        return self.radius - self.up
 
     def effective(self, human: Foot | None) -> Foot | None:
         """The heel and toe in effect, the subject's foot filling what is null (None if neither has them)."""
@@ -108,6 +176,21 @@ class Prosthesis(FrozenModel):
     ankle: Ankle = Field(default_factory=lambda: PassiveAnkle(mode="passive"), description="Prosthetic ankle")
     knee: KneePD = Field(default_factory=KneePD, description="PD gains of the prosthetic knee")
     foot: ProsthesisFoot = Field(default_factory=ProsthesisFoot, description="The prosthetic foot")
+
+    @model_validator(mode="after")
+    def _check_passive_rollover(self) -> Prosthesis:
+        """A roll-over foot is passive by construction: no ankle torque acts between it and the shank."""
+        if self.foot.shape == "rollover" and isinstance(self.ankle, PoweredAnkle):
+            raise rule_error(
+                [
+                    (
+                        "ankle",
+                        "a roll-over foot is rigid on the shank, so it has no ankle to power; set ankle: "
+                        "{mode: passive}, or foot.shape: point",
+                    )
+                ]
+            )
+        return self
 
 
 class Blend(FrozenModel):

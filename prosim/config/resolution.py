@@ -10,7 +10,7 @@ from pathlib import Path
 import yaml
 from pydantic import BaseModel
 
-from prosim.config.design import Controller, Design
+from prosim.config.design import ROLLOVER_FIELDS, Controller, Design
 from prosim.config.loading import load_design, load_subject
 from prosim.config.subject import Segment, Subject
 from prosim.config.subject_lookup import looks_like_path, resolve_subject_path
@@ -134,12 +134,17 @@ def design_hash(resolved: ResolvedDesign) -> str:
     str
         sha256, 64 hex digits, of the canonical JSON (sorted keys, no spaces) of
         ``{"design": ..., "subject": ...}``, each as ``model_dump(mode="json")`` (defaults filled in, except the
-        settings of ``_HASHED_ONLY_WHEN_ON`` while off).
+        settings of ``_HASHED_ONLY_WHEN_ON`` while off and the roll-over foot's fields while null).
     """
     design = resolved.design.model_dump(mode="json")
     for section, name in _HASHED_ONLY_WHEN_ON:  # options added after 0.1, off by default: stores stay valid
         if design[section][name] == _DEFAULT_CONTROLLER[name]:
             del design[section][name]
+    if design.get("prosthesis") is not None:  # the roll-over foot's fields (added later) are null on a point foot
+        foot = design["prosthesis"]["foot"]
+        for name in ROLLOVER_FIELDS:
+            if foot[name] is None:
+                del foot[name]
     payload = {
         "design": design,
         "subject": resolved.subject.model_dump(mode="json"),

@@ -7,7 +7,8 @@ unit into the engine; the blending's step start and the constructions all work o
 Everything here takes the domain as plain arrays (the architecture's "engine is data"), so the reference
 path calls these functions with numpy and the compiled engine compiles the same code:
 
-- ``p`` (18,): the parameter vector of prosim.model.parameters;
+- ``p`` (N_PARAMS,): the parameter vector of prosim.model.parameters (a roll-over stance foot adds its terms to
+  M and bias, prosim.model.feet);
 - ``mode``: which construction drives the joints (``HEALTHY``, ``HU_OVERRIDE``, ``HU_LITERAL``, ``PR``,
   ``PASSIVE``);
 - ``codes`` (4,), ``coeffs`` (4, N_COEFFS): the human functions in output order (hip position, stance knee, swing
@@ -48,6 +49,7 @@ from prosim.model._generated import (
     hip_x_jacobian,
     slope,
 )
+from prosim.model.feet import N_ARC_TERMS, add_arc_terms
 
 HEALTHY, HU_OVERRIDE, HU_LITERAL, PR, PASSIVE = 0, 1, 2, 3, 4
 MODE_NAMES = ("healthy", "HU override", "HU literal", "PR", "passive")
@@ -75,7 +77,7 @@ R_J, R_EXTRA, R_V, R_Y, R_DY = 0, 4, 5, 6, 7
 N_ROW = 8
 
 Workspace = namedtuple(
-    "Workspace", ("T", "M", "R", "R_h", "Minv", "A", "Ainv", "gj", "rhs", "u", "F", "F_h", "ddq", "X", "B")
+    "Workspace", ("T", "M", "R", "R_h", "Minv", "A", "Ainv", "gj", "rhs", "u", "F", "F_h", "ddq", "X", "B", "arc")
 )
 """Scratch arrays of one closed-loop evaluation, allocated once per integration (``new_workspace``): the
 compiled engine then evaluates the closed loop without touching the heap. ``u`` and ``ddq`` hold the result."""
@@ -100,6 +102,7 @@ def new_workspace():
         np.empty(4),
         np.empty((4, 4)),
         np.empty((4, 4)),
+        np.empty(N_ARC_TERMS),
     )
 
 
@@ -397,6 +400,7 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, step, ws, check):
     """
     T = ws.T
     closed_loop_terms_into(q, dq, p, T)
+    add_arc_terms(q, dq, p, T, ws.arc)  # a rolling stance foot's inertia and bias (nothing for a point foot)
     M = ws.M
     for i in range(4):
         for j in range(4):

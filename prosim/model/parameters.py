@@ -1,9 +1,12 @@
 """Physical parameters of the biped as the SI arrays the generated model terms take.
 
-The parameter vector ``p`` (shape (18,)) is the single layout shared by the reference path and the compiled
-engine: ``p[0]`` hip mass (kg), then for the stance calf, stance thigh, swing thigh and swing calf, in that
-order, (mass kg, length m, centre of mass as a fraction of the length from the link's proximal joint, inertia
-about the centre of mass kg m^2), and ``p[17]`` gravity (m/s^2).
+The parameter vector ``p`` (shape (N_PARAMS,) = (30,)) is the single layout shared by the reference path and the
+compiled engine: ``p[0]`` hip mass (kg), then for the stance calf, stance thigh, swing thigh and swing calf, in
+that order, (mass kg, length m, centre of mass as a fraction of the length from the link's proximal joint,
+inertia about the centre of mass kg m^2), ``p[17]`` gravity (m/s^2), then the stance foot and the swing foot, each
+(on: 1 for a roll-over arc, 0 for the point foot; radius m; the arc centre's forward and up offsets from the ankle
+in the shank's frame, m; the heel and toe ends, rad in the shank's frame; docs/model.md section 3a). A point foot
+is all zeros.
 """
 
 from __future__ import annotations
@@ -13,14 +16,22 @@ from dataclasses import dataclass
 import numpy as np
 
 from prosim.model._generated import (
+    FOOT_FORWARD,
+    FOOT_HEEL,
+    FOOT_ON,
+    FOOT_RADIUS,
+    FOOT_TOE,
+    FOOT_UP,
     LINK_LENGTH,
     LINK_MASS,
     N_PARAMS,
     P_GRAVITY,
     P_HIP_MASS,
     P_STANCE_CALF,
+    P_STANCE_FOOT,
     P_STANCE_THIGH,
     P_SWING_CALF,
+    P_SWING_FOOT,
     P_SWING_THIGH,
 )
 
@@ -48,12 +59,36 @@ class SegmentParameters:
     inertia: float = 0.0
 
 
+FOOT_SIZE = 6
+"""Entries per foot: on, radius, forward, up, heel, toe (``FOOT_ON`` .. ``FOOT_TOE``)."""
+
+
+@dataclass(frozen=True)
+class ArcFoot:
+    """A roll-over foot: an arc of ``radius`` (m) fixed to the shank, its centre ``forward`` and ``up`` of the
+    ankle in the shank's frame (m), between its ``heel`` and ``toe`` ends, angles in the shank's frame from the
+    arc's bottom (rad; heel < 0 < toe). ``up = radius``, ``forward = 0`` puts the arc's bottom at the ankle."""
+
+    radius: float
+    forward: float = 0.0
+    up: float | None = None
+    heel: float = -0.6
+    toe: float = 0.6
+
+    def packed(self) -> tuple[float, ...]:
+        """The foot's entries of ``p``: (on, radius, forward, up, heel, toe)."""
+        up = self.radius if self.up is None else self.up
+        return (1.0, self.radius, self.forward, up, self.heel, self.toe)
+
+
 @dataclass(frozen=True)
 class LegParameters:
-    """A leg: thigh (hip to knee) and shank (knee to the point foot, foot mass included)."""
+    """A leg: thigh (hip to knee), shank (knee to the ankle, foot mass included) and foot (None: the point foot
+    at the ankle)."""
 
     thigh: SegmentParameters
     shank: SegmentParameters
+    foot: ArcFoot | None = None
 
     @property
     def length(self) -> float:
@@ -64,7 +99,7 @@ class LegParameters:
 def pack_parameters(
     stance: LegParameters, swing: LegParameters, hip_mass: float, gravity: float = GRAVITY
 ) -> np.ndarray:
-    """Parameter vector ``p`` (18,) for a domain with the given stance and swing legs."""
+    """Parameter vector ``p`` (N_PARAMS,) for a domain with the given stance and swing legs."""
     p = np.empty(N_PARAMS)
     p[P_HIP_MASS] = hip_mass
     for link, seg in (
@@ -76,6 +111,9 @@ def pack_parameters(
         i = LINK_OFFSETS[link]
         p[i : i + 4] = (seg.mass, seg.length, seg.com, seg.inertia)  # LINK_MASS, LINK_LENGTH, LINK_COM, LINK_INERTIA
     p[P_GRAVITY] = gravity
+    for at, leg in ((P_STANCE_FOOT, stance), (P_SWING_FOOT, swing)):
+        p[at : at + FOOT_SIZE] = 0.0 if leg.foot is None else leg.foot.packed()
+    assert (FOOT_ON, FOOT_RADIUS, FOOT_FORWARD, FOOT_UP, FOOT_HEEL, FOOT_TOE) == tuple(range(FOOT_SIZE))
     return p
 
 
@@ -84,6 +122,8 @@ def swap_legs(p: np.ndarray) -> np.ndarray:
     out = p.copy()
     for a, b in ((P_STANCE_CALF, P_SWING_CALF), (P_STANCE_THIGH, P_SWING_THIGH)):
         out[a : a + LINK_SIZE], out[b : b + LINK_SIZE] = p[b : b + LINK_SIZE], p[a : a + LINK_SIZE]
+    a, b = P_STANCE_FOOT, P_SWING_FOOT
+    out[a : a + FOOT_SIZE], out[b : b + FOOT_SIZE] = p[b : b + FOOT_SIZE], p[a : a + FOOT_SIZE]
     return out
 
 

@@ -47,7 +47,7 @@ from prosim.control.law import (
     new_workspace,
     step_start,
 )
-from prosim.model._generated import swing_foot_x
+from prosim.model._generated import N_PARAMS, swing_foot_x
 from prosim.model.ground import N_CONTACT, contact_into, new_scratch
 from prosim.simulate.events import collapse_height, monitor, reset_into, strike_armed
 from prosim.simulate.limits import (
@@ -553,7 +553,8 @@ def warm_up() -> None:
     """Compile (or load from the cache) every function of the engine (what
     ``prosim.simulate.engines.compile_forecast`` checks) by integrating a short stretch of a toy domain, applying
     the impact and evaluating the closed loop and the contact kernel along it."""
-    p = np.array([60.0, 5.0, 0.4, 0.5, 0.0, 9.0, 0.4, 0.5, 0.0, 9.0, 0.4, 0.5, 0.0, 5.0, 0.4, 0.5, 0.0, 9.81])
+    p = np.zeros(N_PARAMS)  # point feet: the arc feet's code is compiled all the same (it is in the same functions)
+    p[:18] = [60.0, 5.0, 0.4, 0.5, 0.0, 9.0, 0.4, 0.5, 0.0, 9.0, 0.4, 0.5, 0.0, 5.0, 0.4, 0.5, 0.0, 9.81]
     codes = np.array([0, 1, 1, 2], dtype=np.int64)
     coeffs = np.array(
         [[0.0, 1.0, 0.0, 0.0], [0.1, 13.0, 1.57, -0.25], [-0.4, 7.5, -2.45, -0.12], [-1.0, 0.24, 0.12, -0.15]]
@@ -601,13 +602,13 @@ def closed_loop_along(domain, xs, step):
 def _contact_many_into(xs, p, mode, codes, coeffs, ctrl, step, ws, scratch, u, ddq, contact):
     """``_closed_loop_many_into`` and, at each state, the ground force and the swing foot's height and speed
     (prosim.model.ground.contact_into, ``scratch`` its ``new_scratch``) into ``contact`` (N, N_CONTACT)."""
-    J, c, Jh = scratch
+    J, c, Jh, dA = scratch
     for i in range(xs.shape[0]):
         control_law_into(xs[i, :4], xs[i, 4:], p, mode, codes, coeffs, ctrl, step, ws, False)
         for j in range(4):
             u[i, j] = ws.u[j]
             ddq[i, j] = ws.ddq[j]
-        contact_into(xs[i, :4], xs[i, 4:], ws.ddq, p, J, c, Jh, contact[i])
+        contact_into(xs[i, :4], xs[i, 4:], ws.ddq, p, J, c, Jh, dA, contact[i])
 
 
 def contact_along(domain, xs, step):

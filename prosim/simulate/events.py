@@ -8,7 +8,8 @@ guard and its reset by the integer kinds below; both engines dispatch on them.
 A step ends at the first downward zero of one of the ``N_MONITORS`` signed monitors (``monitor``): the
 guard's (the swing-foot height; a zero while the swing foot is not yet ahead, ``strike_armed``, is scuffing and
 is ignored) or a fall's (the hip's forward speed, the hip's height over the collapse threshold, the margin to
-the largest joint speed). The outcome codes and their names are in prosim.simulate.limits.
+the largest joint speed, a roll-over stance foot's margin to its ends). The outcome codes and their names are in
+prosim.simulate.limits.
 """
 
 from __future__ import annotations
@@ -22,11 +23,14 @@ from prosim.model._generated import (
     P_STANCE_THIGH,
     hip_x_rate,
     hip_z,
+    stance_ankle_z,
     swing_foot_height,
     swing_foot_x,
 )
+from prosim.model.feet import guard_height, has_arc, rolling_margin, stance_arc
 from prosim.model.impact import impact_map
 from prosim.simulate.limits import (
+    DIVERGED,
     FELL_BACK,
     FOOT_AHEAD,
     HIP_TOO_LOW,
@@ -57,18 +61,27 @@ def monitor(k, x, p, collapse, drop):
     ``k`` is an outcome code below ``N_MONITORS`` (``STRIKE``: the guard, the swing-foot height above the
     ground, which is ``drop`` below the stance foot; ``FELL_BACK``: the hip's forward speed; ``HIP_TOO_LOW``: the
     hip's height over ``collapse`` (``collapse_height``); ``DIVERGED``: the margin of the fastest joint to
-    ``MAX_JOINT_SPEED``). Units: m, m/s, m, rad/s.
+    ``MAX_JOINT_SPEED``; ``ROLLED_OFF``: a roll-over stance foot's margin to its nearer end, 1 for a point foot).
+    Units: m, m/s, m, rad/s, rad. With roll-over feet (docs/model.md section 3a) the guard is the swing foot's
+    lowest point and the hip's height is over the ground, the stance ankle's height added; the hip's speed stays
+    relative to the stance ankle (p_hip's, section 7.3).
     """
     if k == STRIKE:
+        if has_arc(p):
+            return guard_height(x[:4], p) + drop
         return swing_foot_height(x[:4], p) + drop
     if k == FELL_BACK:
         return hip_x_rate(x[:4], x[4:], p)
     if k == HIP_TOO_LOW:
+        if stance_arc(p):
+            return hip_z(x[:4], p) + stance_ankle_z(x[:4], p) - collapse
         return hip_z(x[:4], p) - collapse
-    fastest = 0.0
-    for j in range(4, 8):
-        fastest = max(fastest, abs(x[j]))
-    return MAX_JOINT_SPEED - fastest
+    if k == DIVERGED:
+        fastest = 0.0
+        for j in range(4, 8):
+            fastest = max(fastest, abs(x[j]))
+        return MAX_JOINT_SPEED - fastest
+    return rolling_margin(x[:4], p)
 
 
 @jitable

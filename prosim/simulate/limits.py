@@ -21,14 +21,22 @@ HIP_TOO_LOW_FRACTION = 0.5
 
 # The outcome of one step, as the engines return it. The first four are also the signed monitors whose
 # downward zero ends a step (prosim.simulate.events.monitor), in this order.
-STRIKE, FELL_BACK, HIP_TOO_LOW, DIVERGED, NO_STRIKE, SINGULAR = 0, 1, 2, 3, 4, 5
-N_MONITORS = 4
-"""The monitors are the outcomes ``STRIKE`` .. ``DIVERGED``."""
+STRIKE, FELL_BACK, HIP_TOO_LOW, DIVERGED, ROLLED_OFF, NO_STRIKE, SINGULAR = 0, 1, 2, 3, 4, 5, 6
+N_MONITORS = 5
+"""The monitors are the outcomes ``STRIKE`` .. ``ROLLED_OFF``."""
 
-Status = Literal["strike", "fell_back", "hip_too_low", "diverged", "no_strike", "singular_control"]
-FallReason = Literal["fell_back", "hip_too_low", "diverged", "no_strike", "singular_control"]
+Status = Literal["strike", "fell_back", "hip_too_low", "diverged", "rolled_off_foot", "no_strike", "singular_control"]
+FallReason = Literal["fell_back", "hip_too_low", "diverged", "rolled_off_foot", "no_strike", "singular_control"]
 
-STATUS: tuple[Status, ...] = ("strike", "fell_back", "hip_too_low", "diverged", "no_strike", "singular_control")
+STATUS: tuple[Status, ...] = (
+    "strike",
+    "fell_back",
+    "hip_too_low",
+    "diverged",
+    "rolled_off_foot",
+    "no_strike",
+    "singular_control",
+)
 """The outcomes' names by code: ``STATUS[STRIKE] == "strike"``; the others are the fall reasons."""
 
 FALL_REASONS: dict[str, str] = {
@@ -38,6 +46,10 @@ FALL_REASONS: dict[str, str] = {
     ),
     "fell_back": (
         "the hip's forward speed became negative: the walker could not get over its stance foot and fell back"
+    ),
+    "rolled_off_foot": (
+        "the stance foot's roll-over arc rolled past its heel or toe end (prosthesis.foot: make the arc longer, "
+        "heel or toe, or change its radius)"
     ),
     "no_strike": "the swing foot did not strike the ground in front within the step's time limit",
     "singular_control": (

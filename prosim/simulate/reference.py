@@ -23,6 +23,7 @@ from prosim.simulate.limits import (
     HIP_TOO_LOW,
     N_MONITORS,
     NO_STRIKE,
+    ROLLED_OFF,
     SINGULAR,
     SINGULAR_CONDITION,
     STRIKE,
@@ -49,9 +50,9 @@ def contact_along(domain: Domain, xs: np.ndarray, step: np.ndarray) -> tuple[np.
     speed, prosim.model.ground) at the states ``xs`` (N, 8), with numpy: ``compiled.contact_along``'s oracle."""
     u, ddq = closed_loop_along(domain, xs, step)
     contact = np.empty((len(xs), N_CONTACT))
-    J, c, Jh = new_scratch()
+    J, c, Jh, dA = new_scratch()
     for i, x in enumerate(np.asarray(xs, dtype=float)):
-        contact_into(x[:4], x[4:], ddq[i], domain.p, J, c, Jh, contact[i])
+        contact_into(x[:4], x[4:], ddq[i], domain.p, J, c, Jh, dA, contact[i])
     return u, ddq, contact
 
 
@@ -128,7 +129,7 @@ def integrate_domain(domain: Domain, x0: np.ndarray, settings: SolverSettings, d
             detail,
         )
 
-    for outcome in (FELL_BACK, HIP_TOO_LOW, DIVERGED):
+    for outcome in (FELL_BACK, HIP_TOO_LOW, DIVERGED, ROLLED_OFF):
         if monitors[outcome](x0) < 0.0:
             ts.pop()
             xs.pop()

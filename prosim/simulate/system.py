@@ -8,7 +8,8 @@ compiled engine.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
@@ -38,7 +39,7 @@ from prosim.control.law import (
 )
 from prosim.errors import DesignError
 from prosim.model.ground import walker_mass
-from prosim.model.parameters import LegParameters, SegmentParameters, pack_parameters
+from prosim.model.parameters import ArcFoot, LegParameters, SegmentParameters, pack_parameters
 from prosim.simulate.events import FOOT_STRIKE, GUARD_NAMES, PLASTIC_IMPACT, RESET_NAMES
 
 if TYPE_CHECKING:
@@ -46,6 +47,9 @@ if TYPE_CHECKING:
 
 
 FUNCTION_ORDER = ("hip_position", "stance_knee", "swing_slope", "swing_knee")
+MAX_ARC_ANGLE = 0.5 * math.pi
+"""A roll-over arc reaches at most a quarter circle each side of its bottom (rad): beyond it the shank would be
+past horizontal."""
 """Human functions in output order (hip velocity, stance knee, swing slope, swing knee)."""
 
 
@@ -168,7 +172,32 @@ def human_leg(resolved: ResolvedDesign) -> LegParameters:
 
 def prosthetic_leg(resolved: ResolvedDesign) -> LegParameters:
     thigh, shank = resolved.effective_prosthesis_segments()
-    return _leg(thigh, shank)
+    leg = _leg(thigh, shank)
+    pros = resolved.design.effective_prosthesis()
+    if pros is None or pros.foot.shape == "point":
+        return leg
+    return replace(leg, foot=arc_foot(resolved))
+
+
+def arc_foot(resolved: ResolvedDesign) -> ArcFoot:
+    """The prosthesis' roll-over foot as the model takes it (docs/model.md section 3a): the heel and toe (the
+    design's, else the subject's foot) are arc lengths from the arc's bottom, so its ends are at the shank-frame
+    angles -heel/R and toe/R, each at most a quarter circle (``MAX_ARC_ANGLE``)."""
+    pros = resolved.design.effective_prosthesis()
+    assert pros is not None and pros.foot.shape == "rollover" and pros.foot.radius is not None
+    ends = pros.foot.effective(resolved.subject.effective_foot)
+    if ends is None:
+        where = f"{resolved.design_path or 'the design'}: prosthesis.foot"
+        msg = "a roll-over foot needs its heel and toe (the subject has no foot and no height); add heel and toe (m)"
+        raise DesignError(f"{where}: {msg}", [("prosthesis.foot", msg)])
+    radius = pros.foot.radius
+    return ArcFoot(
+        radius=radius,
+        forward=pros.foot.forward,
+        up=pros.foot.up,
+        heel=-min(ends.heel / radius, MAX_ARC_ANGLE),
+        toe=min(ends.toe / radius, MAX_ARC_ANGLE),
+    )
 
 
 def solver_settings(resolved: ResolvedDesign) -> SolverSettings:
