@@ -3,6 +3,7 @@ geometry written out here independently, the impact, both engines, and the radiu
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import replace
 from functools import cache
@@ -16,6 +17,7 @@ from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
 from prosim.analysis.contact import ground_reaction
+from prosim.analysis.record import RunRecord
 from prosim.analysis.run import simulate_design
 from prosim.config import parse_design, resolve, resolve_design
 from prosim.control.law import control_law
@@ -482,3 +484,18 @@ def test_a_point_foot_is_packed_as_zeros():
     for dom in build_system(resolve_design(DESIGNS / "paper" / "P1.yaml")).domains:
         assert not dom.p[18:].any()
     assert isinstance(LegParameters(S1_LEG.thigh, S1_LEG.shank).foot, type(None))
+
+
+def test_the_record_reports_the_foot_and_its_contact_range_and_reads_back():
+    run = _rollover_run()
+    foot = run.record.foot
+    assert foot is not None and foot.radius_m == 0.2 and foot.leg_length_change_m == 0.0
+    assert foot.contact_range_rad is not None and foot.contact_travel_m is not None
+    pr = next(s for s in run.orbit.trajectory.segments if s.domain == "PR")
+    assert foot.contact_range_rad == (pr.x[:, 0].min(), pr.x[:, 0].max())
+    assert foot.arc_ends_rad[0] < foot.contact_range_rad[0] and foot.contact_range_rad[1] < foot.arc_ends_rad[1]
+    assert_allclose(foot.contact_travel_m, 0.2 * np.ptp(pr.x[:, 0]), rtol=tol.ALGEBRA, atol=0)
+    doc = json.loads(json.dumps(run.record.to_json()))
+    assert RunRecord.from_json(doc) == run.record
+    point = simulate_design(resolve_design(DESIGNS / "paper" / "P1.yaml"), "compiled", metrics=False).record
+    assert point.foot is None and "foot" not in point.to_json(), "a point foot's result.json is unchanged"

@@ -114,6 +114,22 @@ class StepRecord:
 
 
 @dataclass(frozen=True, kw_only=True)
+class FootRecord:
+    """The prosthesis' roll-over foot (docs/model.md section 3a), only for ``prosthesis.foot.shape: rollover``:
+    its arc, how much longer it makes the leg with the shank vertical (0 with the arc's bottom at the ankle), its
+    ends, and where the contact went on the arc while the prosthesis stood (the shank-frame angle's range on the
+    period, or on the run up to a fall; None without a step on it) and how far that is along the ground."""
+
+    radius_m: float = unit("m")
+    offset_forward_m: float = unit("m")
+    offset_up_m: float = unit("m")
+    leg_length_change_m: float = unit("m")
+    arc_ends_rad: tuple[float, float] = unit("rad")
+    contact_range_rad: tuple[float, float] | None = unit("rad")
+    contact_travel_m: float | None = unit("m")
+
+
+@dataclass(frozen=True, kw_only=True)
 class SolverRecord:
     """The integrator's settings."""
 
@@ -347,8 +363,8 @@ class RunRecord:
     ``fixed_point`` the post-impact state at the start of the first domain; ``steps`` the period's steps (empty
     without an orbit); ``feasible`` whether the orbit respects the judged limits (``judged``; None without an
     orbit), ``violations`` the limits it breaks (also for an unstable orbit), ``contact`` each step's contact
-    forces and ``body_weight_N`` the walker's weight they compare with; ``metrics`` None when not computed (no
-    orbit, or a sweep that skips them).
+    forces and ``body_weight_N`` the walker's weight they compare with; ``foot`` the roll-over prosthetic foot
+    (absent for a point foot); ``metrics`` None when not computed (no orbit, or a sweep that skips them).
     """
 
     verdict: Verdict
@@ -366,6 +382,7 @@ class RunRecord:
     violations: tuple[Violation, ...] = ()
     contact: tuple[ContactRecord, ...] = ()
     body_weight_N: float | None = unit("N", default=None)
+    foot: FootRecord | None = field(default=None, metadata=OMIT)
     metrics: GaitMetrics | None
     design_hash: str
     prosim_version: str

@@ -20,6 +20,7 @@ from prosim.analysis.orbit import PeriodicOrbit, find_periodic_orbit
 from prosim.analysis.record import (
     ContactRecord,
     FallRecord,
+    FootRecord,
     GaitMetrics,
     GuessSource,
     NewtonRecord,
@@ -36,7 +37,7 @@ from prosim.config import ResolvedDesign, design_hash
 from prosim.config.subject import Foot
 from prosim.model.parameters import GRAVITY, total_mass
 from prosim.simulate.engines import EngineName, get_engine
-from prosim.simulate.system import HybridSystem, Leg, SolverSettings, build_system, solver_settings
+from prosim.simulate.system import HybridSystem, Leg, SolverSettings, arc_foot, build_system, solver_settings
 
 
 @dataclass(frozen=True)
@@ -128,6 +129,30 @@ def contact_record(summary: ContactSummary, penetration_outside: float) -> Conta
     )
 
 
+def foot_record(resolved: ResolvedDesign, system: HybridSystem, orbit: PeriodicOrbit) -> FootRecord | None:
+    """The roll-over prosthetic foot's record (None for a point foot): its arc, and the range of the contact's
+    shank-frame angle (q0 of the steps on the prosthesis) on the period or the run up to a fall."""
+    pros = resolved.design.effective_prosthesis()
+    if pros is None or pros.foot.shape != "rollover":
+        return None
+    arc = arc_foot(resolved)
+    on_prosthesis = {d.name for d in system.domains if d.stance_leg == "prosthesis"}
+    segments = orbit.trajectory.segments if orbit.trajectory is not None else ()
+    stance = [seg.x[:, 0] for seg in segments if seg.domain in on_prosthesis]
+    contact = None
+    if stance:
+        contact = (float(min(a.min() for a in stance)), float(max(a.max() for a in stance)))
+    return FootRecord(
+        radius_m=arc.radius,
+        offset_forward_m=arc.forward,
+        offset_up_m=float(arc.up if arc.up is not None else arc.radius),
+        leg_length_change_m=pros.foot.leg_length_change,
+        arc_ends_rad=(arc.heel, arc.toe),
+        contact_range_rad=contact,
+        contact_travel_m=None if contact is None else arc.radius * (contact[1] - contact[0]),
+    )
+
+
 def run_record(
     resolved: ResolvedDesign,
     system: HybridSystem,
@@ -183,6 +208,7 @@ def run_record(
         violations=found,
         contact=records,
         body_weight_N=weight if has_orbit else None,
+        foot=foot_record(resolved, system, orbit),
         metrics=metrics,
         design_hash=design_hash(resolved),
         prosim_version=prosim.__version__,

@@ -110,13 +110,13 @@ def _arc_section_angle(q, start, p):
     x0, x1 = start, start + 1e-3
     q[0] = x0
     f0 = guard_height(q, p)
+    if f0 == 0.0:  # arcs of radius 0 at the ankles, or the arc's lowest point at the ankle here
+        return x0
     for _ in range(SECTION_ITERATIONS):
         q[0] = x1
         f1 = guard_height(q, p)
-        if f1 == 0.0 or abs(x1 - x0) < 1e-15 * (1.0 + abs(x1)):
+        if f1 == f0 or abs(x1 - x0) < 1e-15 * (1.0 + abs(x1)):  # converged (or flat: the check below judges)
             break
-        if f1 == f0:
-            return math.nan
         x0, x1, f0 = x1, x1 - f1 * (x1 - x0) / (f1 - f0), f1
     q[0] = x1
     if not (abs(x1) < 0.5 * math.pi and abs(guard_height(q, p)) < 1e-12):
