@@ -23,6 +23,7 @@ BROKEN = {
     "wrong_type.yaml": "prosthesis.knee.kp",
     "prosthesis_on_healthy.yaml": "prosthesis",
     "powered_without_alpha.yaml": "prosthesis.ankle.alpha",
+    "rollover_powered.yaml": "prosthesis.ankle",
 }
 runner = CliRunner()
 

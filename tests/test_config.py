@@ -354,6 +354,8 @@ BROKEN_CASES = {
     "duplicate_key.yaml": ["line 4", "duplicate key 'model'"],
     "not_a_mapping.yaml": ["mapping"],
     "bad_model.yaml": ["model", "'healthy' or 'prosthetic'", "solver.method", "solver.rtol"],
+    "rollover_powered.yaml": ["prosthesis.ankle", "roll-over foot", "mode: passive", "foot.shape: point"],
+    "radius_on_point_foot.yaml": ["prosthesis.foot.radius", "shape: rollover"],
 }
 
 

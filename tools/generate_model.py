@@ -225,29 +225,18 @@ def swing_arc_point(ch):
     return centre + R * sp.Matrix([sp.sin(PSI - th), -sp.cos(PSI - th)])
 
 
-def arc_stance_energies(ch):
-    """(dT, dV): what a rolling stance foot adds to the pinned chain's kinetic and potential energy.
-
-    Every point of the chain moves with the ankle, r = A(q0) + rho(q), so T = T_pinned + m A' dq0 . v_com_rel
-    + m |A'|^2 dq0^2 / 2 (m the walker's mass, v_com_rel the centre of mass's velocity relative to the ankle) and
-    V = V_pinned + m g A_z; link rotations do not change."""
-    A = stance_ankle_position()
-    dA = A.diff(q[0])
-    total = m_hip + sum(link[k]["m"] for k in LINKS)
-    v_com = centre_of_mass(ch).jacobian(q) * sp.Matrix(dq)
-    dT = total * dq[0] * (dA.T * v_com)[0] + sp.Rational(1, 2) * total * (dA.T * dA)[0] * dq[0] ** 2
-    return sp.expand(dT), total * g * A[1]
-
-
 def derive_arc_feet(ch):
-    """The roll-over feet's terms (docs/model.md section 3a), by generated function name."""
+    """The roll-over feet's terms (docs/model.md section 3a), by generated function name.
+
+    What a rolling stance foot adds to M and bias is not expanded here: with every point moving with the ankle,
+    r = A(q0) + rho(q), the Lagrangian gains m A' dq0 . (J_com dq) + m |A'|^2 dq0^2 / 2 + m g A_z, whose
+    Lagrange terms are m (e0 w^T + w e0^T + |A'|^2 e0 e0^T) with w = J_com^T A' for M and
+    m (e0 (A' . c + A' . A'' dq0^2 + g A'_z) + dq0^2 J_com^T A'') for bias (c = J_com' dq; the terms in
+    dq0 A' . (d J_com/dt - ...) cancel because J_com is a gradient). prosim.model.feet assembles them from
+    ``com_jacobian``, ``com_curvature`` and ``stance_ankle_derivatives``: expanded in q they came to 720 lines,
+    which numba compiled into each of the engine's three closed-loop kernels (first compile +30 %)."""
     A = stance_ankle_position()
     dA, ddA = A.diff(q[0]), A.diff(q[0], 2)
-    dT, dV = arc_stance_energies(ch)
-    dM = inertia_matrix(dT, dq)
-    grad_dT = sp.Matrix([sp.diff(dT, v) for v in dq])
-    dbias = grad_dT.jacobian(q) * sp.Matrix(dq)
-    dbias = sp.Matrix([dbias[k] - sp.diff(dT, q[k]) + sp.diff(dV, q[k]) for k in range(4)])
     point = swing_arc_point(ch)
     qe = (*pe, *q)
     return {
@@ -257,13 +246,6 @@ def derive_arc_feet(ch):
             sp.Matrix([*dA, *ddA]),
             "dA/dq0 (2,) and d^2A/dq0^2 (2,) of the stance ankle, shape (4,), m/rad and m/rad^2.",
         ),
-        "arc_stance_terms": (
-            ("q", "dq", "p"),
-            sp.Matrix([*dM, *dbias]),
-            "What a rolling stance foot adds to M (16, row-major) and to bias (4), shape (20,).",
-        ),
-        "arc_kinetic_energy": (("q", "dq", "p"), dT, "What a rolling stance foot adds to the kinetic energy (J)."),
-        "arc_potential_energy": (("q", "p"), dV, "What a rolling stance foot adds to the potential energy (J)."),
         "swing_arc_point": (
             ("q", "p", "psi"),
             point,
@@ -516,7 +498,6 @@ def render_layout():
 
 INTO = {
     "closed_loop_terms": f"({sum(size for _, size in CLOSED_LOOP_TERMS)},)",
-    "arc_stance_terms": "(20,)",
     "stance_ankle_derivatives": "(4,)",
     "swing_arc_height_jacobian": "(4,)",
     "swing_foot_height_jacobian": "(4,)",

@@ -13,27 +13,53 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from prosim._jit import jitable
 from prosim.model._generated import (
     FOOT_HEEL,
     FOOT_ON,
     FOOT_TOE,
+    LINK_MASS,
+    P_GRAVITY,
+    P_HIP_MASS,
+    P_STANCE_CALF,
     P_STANCE_FOOT,
+    P_STANCE_THIGH,
+    P_SWING_CALF,
     P_SWING_FOOT,
+    P_SWING_THIGH,
     T_BIAS,
     T_M,
-    arc_kinetic_energy,
-    arc_potential_energy,
-    arc_stance_terms_into,
+    com_curvature_into,
+    com_jacobian,
+    com_jacobian_into,
     kinetic_energy,
     potential_energy,
+    stance_ankle_derivatives,
+    stance_ankle_derivatives_into,
     stance_ankle_z,
     swing_arc_height,
     swing_foot_height,
 )
 
-N_ARC_TERMS = 20
-"""Size of ``arc_stance_terms``' output: M's addition (16, row-major), then bias's (4)."""
+
+def new_arc_scratch():
+    """Scratch arrays for ``add_arc_terms``: J_com (2, 4), its rate term (2,), the stance ankle's derivatives
+    (4,)."""
+    return np.empty((2, 4)), np.empty(2), np.empty(4)
+
+
+@jitable
+def _mass(p):
+    """The walker's mass (kg): the hip and the four links."""
+    return (
+        p[P_HIP_MASS]
+        + p[P_STANCE_CALF + LINK_MASS]
+        + p[P_STANCE_THIGH + LINK_MASS]
+        + p[P_SWING_THIGH + LINK_MASS]
+        + p[P_SWING_CALF + LINK_MASS]
+    )
 
 
 @jitable
@@ -90,24 +116,41 @@ def rolling_margin(q, p):
 
 
 @jitable
-def add_arc_terms(q, dq, p, T, scratch):
+def add_arc_terms(q, dq, p, T, J, c, dA):
     """Add a rolling stance foot's terms to ``closed_loop_terms``' output ``T`` in place (M and bias); nothing
-    for a point stance foot. ``scratch`` (N_ARC_TERMS,)."""
+    for a point stance foot. ``J``, ``c``, ``dA`` scratch (``new_arc_scratch``): nothing is allocated.
+
+    Every point moves with the ankle, r = A(q0) + rho(q), so the Lagrangian gains
+    m A' dq0 . (J_com dq) + m |A'|^2 dq0^2 / 2 + m g A_z (m the walker's mass, A' = dA/dq0). Lagrange's equations
+    of these terms (tools/generate_model.py, ``derive_arc_feet``): M += m (e0 w^T + w e0^T + |A'|^2 e0 e0^T),
+    w = J_com^T A'; bias += m (e0 (A' . c + (A' . A'') dq0^2 + g A'_z) + dq0^2 J_com^T A''), c = J_com' dq.
+    """
     if not stance_arc(p):
         return
-    arc_stance_terms_into(q, dq, p, scratch)
-    for j in range(16):
-        T[T_M + j] += scratch[j]
+    com_jacobian_into(q, p, J)  # shorthand: J_com (2, 4)
+    com_curvature_into(q, dq, p, c)
+    stance_ankle_derivatives_into(q, p, dA)
+    m = _mass(p)
+    ax, az, bx, bz = dA[0], dA[1], dA[2], dA[3]  # A' and A''
+    w0 = dq[0] * dq[0]
     for j in range(4):
-        T[T_BIAS + j] += scratch[16 + j]
+        w = m * (J[0, j] * ax + J[1, j] * az)
+        T[T_M + j] += w  # row 0
+        T[T_M + 4 * j] += w  # column 0 (the corner twice)
+        T[T_BIAS + j] += m * w0 * (J[0, j] * bx + J[1, j] * bz)
+    T[T_M] += m * (ax * ax + az * az)
+    T[T_BIAS] += m * (ax * c[0] + az * c[1] + (ax * bx + az * bz) * w0 + p[P_GRAVITY] * az)
 
 
 @jitable
 def total_kinetic_energy(q, dq, p):
-    """The walker's kinetic energy (J), its stance foot pinned or rolling."""
+    """The walker's kinetic energy (J), its stance foot pinned or rolling (``add_arc_terms``' Lagrangian)."""
     if not stance_arc(p):
         return kinetic_energy(q, dq, p)
-    return kinetic_energy(q, dq, p) + arc_kinetic_energy(q, dq, p)
+    J, dA = com_jacobian(q, p), stance_ankle_derivatives(q, p)
+    vx, vz = J[0] @ dq, J[1] @ dq
+    rolling = dq[0] * (dA[0] * vx + dA[1] * vz) + 0.5 * (dA[0] * dA[0] + dA[1] * dA[1]) * dq[0] * dq[0]
+    return kinetic_energy(q, dq, p) + _mass(p) * rolling
 
 
 @jitable
@@ -115,4 +158,4 @@ def total_potential_energy(q, p):
     """The walker's potential energy (J), zero at the ground, its stance foot pinned or rolling."""
     if not stance_arc(p):
         return potential_energy(q, p)
-    return potential_energy(q, p) + arc_potential_energy(q, p)
+    return potential_energy(q, p) + _mass(p) * p[P_GRAVITY] * stance_ankle_z(q, p)

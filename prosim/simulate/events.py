@@ -24,10 +24,9 @@ from prosim.model._generated import (
     hip_x_rate,
     hip_z,
     stance_ankle_z,
-    swing_foot_height,
     swing_foot_x,
 )
-from prosim.model.feet import guard_height, has_arc, rolling_margin, stance_arc
+from prosim.model.feet import guard_height, rolling_margin, stance_arc
 from prosim.model.impact import impact_map
 from prosim.simulate.limits import (
     DIVERGED,
@@ -67,9 +66,7 @@ def monitor(k, x, p, collapse, drop):
     relative to the stance ankle (p_hip's, section 7.3).
     """
     if k == STRIKE:
-        if has_arc(p):
-            return guard_height(x[:4], p) + drop
-        return swing_foot_height(x[:4], p) + drop
+        return guard_height(x[:4], p) + drop  # swing_foot_height itself with point feet
     if k == FELL_BACK:
         return hip_x_rate(x[:4], x[4:], p)
     if k == HIP_TOO_LOW:
