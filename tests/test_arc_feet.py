@@ -26,7 +26,6 @@ from prosim.model import _generated as gen
 from prosim.model.feet import (
     add_arc_terms,
     guard_height,
-    new_arc_scratch,
     rolling_margin,
     total_kinetic_energy,
     total_potential_energy,
@@ -139,7 +138,7 @@ def lowest_angle(q, p):
 def full_terms(q, dq, p):
     """M (4, 4) and bias (4,) of the closed loop's terms with the arc's added."""
     T = gen.closed_loop_terms(q, dq, p)
-    add_arc_terms(q, dq, p, T, *new_arc_scratch())
+    add_arc_terms(q, dq, p, T, np.empty((4, 4)))
     M = T[gen.T_M : gen.T_M + 16].reshape(4, 4)
     return M, T[gen.T_BIAS : gen.T_BIAS + 4]
 

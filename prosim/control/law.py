@@ -49,7 +49,7 @@ from prosim.model._generated import (
     hip_x_jacobian,
     slope,
 )
-from prosim.model.feet import add_arc_terms
+from prosim.model.feet import add_arc_terms, stance_arc
 
 HEALTHY, HU_OVERRIDE, HU_LITERAL, PR, PASSIVE = 0, 1, 2, 3, 4
 MODE_NAMES = ("healthy", "HU override", "HU literal", "PR", "passive")
@@ -77,12 +77,10 @@ R_J, R_EXTRA, R_V, R_Y, R_DY = 0, 4, 5, 6, 7
 N_ROW = 8
 
 Workspace = namedtuple(
-    "Workspace",
-    "T M R R_h Minv A Ainv gj rhs u F F_h ddq X B arc_J arc_c arc_dA",
+    "Workspace", ("T", "M", "R", "R_h", "Minv", "A", "Ainv", "gj", "rhs", "u", "F", "F_h", "ddq", "X", "B")
 )
 """Scratch arrays of one closed-loop evaluation, allocated once per integration (``new_workspace``): the
-compiled engine then evaluates the closed loop without touching the heap. ``u`` and ``ddq`` hold the result;
-``arc_*`` are prosim.model.feet.add_arc_terms' scratch."""
+compiled engine then evaluates the closed loop without touching the heap. ``u`` and ``ddq`` hold the result."""
 
 
 @jitable
@@ -104,9 +102,6 @@ def new_workspace():
         np.empty(4),
         np.empty((4, 4)),
         np.empty((4, 4)),
-        np.empty((2, 4)),
-        np.empty(2),
-        np.empty(4),
     )
 
 
@@ -404,7 +399,10 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, step, ws, check):
     """
     T = ws.T
     closed_loop_terms_into(q, dq, p, T)
-    add_arc_terms(q, dq, p, T, ws.arc_J, ws.arc_c, ws.arc_dA)  # a rolling stance foot's (nothing for a point foot)
+    # a rolling stance foot's inertia and bias (nothing for a point foot); X is free scratch until the
+    # construction below writes it
+    if stance_arc(p):  # tested here, not only inside: a call passing five arrays costs point feet 5 % a step
+        add_arc_terms(q, dq, p, T, ws.X)
     M = ws.M
     for i in range(4):
         for j in range(4):

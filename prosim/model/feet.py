@@ -13,8 +13,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from prosim._jit import jitable
 from prosim.model._generated import (
     FOOT_HEEL,
@@ -42,12 +40,6 @@ from prosim.model._generated import (
     swing_arc_height,
     swing_foot_height,
 )
-
-
-def new_arc_scratch():
-    """Scratch arrays for ``add_arc_terms``: J_com (2, 4), its rate term (2,), the stance ankle's derivatives
-    (4,)."""
-    return np.empty((2, 4)), np.empty(2), np.empty(4)
 
 
 @jitable
@@ -116,9 +108,11 @@ def rolling_margin(q, p):
 
 
 @jitable
-def add_arc_terms(q, dq, p, T, J, c, dA):
+def add_arc_terms(q, dq, p, T, scratch):
     """Add a rolling stance foot's terms to ``closed_loop_terms``' output ``T`` in place (M and bias); nothing
-    for a point stance foot. ``J``, ``c``, ``dA`` scratch (``new_arc_scratch``): nothing is allocated.
+    for a point stance foot. ``scratch`` (4, 4), overwritten (J_com in its first two rows, then c and A', A''):
+    nothing is allocated (and the closed loop's workspace keeps its size, which the point-foot engine's speed
+    depends on).
 
     Every point moves with the ankle, r = A(q0) + rho(q), so the Lagrangian gains
     m A' dq0 . (J_com dq) + m |A'|^2 dq0^2 / 2 + m g A_z (m the walker's mass, A' = dA/dq0). Lagrange's equations
@@ -127,6 +121,7 @@ def add_arc_terms(q, dq, p, T, J, c, dA):
     """
     if not stance_arc(p):
         return
+    J, c, dA = scratch[:2], scratch[2, :2], scratch[3]
     com_jacobian_into(q, p, J)  # shorthand: J_com (2, 4)
     com_curvature_into(q, dq, p, c)
     stance_ankle_derivatives_into(q, p, dA)

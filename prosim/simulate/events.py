@@ -24,9 +24,10 @@ from prosim.model._generated import (
     hip_x_rate,
     hip_z,
     stance_ankle_z,
+    swing_foot_height,
     swing_foot_x,
 )
-from prosim.model.feet import guard_height, rolling_margin, stance_arc
+from prosim.model.feet import guard_height, has_arc, rolling_margin, stance_arc
 from prosim.model.impact import impact_map
 from prosim.simulate.limits import (
     DIVERGED,
@@ -66,7 +67,9 @@ def monitor(k, x, p, collapse, drop):
     relative to the stance ankle (p_hip's, section 7.3).
     """
     if k == STRIKE:
-        return guard_height(x[:4], p) + drop  # swing_foot_height itself with point feet
+        if has_arc(p):  # the feet are tested here, before any call (point feet: the calls of the paper's model)
+            return guard_height(x[:4], p) + drop
+        return swing_foot_height(x[:4], p) + drop
     if k == FELL_BACK:
         return hip_x_rate(x[:4], x[4:], p)
     if k == HIP_TOO_LOW:
@@ -78,7 +81,9 @@ def monitor(k, x, p, collapse, drop):
         for j in range(4, 8):
             fastest = max(fastest, abs(x[j]))
         return MAX_JOINT_SPEED - fastest
-    return rolling_margin(x[:4], p)
+    if stance_arc(p):
+        return rolling_margin(x[:4], p)
+    return 1.0  # a point foot cannot roll off
 
 
 @jitable
