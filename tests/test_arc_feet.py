@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 from scipy.integrate import solve_ivp
 
-from prosim.analysis.contact import ground_reaction
+from prosim.analysis.contact import com_velocity, ground_reaction
 from prosim.analysis.record import RunRecord
 from prosim.analysis.run import simulate_design
 from prosim.config import parse_design, resolve, resolve_design
@@ -31,7 +31,14 @@ from prosim.model.feet import (
     total_potential_energy,
 )
 from prosim.model.impact import impact_map, impact_velocity, relabel, section_stance_angle
-from prosim.model.parameters import ArcFoot, LegParameters, pack_parameters, swap_legs
+from prosim.model.parameters import (
+    ArcFoot,
+    LegParameters,
+    gravitational_acceleration,
+    pack_parameters,
+    swap_legs,
+    total_mass,
+)
 from prosim.simulate import compiled, events, reference
 from prosim.simulate.limits import N_MONITORS
 from prosim.simulate.system import build_system, solver_settings
@@ -412,7 +419,7 @@ def test_the_roll_over_orbit_rolls_and_its_contact_point_is_the_centre_of_pressu
     xs = seg.x[1:-1:5]
     ddq = compiled.closed_loop_along(dom, xs, seg.step)[1]
     fx, fz = ground_reaction(xs[:, :4], xs[:, 4:], ddq, dom.p)
-    m = dom.p[gen.P_HIP_MASS] + sum(dom.p[i + gen.LINK_MASS] for i in (1, 5, 9, 13))
+    m = total_mass(dom.p)
     for x, a, f in zip(xs, ddq, np.stack((fx, fz), axis=1), strict=True):
 
         def com(s, x=x, a=a):  # the centre of mass over the ground along q + s dq + s^2 ddq / 2
@@ -498,3 +505,34 @@ def test_the_record_reports_the_foot_and_its_contact_range_and_reads_back():
     assert RunRecord.from_json(doc) == run.record
     point = simulate_design(resolve_design(DESIGNS / "paper" / "P1.yaml"), "compiled", metrics=False).record
     assert point.foot is None and "foot" not in point.to_json(), "a point foot's result.json is unchanged"
+
+
+def test_momentum_over_a_roll_over_period_is_the_weight_times_the_period():
+    """On the roll-over orbit the ground forces (the rolling ankle's acceleration in them) and the strikes'
+    impulses (the centre of mass's velocity over the ground, the ankle's included) return the walker's momentum:
+    per step integral of F dt = m (v_com(end) - v_com(0)) + m g t, and over the period (0, m g T)."""
+    run = _rollover_run()
+    system, traj, contact = run.system, run.orbit.trajectory, run.contact
+    m, g = total_mass(system.domains[0].p), gravitational_acceleration(system.domains[0].p)
+    total, period = np.zeros(2), 0.0
+    for seg, c, strike in zip(traj.segments, contact.stance, contact.strikes, strict=True):
+        assert strike is not None
+        p = next(d for d in system.domains if d.name == seg.domain).p
+        momentum = np.trapezoid(np.stack((c.fx, c.fz)), c.t)
+        v0, v1 = (com_velocity(x[:4], x[4:], p) for x in (seg.x[0], seg.x_minus))
+        assert_allclose(
+            momentum,
+            m * (v1 - v0) + [0.0, m * g * seg.duration],
+            rtol=tol.MOMENTUM_BALANCE,
+            atol=tol.MOMENTUM_BALANCE * m * g * seg.duration,
+            err_msg=f"{seg.domain}: integral of F dt",
+        )
+        total += momentum + strike.impulse
+        period += seg.duration
+    assert_allclose(
+        total,
+        [0.0, m * g * period],
+        rtol=tol.MOMENTUM_BALANCE,
+        atol=tol.MOMENTUM_BALANCE * m * g * period,
+        err_msg="momentum over a period",
+    )
