@@ -3,9 +3,11 @@
 
 A foot is a point at the ankle (the paper's) or an arc of radius R fixed to the shank, its centre at (forward,
 up) from the ankle in the shank's frame, between its heel and toe ends (angles in the shank's frame from the
-arc's bottom). The generated model (``prosim.model._generated``) holds every expression; this module chooses
-between them. A domain whose feet are both points takes exactly the point-foot code paths: ``has_arc`` is
-false and nothing here adds an operation to them. Everything is ``jitable`` and allocates nothing (the compiled
+arc's bottom). The generated model (``prosim.model._generated``) holds the expressions (the stance ankle's
+rolling motion, the swing arc's points and Jacobians, J_com and its curvature); this module chooses between them
+and assembles the rolling foot's terms of M and bias from them (``add_arc_terms``). A domain whose feet are both
+points takes exactly the point-foot code paths: its callers test ``has_arc`` / ``stance_arc`` first, and nothing
+here adds an operation to them. Everything is ``jitable`` and allocates nothing (the compiled
 integration loop runs without numba's runtime).
 """
 
