@@ -45,7 +45,7 @@ from prosim.model._generated import (
 
 
 @jitable
-def _mass(p):
+def walker_mass(p):
     """The walker's mass (kg): the hip and the four links."""
     return (
         p[P_HIP_MASS]
@@ -127,7 +127,7 @@ def add_arc_terms(q, dq, p, T, scratch):
     com_jacobian_into(q, p, J)  # shorthand: J_com (2, 4)
     com_curvature_into(q, dq, p, c)
     stance_ankle_derivatives_into(q, p, dA)
-    m = _mass(p)
+    m = walker_mass(p)
     ax, az, bx, bz = dA[0], dA[1], dA[2], dA[3]  # A' and A''
     w0 = dq[0] * dq[0]
     for j in range(4):
@@ -147,7 +147,7 @@ def total_kinetic_energy(q, dq, p):
     J, dA = com_jacobian(q, p), stance_ankle_derivatives(q, p)
     vx, vz = J[0] @ dq, J[1] @ dq
     rolling = dq[0] * (dA[0] * vx + dA[1] * vz) + 0.5 * (dA[0] * dA[0] + dA[1] * dA[1]) * dq[0] * dq[0]
-    return kinetic_energy(q, dq, p) + _mass(p) * rolling
+    return kinetic_energy(q, dq, p) + walker_mass(p) * rolling
 
 
 @jitable
@@ -155,4 +155,4 @@ def total_potential_energy(q, p):
     """The walker's potential energy (J), zero at the ground, its stance foot pinned or rolling."""
     if not stance_arc(p):
         return potential_energy(q, p)
-    return potential_energy(q, p) + _mass(p) * p[P_GRAVITY] * stance_ankle_z(q, p)
+    return potential_energy(q, p) + walker_mass(p) * p[P_GRAVITY] * stance_ankle_z(q, p)

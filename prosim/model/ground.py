@@ -16,14 +16,8 @@ from prosim._jit import jitable
 from prosim.model._generated import (
     FOOT_FORWARD,
     FOOT_UP,
-    LINK_MASS,
     P_GRAVITY,
-    P_HIP_MASS,
-    P_STANCE_CALF,
     P_STANCE_FOOT,
-    P_STANCE_THIGH,
-    P_SWING_CALF,
-    P_SWING_THIGH,
     com_curvature_into,
     com_jacobian_into,
     stance_ankle_derivatives_into,
@@ -31,23 +25,11 @@ from prosim.model._generated import (
     swing_foot_height,
     swing_foot_height_jacobian_into,
 )
-from prosim.model.feet import guard_height, has_arc, stance_arc, swing_contact_angle
+from prosim.model.feet import guard_height, has_arc, stance_arc, swing_contact_angle, walker_mass
 
 # what ``contact_into`` writes, by column
 FX, FZ, SWING_HEIGHT, SWING_SPEED, CONTACT_X = 0, 1, 2, 3, 4
 N_CONTACT = 5
-
-
-@jitable
-def walker_mass(p):
-    """The walker's mass (kg): the hip and the four links."""
-    return (
-        p[P_HIP_MASS]
-        + p[P_STANCE_CALF + LINK_MASS]
-        + p[P_STANCE_THIGH + LINK_MASS]
-        + p[P_SWING_THIGH + LINK_MASS]
-        + p[P_SWING_CALF + LINK_MASS]
-    )
 
 
 def new_scratch():
