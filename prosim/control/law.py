@@ -7,7 +7,8 @@ unit into the engine; the blending's step start and the constructions all work o
 Everything here takes the domain as plain arrays (the architecture's "engine is data"), so the reference
 path calls these functions with numpy and the compiled engine compiles the same code:
 
-- ``p`` (18,): the parameter vector of prosim.model.parameters;
+- ``p`` (N_PARAMS,): the parameter vector of prosim.model.parameters (a roll-over stance foot adds its terms to
+  M and bias, prosim.model.feet);
 - ``mode``: which construction drives the joints (``HEALTHY``, ``HU_OVERRIDE``, ``HU_LITERAL``, ``PR``,
   ``PASSIVE``);
 - ``codes`` (4,), ``coeffs`` (4, N_COEFFS): the human functions in output order (hip position, stance knee, swing
@@ -48,6 +49,7 @@ from prosim.model._generated import (
     hip_x_jacobian,
     slope,
 )
+from prosim.model.feet import add_arc_terms, stance_arc
 
 HEALTHY, HU_OVERRIDE, HU_LITERAL, PR, PASSIVE = 0, 1, 2, 3, 4
 MODE_NAMES = ("healthy", "HU override", "HU literal", "PR", "passive")
@@ -397,6 +399,10 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, step, ws, check):
     """
     T = ws.T
     closed_loop_terms_into(q, dq, p, T)
+    # a rolling stance foot's inertia and bias (nothing for a point foot); X is free scratch until the
+    # construction below writes it
+    if stance_arc(p):  # tested here, not only inside: a call passing five arrays costs point feet 5 % a step
+        add_arc_terms(q, dq, p, T, ws.X)
     M = ws.M
     for i in range(4):
         for j in range(4):
