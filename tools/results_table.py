@@ -206,7 +206,19 @@ def speed_table(data: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-BLOCKS = {"designs": designs_table, "walking": walking_table, "simulate-h1": terminal_block, "speed": speed_table}
+def passive_foot_table(data: dict) -> str:
+    """The roll-over foot study's designs (designs/passive_foot/: the sweeps' bases and each subject's best), as
+    ``designs_table``."""
+    return designs_table(data, "designs/passive_foot/")
+
+
+BLOCKS = {
+    "designs": designs_table,
+    "walking": walking_table,
+    "passive-foot": passive_foot_table,
+    "simulate-h1": terminal_block,
+    "speed": speed_table,
+}
 """The generated blocks by name."""
 
 

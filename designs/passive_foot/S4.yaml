@@ -1,0 +1,23 @@
+# The best passive-foot design of subject S4 in the roll-over foot study (docs/passive_foot.md,
+# issue 17): stable and contact-feasible with the smallest sound-side push-off c (ties: the smallest
+# spectral radius), row 242 of runs/sweeps/rollover_S4/results.csv. Written by
+# python tools/passive_foot_study.py; its result is in README's table (tools/results_table.py).
+subject: S4
+model: prosthetic
+prosthesis:
+  ankle:
+    mode: passive
+  knee:
+    kp: 1000.0
+    kd: 50.0
+  foot:
+    shape: rollover
+    radius: 0.235
+    heel: 0.12
+    toe: 0.25
+    offset_forward: -0.09
+controller:
+  construction: override
+  hip_velocity_scale: 1.2
+  blend:
+    fraction: 0.6

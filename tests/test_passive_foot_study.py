@@ -1,0 +1,32 @@
+"""The roll-over foot study's numbers (tools/passive_foot_study.py): docs/passive_foot.md's block is rendered from
+tests/data/passive_foot_study.json, and each subject's best design exists exactly when the study found one."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _tool():
+    spec = importlib.util.spec_from_file_location("passive_foot_study", ROOT / "tools" / "passive_foot_study.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_docs_block_is_the_json() -> None:
+    assert _tool().main(["--check"]) == 0
+
+
+def test_a_best_design_exists_exactly_where_the_study_found_one() -> None:
+    data = json.loads((ROOT / "tests" / "data" / "passive_foot_study.json").read_text())
+    for subject, entry in data["subjects"].items():
+        path = ROOT / "designs" / "passive_foot" / f"{subject}.yaml"
+        assert path.is_file() == (entry["best"] is not None), subject
+        if entry["best"] is None:
+            assert entry["rollover_blend_off"]["smallest_stable_feasible"] is None
+            assert entry["rollover_blend_0.6"]["smallest_stable_feasible"] is None

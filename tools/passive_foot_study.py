@@ -1,0 +1,214 @@
+"""The roll-over foot study (issue 17, docs/passive_foot.md): from the sweeps to the tables, the maps and the designs.
+
+    prosim sweep designs/sweeps/rollover_S1.yaml --out runs/sweeps/rollover_S1       # and S2-S4
+    prosim sweep designs/sweeps/point_foot_S1.yaml --out runs/sweeps/point_foot_S1   # and S2-S4
+    python tools/passive_foot_study.py            # summarize, write the JSON, the block, the maps, the designs
+    python tools/passive_foot_study.py --check    # exit 1 if docs/passive_foot.md's block differs from the JSON
+
+Per subject, foot (the point foot of P1-P4, or the roll-over foot at any radius and forward offset of the sweep)
+and blending (off, or position-only over 0.6 of the step): the smallest c (controller.hip_velocity_scale) with a
+stable orbit (verdict ``stable`` or ``infeasible``: the spectral radius below 1), and the smallest with a stable
+and contact-feasible one (verdict ``stable``), with the radius and offset there. The best passive-foot design of a
+subject is its stable, feasible roll-over design with the smallest c (ties: the smallest spectral radius), written
+as ``designs/passive_foot/S<k>.yaml``; a subject with none gets no design, and the summary names the stable orbit
+that comes closest (where the ground never pulls, the least friction needed; else the largest least vertical
+force).
+The numbers go to ``tests/data/passive_foot_study.json``; ``docs/passive_foot.md``'s block between
+``<!-- study:passive-foot -->`` markers is rendered from it (a fast test checks), the maps are copied to
+``docs/figures/rollover_S<k>.png``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import re
+import shutil
+import sys
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+DATA = ROOT / "tests" / "data" / "passive_foot_study.json"
+DOC = ROOT / "docs" / "passive_foot.md"
+SWEEPS = ROOT / "runs" / "sweeps"
+SUBJECTS = ("S1", "S2", "S3", "S4")
+C, RADIUS, OFFSET, BLEND = (
+    "controller.hip_velocity_scale",
+    "prosthesis.foot.radius",
+    "prosthesis.foot.offset_forward",
+    "controller.blend.fraction",
+)
+BLOCK = re.compile(r"(<!-- study:passive-foot -->\n)(?P<body>.*?)(<!-- /study:passive-foot -->)", re.DOTALL)
+ORBIT = ("stable", "infeasible")
+
+
+def _rows(path: Path) -> list[dict]:
+    with path.open(newline="") as f:
+        rows = list(csv.DictReader(f))
+    for r in rows:
+        for key in (C, RADIUS, OFFSET, BLEND, "spectral_radius", "min_fz_N", "max_friction"):
+            if key in r:
+                r[key] = float(r[key]) if r[key] not in ("", None) else None
+        r["violations"] = [v for v in (r.get("violations") or "").split() if v]
+    return rows
+
+
+def _pick(rows: list[dict], verdicts: tuple[str, ...]) -> dict | None:
+    """The row of the smallest c among ``verdicts``; ties: the smallest spectral radius."""
+    chosen = [r for r in rows if r["verdict"] in verdicts]
+    return min(chosen, key=lambda r: (r[C], r["spectral_radius"], r["index"])) if chosen else None
+
+
+def _where(row: dict | None) -> dict | None:
+    if row is None:
+        return None
+    out = {"c": round(row[C], 3), "spectral_radius": float(f"{row['spectral_radius']:.4g}")}
+    if row.get(RADIUS) is not None:
+        out["radius_m"] = row[RADIUS]
+        out["offset_forward_m"] = row[OFFSET]
+    if row["verdict"] == "infeasible":
+        out["broken"] = row["violations"]
+    out["min_fz_N"] = None if row.get("min_fz_N") is None else round(row["min_fz_N"], 1)
+    return out
+
+
+def _closest(rows: list[dict]) -> dict | None:
+    """The stable orbit nearest feasible: among those where the ground never pulls (outside the post-impact
+    window), the least friction needed; if the ground pulls in every one, the largest least vertical force."""
+    orbits = [r for r in rows if r["verdict"] == "infeasible" and r["min_fz_N"] is not None]
+    if not orbits:
+        return None
+    pushing = [r for r in orbits if "ground_pull" not in r["violations"] and r["max_friction"] is not None]
+    if pushing:
+        best = min(pushing, key=lambda r: (r["max_friction"], r["index"]))
+    else:
+        best = min(orbits, key=lambda r: (-r["min_fz_N"], r["index"]))
+    return {**_where(best), "max_friction": float(f"{best['max_friction']:.3g}") if best["max_friction"] else None}
+
+
+def summarize() -> dict:
+    """The study's numbers from the sweeps' results.csv."""
+    out: dict = {"generated_by": "python tools/passive_foot_study.py", "subjects": {}}
+    for subject in SUBJECTS:
+        rollover = _rows(SWEEPS / f"rollover_{subject}" / "results.csv")
+        point = _rows(SWEEPS / f"point_foot_{subject}" / "results.csv")
+        entry: dict = {"designs": {"rollover": len(rollover), "point": len(point)}}
+        for blend in (0.0, 0.6):
+            key = "blend_off" if blend == 0.0 else "blend_0.6"
+            for foot, rows in (("point", point), ("rollover", rollover)):
+                mine = [r for r in rows if r[BLEND] == blend]
+                entry[f"{foot}_{key}"] = {
+                    "smallest_stable": _where(_pick(mine, ORBIT)),
+                    "smallest_stable_feasible": _where(_pick(mine, ("stable",))),
+                    "verdicts": {v: sum(r["verdict"] == v for r in mine) for v in sorted({r["verdict"] for r in mine})},
+                }
+        best = _pick(rollover, ("stable",))
+        entry["best"] = None if best is None else {**_where(best), "blend": best[BLEND], "index": int(best["index"])}
+        entry["closest"] = None if best is not None else _closest(rollover)
+        out["subjects"][subject] = entry
+    return out
+
+
+def _c(where: dict | None) -> str:
+    if where is None:
+        return "none"
+    text = f"{where['c']:.1f}"
+    if "radius_m" in where:
+        text += f" (R {where['radius_m']:.3f} m, offset {100 * where['offset_forward_m']:.0f} cm)"
+    return text
+
+
+def block(data: dict) -> str:
+    lines = [
+        "| subject | foot | blending | smallest c with a stable orbit | smallest c stable and feasible | verdicts |",
+        "| --- | --- | --- | --- | --- | --- |",
+    ]
+    for subject, entry in data["subjects"].items():
+        for foot in ("point", "rollover"):
+            for key, words in (("blend_off", "off"), ("blend_0.6", "0.6")):
+                cell = entry[f"{foot}_{key}"]
+                verdicts = ", ".join(f"{v} {n}" for v, n in cell["verdicts"].items())
+                lines.append(
+                    f"| {subject} | {'roll-over' if foot == 'rollover' else 'point'} | {words} | "
+                    f"{_c(cell['smallest_stable'])} | {_c(cell['smallest_stable_feasible'])} | {verdicts} |"
+                )
+    lines.append("")
+    lines.append("| subject | best passive-foot design (stable, feasible, smallest c) | or the closest |")
+    lines.append("| --- | --- | --- |")
+    for subject, entry in data["subjects"].items():
+        best, closest = entry["best"], entry["closest"]
+        if best is not None:
+            text = (
+                f"`designs/passive_foot/{subject}.yaml`: c {best['c']:.1f}, R {best['radius_m']:.3f} m, offset "
+                f"{100 * best['offset_forward_m']:.0f} cm, blending {best['blend']:g}, spectral radius "
+                f"{best['spectral_radius']:.4g}, least Fz {best['min_fz_N']:.0f} N"
+            )
+            lines.append(f"| {subject} | {text} | |")
+        else:
+            text = "none" if closest is None else (
+                f"c {closest['c']:.1f}, R {closest['radius_m']:.3f} m, offset {100 * closest['offset_forward_m']:.0f} "
+                f"cm: breaks {', '.join(closest['broken'])}; least Fz {closest['min_fz_N']:.0f} N, max friction "
+                f"{closest['max_friction']}"
+            )  # fmt: skip
+            lines.append(f"| {subject} | none | {text} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_designs(data: dict) -> list[Path]:
+    """designs/passive_foot/S<k>.yaml for each subject's best design (the sweep's base with the row's values)."""
+    written = []
+    for subject, entry in data["subjects"].items():
+        best = entry["best"]
+        path = ROOT / "designs" / "passive_foot" / f"{subject}.yaml"
+        if best is None:
+            path.unlink(missing_ok=True)
+            continue
+        base = yaml.safe_load((ROOT / "designs" / "passive_foot" / f"base_{subject}.yaml").read_text())
+        base["prosthesis"]["foot"].update({"radius": best["radius_m"], "offset_forward": best["offset_forward_m"]})
+        base["controller"]["hip_velocity_scale"] = best["c"]
+        if best["blend"]:
+            base["controller"]["blend"] = {"fraction": best["blend"]}
+        header = (
+            f"# The best passive-foot design of subject {subject} in the roll-over foot study (docs/passive_foot.md,\n"
+            f"# issue 17): stable and contact-feasible with the smallest sound-side push-off c (ties: the smallest\n"
+            f"# spectral radius), row {best['index']} of runs/sweeps/rollover_{subject}/results.csv. Written by\n"
+            "# python tools/passive_foot_study.py; its result is in README's table (tools/results_table.py).\n"
+        )
+        path.write_text(header + yaml.safe_dump(base, sort_keys=False, width=110))
+        written.append(path)
+    return written
+
+
+def render(text: str, data: dict) -> str:
+    return BLOCK.sub(lambda m: m.group(1) + block(data) + m.group(3), text)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--check", action="store_true", help="exit 1 if the doc's block differs from the JSON")
+    args = parser.parse_args(argv)
+    if args.check:
+        data = json.loads(DATA.read_text())
+        text = DOC.read_text()
+        if render(text, data) != text:
+            print(f"{DOC}: the study block differs from {DATA}; run python tools/passive_foot_study.py")
+            return 1
+        return 0
+    data = summarize()
+    DATA.write_text(json.dumps(data, indent=1) + "\n")
+    DOC.write_text(render(DOC.read_text(), data))
+    for subject in SUBJECTS:
+        shutil.copy(
+            SWEEPS / f"rollover_{subject}" / "stability_map.png", ROOT / "docs" / "figures" / f"rollover_{subject}.png"
+        )
+    for path in write_designs(data):
+        print(f"wrote {path.relative_to(ROOT)}")
+    print(block(data))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
