@@ -7,8 +7,16 @@ from pathlib import Path
 
 import numpy as np
 from hypothesis import strategies as st
+from numpy.testing import assert_allclose
 
-from prosim.model.parameters import LegParameters, SegmentParameters, pack_parameters
+from prosim.model.parameters import (
+    LegParameters,
+    SegmentParameters,
+    gravitational_acceleration,
+    pack_parameters,
+    total_mass,
+)
+from tests import tolerances as tol
 
 S1_LEG = LegParameters(SegmentParameters(9.1, 0.401), SegmentParameters(5.5, 0.436))
 S1_HIP = 61.5
@@ -50,3 +58,32 @@ def design_variant(path, **changes):
             node = node[key]
         node[last] = value
     return resolve(parse_design(data, str(path)), path)
+
+
+def assert_momentum_balance(system, traj, contact, com_velocity) -> None:
+    """The orbit is periodic, so the walker's momentum returns: per step, integral of F dt = m (v_com(end) -
+    v_com(0)) + m g t; over the period, the steps' integrals plus the strikes' impulses = (0, m g T).
+    ``com_velocity(q, dq, p)`` is the centre of mass's velocity over the ground (the caller's own formula)."""
+    m, g = total_mass(system.domains[0].p), gravitational_acceleration(system.domains[0].p)
+    total, period = np.zeros(2), 0.0
+    for seg, c, strike in zip(traj.segments, contact.stance, contact.strikes, strict=True):
+        assert strike is not None
+        p = next(d for d in system.domains if d.name == seg.domain).p
+        momentum = np.trapezoid(np.stack((c.fx, c.fz)), c.t)
+        v0, v1 = (com_velocity(x[:4], x[4:], p) for x in (seg.x[0], seg.x_minus))
+        assert_allclose(
+            momentum,
+            m * (v1 - v0) + [0.0, m * g * seg.duration],
+            rtol=tol.MOMENTUM_BALANCE,
+            atol=tol.MOMENTUM_BALANCE * m * g * seg.duration,
+            err_msg=f"{seg.domain}: integral of F dt",
+        )
+        total += momentum + strike.impulse
+        period += seg.duration
+    assert_allclose(
+        total,
+        [0.0, m * g * period],
+        rtol=tol.MOMENTUM_BALANCE,
+        atol=tol.MOMENTUM_BALANCE * m * g * period,
+        err_msg="momentum over a period",
+    )

@@ -34,7 +34,6 @@ from prosim.model.impact import impact_map, impact_velocity, relabel, section_st
 from prosim.model.parameters import (
     ArcFoot,
     LegParameters,
-    gravitational_acceleration,
     pack_parameters,
     swap_legs,
     total_mass,
@@ -43,7 +42,16 @@ from prosim.simulate import compiled, events, reference
 from prosim.simulate.limits import N_MONITORS
 from prosim.simulate.system import build_system, solver_settings
 from tests import tolerances as tol
-from tests.physics import PROSTHESIS, S1_HIP, S1_LEG, angles, central_difference, design_variant, rates
+from tests.physics import (
+    PROSTHESIS,
+    S1_HIP,
+    S1_LEG,
+    angles,
+    assert_momentum_balance,
+    central_difference,
+    design_variant,
+    rates,
+)
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
 ROUND = ArcFoot(radius=0.25)  # the default arc: its bottom at the ankle (up = R)
@@ -512,27 +520,4 @@ def test_momentum_over_a_roll_over_period_is_the_weight_times_the_period():
     impulses (the centre of mass's velocity over the ground, the ankle's included) return the walker's momentum:
     per step integral of F dt = m (v_com(end) - v_com(0)) + m g t, and over the period (0, m g T)."""
     run = _rollover_run()
-    system, traj, contact = run.system, run.orbit.trajectory, run.contact
-    m, g = total_mass(system.domains[0].p), gravitational_acceleration(system.domains[0].p)
-    total, period = np.zeros(2), 0.0
-    for seg, c, strike in zip(traj.segments, contact.stance, contact.strikes, strict=True):
-        assert strike is not None
-        p = next(d for d in system.domains if d.name == seg.domain).p
-        momentum = np.trapezoid(np.stack((c.fx, c.fz)), c.t)
-        v0, v1 = (com_velocity(x[:4], x[4:], p) for x in (seg.x[0], seg.x_minus))
-        assert_allclose(
-            momentum,
-            m * (v1 - v0) + [0.0, m * g * seg.duration],
-            rtol=tol.MOMENTUM_BALANCE,
-            atol=tol.MOMENTUM_BALANCE * m * g * seg.duration,
-            err_msg=f"{seg.domain}: integral of F dt",
-        )
-        total += momentum + strike.impulse
-        period += seg.duration
-    assert_allclose(
-        total,
-        [0.0, m * g * period],
-        rtol=tol.MOMENTUM_BALANCE,
-        atol=tol.MOMENTUM_BALANCE * m * g * period,
-        err_msg="momentum over a period",
-    )
+    assert_momentum_balance(run.system, run.orbit.trajectory, run.contact, com_velocity)

@@ -30,7 +30,7 @@ from prosim.model.impact import impact_velocity
 from prosim.model.parameters import total_mass
 from prosim.simulate.engines import get_engine
 from tests import tolerances as tol
-from tests.physics import ASYMMETRIC, angles, central_difference, params, rates
+from tests.physics import ASYMMETRIC, angles, assert_momentum_balance, central_difference, params, rates
 
 DESIGNS = Path(__file__).resolve().parents[1] / "designs"
 
@@ -197,29 +197,7 @@ def test_momentum_over_a_period_is_the_weight_times_the_period(orbit):
     """The orbit is periodic, so the walker's momentum returns: sum over the steps of (integral of F dt) plus
     the strikes' impulses = (0, m g T); each step alone: integral of F dt = m (v_com(end) - v_com(0)) + m g t."""
     system, traj, contact = orbit
-    m, g = total_mass(system.domains[0].p), system.domains[0].p[17]
-    period = sum(seg.duration for seg in traj.segments)
-    total = np.zeros(2)
-    for seg, c, strike in zip(traj.segments, contact.stance, contact.strikes, strict=True):
-        assert strike is not None
-        p = next(d for d in system.domains if d.name == seg.domain).p
-        momentum = np.trapezoid(np.stack((c.fx, c.fz)), c.t)
-        v0, v1 = (gen.com_jacobian(x[:4], p) @ x[4:] for x in (seg.x[0], seg.x_minus))
-        assert_allclose(
-            momentum,
-            m * (v1 - v0) + [0.0, m * g * seg.duration],
-            rtol=tol.MOMENTUM_BALANCE,
-            atol=tol.MOMENTUM_BALANCE * m * g * seg.duration,
-            err_msg=f"{seg.domain}: integral of F dt",
-        )
-        total += momentum + strike.impulse
-    assert_allclose(
-        total,
-        [0.0, m * g * period],
-        rtol=tol.MOMENTUM_BALANCE,
-        atol=tol.MOMENTUM_BALANCE * m * g * period,
-        err_msg="momentum over a period",
-    )
+    assert_momentum_balance(system, traj, contact, lambda q, dq, p: gen.com_jacobian(q, p) @ dq)
 
 
 def test_strike_impulse_is_the_impacts_lagrange_multiplier(orbit):

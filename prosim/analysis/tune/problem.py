@@ -240,6 +240,12 @@ class TuneProblem:
         names += [f"extrapolation_{n}" for n in TUNED_FUNCTIONS]
         return cls(resolved, data, parameters, max_radius, phzd, tuple(names), healthy)
 
+    def walking_names(self, prefix: str = "") -> list[str]:
+        """The walking constraints of the design (``prefix`` "") or of its companion healthy design (``HEALTHY``),
+        without the prefix."""
+        others = ("extrapolation_",) if prefix else ("extrapolation_", HEALTHY)
+        return [n[len(prefix) :] for n in self.constraint_names if n.startswith(prefix) and not n.startswith(others)]
+
     @property
     def size(self) -> int:
         return len(self.parameters)
@@ -353,8 +359,7 @@ def _phzd_errors(run: RunResult) -> tuple[float, float]:
 def walking_margins(problem: TuneProblem, run: RunResult, prefix: str = "") -> dict[str, float]:
     """The walking constraints of one run, by name (>= 0 feasible; module docstring), without the extrapolation
     ones (they need no run); ``prefix`` ``HEALTHY`` for the companion healthy design's run (names prefixed)."""
-    others = ("extrapolation_",) if prefix else ("extrapolation_", HEALTHY)
-    names = [n[len(prefix) :] for n in problem.constraint_names if n.startswith(prefix) and not n.startswith(others)]
+    names = problem.walking_names(prefix)
     rho = run.orbit.spectral_radius
     if run.record.verdict in ("falls", "no_orbit") or rho is None or run.contact is None or run.dense is None:
         penalty = _fall_penalty(problem, run)

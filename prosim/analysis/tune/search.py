@@ -129,8 +129,7 @@ def _measure(problem: TuneProblem, x: np.ndarray, healthy: bool, engine: str) ->
     try:
         run = simulate_design(problem.resolved_at(x, healthy), engine, metrics=False)
     except ProsimError as exc:  # e.g. functions for which the controller is singular at the start
-        own = (n for n in problem.constraint_names if n.startswith(prefix) and not n.startswith("extrapolation_"))
-        margins = {n: -2.0 for n in own if healthy or not n.startswith(HEALTHY)}
+        margins = {prefix + n: -2.0 for n in problem.walking_names(prefix)}
         return _Measured(margins, "error", str(exc), None, None, False)
     except SystemError as exc:  # Ctrl-C inside compiled code
         if isinstance(exc.__cause__ or exc.__context__, KeyboardInterrupt):
