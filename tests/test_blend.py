@@ -177,7 +177,9 @@ def test_engines_agree_with_saturation_on_and_the_torques_stay_within_the_limits
     _, _, x = _orbit("paper/H1", H1_BLEND)  # the unsaturated orbit: its first milliseconds need more
     a = compiled.integrate_domain(dom, x, settings)
     b = reference.integrate_domain(dom, x, settings)
-    assert a.status == b.status and abs(a.rhs_evaluations - b.rhs_evaluations) <= 0.02 * a.rhs_evaluations
+    # at the torque limit's kinks the step control's rejections are chaotic: starts 1e-12 apart moved either
+    # engine's count by 3 % (2405-2477 compiled, 2369-2393 reference) while their end states agreed to 4e-10
+    assert a.status == b.status and abs(a.rhs_evaluations - b.rhs_evaluations) <= 0.05 * a.rhs_evaluations
     assert_allclose(a.x_plus, b.x_plus, rtol=0, atol=tol.ENGINE_STATE)
     u, _ = compiled.closed_loop_along(dom, a.x, a.step)
     limits = dom.ctrl[U_MAX : U_MAX + 4]

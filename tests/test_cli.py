@@ -139,7 +139,7 @@ def test_simulate_h1_prints_the_tables_and_exits_1_for_an_infeasible_orbit(tmp_p
         assert text in result.output, text
     run_dir = tmp_path / "runs" / "paper" / "H1"  # the default folder
     doc = json.loads((run_dir / "result.json").read_text())
-    assert doc["verdict"] == "infeasible" and doc["feasible"] is False and len(doc["eigenvalues"]) == 7
+    assert doc["verdict"] == "infeasible" and doc["feasible"] is False and 2 <= len(doc["eigenvalues"]) <= 7
     good = invoke("simulate", ROOT / "designs" / "paper" / "H3.yaml", "--out", tmp_path / "h3", "--no-figures")
     assert good.exit_code == 0 and "stable" in good.output, good.output
 

@@ -252,7 +252,7 @@ def test_serial_sweep_stores_every_design_with_its_result(serial_sweep):
     for planned in run.plan.designs:
         row = rows[planned.key]
         assert row["design_hash"] == planned.design_hash and row["params"] == planned.params
-        assert 0 < row["spectral_radius"] < 1 and len(row["eigenvalues"]) == 7
+        assert 0 < row["spectral_radius"] < 1 and 2 <= len(row["eigenvalues"]) <= 7
         assert set(row["fixed_point"]) == {"q", "dq"} and [s["domain"] for s in row["steps"]] == ["HU", "PR"]
         assert row["metrics"] is not None and row["initial_guess"] == "design"
         assert row["feasible"] == 0 and row["violations"][0]["code"] == "ground_pull" and len(row["contact"]) == 2

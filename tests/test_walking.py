@@ -97,9 +97,12 @@ def test_p1_reproduces_the_spec(p1):
 
 def test_h1_non_dominant_eigenvalues_are_negligible(h1):
     """With feedback linearization six of the seven eigenvalues are ~exp(-T/eps) (docs/model.md section 9): the
-    reported ones sit at the finite-difference noise, far below the dominant one."""
+    other Ritz values Arnoldi reports sit at the finite-difference noise, far below the dominant one, and the
+    full central-difference Jacobian's six agree."""
     moduli = np.abs(h1.orbit.eigenvalues)
-    assert moduli.size == 7 and moduli[0] > 0.1
+    assert 2 <= moduli.size <= 7 and moduli[0] > 0.1
+    full = map_jacobian(h1.system, reduce_state(h1.orbit.x_star), h1.settings, get_engine("compiled").step)
+    assert_allclose(np.abs(_sorted_eigenvalues(full))[1:], 0.0, rtol=0, atol=tol.FAST_EIGENVALUES, err_msg="full")
     assert_allclose(moduli[1:], 0.0, rtol=0, atol=tol.FAST_EIGENVALUES, err_msg="H1 non-dominant eigenvalues")
 
 
@@ -244,40 +247,56 @@ def test_settle_seeds_only_with_a_settled_gait(monkeypatch):
 
 
 def _reported_and_fresh(run, engine):
-    """The run's reported dominant eigenvalue and that of a fresh central-difference Jacobian at its fixed point."""
-    fresh = map_jacobian(run.system, reduce_state(run.orbit.x_star), run.settings, get_engine(engine).step)
-    return run.orbit.eigenvalues[0], _sorted_eigenvalues(fresh)[0]
+    """The run's reported dominant eigenvalue (Arnoldi), that of a fresh full central-difference Jacobian at its
+    fixed point, and how far the tolerance for their difference: 1e-7, or 3x the fresh one's own spread over its
+    step (5e-7, 2e-6 against 1e-6: the noise floor of an ill-conditioned eigenvalue, see the tolerance)."""
+    z, step = reduce_state(run.orbit.x_star), get_engine(engine).step
+    compiled = get_engine("compiled").step
+
+    def dominant(h, on=step):
+        return _sorted_eigenvalues(map_jacobian(run.system, z, run.settings, on, h=h))[0]
+
+    fresh = dominant(FD_STEP)
+    spread = max(abs(dominant(h, compiled) - dominant(FD_STEP, compiled)) for h in (0.5 * FD_STEP, 2 * FD_STEP))
+    return run.orbit.eigenvalues[0], fresh, max(tol.REPORTED_EIGENVALUE, 3 * spread)
 
 
-def test_the_reported_eigenvalues_are_a_fresh_jacobians_at_the_fixed_point_whatever_the_path():
-    """P2 (compiled) from its own guess and from a sweep-like start (P1's fixed point): each reports the dominant
-    eigenvalue of a fresh Jacobian at its own converged fixed point, never Newton's last one (issue 13)."""
-    path = DESIGNS / "paper" / "P2.yaml"
+@pytest.mark.parametrize("name", ["H1", "P2"])
+def test_the_reported_eigenvalue_is_a_fresh_jacobians_at_the_fixed_point_whatever_the_path(name):
+    """From its own guess and from another start (P1's fixed point for P2, docs/model.md section 10's rounded one
+    for H1): each reports the dominant eigenvalue of dP/dz at its own converged fixed point, within 1e-7 of a
+    fresh full central-difference Jacobian's where that is well-conditioned (H1: the spread over the step is
+    4e-8) and within the fresh one's own noise floor where it is not (P2, condition ~8.5e3: spread 9e-6), never
+    Newton's last one (issue 13)."""
+    path = DESIGNS / "paper" / f"{name}.yaml"
+    start = P1_REF if name == "P2" else H1_REF  # P1's fixed point; docs/model.md section 10's, rounded
     own = simulate_design(resolve_design(path), metrics=False)
-    other = simulate_design(design_variant(path, initial_guess={"q": list(P1_REF[:4]), "dq": list(P1_REF[4:])}))
-    for name, run in (("own guess", own), ("P1's fixed point", other)):
-        reported, fresh = _reported_and_fresh(run, "compiled")
-        assert_allclose(reported, fresh, rtol=0, atol=tol.REPORTED_EIGENVALUE, err_msg=name)
+    other = simulate_design(design_variant(path, initial_guess={"q": list(start[:4]), "dq": list(start[4:])}))
+    for label, run in (("own guess", own), ("another fixed point", other)):
+        reported, fresh, atol = _reported_and_fresh(run, "compiled")
+        atol = tol.REPORTED_EIGENVALUE if name == "H1" else atol  # H1's is well-conditioned: the strict bar
+        assert_allclose(reported, fresh, rtol=0, atol=atol, err_msg=label)
     assert_allclose(other.orbit.x_star, own.orbit.x_star, rtol=0, atol=tol.ENGINE_STATE, err_msg="fixed points")
     assert_allclose(
         other.orbit.eigenvalues[0],
         own.orbit.eigenvalues[0],
         rtol=0,
-        atol=tol.ILL_CONDITIONED_EIGENVALUE,
-        err_msg="dominant eigenvalue by path (ill-conditioned: see the tolerance)",
+        atol=tol.REPORTED_EIGENVALUE if name == "H1" else tol.ILL_CONDITIONED_EIGENVALUE,
+        err_msg="dominant eigenvalue by path (P2 ill-conditioned: see the tolerance)",
     )
 
 
 @pytest.mark.slow
 def test_both_engines_report_p2s_eigenvalue_from_a_fresh_jacobian():
     """simulate_design on P2 with each engine: the reported dominant eigenvalue is a fresh Jacobian's at the fixed
-    point (to 1e-7); between the engines they agree to P2's noise floor (about 90 s on the reference path)."""
+    point (to the fresh one's noise floor); between the engines they agree to P2's noise floor (about 90 s on the
+    reference path)."""
     resolved = resolve_design(DESIGNS / "paper" / "P2.yaml")
     reported = {}
     for engine in ("compiled", "reference"):
         run = simulate_design(resolved, engine, metrics=False)
-        reported[engine], fresh = _reported_and_fresh(run, engine)
-        assert_allclose(reported[engine], fresh, rtol=0, atol=tol.REPORTED_EIGENVALUE, err_msg=engine)
+        reported[engine], fresh, atol = _reported_and_fresh(run, engine)
+        assert_allclose(reported[engine], fresh, rtol=0, atol=atol, err_msg=engine)
     assert_allclose(
         reported["compiled"],
         reported["reference"],
@@ -285,3 +304,93 @@ def test_both_engines_report_p2s_eigenvalue_from_a_fresh_jacobian():
         atol=tol.ILL_CONDITIONED_EIGENVALUE,
         err_msg="compiled against reference (ill-conditioned: see the tolerance)",
     )
+
+
+class _Linear:
+    """A stand-in Poincare map z -> A (z - z_star) + z_star that falls (z_next None) outside a box."""
+
+    def __init__(self, A, z_star, box=np.inf):
+        self.A, self.z_star, self.box, self.calls = A, z_star, box, []
+
+    def __call__(self, system, z, settings, step):
+        self.calls.append(np.array(z))
+
+        class Result:
+            trajectory = None
+            fall = None
+
+        out = Result()
+        inside = np.max(np.abs(z - self.z_star)) < self.box
+        out.z_next = self.A @ (z - self.z_star) + self.z_star if inside else None
+        return out
+
+
+def _low_rank(rank_values, noise, seed=3):
+    """A non-normal 7 x 7 matrix: the given eigenvalues on random directions plus entries of size ``noise``."""
+    rng = np.random.default_rng(seed)
+    X = rng.standard_normal((7, 7))
+    D = np.diag(list(rank_values) + [0.0] * (7 - len(rank_values)))
+    return X @ D @ np.linalg.inv(X) + noise * rng.standard_normal((7, 7))
+
+
+@pytest.mark.parametrize("values", [(-0.38,), (0.6, 0.2), (0.5 + 0.3j, 0.5 - 0.3j)])
+def test_arnoldi_finds_the_dominant_eigenvalues_of_a_low_rank_map(monkeypatch, values):
+    """map_eigenvalues on a linear map whose Jacobian has one or two eigenvalues above 1e-11: the dominant one to
+    1e-8 of numpy's on the same matrix (the central difference of a linear map is exact but for rounding,
+    eps |z| / h ~ 4e-10 an entry, times the eigenvalue's condition), with rank + 1 products or fewer."""
+    from prosim.analysis import orbit
+
+    A = _low_rank(np.real_if_close(np.array(values)) if np.iscomplexobj(values) else values, 1e-11)
+    if np.iscomplexobj(values):  # a real matrix with a complex pair: rotate a real 2 x 2 block in
+        rng = np.random.default_rng(5)
+        X = rng.standard_normal((7, 7))
+        B = np.zeros((7, 7))
+        B[:2, :2] = [[0.5, 0.3], [-0.3, 0.5]]
+        A = X @ B @ np.linalg.inv(X)
+    z_star = np.linspace(-1.0, 2.0, 7)
+    fake = _Linear(A, z_star)
+    monkeypatch.setattr(orbit, "poincare_map", fake)
+    eigen = orbit.map_eigenvalues(None, z_star, None, None)
+    expected = orbit._sorted_eigenvalues(A)
+    assert_allclose(abs(eigen.eigenvalues[0]), abs(expected[0]), rtol=0, atol=1e-8)
+    assert eigen.maps == len(fake.calls) <= 2 * (len(values) + 1)
+    assert_allclose(
+        np.linalg.eigvals(eigen.jacobian)[np.argmax(abs(np.linalg.eigvals(eigen.jacobian)))],
+        eigen.eigenvalues[0],
+        rtol=0,
+        atol=1e-12,
+    )
+
+
+def test_anderson_reaches_the_fixed_point_in_a_few_maps_where_forward_iteration_takes_many(monkeypatch):
+    """A rank-1 contraction with eigenvalue 0.9: plain forward iteration needs ~200 maps from 1e-2 to 1e-9 (it
+    would stop at FORWARD_MAPS and need Newton); accelerated, the search converges in a handful, with no Newton."""
+    from prosim.analysis import orbit
+
+    A = _low_rank((0.9,), 0.0)
+    z_star = np.full(7, 0.3)
+    monkeypatch.setattr(orbit, "poincare_map", _Linear(A, z_star))
+    monkeypatch.setattr(orbit, "expand_state", lambda z, system: np.concatenate(([0.0], z)))
+    monkeypatch.setattr(orbit, "map_eigenvalues", lambda *a: orbit.Eigen(np.array([0.9]), np.zeros(1), A, 2))
+    found = orbit.find_periodic_orbit(None, z_star + 1e-3, None, None)
+    assert found.newton.converged and found.newton.iterations == 0
+    assert found.newton.forward_maps <= 6 and found.newton.accelerated >= 1
+    assert_allclose(found.x_star[1:], z_star, rtol=0, atol=1e-8)
+
+
+def test_an_extrapolated_point_that_falls_is_dropped_for_the_walkers_own_map(monkeypatch):
+    """Anderson's safeguard: the map falls outside a box that the extrapolation leaves (its first extrapolated
+    point lands outside), so the search takes the plain map instead; a fall is reported only when the walker's
+    own map falls."""
+    from prosim.analysis import orbit
+
+    A = _low_rank((0.5,), 0.0)
+    z_star = np.zeros(7)
+    fake = _Linear(A, z_star, box=0.5)
+    monkeypatch.setattr(orbit, "poincare_map", fake)
+    monkeypatch.setattr(orbit, "expand_state", lambda z, system: np.concatenate(([0.0], z)))
+    monkeypatch.setattr(orbit, "_anderson", lambda history: history[-1][1] + 1.0)  # always out of the box
+    monkeypatch.setattr(orbit, "map_eigenvalues", lambda *a: orbit.Eigen(np.array([0.5]), np.zeros(1), A, 2))
+    found = orbit.find_periodic_orbit(None, np.full(7, 1e-3), None, None)
+    assert found.verdict != "falls" and found.newton.accelerated >= 1
+    assert found.newton.residual < orbit.NEWTON_TOL

@@ -35,6 +35,33 @@ this 5 ms grid is then refined by scipy's bounded minimizer (to about 1e-8 s).""
 
 _SEEDS = ((0.3, -3.5), (0.2, -3.3), (0.4, -3.8), (0.1, -3.1), (0.5, -4.0))
 
+MEMO_SIZE = 64
+"""Seeds kept per process (a few hundred bytes each). The human strike and the healthy seed depend only on the
+domain's arrays (and the solver settings and engine), which a sweep over a prosthesis' parameters shares across
+its designs: each is computed once per subject and process, not once per design."""
+_memo: dict[tuple, np.ndarray | None] = {}
+
+
+def _domain_key(domain: Domain) -> tuple:
+    return (
+        domain.name,
+        domain.mode,
+        domain.p.tobytes(),
+        domain.codes.tobytes(),
+        domain.coeffs.tobytes(),
+        domain.ctrl.tobytes(),
+    )
+
+
+def _remembered(key: tuple, compute: Callable[[], np.ndarray | None]) -> np.ndarray | None:
+    """``compute()`` once per ``key`` (a pure function of it), a copy each call."""
+    if key not in _memo:
+        if len(_memo) >= MEMO_SIZE:
+            _memo.pop(next(iter(_memo)))
+        _memo[key] = compute()
+    value = _memo[key]
+    return None if value is None else value.copy()
+
 
 def human_strike_time(domain: Domain) -> float:
     """The human's foot strike: the first instant in ``STRIKE_SEARCH`` at which the swing-slope function is
@@ -85,7 +112,22 @@ def zero_dynamics_strike_state(domain: Domain, tau: float) -> np.ndarray:
 
 
 def human_strike_guess(domain: Domain) -> np.ndarray:
-    """A post-impact state (8,): the zero-dynamics state at the human's foot strike, through the impact."""
+    """A post-impact state (8,): the zero-dynamics state at the human's foot strike, through the impact
+    (remembered per domain: ``MEMO_SIZE``; raises as ``zero_dynamics_strike_state`` does, every time)."""
+    found = _remembered(("strike", *_domain_key(domain)), lambda: _strike_or_none(domain))
+    if found is None:
+        return _human_strike_guess(domain)  # raises the error again
+    return found
+
+
+def _strike_or_none(domain: Domain) -> np.ndarray | None:
+    try:
+        return _human_strike_guess(domain)
+    except (ValueError, np.linalg.LinAlgError):
+        return None
+
+
+def _human_strike_guess(domain: Domain) -> np.ndarray:
     x_minus = zero_dynamics_strike_state(domain, human_strike_time(domain))
     q_plus, dq_plus = impact_map(x_minus[:4], x_minus[4:], domain.p)
     return np.concatenate((q_plus, dq_plus))
@@ -144,7 +186,8 @@ def initial_guess(
         except (ValueError, np.linalg.LinAlgError):
             z_h = None
         if z_h is not None:
-            z_settled = settle(healthy, z_h, settings, step)
+            key = ("settle", *(_domain_key(d) for d in healthy.domains), z_h.tobytes(), settings, step)
+            z_settled = _remembered(key, lambda: settle(healthy, z_h, settings, step))
             if z_settled is not None:
                 return z_settled, "healthy gait"
     try:

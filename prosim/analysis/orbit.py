@@ -4,16 +4,24 @@ The model: docs/model.md section 9.
 
 The section is the set of post-impact states at the start of the first domain (HU for a prosthetic walker).
 On it q0 follows from h(q) = 0, so the map acts on the reduced coordinates
-z = (q1, q2, q3, dq0, dq1, dq2, dq3) (7,). Its Jacobian is taken by central differences; its eigenvalues are
-the 7 eigenvalues of that reduced map (no spurious full-state eigenvalue). With feedback linearization six of
-them are ~exp(-T/eps), below the finite-difference noise; the dominant one decides.
+z = (q1, q2, q3, dq0, dq1, dq2, dq3) (7,).
+
+The search is the walker's own forward iteration, accelerated (Anderson, depth ``ANDERSON_DEPTH``) once it
+contracts below ``ACCEL_START``; Newton with a central-difference Jacobian is the fallback.
+
+The eigenvalues are Arnoldi's Ritz values of dP/dz at the converged fixed point, each Jacobian-vector product a
+central difference along a unit vector (``map_eigenvalues``), from a fixed start vector and stopped by the
+Ritz residuals: the same computation at the same point whatever the path there. dP/dz is numerically of low
+rank (with feedback linearization the fast modes decay like exp(-T/eps): on the shipped designs the second
+singular value is 1e-7..7e-4 of the first, the rest at the finite-difference noise), so three products (6 maps)
+resolve the dominant eigenvalue where the full 7 x 7 central-difference Jacobian (``map_jacobian``) takes 14.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -25,6 +33,22 @@ from prosim.simulate.system import HybridSystem, SolverSettings
 
 FORWARD_MAPS = 50
 FORWARD_TOL = 1e-6
+ACCEL_START = 1e-2
+"""Forward maps are accelerated once the residual max|P(z) - z| is below this and shrinking: the walker is then
+converging by its own dynamics, in the linear regime (on the shipped designs the residual falls by the dominant
+eigenvalue each map from about 1e-1 down). Above it the iteration stays the walker's own, so a walker that
+falls on its way falls as before."""
+ANDERSON_DEPTH = 2
+"""Past residuals (differences) Anderson's extrapolation uses; dP/dz has one or two modes above noise."""
+ARNOLDI_MAX = 7
+ARNOLDI_TOL = 1e-9
+"""Arnoldi stops when every Ritz value of modulus >= ``ARNOLDI_RELEVANT`` x the largest has a residual
+|J y - theta y| below this (y unit): then the dominant eigenvalue is converged well below the central
+differences' own noise (~1e-7, measured by varying their step)."""
+ARNOLDI_RELEVANT = 0.5
+ARNOLDI_START = np.random.default_rng(20261217).standard_normal(7)
+"""Arnoldi's start vector: fixed (the eigenvalues depend on the fixed point only) and generic (it has a
+component along every eigenvector; a vector of equal entries or a unit vector could miss one by symmetry)."""
 SETTLE_TOL = 1e-2
 """``settle``'s tolerance: a healthy gait settled this far seeds the prosthetic search (whose own fixed point
 lies ~0.1 away), so converging it further buys nothing: at 1e-3 the paper's P1-P4 took the same prosthetic
@@ -38,6 +62,9 @@ FORWARD_RATE = 0.8
 NEWTON_ITERATIONS = 20
 FD_STEP = 1e-6
 """Central-difference step on z (rad, rad/s): truncation ~ step^2 * z''' ~ 1e-12, noise ~ rtol / step."""
+SAFEGUARD = 1.0
+"""An accelerated point is kept only if its residual is below ``SAFEGUARD`` x that of the point it came from;
+otherwise (or if its map falls) the walker's own map from that point is taken and the history dropped."""
 
 
 def reduce_state(x: np.ndarray) -> np.ndarray:
@@ -98,6 +125,10 @@ class NewtonReport:
     residual: float
     converged: bool
     message: str = ""
+    accelerated: int = 0
+    """Of ``forward_maps``, the maps from Anderson-extrapolated points."""
+    eigen_maps: int = 0
+    """Maps spent on the eigenvalues (2 per Arnoldi product)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -106,8 +137,8 @@ class PeriodicOrbit:
 
     ``verdict`` is ``stable`` | ``unstable`` | ``no_orbit`` | ``falls``; ``reason`` None, a fall code or
     ``newton_failed``; ``x_star`` (8,) the post-impact fixed point at the start of the first domain;
-    ``eigenvalues`` (7,) of dP/dz at it, by modulus descending; ``trajectory`` one period of the orbit, or
-    the run up to the fall.
+    ``eigenvalues`` (k,) of dP/dz at it (Arnoldi's Ritz values), by modulus descending; ``jacobian`` (7, 7) its
+    Krylov projection; ``trajectory`` one period of the orbit, or the run up to the fall.
     """
 
     verdict: Verdict
@@ -158,8 +189,60 @@ def map_jacobian(system, z, settings, step, h=FD_STEP) -> np.ndarray:
     return Jac
 
 
-def _sorted_eigenvalues(Jac: np.ndarray) -> np.ndarray:
-    ev = np.linalg.eigvals(Jac)
+@dataclass(frozen=True)
+class Eigen:
+    """Arnoldi's result at a fixed point: ``eigenvalues`` (k,) the Ritz values by modulus descending,
+    ``residuals`` (k,) their |J y - theta y|, ``jacobian`` (7, 7) the Krylov projection V H V^T of dP/dz (its
+    eigenvalues are the Ritz values and 7 - k zeros), ``maps`` the Poincare maps spent."""
+
+    eigenvalues: np.ndarray
+    residuals: np.ndarray
+    jacobian: np.ndarray
+    maps: int
+
+
+def map_eigenvalues(system, z, settings, step, h=FD_STEP, start=ARNOLDI_START) -> Eigen:
+    """The dominant eigenvalues of dP/dz at ``z`` by Arnoldi (Saad, Numerical methods for large eigenvalue
+    problems, 2011, ch. 6), each product J v a central difference of step ``h`` along the unit vector v, with
+    full reorthogonalization; stops when the relevant Ritz values' residuals are below ``ARNOLDI_TOL`` or after
+    ``ARNOLDI_MAX`` products (raises _Fell if a perturbed map falls)."""
+    n = z.size
+    V = np.zeros((n, ARNOLDI_MAX + 1))
+    H = np.zeros((ARNOLDI_MAX + 1, ARNOLDI_MAX))
+    V[:, 0] = start / np.linalg.norm(start)
+    maps = 0
+    k = 0
+    theta = resid = S = np.zeros(0)
+    while k < ARNOLDI_MAX:
+        v = V[:, k]
+        plus, minus = poincare_map(system, z + h * v, settings, step), poincare_map(system, z - h * v, settings, step)
+        maps += 2
+        if plus.z_next is None or minus.z_next is None:
+            raise _Fell(plus if plus.z_next is None else minus)
+        w = (plus.z_next - minus.z_next) / (2 * h)
+        for _ in range(2):  # classical Gram-Schmidt twice: orthogonal to rounding
+            c = V[:, : k + 1].T @ w
+            H[: k + 1, k] += c
+            w = w - V[:, : k + 1] @ c
+        beta = float(np.linalg.norm(w))
+        H[k + 1, k] = beta
+        k += 1
+        theta, S = np.linalg.eig(H[:k, :k])
+        S = S / np.linalg.norm(S, axis=0)
+        resid = beta * np.abs(S[-1, :])
+        big = np.abs(theta) >= ARNOLDI_RELEVANT * np.max(np.abs(theta))
+        if beta <= ARNOLDI_TOL * max(1.0, float(np.max(np.abs(theta)))) or np.all(resid[big] < ARNOLDI_TOL):
+            break
+        if k < ARNOLDI_MAX:
+            V[:, k] = w / beta
+    order = np.lexsort((-theta.imag, -theta.real, -np.abs(theta)))
+    Vk = V[:, :k]
+    return Eigen(theta[order], resid[order], Vk @ H[:k, :k] @ Vk.T, maps)
+
+
+def _sorted_eigenvalues(Jac: np.ndarray | Eigen) -> np.ndarray:
+    """Eigenvalues by modulus descending: of a matrix, or an Arnoldi result's Ritz values."""
+    ev = Jac.eigenvalues if isinstance(Jac, Eigen) else np.linalg.eigvals(Jac)
     order = np.lexsort((-ev.imag, -ev.real, -np.abs(ev)))
     return ev[order]
 
@@ -180,6 +263,17 @@ def settle(
         if settled:
             return z
     return None
+
+
+def _anderson(history: list[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
+    """Anderson's extrapolation (type II; Walker and Ni, SIAM J. Numer. Anal. 49, 2011) from the last accepted
+    points' residuals F_i = P(z_i) - z_i and images G_i = P(z_i), oldest first: G_m - dG gamma with gamma the
+    least-squares solution of dF gamma = F_m (dF, dG the successive differences)."""
+    Fs = np.array([f for f, _ in history]).T
+    Gs = np.array([g for _, g in history]).T
+    dF, dG = np.diff(Fs, axis=1), np.diff(Gs, axis=1)
+    gamma = np.linalg.lstsq(dF, Fs[:, -1], rcond=None)[0]
+    return Gs[:, -1] - dG @ gamma
 
 
 def _forward_finishes(res: float, previous: float) -> bool:
@@ -222,26 +316,41 @@ def find_periodic_orbit(
             explanation=f.explanation,
         )
 
-    # 1. forward iteration: the walker's own convergence, and where it falls if it does; past FORWARD_TOL it goes
-    # on to NEWTON_TOL while the observed contraction gets there in at most FORWARD_FINISH more maps (cheaper than
-    # Newton's Jacobian of 2 x 7 maps, and the eigenvalues' Jacobian is taken at the fixed point either way)
-    res = float("inf")
-    maps = 0
+    # 1. forward iteration: the walker's own convergence, and where it falls if it does; once it contracts below
+    # ACCEL_START, Anderson-accelerated (safeguarded: an extrapolated point that falls or does not lower the
+    # residual is dropped for the walker's own map). A plain iteration past FORWARD_TOL goes on to NEWTON_TOL only
+    # while the observed contraction gets there in at most FORWARD_FINISH more maps, else Newton takes over
     current = poincare_map(system, z, settings, step)
-    while True:
-        maps += 1
-        if current.z_next is None:
-            return fell(current, maps, 0, res)
-        res, previous = float(np.max(np.abs(current.z_next - z))), res
-        say(f"forward map {maps}: |P(z) - z| = {res:.2e}")
-        if res < NEWTON_TOL or maps >= FORWARD_MAPS:
-            break
-        if res < FORWARD_TOL and not _forward_finishes(res, previous):
-            break
-        z = current.z_next
-        current = poincare_map(system, z, settings, step)
-    # 2. Newton on F(z) = P(z) - z with a central-difference Jacobian and backtracking
+    maps, accelerated = 1, 0
+    if current.z_next is None:
+        return fell(current, maps, 0, float("inf"))
     F = current.z_next - z
+    res, previous = float(np.max(np.abs(F))), float("inf")
+    say(f"forward map {maps}: |P(z) - z| = {res:.2e}")
+    history = [(F, current.z_next)]
+    while res >= NEWTON_TOL and maps < FORWARD_MAPS:
+        accelerate = res < ACCEL_START and res < previous and len(history) >= 2
+        if not accelerate and res < FORWARD_TOL and not _forward_finishes(res, previous):
+            break
+        candidate = _anderson(history) if accelerate else current.z_next
+        trial = poincare_map(system, candidate, settings, step)
+        maps += 1
+        accelerated += accelerate
+        if trial.z_next is None:
+            if not accelerate:
+                return fell(trial, maps, 0, res)
+            history = history[-1:]
+            continue
+        F_trial = trial.z_next - candidate
+        r_trial = float(np.max(np.abs(F_trial)))
+        if accelerate and not r_trial < SAFEGUARD * res:
+            history = history[-1:]
+            continue
+        z, current, F, res, previous = candidate, trial, F_trial, r_trial, res
+        history = [*history, (F, trial.z_next)][-(ANDERSON_DEPTH + 1) :]
+        say(f"{'accelerated' if accelerate else 'forward'} map {maps}: |P(z) - z| = {res:.2e}")
+    # 2. Newton on F(z) = P(z) - z with a central-difference Jacobian and backtracking
+    assert current.z_next is not None  # every accepted point's map struck
     its = 0
     message = ""
     while res >= NEWTON_TOL and its < NEWTON_ITERATIONS:
@@ -272,7 +381,7 @@ def find_periodic_orbit(
             message = "no Newton step reduced the residual (backtracked to 1/64)"
             break
     converged = res < NEWTON_TOL
-    report = NewtonReport(maps, its, res, converged, message)
+    report = NewtonReport(maps, its, res, converged, message, accelerated)
     x_last = expand_state(z, system)
     if not converged:
         text = (
@@ -290,11 +399,11 @@ def find_periodic_orbit(
             explanation=text,
             last_state=x_last,
         )
-    # 3. stability: eigenvalues of a fresh dP/dz at the converged fixed point, never Newton's last Jacobian
-    # (taken one step before it): the same scheme at the same point whatever the path there, so the reported
-    # eigenvalues depend on the orbit only (with Newton's, P2's radius differed in the 4th digit by path)
+    # 3. stability: Arnoldi at the converged fixed point, never Newton's last Jacobian (taken one step before it):
+    # the same scheme at the same point whatever the path there, so the reported eigenvalues depend on the orbit
+    # only (with Newton's, P2's radius differed in the 4th digit by path)
     try:
-        Jac = map_jacobian(system, z, settings, step)
+        eigen = map_eigenvalues(system, z, settings, step)
     except _Fell as exc:
         f = exc.result.fall
         assert f is not None  # _Fell carries a map that fell
@@ -312,7 +421,8 @@ def find_periodic_orbit(
             fall=f,
             explanation=text,
         )
-    ev = _sorted_eigenvalues(Jac)
+    report = replace(report, eigen_maps=eigen.maps)
+    ev, Jac = _sorted_eigenvalues(eigen), eigen.jacobian
     radius = float(np.max(np.abs(ev)))
     verdict: Verdict = "stable" if radius < 1.0 else "unstable"
     text = f"a periodic walking gait with spectral radius {radius:.4f} " + (

@@ -359,12 +359,13 @@ class GaitMetrics:
 class RunRecord:
     """Everything ``prosim simulate`` reports for one design: ``result.json`` as a typed record.
 
-    ``eigenvalues`` (7,) of dP/dz at the fixed point, by modulus descending (empty without an orbit);
-    ``fixed_point`` the post-impact state at the start of the first domain; ``steps`` the period's steps (empty
-    without an orbit); ``feasible`` whether the orbit respects the judged limits (``judged``; None without an
-    orbit), ``violations`` the limits it breaks (also for an unstable orbit), ``contact`` each step's contact
-    forces and ``body_weight_N`` the walker's weight they compare with; ``foot`` the roll-over prosthetic foot
-    (absent for a point foot); ``metrics`` None when not computed (no orbit, or a sweep that skips them).
+    ``eigenvalues`` (k,) of dP/dz at the fixed point, Arnoldi's Ritz values (1 <= k <= 7), by modulus
+    descending (empty without an orbit); ``fixed_point`` the post-impact state at the start of the first domain;
+    ``steps`` the period's steps (empty without an orbit); ``feasible`` whether the orbit respects the judged limits
+    (``judged``; None without an orbit), ``violations`` the limits it breaks (also for an unstable orbit),
+    ``contact`` each step's contact forces and ``body_weight_N`` the walker's weight they compare with; ``foot``
+    the roll-over prosthetic foot (absent for a point foot); ``metrics`` None when not computed (no orbit, or a
+    sweep that skips them).
     """
 
     verdict: Verdict

@@ -74,7 +74,7 @@ FIGURE_CAPTIONS = MappingProxyType(
         ),
         "torques": ("Joint torques over one period; the prosthetic knee red and thick. Dotted lines are the impacts."),
         "eigenvalues": (
-            "Eigenvalues of the Poincare map's Jacobian on the guard (7 reduced coordinates): the complex "
+            "Eigenvalues of the Poincare map's Jacobian on the guard (Arnoldi's Ritz values): the complex "
             "plane with the unit circle (all inside: a stable gait) and the moduli on a log scale."
         ),
         "walking": "Animation: the walker repeating its period (or until the fall).",

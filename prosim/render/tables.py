@@ -67,7 +67,8 @@ def result_tables(run: RunResult) -> list[Table]:
         tables.append(t)
 
     if rec.eigenvalues:
-        t = Table(title="eigenvalues of dP/dz (7 reduced coordinates), by modulus", title_justify="left")
+        title = "eigenvalues of dP/dz (Arnoldi's Ritz values; the rest are at the noise), by modulus"
+        t = Table(title=title, title_justify="left")
         t.add_column("#", justify="right")
         t.add_column("eigenvalue", justify="right")
         t.add_column("modulus", justify="right")
