@@ -140,8 +140,13 @@ def simulate(
     """Find the design's periodic walking orbit, judge its stability, write the run folder."""
     from prosim.analysis.run import simulate_design
     from prosim.config import resolve_design
+    from prosim.render.figure_helpers import finish_figures, start_figure_helpers
+    from prosim.render.parallel import Prestarted
     from prosim.render.run_folder import default_run_dir, write_run
     from prosim.render.tables import result_tables
+
+    # forked before the engine is loaded or compiled: they import matplotlib while this process finds the orbit
+    helpers = start_figure_helpers() if figures else Prestarted(0, "")
 
     try:
         resolved = resolve_design(design)
@@ -161,12 +166,12 @@ def simulate(
                 soft_wrap=True,
             )
         if figures:
-            from prosim.render.figures import write_figures
-
             with err_console.status("drawing the figures"):
-                write_figures(written, gif=gif)
+                finish_figures(helpers, written.run_dir, gif=gif)
     except Exception as exc:  # noqa: BLE001 - every failure becomes a message and an exit code
         _fail(exc)
+    finally:
+        helpers.close()
     if as_json:
         sys.stdout.write(json.dumps(run.record.to_json(), indent=2) + "\n")
     else:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import struct
 import subprocess
 import sys
@@ -144,6 +145,31 @@ def test_drawing_in_parallel_writes_the_same_bytes(prosthetic_run, run_copy, tmp
     assert [p.name for p in parallel] == [p.name for p in serial]
     for a, b in zip(serial, parallel, strict=True):
         assert a.read_bytes() == b.read_bytes(), f"{a.name} differs drawn in a helper process"
+
+
+@pytest.mark.slow
+def test_prestarted_helpers_write_the_same_bytes_and_a_dead_one_leaves_all_to_this_process(
+    prosthetic_run, run_copy, tmp_path
+):
+    """``prosim simulate``'s helpers, forked before the run: the same files as ``write_figures`` here; if one
+    of them has died before its job, every figure is drawn here (the same bytes again)."""
+    from prosim.render.figure_helpers import finish_figures, start_figure_helpers
+
+    here = write_figures(run_copy(prosthetic_run), workers=1)
+    expected = {p.name: p.read_bytes() for p in here}
+    for kill in (False, True):
+        run_dir = Path(shutil.copytree(prosthetic_run, tmp_path / f"kill-{kill}"))
+        helpers = start_figure_helpers()
+        assert helpers.workers == min(2, os.cpu_count() or 1)
+        if kill:
+            victim = helpers._helpers[0][0]
+            victim.kill()
+            victim.join()
+        paths = finish_figures(helpers, run_dir)
+        assert [p.name for p in paths] == list(expected), f"kill={kill}"
+        for path in paths:
+            assert path.parent == run_dir / "figures"
+            assert path.read_bytes() == expected[path.name], f"{path.name} (kill={kill})"
 
 
 def test_share_out_balances_the_figures_and_keeps_their_order():

@@ -31,7 +31,7 @@ from matplotlib.lines import Line2D
 
 from prosim.errors import DesignError
 from prosim.render.contact_figure import contact_figure, has_contact
-from prosim.render.parallel import draw_in_parallel
+from prosim.render.parallel import draw_in_parallel, share_out
 from prosim.render.run_folder import RunData, load_run
 from prosim.render.style import (
     COLUMN_WIDTH,
@@ -669,13 +669,7 @@ def write_figures(
     if not isinstance(run, RunData):
         run = load_run(Path(run))
     folder = run.run_dir / "figures" if out is None else Path(out)
-    names = [
-        name
-        for name in BUILDERS
-        if (run.trajectory is not None or name == "eigenvalues") and (name != "contact" or has_contact(run))
-    ]
-    if gif and run.trajectory is not None:
-        names.append(GIF)
+    names = figure_jobs(run, gif)
     count = min(DRAW_WORKERS, os.cpu_count() or 1) if workers is None else max(1, workers)
     return draw_in_parallel(lambda name: _write_one(run, name, folder), names, count, DRAW_COST)
 
@@ -688,6 +682,29 @@ DRAW_WORKERS = 2
 DRAW_COST = MappingProxyType(
     {"tiles": 1.0, "phase": 1.3, "outputs": 3.0, "torques": 1.2, "contact": 1.2, "eigenvalues": 0.8, GIF: 12.0}
 )
+
+
+def figure_jobs(run: RunData, gif: bool) -> list[str]:
+    """The figures ``write_figures`` draws for ``run``, in order (then the GIF)."""
+    names = [
+        name
+        for name in BUILDERS
+        if (run.trajectory is not None or name == "eigenvalues") and (name != "contact" or has_contact(run))
+    ]
+    if gif and run.trajectory is not None:
+        names.append(GIF)
+    return names
+
+
+def draw_share(run_dir: str, gif: bool, k: int, n: int) -> list[tuple[int, str]]:
+    """Helper ``k`` of ``n``'s share of ``write_figures(run_dir, gif=gif)`` (:func:`share_out` by
+    :data:`DRAW_COST`, as ``write_figures`` shares): (index among the jobs, path written) of each."""
+    run = load_run(Path(run_dir))
+    names = figure_jobs(run, gif)
+    groups = share_out(names, n, DRAW_COST)
+    mine = groups[k] if k < len(groups) else []
+    folder = run.run_dir / "figures"
+    return [(names.index(name), str(_write_one(run, name, folder))) for name in mine]
 
 
 def _write_one(run: RunData, name: str, folder: Path) -> Path:

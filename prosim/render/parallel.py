@@ -1,4 +1,5 @@
-"""Drawing a run's figures in two processes: this one and a forked helper that runs only matplotlib.
+"""Drawing a run's figures in two processes: this one and a forked helper that runs only matplotlib; or in helpers
+forked before the run's numerical work (:class:`Prestarted`), which import matplotlib while it computes.
 
 The run's figures are independent, each drawn on its own Agg canvas from data the fork copied, so a helper needs
 nothing sent to it and nothing back but the paths it wrote (the same bytes this process would write). Used by
@@ -8,7 +9,9 @@ nothing sent to it and nothing back but the paths it wrote (the same bytes this 
 from __future__ import annotations
 
 import contextlib
+import importlib
 import multiprocessing
+import multiprocessing.process
 import os
 import sys
 import warnings
@@ -16,7 +19,7 @@ from collections.abc import Callable, Mapping, Sequence
 from multiprocessing.connection import Connection
 from pathlib import Path
 
-__all__ = ["HELPER_TIMEOUT_S", "draw_in_parallel", "share_out"]
+__all__ = ["HELPER_TIMEOUT_S", "Prestarted", "draw_in_parallel", "share_out"]
 
 
 def share_out(names: Sequence[str], workers: int, cost: Mapping[str, float]) -> list[list[str]]:
@@ -102,3 +105,89 @@ def _helper(write: Callable[[str], Path], names: list[str], send: Connection) ->
         send.send(paths)
         send.close()
     os._exit(0)  # no exit handlers: they would flush the parent's copied stdio, which a spinner's lock may hold
+
+
+class Prestarted:
+    """Helpers forked *before* the numerical work, that import the drawing code while this process computes.
+
+    ``Prestarted(workers, target)`` forks ``workers`` processes at once (on Linux; none elsewhere). Each imports
+    ``target`` ("module:function") meanwhile, then waits for one job: :meth:`run` sends every helper the same
+    arguments plus its index and the helper count, and collects what each ``target(*args, k, n)`` returned (a
+    list, or None where a helper failed, died or did not answer within ``HELPER_TIMEOUT_S``). Forking before
+    numba is imported is what makes this safe: the helpers never hold LLVM or the engine, only what a fresh
+    interpreter running the drawing code holds. Their stdout and stderr are /dev/null; :meth:`close` (or leaving a
+    ``with`` block) stops the ones not used.
+    """
+
+    def __init__(self, workers: int, target: str):
+        self._helpers: list[tuple[multiprocessing.process.BaseProcess, Connection]] = []
+        if workers < 1 or not _can_fork():
+            return
+        context = multiprocessing.get_context("fork")
+        for _ in range(workers):
+            here, there = context.Pipe(duplex=True)
+            helper = context.Process(target=_serve, args=(target, there), daemon=True)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", DeprecationWarning)
+                helper.start()
+            there.close()
+            self._helpers.append((helper, here))
+
+    @property
+    def workers(self) -> int:
+        return len(self._helpers)
+
+    def run(self, *args: object) -> list[list | None]:
+        """Every helper's ``target(*args, k, n)``, in helper order (None for one that failed); ends the helpers."""
+        n = len(self._helpers)
+        for k, (_, conn) in enumerate(self._helpers):
+            try:
+                conn.send((*args, k, n))
+            except (BrokenPipeError, OSError):
+                pass  # it died: its answer is None below
+        answers: list[list | None] = []
+        for _, conn in self._helpers:
+            answer = None
+            try:
+                if conn.poll(HELPER_TIMEOUT_S):
+                    answer = conn.recv()
+            except (EOFError, OSError):
+                answer = None
+            answers.append(answer if isinstance(answer, list) else None)
+        self.close()
+        return answers
+
+    def close(self) -> None:
+        for helper, conn in self._helpers:
+            with contextlib.suppress(BrokenPipeError, OSError):
+                conn.send(None)
+            conn.close()
+            helper.join(timeout=1.0)
+            if helper.is_alive():
+                helper.terminate()
+                helper.join()
+        self._helpers = []
+
+    def __enter__(self) -> Prestarted:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _serve(target: str, conn: Connection) -> None:
+    """A :class:`Prestarted` helper: import ``target``, answer one job (or none), exit without exit handlers."""
+    with open(os.devnull, "w") as null, contextlib.redirect_stdout(null), contextlib.redirect_stderr(null):
+        answer = None
+        try:
+            module, name = target.split(":")
+            function = getattr(importlib.import_module(module), name)
+            job = conn.recv()
+            if job is not None:
+                answer = function(*job)
+        except BaseException:  # noqa: BLE001 - the parent draws this share itself and raises the error there
+            answer = None
+        with contextlib.suppress(BrokenPipeError, OSError):
+            conn.send(answer)
+        conn.close()
+    os._exit(0)
