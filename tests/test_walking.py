@@ -394,3 +394,27 @@ def test_an_extrapolated_point_that_falls_is_dropped_for_the_walkers_own_map(mon
     found = orbit.find_periodic_orbit(None, np.full(7, 1e-3), None, None)
     assert found.verdict != "falls" and found.newton.accelerated >= 1
     assert found.newton.residual < orbit.NEWTON_TOL
+
+
+def test_the_remembered_seeds_are_the_computed_ones_and_their_copies():
+    """The initial guess's memo (prosim.analysis.initial): the human strike of a domain is the one computed
+    afresh, bit for bit; a caller that changes its copy does not change the next caller's; a prosthetic
+    design's healthy seed is the same whether remembered or not."""
+    from prosim.analysis import initial
+
+    p1 = resolve_design(DESIGNS / "paper" / "P1.yaml")
+    system = build_system(p1)
+    initial._memo.clear()
+    fresh = initial._human_strike_guess(system.domains[0])
+    first = initial.human_strike_guess(system.domains[0])
+    first[:] = 0.0
+    again = initial.human_strike_guess(system.domains[0])
+    assert np.array_equal(again, fresh) and np.array_equal(initial.human_strike_guess(system.domains[0]), fresh)
+    step = get_engine("compiled").step
+    settings = SolverSettings()
+    initial._memo.clear()
+    computed, source = initial.initial_guess(p1, system, settings, step, lambda _m: None)
+    stored = len(initial._memo)
+    remembered, _ = initial.initial_guess(p1, system, settings, step, lambda _m: None)
+    assert source == "healthy gait" and stored == 2 and len(initial._memo) == 2, "the strike and the settled seed"
+    assert np.array_equal(remembered, computed)
