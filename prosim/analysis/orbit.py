@@ -9,12 +9,13 @@ z = (q1, q2, q3, dq0, dq1, dq2, dq3) (7,).
 The search is the walker's own forward iteration, accelerated (Anderson, depth ``ANDERSON_DEPTH``) once it
 contracts below ``ACCEL_START``; Newton with a central-difference Jacobian is the fallback.
 
-The eigenvalues are Arnoldi's Ritz values of dP/dz at the converged fixed point, each Jacobian-vector product a
-central difference along a unit vector (``map_eigenvalues``), from a fixed start vector and stopped by the
-Ritz residuals: the same computation at the same point whatever the path there. dP/dz is numerically of low
-rank (with feedback linearization the fast modes decay like exp(-T/eps): on the shipped designs the second
-singular value is 1e-7..7e-4 of the first, the rest at the finite-difference noise), so three products (6 maps)
-resolve the dominant eigenvalue where the full 7 x 7 central-difference Jacobian (``map_jacobian``) takes 14.
+The eigenvalues are Arnoldi's Ritz values of dP/dz at the converged fixed point, the first two Jacobian-vector
+products central differences along unit vectors and the later ones forward differences (``map_eigenvalues``),
+from a fixed start vector and stopped by the Ritz residuals: the same computation at the same point whatever the
+path there. dP/dz is numerically of low rank (with feedback linearization the fast modes decay like
+exp(-T/eps): on the shipped designs the second singular value is 1e-7..7e-4 of the first, the rest at the
+finite-difference noise), so three or four products (5-6 maps) resolve the dominant eigenvalue where the full
+7 x 7 central-difference Jacobian (``map_jacobian``) takes 14.
 """
 
 from __future__ import annotations
@@ -46,6 +47,13 @@ ARNOLDI_TOL = 1e-9
 |J y - theta y| below this (y unit): then the dominant eigenvalue is converged well below the central
 differences' own noise (~1e-7, measured by varying their step)."""
 ARNOLDI_RELEVANT = 0.5
+CENTRAL_PRODUCTS = 2
+"""Arnoldi's products taken by central differences; the later ones by forward differences (one map, not two).
+The dominant eigenvector lies almost wholly in the span of the first two Krylov vectors (the start and J's
+dominant direction), so only their products need central differences' accuracy: on the paper's designs, S1,
+S4 and the passive-foot S1, a forward third product left the dominant eigenvalue unchanged to the digits
+printed against the full Jacobian (1.5e-9..9.2e-7 off either way), where a forward second one moved it by up to
+3.3e-5 (H2)."""
 ARNOLDI_START = np.random.default_rng(20261217).standard_normal(7)
 """Arnoldi's start vector: fixed (the eigenvalues depend on the fixed point only) and generic (it has a
 component along every eigenvector; a vector of equal entries or a unit vector could miss one by symmetry)."""
@@ -201,11 +209,12 @@ class Eigen:
     maps: int
 
 
-def map_eigenvalues(system, z, settings, step, h=FD_STEP, start=ARNOLDI_START) -> Eigen:
+def map_eigenvalues(system, z, settings, step, z_next=None, h=FD_STEP, start=ARNOLDI_START) -> Eigen:
     """The dominant eigenvalues of dP/dz at ``z`` by Arnoldi (Saad, Numerical methods for large eigenvalue
-    problems, 2011, ch. 6), each product J v a central difference of step ``h`` along the unit vector v, with
-    full reorthogonalization; stops when the relevant Ritz values' residuals are below ``ARNOLDI_TOL`` or after
-    ``ARNOLDI_MAX`` products (raises _Fell if a perturbed map falls)."""
+    problems, 2011, ch. 6) with full reorthogonalization: the first ``CENTRAL_PRODUCTS`` products J v central
+    differences of step ``h`` along the unit vector v, the later ones forward differences from ``z_next`` =
+    P(z) (computed here if not given); stops when the relevant Ritz values' residuals are below ``ARNOLDI_TOL``
+    or after ``ARNOLDI_MAX`` products (raises _Fell if a perturbed map falls)."""
     n = z.size
     V = np.zeros((n, ARNOLDI_MAX + 1))
     H = np.zeros((ARNOLDI_MAX + 1, ARNOLDI_MAX))
@@ -215,11 +224,17 @@ def map_eigenvalues(system, z, settings, step, h=FD_STEP, start=ARNOLDI_START) -
     theta = resid = S = np.zeros(0)
     while k < ARNOLDI_MAX:
         v = V[:, k]
-        plus, minus = poincare_map(system, z + h * v, settings, step), poincare_map(system, z - h * v, settings, step)
-        maps += 2
-        if plus.z_next is None or minus.z_next is None:
-            raise _Fell(plus if plus.z_next is None else minus)
-        w = (plus.z_next - minus.z_next) / (2 * h)
+        if k < CENTRAL_PRODUCTS:
+            plus, minus = _maps_or_fell(system, [z + h * v, z - h * v], settings, step)
+            w = (plus - minus) / (2 * h)
+            maps += 2
+        else:
+            if z_next is None:
+                (z_next,) = _maps_or_fell(system, [z], settings, step)
+                maps += 1
+            (plus,) = _maps_or_fell(system, [z + h * v], settings, step)
+            w = (plus - z_next) / h
+            maps += 1
         for _ in range(2):  # classical Gram-Schmidt twice: orthogonal to rounding
             c = V[:, : k + 1].T @ w
             H[: k + 1, k] += c
@@ -238,6 +253,17 @@ def map_eigenvalues(system, z, settings, step, h=FD_STEP, start=ARNOLDI_START) -
     order = np.lexsort((-theta.imag, -theta.real, -np.abs(theta)))
     Vk = V[:, :k]
     return Eigen(theta[order], resid[order], Vk @ H[:k, :k] @ Vk.T, maps)
+
+
+def _maps_or_fell(system, points, settings, step) -> list[np.ndarray]:
+    """P at each of ``points`` (raises _Fell at the first that falls)."""
+    out = []
+    for z in points:
+        result = poincare_map(system, z, settings, step)
+        if result.z_next is None:
+            raise _Fell(result)
+        out.append(result.z_next)
+    return out
 
 
 def _sorted_eigenvalues(Jac: np.ndarray | Eigen) -> np.ndarray:
@@ -403,7 +429,7 @@ def find_periodic_orbit(
     # the same scheme at the same point whatever the path there, so the reported eigenvalues depend on the orbit
     # only (with Newton's, P2's radius differed in the 4th digit by path)
     try:
-        eigen = map_eigenvalues(system, z, settings, step)
+        eigen = map_eigenvalues(system, z, settings, step, current.z_next)
     except _Fell as exc:
         f = exc.result.fall
         assert f is not None  # _Fell carries a map that fell
