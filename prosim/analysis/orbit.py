@@ -54,9 +54,21 @@ dominant direction), so only their products need central differences' accuracy: 
 S4 and the passive-foot S1, a forward third product left the dominant eigenvalue unchanged to the digits
 printed against the full Jacobian (1.5e-9..9.2e-7 off either way), where a forward second one moved it by up to
 3.3e-5 (H2)."""
-ARNOLDI_START = np.random.default_rng(20261217).standard_normal(7)
+ARNOLDI_START = np.array(
+    [
+        -0.6374073417045639,
+        -0.4071115477147233,
+        -0.4769651230273577,
+        0.16757427151615736,
+        -0.9189965662846524,
+        0.4565139629644654,
+        -0.2174675273449782,
+    ]
+)
 """Arnoldi's start vector: fixed (the eigenvalues depend on the fixed point only) and generic (it has a
-component along every eigenvector; a vector of equal entries or a unit vector could miss one by symmetry)."""
+component along every eigenvector; a vector of equal entries or a unit vector could miss one by symmetry). Drawn
+once by ``np.random.default_rng(20261217).standard_normal(7)`` and written out, so that no random generator's
+version can change it."""
 SETTLE_TOL = 1e-2
 """``settle``'s tolerance: a healthy gait settled this far seeds the prosthetic search (whose own fixed point
 lies ~0.1 away), so converging it further buys nothing: at 1e-3 the paper's P1-P4 took the same prosthetic
