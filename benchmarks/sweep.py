@@ -83,8 +83,9 @@ def profile(plan, k: int) -> dict:
     stages = {
         "compiled integrate (numba, whole steps)": cum("compiled.py:integrate"),
         "orbit search incl. integrations": cum("orbit.py:find_periodic_orbit"),
-        "  of which forward maps + Newton trials": cum("orbit.py:find_periodic_orbit") - cum("orbit.py:map_jacobian"),
-        "  of which finite-difference Jacobians": cum("orbit.py:map_jacobian"),
+        "  of which forward maps + Newton": cum("orbit.py:find_periodic_orbit") - cum("orbit.py:map_eigenvalues"),
+        "  of which Newton's Jacobians": cum("orbit.py:map_jacobian"),
+        "  of which the eigenvalues (Arnoldi)": cum("orbit.py:map_eigenvalues"),
         "build_system": cum("system.py:build_system"),
         "gait metrics": cum("metrics.py:gait_metrics"),
         "explain + row": cum("run.py:explain"),

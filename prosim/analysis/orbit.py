@@ -330,7 +330,8 @@ def find_periodic_orbit(
     step: StepFunction,
     progress: Callable[[str], None] | None = None,
 ) -> PeriodicOrbit:
-    """Fixed point of P by forward iteration then Newton with backtracking, its eigenvalues and verdict.
+    """Fixed point of P by forward iteration (Anderson-accelerated once it converges; Newton with backtracking
+    where it stalls), its eigenvalues (``map_eigenvalues``) and verdict.
 
     Every run is bounded: at most ``FORWARD_MAPS`` forward maps and ``NEWTON_ITERATIONS`` Newton steps, each
     domain integration at most ``settings.max_step_time`` of simulated time.
