@@ -146,9 +146,18 @@ def test_simulate_h1_prints_the_tables_and_exits_1_for_an_infeasible_orbit(tmp_p
 
 @pytest.mark.slow  # saving the figures takes 2-4 s
 def test_simulate_draws_the_figures_unless_told_not_to(tmp_path):
+    """Drawn by the helpers forked as the command starts (prosim.render.figure_helpers), which are gone when it
+    ends, also when it ends with a design error."""
+    import multiprocessing
+
     result = invoke("simulate", ROOT / "designs" / "paper" / "H1.yaml", "--out", tmp_path)
     assert result.exit_code == 1, result.output  # infeasible (docs/limits.md), drawn all the same
     assert sorted(p.stem for p in (tmp_path / "figures").glob("*.png")) == sorted(FIGURE_NAMES)
+    assert not multiprocessing.active_children(), "the figure helpers were stopped"
+    broken = tmp_path / "broken.yaml"
+    broken.write_text("subject: S1\nmodel: healthy\ncontroler: {}\n")
+    result = invoke("simulate", broken, "--out", tmp_path / "never")
+    assert result.exit_code == 2 and not multiprocessing.active_children(), result.output
 
 
 def test_a_message_with_brackets_is_printed_as_text_not_markup(tmp_path):
