@@ -191,7 +191,7 @@ def speed_table(data: dict) -> str:
         f"| {d['P1']['rhs_evaluations_per_step']:.0f} |",
         f"| us per evaluation | {d['H1']['compiled_us_per_rhs_evaluation']:.3f} "
         f"| {d['P1']['compiled_us_per_rhs_evaluation']:.3f} |",
-        f"| ms per design (orbit, Jacobian, eigenvalues, contact, limits) | {d['H1']['ms_per_design']:.1f} "
+        f"| ms per design (orbit search, eigenvalues, contact, limits) | {d['H1']['ms_per_design']:.1f} "
         f"| {d['P1']['ms_per_design']:.1f} |",
         f"| ms per design with the metrics | {d['H1']['ms_per_design_with_metrics']:.1f} "
         f"| {d['P1']['ms_per_design_with_metrics']:.1f} |",
