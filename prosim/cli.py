@@ -141,12 +141,11 @@ def simulate(
     from prosim.analysis.run import simulate_design
     from prosim.config import resolve_design
     from prosim.render.figure_helpers import finish_figures, start_figure_helpers
-    from prosim.render.parallel import Prestarted
     from prosim.render.run_folder import default_run_dir, write_run
     from prosim.render.tables import result_tables
 
     # forked before the engine is loaded or compiled: they import matplotlib while this process finds the orbit
-    helpers = start_figure_helpers() if figures else Prestarted(0, "")
+    helpers = start_figure_helpers(figures)
 
     try:
         resolved = resolve_design(design)

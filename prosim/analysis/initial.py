@@ -54,11 +54,13 @@ def _domain_key(domain: Domain) -> tuple:
 
 
 def _remembered(key: tuple, compute: Callable[[], np.ndarray | None]) -> np.ndarray | None:
-    """``compute()`` once per ``key`` (a pure function of it), a copy each call."""
+    """``compute()`` once per ``key`` (a pure function of it), a copy each call; if it raises, nothing is kept
+    and the next call computes (and raises) again."""
     if key not in _memo:
+        value = compute()
         if len(_memo) >= MEMO_SIZE:
             _memo.pop(next(iter(_memo)))
-        _memo[key] = compute()
+        _memo[key] = value
     value = _memo[key]
     return None if value is None else value.copy()
 
@@ -114,17 +116,9 @@ def zero_dynamics_strike_state(domain: Domain, tau: float) -> np.ndarray:
 def human_strike_guess(domain: Domain) -> np.ndarray:
     """A post-impact state (8,): the zero-dynamics state at the human's foot strike, through the impact
     (remembered per domain: ``MEMO_SIZE``; raises as ``zero_dynamics_strike_state`` does, every time)."""
-    found = _remembered(("strike", *_domain_key(domain)), lambda: _strike_or_none(domain))
-    if found is None:
-        return _human_strike_guess(domain)  # raises the error again
+    found = _remembered(("strike", *_domain_key(domain)), lambda: _human_strike_guess(domain))
+    assert found is not None  # the strike is a state or an error, never None
     return found
-
-
-def _strike_or_none(domain: Domain) -> np.ndarray | None:
-    try:
-        return _human_strike_guess(domain)
-    except (ValueError, np.linalg.LinAlgError):
-        return None
 
 
 def _human_strike_guess(domain: Domain) -> np.ndarray:

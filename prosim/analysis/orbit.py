@@ -26,6 +26,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from prosim.analysis.krylov import anderson as _anderson
+from prosim.analysis.krylov import arnoldi, by_modulus
 from prosim.analysis.record import Reason, Verdict
 from prosim.model.impact import section_stance_angle
 from prosim.simulate.engines import StepFunction
@@ -41,12 +43,6 @@ eigenvalue each map from about 1e-1 down). Above it the iteration stays the walk
 falls on its way falls as before."""
 ANDERSON_DEPTH = 2
 """Past residuals (differences) Anderson's extrapolation uses; dP/dz has one or two modes above noise."""
-ARNOLDI_MAX = 7
-ARNOLDI_TOL = 1e-9
-"""Arnoldi stops when every Ritz value of modulus >= ``ARNOLDI_RELEVANT`` x the largest has a residual
-|J y - theta y| below this (y unit): then the dominant eigenvalue is converged well below the central
-differences' own noise (~1e-7, measured by varying their step)."""
-ARNOLDI_RELEVANT = 0.5
 CENTRAL_PRODUCTS = 2
 """Arnoldi's products taken by central differences; the later ones by forward differences (one map, not two).
 The dominant eigenvector lies almost wholly in the span of the first two Krylov vectors (the start and J's
@@ -197,16 +193,11 @@ class _Fell(Exception):
 
 def map_jacobian(system, z, settings, step, h=FD_STEP) -> np.ndarray:
     """dP/dz (7, 7) by central differences with step ``h`` (raises _Fell if a perturbed map falls)."""
-    n = z.size
-    Jac = np.empty((n, n))
-    for j in range(n):
-        e = np.zeros(n)
-        e[j] = h
-        plus, minus = poincare_map(system, z + e, settings, step), poincare_map(system, z - e, settings, step)
-        if plus.z_next is None or minus.z_next is None:
-            raise _Fell(plus if plus.z_next is None else minus)
-        Jac[:, j] = (plus.z_next - minus.z_next) / (2 * h)
-    return Jac
+    columns = []
+    for e in h * np.eye(z.size):
+        plus, minus = _maps_or_fell(system, [z + e, z - e], settings, step)
+        columns.append((plus - minus) / (2 * h))
+    return np.column_stack(columns)
 
 
 @dataclass(frozen=True)
@@ -222,49 +213,28 @@ class Eigen:
 
 
 def map_eigenvalues(system, z, settings, step, z_next=None, h=FD_STEP, start=ARNOLDI_START) -> Eigen:
-    """The dominant eigenvalues of dP/dz at ``z`` by Arnoldi (Saad, Numerical methods for large eigenvalue
-    problems, 2011, ch. 6) with full reorthogonalization: the first ``CENTRAL_PRODUCTS`` products J v central
-    differences of step ``h`` along the unit vector v, the later ones forward differences from ``z_next`` =
-    P(z) (computed here if not given); stops when the relevant Ritz values' residuals are below ``ARNOLDI_TOL``
-    or after ``ARNOLDI_MAX`` products (raises _Fell if a perturbed map falls)."""
-    n = z.size
-    V = np.zeros((n, ARNOLDI_MAX + 1))
-    H = np.zeros((ARNOLDI_MAX + 1, ARNOLDI_MAX))
-    V[:, 0] = start / np.linalg.norm(start)
+    """The dominant eigenvalues of dP/dz at ``z`` by Arnoldi (prosim.analysis.krylov.arnoldi): the first
+    ``CENTRAL_PRODUCTS`` products J v central differences of step ``h`` along the unit vector v, the later ones
+    forward differences from ``z_next`` = P(z) (computed here if not given) (raises _Fell if a perturbed map
+    falls)."""
     maps = 0
-    k = 0
-    theta = resid = S = np.zeros(0)
-    while k < ARNOLDI_MAX:
-        v = V[:, k]
+    base = z_next
+
+    def product(k: int, v: np.ndarray) -> np.ndarray:
+        nonlocal maps, base
         if k < CENTRAL_PRODUCTS:
             plus, minus = _maps_or_fell(system, [z + h * v, z - h * v], settings, step)
-            w = (plus - minus) / (2 * h)
             maps += 2
-        else:
-            if z_next is None:
-                (z_next,) = _maps_or_fell(system, [z], settings, step)
-                maps += 1
-            (plus,) = _maps_or_fell(system, [z + h * v], settings, step)
-            w = (plus - z_next) / h
+            return (plus - minus) / (2 * h)
+        if base is None:
+            (base,) = _maps_or_fell(system, [z], settings, step)
             maps += 1
-        for _ in range(2):  # classical Gram-Schmidt twice: orthogonal to rounding
-            c = V[:, : k + 1].T @ w
-            H[: k + 1, k] += c
-            w = w - V[:, : k + 1] @ c
-        beta = float(np.linalg.norm(w))
-        H[k + 1, k] = beta
-        k += 1
-        theta, S = np.linalg.eig(H[:k, :k])
-        S = S / np.linalg.norm(S, axis=0)
-        resid = beta * np.abs(S[-1, :])
-        big = np.abs(theta) >= ARNOLDI_RELEVANT * np.max(np.abs(theta))
-        if beta <= ARNOLDI_TOL * max(1.0, float(np.max(np.abs(theta)))) or np.all(resid[big] < ARNOLDI_TOL):
-            break
-        if k < ARNOLDI_MAX:
-            V[:, k] = w / beta
-    order = np.lexsort((-theta.imag, -theta.real, -np.abs(theta)))
-    Vk = V[:, :k]
-    return Eigen(theta[order], resid[order], Vk @ H[:k, :k] @ Vk.T, maps)
+        (plus,) = _maps_or_fell(system, [z + h * v], settings, step)
+        maps += 1
+        return (plus - base) / h
+
+    eigenvalues, residuals, projection = arnoldi(product, start)
+    return Eigen(eigenvalues, residuals, projection, maps)
 
 
 def _maps_or_fell(system, points, settings, step) -> list[np.ndarray]:
@@ -280,9 +250,7 @@ def _maps_or_fell(system, points, settings, step) -> list[np.ndarray]:
 
 def _sorted_eigenvalues(Jac: np.ndarray | Eigen) -> np.ndarray:
     """Eigenvalues by modulus descending: of a matrix, or an Arnoldi result's Ritz values."""
-    ev = Jac.eigenvalues if isinstance(Jac, Eigen) else np.linalg.eigvals(Jac)
-    order = np.lexsort((-ev.imag, -ev.real, -np.abs(ev)))
-    return ev[order]
+    return by_modulus(Jac.eigenvalues if isinstance(Jac, Eigen) else np.linalg.eigvals(Jac))
 
 
 def settle(
@@ -301,17 +269,6 @@ def settle(
         if settled:
             return z
     return None
-
-
-def _anderson(history: list[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
-    """Anderson's extrapolation (type II; Walker and Ni, SIAM J. Numer. Anal. 49, 2011) from the last accepted
-    points' residuals F_i = P(z_i) - z_i and images G_i = P(z_i), oldest first: G_m - dG gamma with gamma the
-    least-squares solution of dF gamma = F_m (dF, dG the successive differences)."""
-    Fs = np.array([f for f, _ in history]).T
-    Gs = np.array([g for _, g in history]).T
-    dF, dG = np.diff(Fs, axis=1), np.diff(Gs, axis=1)
-    gamma = np.linalg.lstsq(dF, Fs[:, -1], rcond=None)[0]
-    return Gs[:, -1] - dG @ gamma
 
 
 def _forward_finishes(res: float, previous: float) -> bool:

@@ -11,16 +11,15 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from prosim.render.parallel import Prestarted
+from prosim.render.parallel import DRAW_WORKERS, Prestarted
 
 TARGET = "prosim.render.figures:draw_share"
-DRAW_WORKERS = 2
-"""Helpers started (at most the CPU count), as ``prosim.render.figures.DRAW_WORKERS`` draws with."""
 
 
-def start_figure_helpers() -> Prestarted:
-    """Fork the helpers now (none where fork is not available: then ``finish_figures`` draws here)."""
-    return Prestarted(min(DRAW_WORKERS, os.cpu_count() or 1), TARGET)
+def start_figure_helpers(figures: bool = True) -> Prestarted:
+    """Fork the helpers now, ``DRAW_WORKERS`` at most and no more than the CPUs (none without ``figures``, or
+    where fork is not available: then ``finish_figures`` draws here)."""
+    return Prestarted(min(DRAW_WORKERS, os.cpu_count() or 1) if figures else 0, TARGET)
 
 
 def finish_figures(helpers: Prestarted, run_dir: Path, gif: bool = False) -> list[Path]:

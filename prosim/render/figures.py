@@ -31,7 +31,7 @@ from matplotlib.lines import Line2D
 
 from prosim.errors import DesignError
 from prosim.render.contact_figure import contact_figure, has_contact
-from prosim.render.parallel import draw_in_parallel, share_out
+from prosim.render.parallel import DRAW_WORKERS, draw_in_parallel, share_out
 from prosim.render.run_folder import RunData, load_run
 from prosim.render.style import (
     COLUMN_WIDTH,
@@ -676,8 +676,6 @@ def write_figures(
 
 #: The name of the animation among the drawing jobs (its file is ``walking.gif``).
 GIF = "walking.gif"
-#: The most processes :func:`write_figures` draws with by default (six figures: two halves of about 1 s).
-DRAW_WORKERS = 2
 #: Relative drawing time of each job (measured on S1), to give each process an even share.
 DRAW_COST = MappingProxyType(
     {"tiles": 1.0, "phase": 1.3, "outputs": 3.0, "torques": 1.2, "contact": 1.2, "eigenvalues": 0.8, GIF: 12.0}

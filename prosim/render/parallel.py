@@ -9,6 +9,7 @@ nothing sent to it and nothing back but the paths it wrote (the same bytes this 
 from __future__ import annotations
 
 import contextlib
+import functools
 import importlib
 import multiprocessing
 import multiprocessing.process
@@ -19,7 +20,7 @@ from collections.abc import Callable, Mapping, Sequence
 from multiprocessing.connection import Connection
 from pathlib import Path
 
-__all__ = ["HELPER_TIMEOUT_S", "Prestarted", "draw_in_parallel", "share_out"]
+__all__ = ["DRAW_WORKERS", "HELPER_TIMEOUT_S", "Prestarted", "draw_in_parallel", "share_out"]
 
 
 def share_out(names: Sequence[str], workers: int, cost: Mapping[str, float]) -> list[list[str]]:
@@ -34,6 +35,9 @@ def share_out(names: Sequence[str], workers: int, cost: Mapping[str, float]) -> 
     order = {name: i for i, name in enumerate(names)}
     return [sorted(g, key=order.__getitem__) for g in groups if g]
 
+
+DRAW_WORKERS = 2
+"""The most processes a run's figures are drawn with by default (six figures: two halves of about 1 s)."""
 
 HELPER_TIMEOUT_S = 60.0
 """How long ``draw_in_parallel`` waits for a forked helper's share (a run's figures take a few seconds); a helper
@@ -56,70 +60,41 @@ def draw_in_parallel(
     groups = share_out(names, workers, cost)
     if len(groups) == 1 or not _can_fork():
         return [write(name) for name in names]
-    context = multiprocessing.get_context("fork")
-    helpers = []
-    try:
-        for group in groups[1:]:
-            receive, send = context.Pipe(duplex=False)
-            helper = context.Process(target=_helper, args=(write, group, send), daemon=True)
-            with warnings.catch_warnings():  # Python 3.12+ warns of fork with threads: see above
-                warnings.simplefilter("ignore", DeprecationWarning)
-                helper.start()
-            send.close()
-            helpers.append((helper, receive, group))
+    with Prestarted(len(groups) - 1, functools.partial(_draw_group, write, groups[1:])) as helpers:
+        helpers.submit()
         written = {name: write(name) for name in groups[0]}
-        for helper, receive, group in helpers:
-            paths = None
-            try:
-                if receive.poll(HELPER_TIMEOUT_S):  # never wait on a helper that hangs: draw its share here
-                    paths = receive.recv()
-            except EOFError:  # the helper died
-                paths = None
-            if paths is None and helper.is_alive():
-                helper.terminate()
-            helper.join()
-            if isinstance(paths, list) and len(paths) == len(group):
-                written.update(zip(group, paths, strict=True))
-            else:  # it failed: draw its share here, so its error (if any) is raised here
-                written.update({name: write(name) for name in group})
-    finally:
-        for helper, receive, _ in helpers:
-            receive.close()
-            if helper.is_alive():
-                helper.terminate()
-                helper.join()
+        answers = helpers.collect()
+    for group, paths in zip(groups[1:], answers, strict=True):
+        if paths is not None and len(paths) == len(group):
+            written.update(zip(group, paths, strict=True))
+        else:  # it failed: draw its share here, so its error (if any) is raised here
+            written.update({name: write(name) for name in group})
     return [written[name] for name in names]
+
+
+def _draw_group(write: Callable[[str], Path], groups: list[list[str]], k: int, n: int) -> list[Path]:
+    """A :func:`draw_in_parallel` helper's job: the ``k``-th group."""
+    return [write(name) for name in groups[k]]
 
 
 def _can_fork() -> bool:
     return sys.platform == "linux" and "fork" in multiprocessing.get_all_start_methods()
 
 
-def _helper(write: Callable[[str], Path], names: list[str], send: Connection) -> None:
-    """A forked helper of :func:`draw_in_parallel`: draw ``names``, send their paths (or nothing on failure)."""
-    with open(os.devnull, "w") as null, contextlib.redirect_stdout(null), contextlib.redirect_stderr(null):
-        try:
-            paths = [write(name) for name in names]
-        except BaseException:  # noqa: BLE001 - the parent draws this share again and raises the error itself
-            paths = None
-        send.send(paths)
-        send.close()
-    os._exit(0)  # no exit handlers: they would flush the parent's copied stdio, which a spinner's lock may hold
-
-
 class Prestarted:
     """Helpers forked *before* the numerical work, that import the drawing code while this process computes.
 
     ``Prestarted(workers, target)`` forks ``workers`` processes at once (on Linux; none elsewhere). Each imports
-    ``target`` ("module:function") meanwhile, then waits for one job: :meth:`run` sends every helper the same
-    arguments plus its index and the helper count, and collects what each ``target(*args, k, n)`` returned (a
-    list, or None where a helper failed, died or did not answer within ``HELPER_TIMEOUT_S``). Forking before
+    ``target`` ("module:function", or a function the fork copies) meanwhile, then waits for one job:
+    :meth:`submit` sends every helper the same arguments plus its index and the helper count, :meth:`collect`
+    gathers what each ``target(*args, k, n)`` returned (a list, or None where a helper failed, died or did not
+    answer within ``HELPER_TIMEOUT_S``); :meth:`run` is both. Forking before
     numba is imported is what makes this safe: the helpers never hold LLVM or the engine, only what a fresh
     interpreter running the drawing code holds. Their stdout and stderr are /dev/null; :meth:`close` (or leaving a
     ``with`` block) stops the ones not used.
     """
 
-    def __init__(self, workers: int, target: str):
+    def __init__(self, workers: int, target: str | Callable[..., list]):
         self._helpers: list[tuple[multiprocessing.process.BaseProcess, Connection]] = []
         if workers < 1 or not _can_fork():
             return
@@ -137,25 +112,31 @@ class Prestarted:
     def workers(self) -> int:
         return len(self._helpers)
 
-    def run(self, *args: object) -> list[list | None]:
-        """Every helper's ``target(*args, k, n)``, in helper order (None for one that failed); ends the helpers."""
+    def submit(self, *args: object) -> None:
+        """Send every helper its job: ``target(*args, k, n)``."""
         n = len(self._helpers)
         for k, (_, conn) in enumerate(self._helpers):
-            try:
+            with contextlib.suppress(BrokenPipeError, OSError):  # it died: its answer is None
                 conn.send((*args, k, n))
-            except (BrokenPipeError, OSError):
-                pass  # it died: its answer is None below
+
+    def collect(self) -> list[list | None]:
+        """Every helper's answer, in helper order (None for one that failed); ends the helpers."""
         answers: list[list | None] = []
         for _, conn in self._helpers:
             answer = None
             try:
-                if conn.poll(HELPER_TIMEOUT_S):
+                if conn.poll(HELPER_TIMEOUT_S):  # never wait on a helper that hangs
                     answer = conn.recv()
-            except (EOFError, OSError):
+            except (EOFError, OSError):  # it died
                 answer = None
             answers.append(answer if isinstance(answer, list) else None)
         self.close()
         return answers
+
+    def run(self, *args: object) -> list[list | None]:
+        """:meth:`submit` then :meth:`collect`."""
+        self.submit(*args)
+        return self.collect()
 
     def close(self) -> None:
         for helper, conn in self._helpers:
@@ -175,13 +156,17 @@ class Prestarted:
         self.close()
 
 
-def _serve(target: str, conn: Connection) -> None:
-    """A :class:`Prestarted` helper: import ``target``, answer one job (or none), exit without exit handlers."""
+def _serve(target: str | Callable[..., list], conn: Connection) -> None:
+    """A :class:`Prestarted` helper: import ``target``, answer one job (or none), exit without exit handlers
+    (they would flush the parent's copied stdio, which a spinner's lock may hold). It never touches the
+    terminal: its stdout and stderr are /dev/null."""
     with open(os.devnull, "w") as null, contextlib.redirect_stdout(null), contextlib.redirect_stderr(null):
         answer = None
         try:
-            module, name = target.split(":")
-            function = getattr(importlib.import_module(module), name)
+            function = target
+            if isinstance(function, str):
+                module, name = function.split(":")
+                function = getattr(importlib.import_module(module), name)
             job = conn.recv()
             if job is not None:
                 answer = function(*job)
