@@ -216,20 +216,31 @@ def step_start(x0, p, codes, coeffs, ctrl):
     A function of ``x0`` alone, never of the previous step, so that the Poincare map depends on z only.
     """
     step = np.zeros(N_STEP)
+    step_start_into(x0, p, codes, coeffs, ctrl, new_workspace(), step)
+    return step
+
+
+@jitable
+def step_start_into(x0, p, codes, coeffs, ctrl, ws, step):
+    """``step_start`` into ``step`` (N_STEP,), zeroed first; ``ws`` (``new_workspace``) its scratch: nothing
+    allocated (the compiled engine calls it without numba's runtime)."""
+    for i in range(step.size):
+        step[i] = 0.0
     q, dq = x0[:4], x0[4:]
     step[S_HIP_X0] = hip_x(q, p)
     if ctrl[BLEND] > 0.0:
-        R = _rows(closed_loop_terms(q, dq, p), q, dq, codes, coeffs, ctrl, step)  # tau_b = 0: unblended
+        closed_loop_terms_into(q, dq, p, ws.T)
+        R = ws.R
+        _rows_into(ws.T, q, dq, codes, coeffs, ctrl, step, R)  # tau_b = 0: unblended
         for i in range(4):
             step[S_E0 + i] = R[i, R_Y]
-        dtau = dot(hip_x_jacobian(q, p), dq) / ctrl[V_HIP]
+        dtau = dot(ws.T[T_HIP_X_JACOBIAN : T_HIP_X_JACOBIAN + 4], dq) / ctrl[V_HIP]  # = hip_x_jacobian's
         knee = int(ctrl[KNEE_OUTPUT])
         for i in range(1, 4):
             rate = ctrl[BLEND_RATES] != 0.0 or (i == knee and ctrl[BLEND_KNEE_RATE] != 0.0)
             if rate and dtau > MIN_RATE_PHASE_SPEED:
                 step[S_M0 + i] = R[i, R_DY] / dtau
         step[S_TAU_B] = ctrl[BLEND] * 2.0 * abs(step[S_HIP_X0]) / ctrl[V_HIP]
-    return step
 
 
 @jitable

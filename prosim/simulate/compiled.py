@@ -21,9 +21,11 @@ optimizes the loop again as part of its caller).
 The decoupling matrix's condition number is checked at the walker's states (the start and every accepted
 step), not at the Runge-Kutta stages, in both engines.
 
-Every function is a module-level ``@njit(cache=True)``: the first process compiles (about 16 s) and writes
-numba's cache into ``prosim._jit.engine_cache_dir()`` (a folder keyed on the engine's sources); later
-processes load it.
+Every function is a module-level ``@njit(cache=True)``: the first process compiles (``benchmarks/run.py``'s
+``first_compile_s``: 138 compilations of numba's, most of the time in LLVM) and writes numba's cache into
+``prosim._jit.engine_cache_dir()`` (a folder keyed on the engine's sources); later processes load it. Every
+compiled entry point runs without numba's runtime but the impact (``_reset``), so that the functions they share
+are compiled once, not once per runtime setting.
 """
 
 from __future__ import annotations
@@ -45,7 +47,7 @@ from prosim.control.law import (
     V_TARGET,
     control_law_into,
     new_workspace,
-    step_start,
+    step_start_into,
 )
 from prosim.model._generated import N_PARAMS, swing_foot_x
 from prosim.model.ground import N_CONTACT, contact_into, new_scratch
@@ -85,12 +87,16 @@ METHODS = {"DOP853": DOP853, "RK45": RK45}
 
 SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 10.0
 
+_CHECK, _NO_CHECK = 1.0, 0.0
+"""``_rhs``'s ``check`` flag, a float on purpose: numba specializes a compiled function called with a literal
+``True`` and a literal ``False`` twice, and ``_rhs`` carries the whole closed loop."""
+
 
 @njit(cache=True, **NO_RUNTIME)
 def _rhs(x, p, mode, codes, coeffs, ctrl, step, ws, out, check):
     """dx/dt into ``out`` (``ws`` the closed loop's workspace); returns the decoupling matrix's condition number
     if ``check`` (at states of the walker), else 0 (at the Runge-Kutta stages)."""
-    cond = control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, step, ws, check)
+    cond = control_law_into(x[:4], x[4:], p, mode, codes, coeffs, ctrl, step, ws, check != 0.0)
     for j in range(4):
         out[j] = x[4 + j]
         out[4 + j] = ws.ddq[j]
@@ -234,7 +240,7 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
     values, new_values = V[_VALUES], V[_NEW_VALUES]
     for j in range(n):
         y[j] = x0[j]
-    cond = _rhs(y, p, mode, codes, coeffs, ctrl, step, ws, f, True)
+    cond = _rhs(y, p, mode, codes, coeffs, ctrl, step, ws, f, _CHECK)
     nfev += 1
     info[_NFEV] = nfev
     if not cond < SINGULAR_CONDITION:
@@ -251,7 +257,7 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
     h0 = min(h0, t_bound)
     for j in range(n):
         stage[j] = y[j] + h0 * f[j]
-    _rhs(stage, p, mode, codes, coeffs, ctrl, step, ws, f1, False)
+    _rhs(stage, p, mode, codes, coeffs, ctrl, step, ws, f1, _NO_CHECK)
     nfev += 1
     for j in range(n):
         buf[j] = f1[j] - f[j]
@@ -299,7 +305,7 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
                             buf[j] += a * K[r, j]
                 for j in range(n):
                     stage[j] = y[j] + buf[j] * h
-                _rhs(stage, p, mode, codes, coeffs, ctrl, step, ws, K[s], False)
+                _rhs(stage, p, mode, codes, coeffs, ctrl, step, ws, K[s], _NO_CHECK)
                 nfev += 1
             for j in range(n):
                 buf[j] = 0.0
@@ -310,7 +316,7 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
                         buf[j] += b * K[r, j]
             for j in range(n):
                 y_new[j] = y[j] + h * buf[j]
-            cond = _rhs(y_new, p, mode, codes, coeffs, ctrl, step, ws, f_new, True)  # checked if accepted
+            cond = _rhs(y_new, p, mode, codes, coeffs, ctrl, step, ws, f_new, _CHECK)  # checked if accepted
             nfev += 1
             for j in range(n):
                 K[ns, j] = f_new[j]
@@ -390,7 +396,7 @@ def _integrate_core(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_boun
                                 for r in range(s):
                                     acc += K[r, j] * A[s, r]
                                 stage[j] = y_old[j] + acc * h
-                            _rhs(stage, p, mode, codes, coeffs, ctrl, step, ws, K[s], False)
+                            _rhs(stage, p, mode, codes, coeffs, ctrl, step, ws, K[s], _NO_CHECK)
                             nfev += 1
                         for j in range(n):
                             dy = y[j] - y_old[j]
@@ -457,10 +463,11 @@ def _buffers(method, capacity):
     return (new_workspace(), K, F, np.zeros((N_VECTORS, n)), np.empty(capacity), np.empty((capacity, n)), np.zeros(4))
 
 
-@njit(cache=True, **JIT_OPTIONS)
-def _step_start(x0, p, codes, coeffs, ctrl):
-    """prosim.control.law.step_start, compiled: what the post-impact state ``x0`` fixes for the step."""
-    return step_start(x0, p, codes, coeffs, ctrl)
+@njit(cache=True, **NO_RUNTIME)
+def _step_start_into(x0, p, codes, coeffs, ctrl, ws, step):
+    """prosim.control.law.step_start, compiled: what the post-impact state ``x0`` fixes for the step, into
+    ``step`` (``ws`` its scratch)."""
+    step_start_into(x0, p, codes, coeffs, ctrl, ws, step)
 
 
 @njit(cache=True, **JIT_OPTIONS)
@@ -475,15 +482,17 @@ def _reset(x_end, p):
 def _integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, capacity):
     """``integrate`` with the recording's first capacity: the scratch, the loop (rerun with room when the
     recording fills), the impact (see the module's docstring for why this is Python)."""
-    step = _step_start(x0, p, codes, coeffs, ctrl)
+    bufs = _buffers(method, capacity)
+    step = np.empty(N_STEP)
+    _step_start_into(x0, p, codes, coeffs, ctrl, bufs[0], step)
     while True:
-        bufs = _buffers(method, capacity)
         status = _integrate_core(
             x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, step, bufs
         )
         if status != _FULL:
             break
         capacity *= 2  # rare: more accepted steps than expected; run again with room (same result)
+        bufs = _buffers(method, capacity)
     V, ts, xs, info = bufs[3], bufs[4], bufs[5], bufs[6]
     count = int(info[_COUNT])
     x_end = V[_X_END].copy()
@@ -552,7 +561,7 @@ def integrate_domain(domain, x0, settings, record: bool = True, drop: float = 0.
 def warm_up() -> None:
     """Compile (or load from the cache) every function of the engine (what
     ``prosim.simulate.engines.compile_forecast`` checks) by integrating a short stretch of a toy domain, applying
-    the impact and evaluating the closed loop and the contact kernel along it."""
+    the impact and evaluating the contact kernel along it."""
     p = np.zeros(N_PARAMS)  # point feet: the arc feet's code is compiled all the same (it is in the same functions)
     p[:18] = [60.0, 5.0, 0.4, 0.5, 0.0, 9.0, 0.4, 0.5, 0.0, 9.0, 0.4, 0.5, 0.0, 5.0, 0.4, 0.5, 0.0, 9.81]
     codes = np.array([0, 1, 1, 2], dtype=np.int64)
@@ -565,29 +574,16 @@ def warm_up() -> None:
     x0 = np.array([-0.37, -0.15, -2.33, -0.27, 6.0, -11.0, 3.9, -4.4])
     integrate(x0, p, 0, codes, coeffs, ctrl, DOP853, 1e-6, 1e-8, 0.01, 0.02, True, 0.0)
     _reset(x0.copy(), p)  # the impact: the stretch above ends before the strike, and every function is compiled
-    step = np.zeros(N_STEP)
-    closed_loop_many(x0.reshape(1, 8), p, 0, codes, coeffs, ctrl, step)  # the torques along a trajectory
-    n = 1
-    ws, u, ddq, contact = new_workspace(), np.empty((n, 4)), np.empty((n, 4)), np.empty((n, N_CONTACT))
-    _contact_many_into(x0.reshape(1, 8), p, 0, codes, coeffs, ctrl, step, ws, new_scratch(), u, ddq, contact)
-
-
-@njit(cache=True, **NO_RUNTIME)
-def _closed_loop_many_into(xs, p, mode, codes, coeffs, ctrl, step, ws, u, ddq):
-    """Torques ``u`` (N, 4) and accelerations ``ddq`` (N, 4) of the closed loop at the states ``xs`` (N, 8);
-    compiled like the integration loop (no reference counting), so it shares its compiled control law."""
-    for i in range(xs.shape[0]):
-        control_law_into(xs[i, :4], xs[i, 4:], p, mode, codes, coeffs, ctrl, step, ws, False)
-        for j in range(4):
-            u[i, j] = ws.u[j]
-            ddq[i, j] = ws.ddq[j]
+    closed_loop_many(x0.reshape(1, 8), p, 0, codes, coeffs, ctrl, np.zeros(N_STEP))  # the contact kernel
 
 
 def closed_loop_many(xs, p, mode, codes, coeffs, ctrl, step):
-    """Torques (N, 4) and accelerations (N, 4) of the closed loop at the states ``xs`` (N, 8)."""
+    """Torques (N, 4) and accelerations (N, 4) of the closed loop at the states ``xs`` (N, 8): the contact
+    kernel's, its ground forces dropped (one compiled kernel, not two: 3 s less of the first compile for a few
+    operations a state)."""
     n = xs.shape[0]
-    u, ddq = np.empty((n, 4)), np.empty((n, 4))
-    _closed_loop_many_into(xs, p, mode, codes, coeffs, ctrl, step, new_workspace(), u, ddq)
+    u, ddq, contact = np.empty((n, 4)), np.empty((n, 4)), np.empty((n, N_CONTACT))
+    _contact_many_into(xs, p, mode, codes, coeffs, ctrl, step, new_workspace(), new_scratch(), u, ddq, contact)
     return u, ddq
 
 
