@@ -596,8 +596,10 @@ def closed_loop_along(domain, xs, step):
 
 @njit(cache=True, **NO_RUNTIME)
 def _contact_many_into(xs, p, mode, codes, coeffs, ctrl, step, ws, scratch, u, ddq, contact):
-    """``_closed_loop_many_into`` and, at each state, the ground force and the swing foot's height and speed
-    (prosim.model.ground.contact_into, ``scratch`` its ``new_scratch``) into ``contact`` (N, N_CONTACT)."""
+    """The closed loop's torques ``u`` (N, 4) and accelerations ``ddq`` (N, 4) at the states ``xs`` (N, 8) and, at
+    each, the ground force and the swing foot's height and speed (prosim.model.ground.contact_into, ``scratch``
+    its ``new_scratch``) into ``contact`` (N, N_CONTACT); compiled like the integration loop (no reference
+    counting)."""
     J, c, Jh, dA = scratch
     for i in range(xs.shape[0]):
         control_law_into(xs[i, :4], xs[i, 4:], p, mode, codes, coeffs, ctrl, step, ws, False)
