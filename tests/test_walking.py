@@ -340,13 +340,13 @@ def test_arnoldi_finds_the_dominant_eigenvalues_of_a_low_rank_map(monkeypatch, v
     eps |z| / h ~ 4e-10 an entry, times the eigenvalue's condition), with rank + 1 products or fewer."""
     from prosim.analysis import orbit
 
-    A = _low_rank(np.real_if_close(np.array(values)) if np.iscomplexobj(values) else values, 1e-11)
-    if np.iscomplexobj(values):  # a real matrix with a complex pair: rotate a real 2 x 2 block in
-        rng = np.random.default_rng(5)
-        X = rng.standard_normal((7, 7))
+    if np.iscomplexobj(values):  # a real matrix with the complex pair 0.5 +- 0.3j: a rotation block, changed basis
+        X = np.random.default_rng(5).standard_normal((7, 7))
         B = np.zeros((7, 7))
         B[:2, :2] = [[0.5, 0.3], [-0.3, 0.5]]
         A = X @ B @ np.linalg.inv(X)
+    else:
+        A = _low_rank(values, 1e-11)
     z_star = np.linspace(-1.0, 2.0, 7)
     fake = _Linear(A, z_star)
     monkeypatch.setattr(orbit, "poincare_map", fake)

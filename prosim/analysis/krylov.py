@@ -20,9 +20,14 @@ differences' own noise (~1e-7, measured by varying their step)."""
 ARNOLDI_RELEVANT = 0.5
 
 
+def modulus_order(ev: np.ndarray) -> np.ndarray:
+    """The indices that sort ``ev`` by modulus descending (ties: real part, then imaginary part, descending)."""
+    return np.lexsort((-ev.imag, -ev.real, -np.abs(ev)))
+
+
 def by_modulus(ev: np.ndarray) -> np.ndarray:
-    """``ev`` sorted by modulus descending (ties: real part, then imaginary part, descending)."""
-    return ev[np.lexsort((-ev.imag, -ev.real, -np.abs(ev)))]
+    """``ev`` sorted by ``modulus_order``."""
+    return ev[modulus_order(ev)]
 
 
 def arnoldi(
@@ -59,7 +64,7 @@ def arnoldi(
             break
         if k < most:
             V[:, k] = w / beta
-    order = np.lexsort((-theta.imag, -theta.real, -np.abs(theta)))
+    order = modulus_order(theta)
     Vk = V[:, :k]
     return theta[order], resid[order], Vk @ H[:k, :k] @ Vk.T
 
@@ -75,4 +80,4 @@ def anderson(history: list[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
     return Gs[:, -1] - dG @ gamma
 
 
-__all__ = ["ARNOLDI_MAX", "ARNOLDI_RELEVANT", "ARNOLDI_TOL", "anderson", "arnoldi", "by_modulus"]
+__all__ = ["ARNOLDI_MAX", "ARNOLDI_RELEVANT", "ARNOLDI_TOL", "anderson", "arnoldi", "by_modulus", "modulus_order"]

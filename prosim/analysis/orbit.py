@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -143,8 +143,6 @@ class NewtonReport:
     message: str = ""
     accelerated: int = 0
     """Of ``forward_maps``, the maps from Anderson-extrapolated points."""
-    eigen_maps: int = 0
-    """Maps spent on the eigenvalues (2 per Arnoldi product)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -417,7 +415,6 @@ def find_periodic_orbit(
             fall=f,
             explanation=text,
         )
-    report = replace(report, eigen_maps=eigen.maps)
     ev, Jac = _sorted_eigenvalues(eigen), eigen.jacobian
     radius = float(np.max(np.abs(ev)))
     verdict: Verdict = "stable" if radius < 1.0 else "unstable"

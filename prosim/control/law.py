@@ -1,7 +1,7 @@
 """Outputs, phase variable, impact-smooth blending, feedback linearization, the prosthetic knee's PD and torque
 saturation (docs/model.md sections 7-8).
 
-One module on purpose (about 570 lines): the closed loop, one small function per construction, compiled as one
+One module on purpose (about 590 lines): the closed loop, one small function per construction, compiled as one
 unit into the engine; the blending's step start and the constructions all work on the same packed output rows.
 
 Everything here takes the domain as plain arrays (the architecture's "engine is data"), so the reference

@@ -8,18 +8,17 @@ This module imports neither matplotlib nor numba, so that the fork happens befor
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
-from prosim.render.parallel import DRAW_WORKERS, Prestarted
+from prosim.render.parallel import Prestarted, default_draw_workers
 
 TARGET = "prosim.render.figures:draw_share"
 
 
 def start_figure_helpers(figures: bool = True) -> Prestarted:
-    """Fork the helpers now, ``DRAW_WORKERS`` at most and no more than the CPUs (none without ``figures``, or
-    where fork is not available: then ``finish_figures`` draws here)."""
-    return Prestarted(min(DRAW_WORKERS, os.cpu_count() or 1) if figures else 0, TARGET)
+    """Fork the helpers now, ``default_draw_workers()`` of them (none without ``figures``, or where fork is not
+    available: then ``finish_figures`` draws here)."""
+    return Prestarted(default_draw_workers() if figures else 0, TARGET)
 
 
 def finish_figures(helpers: Prestarted, run_dir: Path, gif: bool = False) -> list[Path]:

@@ -17,7 +17,6 @@ A failed run draws what it has: the trajectory up to the fall, the fall marked w
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -31,7 +30,7 @@ from matplotlib.lines import Line2D
 
 from prosim.errors import DesignError
 from prosim.render.contact_figure import contact_figure, has_contact
-from prosim.render.parallel import DRAW_WORKERS, draw_in_parallel, share_out
+from prosim.render.parallel import default_draw_workers, draw_in_parallel, share_out
 from prosim.render.run_folder import RunData, load_run
 from prosim.render.style import (
     COLUMN_WIDTH,
@@ -51,7 +50,6 @@ from prosim.render.style import (
 
 __all__ = [
     "BUILDERS",
-    "DRAW_WORKERS",
     "FIGURE_NAMES",
     "RunData",
     "draw_in_parallel",
@@ -653,7 +651,7 @@ def write_figures(
         Where to write the files instead of ``run_dir/figures`` (for a read-only run folder).
     workers
         Processes drawing at once (this one and forked helpers, :func:`prosim.render.parallel.draw_in_parallel`);
-        None: up to :data:`DRAW_WORKERS`, as many as there are CPUs. 1 draws everything here. The files are the same.
+        None: :func:`~prosim.render.parallel.default_draw_workers`. 1 draws everything here. The files are the same.
 
     Returns
     -------
@@ -670,7 +668,7 @@ def write_figures(
         run = load_run(Path(run))
     folder = run.run_dir / "figures" if out is None else Path(out)
     names = figure_jobs(run, gif)
-    count = min(DRAW_WORKERS, os.cpu_count() or 1) if workers is None else max(1, workers)
+    count = default_draw_workers() if workers is None else max(1, workers)
     return draw_in_parallel(lambda name: _write_one(run, name, folder), names, count, DRAW_COST)
 
 

@@ -20,7 +20,7 @@ from collections.abc import Callable, Mapping, Sequence
 from multiprocessing.connection import Connection
 from pathlib import Path
 
-__all__ = ["DRAW_WORKERS", "HELPER_TIMEOUT_S", "Prestarted", "draw_in_parallel", "share_out"]
+__all__ = ["DRAW_WORKERS", "HELPER_TIMEOUT_S", "Prestarted", "default_draw_workers", "draw_in_parallel", "share_out"]
 
 
 def share_out(names: Sequence[str], workers: int, cost: Mapping[str, float]) -> list[list[str]]:
@@ -38,6 +38,12 @@ def share_out(names: Sequence[str], workers: int, cost: Mapping[str, float]) -> 
 
 DRAW_WORKERS = 2
 """The most processes a run's figures are drawn with by default (six figures: two halves of about 1 s)."""
+
+
+def default_draw_workers() -> int:
+    """``DRAW_WORKERS``, but no more than this machine's CPUs."""
+    return min(DRAW_WORKERS, os.cpu_count() or 1)
+
 
 HELPER_TIMEOUT_S = 60.0
 """How long ``draw_in_parallel`` waits for a forked helper's share (a run's figures take a few seconds); a helper
