@@ -85,41 +85,30 @@ def _fail(exc: BaseException) -> NoReturn:
     raise typer.Exit(3)
 
 
-COMPILE_NOTICE = {
-    "compiles": "compiling the engine (numba): the first run of these engine sources and this numba on this "
-    "machine, about 1-2 minutes on 2 cores, once; later runs load it in about a second",
-    "unknown": "the engine may compile first (numba's cache index could not be read): up to 1-2 minutes on 2 cores",
-}
-"""What the terminal says before numba compiles the engine, by ``prosim.simulate.engines.compile_forecast``."""
-SHARED_NOTICE = {
-    True: ", and so do other checkouts and installs of the same version",
-    False: "; another checkout or install compiles its own (this numba keys its cache by the source path)",
-}
-"""How the notice ends, by ``prosim.simulate.engines.cache_shared_across_paths``."""
+def compile_notice() -> str:
+    """The line printed before the engine is built (prosim.simulate.build)."""
+    from prosim.simulate.build import BUILD_SECONDS
 
-
-def compile_notice(forecast: str) -> str:
-    """The line printed before the engine compiles (``forecast``: ``compiles`` or ``unknown``)."""
-    from prosim.simulate.engines import cache_shared_across_paths
-
-    return COMPILE_NOTICE[forecast] + (SHARED_NOTICE[cache_shared_across_paths()] if forecast == "compiles" else "")
+    return (
+        f"building the engine with the C compiler: the first run of this engine version on this machine, about "
+        f"{BUILD_SECONDS} s, once; later runs, other checkouts and installs of the same version load it"
+    )
 
 
 def _compile_engine() -> None:
-    """Compile (or load) the compiled engine before the work, announced and with a live spinner and elapsed time,
-    when numba's cache index says it will compile (or cannot say); nothing when it loads."""
+    """Build the compiled engine before the work, announced and with a live spinner and elapsed time, when its
+    build is not in the cache; nothing when it loads."""
     import time
 
     from rich.progress import Progress, SpinnerColumn, TextColumn, TimeElapsedColumn
 
     from prosim.simulate.engines import compile_forecast, warm_compiled
 
-    forecast = compile_forecast()
-    if forecast == "loads":
+    if compile_forecast() == "loads":
         return
-    err_console.print(compile_notice(forecast), highlight=False, markup=False, soft_wrap=True)
+    err_console.print(compile_notice(), highlight=False, markup=False, soft_wrap=True)
     started = time.perf_counter()
-    columns = (SpinnerColumn(), TextColumn("compiling the engine"), TimeElapsedColumn())
+    columns = (SpinnerColumn(), TextColumn("building the engine"), TimeElapsedColumn())
     with Progress(*columns, console=err_console, transient=True):
         warm_compiled()
     err_console.print(f"engine ready in {time.perf_counter() - started:.0f} s", highlight=False)
@@ -131,7 +120,7 @@ def simulate(
     out: Annotated[Path | None, typer.Option(help="Run folder (default runs/<path under designs/>).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print result.json to stdout instead of tables.")] = False,
     engine: Annotated[
-        Literal["compiled", "reference"], typer.Option(help="compiled (numba) or reference (scipy, the oracle).")
+        Literal["compiled", "reference"], typer.Option(help="compiled (C) or reference (scipy, the oracle).")
     ] = "compiled",
     figures: Annotated[bool, typer.Option("--figures/--no-figures", help="Write figures/*.png.")] = True,
     gif: Annotated[bool, typer.Option("--gif", help="Also write an animated figures/walking.gif.")] = False,
@@ -228,9 +217,9 @@ def sweep(
         folder = out if out is not None else Path("runs") / "sweeps" / spec.stem
         with SweepProgress(err_console) as bar:
 
-            def compiling(stage: str) -> None:  # the parent compiles once; its workers then load the cache
-                if stage in COMPILE_NOTICE:
-                    bar.note(compile_notice(stage), "compiling the engine")
+            def compiling(stage: str) -> None:  # the parent builds once; its workers then load the build
+                if stage == "compiles":
+                    bar.note(compile_notice(), "building the engine")
                 else:
                     bar.note("engine ready; starting the workers", None)
 
@@ -351,7 +340,7 @@ def tune(
     out: Annotated[Path, typer.Option(help="Folder for subject.yaml, design.yaml, tune.json and tune.png.")],
     max_radius: Annotated[
         float, typer.Option(help="Largest spectral radius accepted (0 < r <= 1).")
-    ] = 0.8,  # TuneOptions' defaults (a test checks), not imported: numba loads only when needed
+    ] = 0.8,  # TuneOptions' defaults (a test checks), not imported: the analysis loads only when needed
     max_evaluations: Annotated[
         int, typer.Option(help="Designs to evaluate at most (a rerun resumes and counts them all).")
     ] = 600,

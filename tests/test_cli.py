@@ -303,29 +303,27 @@ def test_simulate_without_figures_says_it_removed_the_earlier_figures(tmp_path):
     assert again.exit_code == 1 and "removed" not in again.stderr, again.stderr
 
 
-def test_a_compile_is_announced_before_it_starts_and_nothing_is_said_when_numba_loads_it(monkeypatch, capsys):
-    """``prosim simulate`` decides from numba's cache index (prosim.simulate.engines.compile_forecast) and
-    announces the compile, what and how long, before it starts; a loading engine is silent."""
+def test_a_build_is_announced_before_it_starts_and_nothing_is_said_when_the_engine_loads(monkeypatch, capsys):
+    """``prosim simulate`` decides from the cache (prosim.simulate.engines.compile_forecast) and announces the
+    engine's build, what and how long, before it starts; a loading engine is silent."""
     from prosim.simulate import engines
 
     said_before: list[str] = []
     monkeypatch.setattr(engines, "warm_compiled", lambda: said_before.append(capsys.readouterr().err))
-    for forecast in ("compiles", "unknown"):
-        monkeypatch.setattr(engines, "compile_forecast", lambda folder=None, f=forecast: f)
-        cli._compile_engine()
-        assert cli.COMPILE_NOTICE[forecast] in said_before[-1].replace("\n", " "), said_before
-        assert "minutes" in said_before[-1], said_before
-        if forecast == "compiles":  # what a new checkout costs, by how numba finds the cache
-            assert "checkout" in said_before[-1] and "install" in said_before[-1], said_before
-        assert "engine ready in" in capsys.readouterr().err
-    monkeypatch.setattr(engines, "compile_forecast", lambda folder=None: "loads")
+    monkeypatch.setattr(engines, "compile_forecast", lambda: "compiles")
     cli._compile_engine()
-    assert len(said_before) == 2 and capsys.readouterr().err == ""
+    assert cli.compile_notice() in said_before[-1].replace("\n", " "), said_before
+    assert "C compiler" in said_before[-1] and " s, once" in said_before[-1], said_before
+    assert "checkouts and installs" in said_before[-1], said_before  # what a new checkout costs: nothing
+    assert "engine ready in" in capsys.readouterr().err
+    monkeypatch.setattr(engines, "compile_forecast", lambda: "loads")
+    cli._compile_engine()
+    assert len(said_before) == 1 and capsys.readouterr().err == ""
 
 
 def test_a_sweep_compiles_the_engine_once_in_its_parent_announced(monkeypatch):
-    """Before its workers start, a sweep compiles the engine in its own process when numba's cache index says it
-    would compile (so the workers load it), and says so before and after; nothing when it loads."""
+    """Before its workers start, a sweep builds the engine in its own process when the cache lacks it (so the
+    workers load it), and says so before and after; nothing when it loads."""
     from rich.console import Console
 
     from prosim.analysis.sweep import execute
@@ -334,16 +332,16 @@ def test_a_sweep_compiles_the_engine_once_in_its_parent_announced(monkeypatch):
 
     seen: list[str] = []
     monkeypatch.setattr(execute, "ensure_engine", lambda engine: seen.append(f"compile {engine}"))
-    monkeypatch.setattr(engines, "compile_forecast", lambda folder=None: "compiles")
+    monkeypatch.setattr(engines, "compile_forecast", lambda: "compiles")
     execute._compile_here(seen.append)
     assert seen == ["compiles", "compile compiled", "done"]
-    monkeypatch.setattr(engines, "compile_forecast", lambda folder=None: "loads")
+    monkeypatch.setattr(engines, "compile_forecast", lambda: "loads")
     execute._compile_here(seen.append)
     assert len(seen) == 3
     console = Console(record=True, width=200)
     with SweepProgress(console) as bar:
-        bar.note(cli.compile_notice("compiles"), "compiling the engine")
-        assert bar.text == "compiling the engine"
+        bar.note(cli.compile_notice(), "building the engine")
+        assert bar.text == "building the engine"
         bar.note("engine ready", None)
         assert bar.text == "starting"
-    assert "compiling the engine (numba)" in console.export_text()
+    assert "building the engine with the C compiler" in console.export_text()

@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
-from numba import njit
 from numpy.testing import assert_allclose
 
 from prosim.control import forms
@@ -194,7 +193,7 @@ CONSTRUCTIONS = ((HEALTHY, [0, 1, 2, 3]), (HU_OVERRIDE, [0, 1, 2, 3]), (HU_LITER
 """Each construction with the outputs (and inputs) its decoupling matrix holds."""
 
 
-@settings(max_examples=60, deadline=None)  # the first example loads the engine from numba's cache
+@settings(max_examples=60, deadline=None)  # the first example loads (or builds) the C engine
 @given(q=angles, dq=rates, p=params, alpha=st.sampled_from([0.0, 0.6]))
 def test_compiled_closed_loop_and_condition_number_match_numpy(q, dq, p, alpha):
     """The engine's compiled closed loop (``compiled.closed_loop_many``: scalar LDL^T solves, J^-1 by its block
@@ -215,10 +214,6 @@ def test_compiled_closed_loop_and_condition_number_match_numpy(q, dq, p, alpha):
         assert_allclose(ddq_c, ddq, rtol=0, atol=1e-10 * (1 + np.abs(ddq).max()), err_msg=f"mode {mode}: ddq")
 
 
-_compiled_control_law = njit(control_law)
-
-
-@pytest.mark.slow  # compiles the law outside the engine's cache (about 10 s)
 @settings(max_examples=30, deadline=None)
 @given(q=angles, dq=rates, p=params, alpha=st.sampled_from([0.0, 0.6]))
 def test_compiled_condition_number_matches_numpy(q, dq, p, alpha):
@@ -230,11 +225,8 @@ def test_compiled_condition_number_matches_numpy(q, dq, p, alpha):
     for mode, rows in CONSTRUCTIONS:
         expected = _expected_condition(q, dq, p, mode, rows, ctrl, p0)
         assume(expected < 1e8)
-        cond_c = _compiled_control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, ctrl, at(p0))[2]
+        cond_c = compiled.control_law(q, dq, p, mode, S1_CODES, S1_COEFFS, ctrl, at(p0))[2]
         assert_allclose(cond_c, expected, rtol=1e-7, atol=0, err_msg=f"mode {mode}: compiled")
-
-
-_compiled_condition = njit(lambda R, M, outputs, inputs: _condition(R, M, outputs, inputs, new_workspace()))
 
 
 @pytest.mark.parametrize(
@@ -247,7 +239,6 @@ _compiled_condition = njit(lambda R, M, outputs, inputs: _condition(R, M, output
         ("hip, stance knee, swing slope: stance knee row zero", HIP_STK_NSL),
     ],
 )
-@pytest.mark.slow
 def test_a_singular_decoupling_matrix_is_never_a_finite_condition(defect, outputs):
     """Exactly singular output Jacobians give NaN or inf (so ``singular_control``) in both paths, never a finite
     number below the threshold; an M that is not positive definite gives NaN compiled."""
@@ -269,9 +260,9 @@ def test_a_singular_decoupling_matrix_is_never_a_finite_condition(defect, output
     M = gen.mass_matrix(q, p)
     with np.errstate(divide="ignore", invalid="ignore"):  # as the reference engine's check
         python = _condition(R, M, outputs, outputs, new_workspace())
-    for cond in (python, _compiled_condition(R, M, outputs, outputs)):
+    for cond in (python, compiled.condition(R, M, outputs, outputs)):
         assert not cond < SINGULAR_CONDITION, f"{defect}: condition {cond}"
-    assert np.isnan(_compiled_condition(R, -M, outputs, outputs)), "an indefinite M must give NaN"
+    assert np.isnan(compiled.condition(R, -M, outputs, outputs)), "an indefinite M must give NaN"
 
 
 def test_knee_pd_rate_includes_the_phase_rate():

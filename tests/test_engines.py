@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from numba import njit
 from numpy.testing import assert_allclose
 
 from prosim.analysis.orbit import map_jacobian, reduce_state
@@ -127,7 +126,7 @@ def _chain(q, p):
     return np.array([knee, hip, nknee, nfoot])
 
 
-@settings(max_examples=60, deadline=None)  # the first example compiles the compiled monitor
+@settings(max_examples=60, deadline=None)  # the first example loads (or builds) the C engine
 @given(q=angles, dq=rates, p=params, drop=st.sampled_from([0.0, 0.05]))
 def test_guard_and_fall_monitors_agree_with_independent_numpy(q, dq, p, drop):
     """The signed functions whose downward zeros end a step (docs/model.md section 5), in both engines: the
@@ -148,34 +147,30 @@ def test_guard_and_fall_monitors_agree_with_independent_numpy(q, dq, p, drop):
     domain = Domain("H", p, PASSIVE, np.zeros(4, dtype=np.int64), np.zeros((4, 4)), np.zeros(6), "human", "human")
     numpy_monitors = reference._monitors(domain, drop)
     collapse = events.collapse_height(p)
-    assert collapse == half_leg
+    assert collapse == half_leg == compiled.collapse_height(p)
     for code, value in expected.items():
         atol = tol.FD_FIRST * (1 + np.abs(dq).max()) if code == FELL_BACK else tol.ALGEBRA
-        got = _compiled_monitor(code, x, p, collapse, drop)
+        got = compiled.monitor(code, x, p, drop)
         assert_allclose(got, value, rtol=0, atol=atol, err_msg=f"compiled monitor {STATUS[code]}")
         assert_allclose(numpy_monitors[code](x), value, rtol=0, atol=atol, err_msg=f"reference monitor {STATUS[code]}")
     assert events.strike_armed(x, p) == (points[3, 0] > FOOT_AHEAD)
 
 
-@njit(cache=False)
-def _compiled_monitor(code, x, p, collapse, drop):
-    """prosim.simulate.events.monitor compiled, as the compiled engine inlines it."""
-    return events.monitor(code, x, p, collapse, drop)
-
-
-def test_stale_engine_caches_are_pruned_and_the_current_one_marked_used(tmp_path):
-    from prosim._jit import STALE_DAYS, prune_engine_caches
+def test_stale_engine_builds_are_pruned_and_the_current_one_marked_used(tmp_path):
+    from prosim.simulate.build import STALE_DAYS, prune_engines
 
     now = 2_000_000_000.0
-    current, recent, stale, other = (tmp_path / n for n in ("engine-a", "engine-b", "engine-c", "keep-me"))
-    for folder, age_days in ((current, 90), (recent, STALE_DAYS - 1), (stale, STALE_DAYS + 1), (other, 400)):
+    names = ("c-engine-a", "c-engine-b", "c-engine-c", "engine-old-numba", "keep-me")
+    current, recent, stale, numba_cache, other = (tmp_path / n for n in names)
+    ages = ((current, 90), (recent, STALE_DAYS - 1), (stale, STALE_DAYS + 1), (numba_cache, 400), (other, 400))
+    for folder, age_days in ages:
         folder.mkdir()
-        (folder / "index.nbi").write_bytes(b"x")
+        (folder / "prosim_engine.so").write_bytes(b"x")
         t = now - age_days * 86400
         os.utime(folder, (t, t))
-    removed = prune_engine_caches(current, now=now)
-    assert removed == [stale]
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["engine-a", "engine-b", "keep-me"]
+    removed = prune_engines(current, now=now)
+    assert sorted(removed) == sorted([stale, numba_cache])  # 0.1's numba caches go too
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c-engine-a", "c-engine-b", "keep-me"]
     assert current.stat().st_mtime == now  # marked used: it is never the stale one
 
 
@@ -192,62 +187,78 @@ def test_a_recording_that_outgrows_its_buffers_is_run_again_with_the_same_result
         assert np.array_equal(a, b)
 
 
-def test_a_fresh_cache_folder_is_predicted_to_compile_and_a_warm_one_to_load(tmp_path):
-    """numba's own cache index decides (prosim.simulate.engines.compile_forecast): an empty folder has none; the
-    engine's folder, once this process has loaded (or compiled and written) the engine, has an entry for every
-    one of its functions. No second compile: the fresh folder is only read."""
-    from prosim._jit import engine_cache_dir
-    from prosim.simulate.engines import compile_forecast, compiled_functions
+def test_a_fresh_cache_is_predicted_to_build_and_a_built_one_to_load(tmp_path, monkeypatch):
+    """The forecast is the build's presence in the cache folder keyed on the engine's sources: an empty cache
+    builds (and then holds the library), the current one loads."""
+    from prosim.simulate import build
+    from prosim.simulate.engines import compile_forecast
 
     compiled.warm_up()
-    assert compile_forecast(tmp_path) == "compiles"
-    assert compile_forecast() == "loads" == compile_forecast(engine_cache_dir())
-    assert {f.__name__ for f in compiled_functions()} >= {"_integrate_core", "_reset", "_contact_many_into"}
+    assert compile_forecast() == "loads" and build.library_path().is_file()
+    monkeypatch.setenv("PROSIM_CACHE_DIR", str(tmp_path))
+    assert compile_forecast() == "compiles"
+    assert build.build() == build.library_path() == tmp_path / build.engine_dir().name / build.LIBRARY
+    assert compile_forecast() == "loads"
 
 
-def test_the_engine_cache_does_not_depend_on_the_checkout_path():
-    """The cache folder of each engine file is named by its place in the package (``prosim_simulate``), not by a
-    hash of its absolute path, so another checkout or install of the same sources loads the same cache."""
-    from prosim._jit import EngineCacheLocator, engine_cache_dir
-    from prosim.simulate.engines import compiled_functions
+def test_the_build_is_keyed_on_every_source_the_constants_and_the_flags(monkeypatch):
+    """A change of any C file, of a constant the header carries from Python, or of the flags gives another
+    build folder, so a stale library is never loaded; every C file of prosim/simulate/c is a source."""
+    from prosim.simulate import build, limits
 
-    if EngineCacheLocator is None:  # pragma: no cover - a numba without shareable (content) stamps
-        pytest.skip("this numba cannot share a cache across paths")
-    paths = {Path(f._cache._cache_path) for f in compiled_functions()}
-    assert paths == {engine_cache_dir() / "prosim_simulate"}, paths
+    assert set(build.SOURCES) == {f.name for f in build.C_DIR.glob("*.c")}
+    key = build.engine_key()
+    monkeypatch.setattr(limits, "MAX_JOINT_SPEED", limits.MAX_JOINT_SPEED + 1.0)
+    assert f"#define MAX_JOINT_SPEED {limits.MAX_JOINT_SPEED!r}" in build.constants_header()
+    assert build.engine_key() != key
+    monkeypatch.undo()
+    monkeypatch.setattr(build, "FLAGS", (*build.FLAGS, "-g"))
+    assert build.engine_key() != key
+    monkeypatch.undo()
+    assert build.engine_key() == key
+
+
+def test_without_a_c_compiler_the_error_names_the_fix(tmp_path, monkeypatch):
+    from prosim.simulate import build
+
+    monkeypatch.setenv("CC", str(tmp_path / "no-such-cc"))
+    with pytest.raises(build.EngineBuildError, match="could not run the C compiler"):
+        build.build(tmp_path / "engine")
+    monkeypatch.delenv("CC")
+    monkeypatch.setattr(build.shutil, "which", lambda name: None)
+    with pytest.raises(build.EngineBuildError, match="apt install gcc.*--engine reference"):
+        build.build(tmp_path / "engine")
+    assert not (tmp_path / "engine" / build.LIBRARY).exists()
 
 
 @pytest.mark.slow
-def test_the_compile_forecast_matches_what_numba_does(tmp_path):
-    """In fresh processes on an empty cache folder: the forecast says ``compiles`` and numba then misses its cache
-    for every function; after that, a copy of the package at another path (another checkout) is forecast to
-    ``load`` and numba hits its cache for every function (one real compile, about a minute)."""
+def test_another_checkout_loads_the_same_build(tmp_path):
+    """In fresh processes on an empty cache: the first builds the engine (forecast ``compiles``); a copy of the
+    package at another path (another checkout or install) is forecast to ``load`` and builds nothing."""
     import json
     import shutil
     import subprocess
     import sys
 
     probe = (
-        "import json, prosim; from prosim.simulate.engines import compile_forecast, compiled_functions, "
-        "warm_compiled\nbefore = compile_forecast(); warm_compiled(); fs = compiled_functions()\n"
-        "print(json.dumps({'before': before, 'file': prosim.__file__, "
-        "'hits': sum(sum(f.stats.cache_hits.values()) for f in fs), "
-        "'misses': sum(sum(f.stats.cache_misses.values()) for f in fs)}))"
+        "import json, prosim; from prosim.simulate import build; from prosim.simulate.engines import "
+        "compile_forecast, warm_compiled\nbefore = compile_forecast(); warm_compiled()\n"
+        "print(json.dumps({'before': before, 'file': prosim.__file__, 'library': str(build.library_path()), "
+        "'built': build.library_path().stat().st_mtime_ns}))"
     )
     env = dict(os.environ, PROSIM_CACHE_DIR=str(tmp_path / "cache"))
 
     def run(cwd: Path) -> dict:
         done = subprocess.run(
-            [sys.executable, "-c", probe], cwd=cwd, env=env, capture_output=True, text=True, check=True, timeout=900
+            [sys.executable, "-c", probe], cwd=cwd, env=env, capture_output=True, text=True, check=True, timeout=300
         )
         return json.loads(done.stdout.strip().splitlines()[-1])
 
     package = Path(__file__).resolve().parents[1] / "prosim"
     cold = run(package.parent)
-    assert cold["before"] == "compiles" and cold["misses"] > 0 and cold["hits"] == 0, cold
+    assert cold["before"] == "compiles", cold
     other = tmp_path / "other-checkout"
-    # new modification times (shutil.copy): numba stamps by content, the folder by the place in the package
     shutil.copytree(package, other / "prosim", ignore=shutil.ignore_patterns("__pycache__"), copy_function=shutil.copy)
     warm = run(other)
     assert Path(warm["file"]).resolve().parent == (other / "prosim").resolve(), warm
-    assert warm["before"] == "loads" and warm["misses"] == 0 and warm["hits"] > 0, warm
+    assert warm["before"] == "loads" and warm["library"] == cold["library"] and warm["built"] == cold["built"], warm

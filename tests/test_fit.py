@@ -327,19 +327,6 @@ def test_the_fitter_evaluates_every_form_as_the_engine_does():
         assert np.array_equal(form_values(name, list(coeffs.values()), t.reshape(3, 19)), engine.reshape(3, 19))
 
 
-@pytest.mark.slow
-def test_new_forms_compile_with_numba():
-    import numba
-
-    @numba.njit
-    def evaluate(code, c, t):
-        return forms.evaluate(code, c, t)
-
-    for form, coeffs in NEW_FORMS.items():
-        code, c = forms.pack(form, coeffs)
-        assert_allclose(evaluate(code, c, 0.3), forms.evaluate(code, c, 0.3), rtol=1e-13, atol=1e-13, err_msg=form)
-
-
 @pytest.mark.parametrize("form", ["sinusoid", "gaussian", "cwf", "fourier2", "fourier3"])
 def test_fit_form_recovers_a_noise_free_curve_of_its_own_form(form):
     truth = {

@@ -192,4 +192,6 @@ def test_generated_module_matches_a_fresh_derivation():
     spec = importlib.util.spec_from_file_location("generate_model", path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
-    assert module.render() == module.TARGET.read_text(), "run python tools/generate_model.py"
+    text = module.render()
+    assert text == module.TARGET.read_text(), "run python tools/generate_model.py"
+    assert module.render_c(text) == module.C_TARGET.read_text(), "run python tools/generate_model.py"

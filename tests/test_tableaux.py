@@ -7,8 +7,7 @@ two engines would no longer integrate with the same numbers, and this test says 
 
 from __future__ import annotations
 
-import ast
-from pathlib import Path
+import re
 
 import numpy as np
 import pytest
@@ -16,11 +15,8 @@ from numpy.testing import assert_allclose
 from scipy.integrate._ivp import dop853_coefficients as scipy_dop853
 from scipy.integrate._ivp.rk import RK45 as ScipyRK45
 
-from prosim import _jit
-from prosim.simulate import tableaux
+from prosim.simulate import build, tableaux
 from tests import tolerances as tol
-
-PACKAGE = Path(_jit.__file__).resolve().parent
 
 SCIPY = {
     "DOP853_N_STAGES": scipy_dop853.N_STAGES,
@@ -74,16 +70,14 @@ def test_the_error_weights_are_differences_of_consistent_weights(E):
     assert_allclose(E.sum(), 0.0, rtol=0, atol=tol.ALGEBRA, err_msg="both weight sets sum to one")
 
 
-def test_the_engine_cache_is_keyed_on_every_module_the_engine_imports():
-    """A module that compiled code inlines but that is missing from ENGINE_SOURCES would leave a stale cache.
-
-    Module-level imports only: a function's own import (compiled.py's results) runs in Python, not compiled.
-    """
-    sources = set(_jit.ENGINE_SOURCES)
-    assert "simulate/tableaux.py" in sources
-    for name in sorted(sources):
-        tree = ast.parse((PACKAGE / name).read_text(encoding="utf-8"))
-        for node in tree.body:
-            if isinstance(node, ast.ImportFrom) and node.module and node.module.startswith("prosim."):
-                path = node.module.removeprefix("prosim.").replace(".", "/") + ".py"
-                assert path in sources, f"{name} imports {node.module}, which ENGINE_SOURCES does not list"
+@pytest.mark.parametrize(
+    "name", ["DOP853_A", "DOP853_B", "DOP853_D", "DOP853_E3", "DOP853_E5", "RK45_A", "RK45_B", "RK45_E", "RK45_P"]
+)
+def test_the_c_engine_reads_the_same_tableaux_to_the_bit(name):
+    """The C engine's copy is written into its constants header from these arrays (prosim.simulate.build):
+    each number there parses back to the same double."""
+    header = build.constants_header()
+    match = re.search(rf"static const double {name}(\[\d+\])+ = \{{(.*?)\}};", header, re.S)
+    assert match, name
+    values = [float(v) for v in re.findall(r"[-+0-9.eE]+(?=[,}\s])", match.group(2) + " ")]
+    assert np.array_equal(np.array(values), np.asarray(getattr(tableaux, name), dtype=float).ravel()), name

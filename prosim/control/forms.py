@@ -18,8 +18,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from prosim._jit import jitable
-
 N_COEFFS = 8
 """Coefficient slots of a packed form: the longest form (``fourier3``) has 8."""
 
@@ -57,7 +55,6 @@ FORMS: dict[str, Form] = {
 }
 
 
-@jitable
 def _fourier(c: np.ndarray, t: float, harmonics: int) -> tuple[float, float, float]:
     """A Fourier series a0 + sum_k (a_k cos(k w t) + b_k sin(k w t)), packed (a0, a1, b1, ..., w)."""
     w = c[2 * harmonics + 1]
@@ -71,7 +68,6 @@ def _fourier(c: np.ndarray, t: float, harmonics: int) -> tuple[float, float, flo
     return y, d1, d2
 
 
-@jitable
 def evaluate(code: int, c: np.ndarray, t: float) -> tuple[float, float, float]:
     """y(t), y'(t), y''(t) of the form ``code`` with packed coefficients ``c`` (N_COEFFS,)."""
     if code == 0:

@@ -30,7 +30,6 @@ from collections import namedtuple
 
 import numpy as np
 
-from prosim._jit import jitable
 from prosim._linalg import dot, inv_into, matvec_into, norm1, solve_into, spd_solve_into
 from prosim.control.forms import evaluate
 from prosim.model._generated import (
@@ -83,7 +82,6 @@ Workspace = namedtuple(
 compiled engine then evaluates the closed loop without touching the heap. ``u`` and ``ddq`` hold the result."""
 
 
-@jitable
 def new_workspace():
     """A fresh ``Workspace``."""
     return Workspace(
@@ -105,14 +103,12 @@ def new_workspace():
     )
 
 
-@jitable
 def phase(q, dq, p, v_hip, hip_x0):
     """tau(q) and dtau/dt (paper eq. 9): the hip's forward travel since the step's start over v_hip."""
     Jp = hip_x_jacobian(q, p)
     return (hip_x(q, p) - hip_x0) / v_hip, dot(Jp, dq) / v_hip
 
 
-@jitable
 def _rows(T, q, dq, codes, coeffs, ctrl, step):
     """The output rows from the closed-loop terms ``T`` (see ``output_rows``), packed as (4, 8):
     columns 0-3 J, then extra, v, y, dy."""
@@ -121,7 +117,6 @@ def _rows(T, q, dq, codes, coeffs, ctrl, step):
     return R
 
 
-@jitable
 def _rows_into(T, q, dq, codes, coeffs, ctrl, step, R):
     """``_rows`` into the (4, 8) array ``R``."""
     v_target = ctrl[V_TARGET]
@@ -180,7 +175,6 @@ def _rows_into(T, q, dq, codes, coeffs, ctrl, step, R):
         R[i, R_DY] = dpsi
 
 
-@jitable
 def blend_weights(s):
     """The blending's weights at s = (tau - tau+) / tau_b and their first two derivatives in s:
     ``(b, b', b'', r, r', r'')``.
@@ -205,7 +199,6 @@ def blend_weights(s):
     return b, db, ddb, r, dr, ddr
 
 
-@jitable
 def step_start(x0, p, codes, coeffs, ctrl):
     """What a step's post-impact state ``x0`` (8,) fixes for the whole step (``step``, N_STEP): the hip's
     forward position, and with blending (``ctrl[BLEND]`` > 0) the phase span tau_b = blend 2 |p_hip(q+)| / v_hip
@@ -220,7 +213,6 @@ def step_start(x0, p, codes, coeffs, ctrl):
     return step
 
 
-@jitable
 def step_start_into(x0, p, codes, coeffs, ctrl, ws, step):
     """``step_start`` into ``step`` (N_STEP,), zeroed first; ``ws`` (``new_workspace``) its scratch: nothing
     allocated (the compiled engine calls it without numba's runtime)."""
@@ -243,7 +235,6 @@ def step_start_into(x0, p, codes, coeffs, ctrl, ws, step):
         step[S_TAU_B] = ctrl[BLEND] * 2.0 * abs(step[S_HIP_X0]) / ctrl[V_HIP]
 
 
-@jitable
 def output_rows(q, dq, p, codes, coeffs, ctrl, step):
     """Rows of the output dynamics for all four outputs.
 
@@ -256,21 +247,18 @@ def output_rows(q, dq, p, codes, coeffs, ctrl, step):
     return R[:, R_J : R_J + 4], R[:, R_EXTRA], R[:, R_V], R[:, R_Y], R[:, R_DY]
 
 
-@jitable
 def _knee_pd(R, ctrl, output):
     """The PD torque on a knee from its output row of ``_rows``: y_p = q_knee - y_d(tau) is the row's error
     and y_p' = dq_knee - y_d'(tau) tau' its rate."""
     return -ctrl[KP] * R[output, R_Y] - ctrl[KD] * R[output, R_DY]
 
 
-@jitable
 def knee_pd(q, dq, p, codes, coeffs, ctrl, step, output):
     """PD torque toward a human knee function: u_p = -kp y_p - kd y_p' (docs/model.md section 8.3), y_p' with
     the tau' term; ``output`` is the knee's output (``Y_STK`` or ``Y_NSK``)."""
     return _knee_pd(_rows(closed_loop_terms(q, dq, p), q, dq, codes, coeffs, ctrl, step), ctrl, output)
 
 
-@jitable
 def _condition(R, M, outputs, inputs, ws):
     """The decoupling matrix A = (J M^-1)[outputs, inputs] and its 1-norm condition number ||A||_1 ||A^-1||_1
     (NaN or inf for a singular A; NaN, compiled, for an M that is not numerically positive definite, which a
@@ -307,7 +295,6 @@ def _condition(R, M, outputs, inputs, ws):
     return norm1(A[:n, :n]) * norm1(Ainv)
 
 
-@jitable
 def _inverse_outputs(R, X):
     """J^-1 into ``X`` (4, 4) for the output Jacobian J = R[:, R_J:R_J + 4], by its block-triangular form (see
     ``_solve_outputs``); inf or NaN where J is singular."""
@@ -322,7 +309,6 @@ def _inverse_outputs(R, X):
         X[0, c], X[1, c], X[2, c], X[3, c] = x0, x1, x2, x3
 
 
-@jitable
 def _linearize(R, M, Minv, F0, outputs, inputs, ws, us, check):
     """Torques ``us`` on ``inputs`` making ``outputs`` follow their targets (paper eq. 11): the solution of
     A us = v - extra - J M^-1 F0 with the decoupling matrix A = (J M^-1)[outputs, inputs].
@@ -348,7 +334,6 @@ def _linearize(R, M, Minv, F0, outputs, inputs, ws, us, check):
     return _condition(R, M, outputs, inputs, ws) if check else 0.0
 
 
-@jitable
 def _solve_outputs(R, ddq):
     """ddq with J ddq = v - extra for all four outputs (J = R[:, R_J:R_J + 4]), by J's block-triangular
     structure.
@@ -370,7 +355,6 @@ def _solve_outputs(R, ddq):
     ddq[0], ddq[1], ddq[2], ddq[3] = a0, a1, a2, a3
 
 
-@jitable
 def _torques(T, ddq, u):
     """u = M ddq + bias: the torques that produce the accelerations ``ddq``."""
     for i in range(4):
@@ -388,7 +372,6 @@ E3 = np.array([0.0, 0.0, 0.0, 1.0])
 E2 = np.array([0.0, 0.0, 1.0, 0.0])
 
 
-@jitable
 def control_law(q, dq, p, mode, codes, coeffs, ctrl, step):
     """Joint torques and accelerations of one domain's closed loop.
 
@@ -400,7 +383,6 @@ def control_law(q, dq, p, mode, codes, coeffs, ctrl, step):
     return ws.u.copy(), ws.ddq.copy(), cond
 
 
-@jitable
 def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, step, ws, check):
     """``control_law`` into the workspace ``ws`` (``ws.u``, ``ws.ddq``): the model's terms, then the
     construction of ``mode``.
@@ -433,7 +415,6 @@ def control_law_into(q, dq, p, mode, codes, coeffs, ctrl, step, ws, check):
     return cond
 
 
-@jitable
 def _saturate(T, M, ctrl, ws):
     """Torque saturation (``controller.saturate``, docs/model.md section 8.5): each torque clipped to its
     joint's limit ``ctrl[U_MAX + j]``, and where one is clipped the accelerations recomputed from the torques
@@ -459,7 +440,6 @@ def _saturate(T, M, ctrl, ws):
         ws.ddq[j] = X[0, j]
 
 
-@jitable
 def _healthy(T, M, ws, check):
     """The healthy construction (docs/model.md section 8.2): all four outputs through all four torques, by
     J's block-triangular form (``_solve_outputs``); the torques from the accelerations."""
@@ -468,7 +448,6 @@ def _healthy(T, M, ws, check):
     return _condition(ws.R, M, ALL4, ALL4, ws) if check else 0.0
 
 
-@jitable
 def _override_swing_knee(M, ctrl, ws):
     """HU, construction ``override``: the prosthetic swing knee's feedback-linearizing torque replaced by its PD
     (docs/model.md section 8.3); the accelerations it adds are M^-1 e3 times the difference."""
@@ -483,7 +462,6 @@ def _override_swing_knee(M, ctrl, ws):
     u[3] = u_p
 
 
-@jitable
 def _powered_ankle(T, M, ctrl, ws, check):
     """The powered prosthetic ankle's torque alpha u_H,0 into ``ws.u[0]`` (docs/model.md section 8.3): u_H the
     healthy 4-output torque at this state with the Table I hip speed. Returns the healthy decoupling matrix's
@@ -502,7 +480,6 @@ def _powered_ankle(T, M, ctrl, ws, check):
     return _condition(R_h, M, ALL4, ALL4, ws) if check else 0.0
 
 
-@jitable
 def _prosthesis_stance(T, M, ctrl, ws, check):
     """PR (docs/model.md section 8.3): the prosthetic stance knee by PD, the ankle passive or powered (known
     torques, into the drift), then feedback linearization of [y_nsl, y_nsk] through the hip and the swing knee:
@@ -548,7 +525,6 @@ def _prosthesis_stance(T, M, ctrl, ws, check):
     return cond
 
 
-@jitable
 def _drift_only(T, M, q, dq, codes, coeffs, ctrl, step, mode, ws, check):
     """``PASSIVE`` (no torque) and HU's construction ``literal`` (the paper's wording, docs/model.md section
     8.3: the prosthetic knee's PD into the drift, then feedback linearization of [y1, y_stk, y_nsl] through the
@@ -571,7 +547,6 @@ def _drift_only(T, M, q, dq, codes, coeffs, ctrl, step, mode, ws, check):
     return cond
 
 
-@jitable
 def outputs(q, dq, p, codes, coeffs, ctrl, step):
     """Actual and desired outputs and tau: ``(y_actual (4,), y_desired (4,), tau)``.
 

@@ -11,10 +11,7 @@ import math
 
 import numpy as np
 
-from prosim._jit import jitable
 
-
-@jitable
 def mass_matrix(q, p):
     """Inertia matrix M(q) (the paper's D(q)), shape (4, 4)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -85,7 +82,6 @@ def mass_matrix(q, p):
     return out
 
 
-@jitable
 def bias(q, dq, p):
     """Bias vector C(q, dq) dq + G(q) (the paper's H), shape (4,)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -190,7 +186,6 @@ def bias(q, dq, p):
     return out
 
 
-@jitable
 def gravity(q, p):
     """Gravity vector G(q) = dV/dq, shape (4,)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -215,7 +210,6 @@ def gravity(q, p):
     return out
 
 
-@jitable
 def kinetic_energy(q, dq, p):
     """Kinetic energy (J)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -250,7 +244,6 @@ def kinetic_energy(q, dq, p):
     return (1/2)*p0*(((dq0*t13 + t11)*(dq0*t13 + t11)) + ((dq0*t9 + t7)*(dq0*t9 + t7))) + (1/2)*p1*(p2*p2)*t0*((p3 - 1)*(p3 - 1))*((t3*t3) + (t4*t4)) + (1/2)*p12*(t2*t2) + (1/2)*p13*(((dq0*(t13 + t25) + dq1*(t10 + t25) + dq2*t25 - dq3*t24)*(dq0*(t13 + t25) + dq1*(t10 + t25) + dq2*t25 - dq3*t24)) + ((dq0*(t23 + t9) + dq1*(t23 + t6) + dq2*t23 - dq3*t22)*(dq0*(t23 + t9) + dq1*(t23 + t6) + dq2*t23 - dq3*t22))) + (1/2)*p16*((-dq3 + t2)*(-dq3 + t2)) + (1/2)*p4*t0 + (1/2)*p5*(((dq0*(-t10*t14 + t12) - t11*t14)*(dq0*(-t10*t14 + t12) - t11*t14)) + ((dq0*(-t14*t6 + t8) - t14*t7)*(dq0*(-t14*t6 + t8) - t14*t7))) + (1/2)*p8*(t1*t1) + (1/2)*p9*(((dq0*(t13 + t19) + dq1*(t10 + t19) + dq2*t19)*(dq0*(t13 + t19) + dq1*(t10 + t19) + dq2*t19)) + ((dq0*(t17 + t9) + dq1*(t17 + t6) + dq2*t17)*(dq0*(t17 + t9) + dq1*(t17 + t6) + dq2*t17)))
 
 
-@jitable
 def potential_energy(q, p):
     """Potential energy (J), zero at the ground."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -264,7 +257,6 @@ def potential_energy(q, p):
     return p17*(p0*t3 - p1*t0*(p3 - 1) + p13*(p14*p15*math.cos(q3 - t4) + t3 + t5) + p5*(t0 - t2*(p7 - 1)) + p9*(p11*t5 + t3))
 
 
-@jitable
 def joint_points(q, p):
     """Stance knee, hip, swing knee, swing foot (x, z), shape (4, 2), m."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -290,7 +282,6 @@ def joint_points(q, p):
     return out
 
 
-@jitable
 def closed_loop_terms_into(q, dq, p, out):
     """M (16, row-major), bias (4), p_hip, dp_hip/dq (4), its curvature, m_nsl, dm_nsl/dq (4), its curvature."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -424,7 +415,6 @@ def closed_loop_terms_into(q, dq, p, out):
     return None
 
 
-@jitable
 def closed_loop_terms(q, dq, p):
     """M (16, row-major), bias (4), p_hip, dp_hip/dq (4), its curvature, m_nsl, dm_nsl/dq (4), its curvature."""
     out = np.empty((32,))
@@ -432,7 +422,6 @@ def closed_loop_terms(q, dq, p):
     return out
 
 
-@jitable
 def swing_foot_height(q, p):
     """Swing-foot height h(q) (m): the guard."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -442,7 +431,6 @@ def swing_foot_height(q, p):
     return p10*math.cos(t1) + p14*math.cos(q3 - t1) + p2*math.cos(q0) + p6*math.cos(t0)
 
 
-@jitable
 def swing_foot_height_jacobian_into(q, p, out):
     """dh/dq, shape (4,)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -459,7 +447,6 @@ def swing_foot_height_jacobian_into(q, p, out):
     return None
 
 
-@jitable
 def swing_foot_height_jacobian(q, p):
     """dh/dq, shape (4,)."""
     out = np.empty((4,))
@@ -467,7 +454,6 @@ def swing_foot_height_jacobian(q, p):
     return out
 
 
-@jitable
 def swing_foot_x(q, p):
     """Swing-foot forward position (m)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -477,7 +463,6 @@ def swing_foot_x(q, p):
     return p10*math.sin(t1) - p14*math.sin(q3 - t1) + p2*math.sin(q0) + p6*math.sin(t0)
 
 
-@jitable
 def hip_x(q, p):
     """Hip forward position p_hip(q) (m)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -485,7 +470,6 @@ def hip_x(q, p):
     return p2*math.sin(q0) + p6*math.sin(q0 + q1)
 
 
-@jitable
 def hip_z(q, p):
     """Hip height (m)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -493,7 +477,6 @@ def hip_z(q, p):
     return p2*math.cos(q0) + p6*math.cos(q0 + q1)
 
 
-@jitable
 def hip_x_jacobian(q, p):
     """dp_hip/dq, shape (4,)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -507,7 +490,6 @@ def hip_x_jacobian(q, p):
     return out
 
 
-@jitable
 def hip_x_curvature(q, dq, p):
     """dq^T Hess(p_hip) dq (m/s^2)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -517,7 +499,6 @@ def hip_x_curvature(q, dq, p):
     return -(dq0*dq0)*(p2*math.sin(q0) + t0) - 2*dq0*dq1*t0 - (dq1*dq1)*t0
 
 
-@jitable
 def hip_x_rate(q, dq, p):
     """The hip's forward speed dp_hip/dt (m/s); a scalar, so the compiled engine's monitors allocate nothing."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -527,7 +508,6 @@ def hip_x_rate(q, dq, p):
     return dq0*(p2*math.cos(q0) + t0) + dq1*t0
 
 
-@jitable
 def slope(q, p):
     """Non-stance slope m_nsl(q) = (x_hip - x_nfoot) / (z_hip - z_nfoot)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -537,7 +517,6 @@ def slope(q, p):
     return (p10*math.sin(t0) + p14*math.sin(t1))/(p10*math.cos(t0) + p14*math.cos(t1))
 
 
-@jitable
 def slope_jacobian(q, p):
     """dm_nsl/dq, shape (4,)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -558,7 +537,6 @@ def slope_jacobian(q, p):
     return out
 
 
-@jitable
 def slope_curvature(q, dq, p):
     """dq^T Hess(m_nsl) dq (1/s^2)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -584,7 +562,6 @@ def slope_curvature(q, dq, p):
     return t5*((dq0*dq0)*t14 + (dq1*dq1)*t14 + dq1*t11 + (dq2*dq2)*t14 + dq2*t11 + dq2*t12*t7*t9 - 4*dq2*t16 + (dq3*dq3)*p14*(p14*t13*(t6*t6)*t8 + t15*t2 + 2*t3*t5*t6 - t6) - t10*t16 - t12*t16)
 
 
-@jitable
 def extended_mass_matrix(q, p):
     """Inertia matrix of the unpinned model M_e(q), shape (6, 6)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -688,7 +665,6 @@ def extended_mass_matrix(q, p):
     return out
 
 
-@jitable
 def swing_foot_jacobian_ext(q, p):
     """J(q) = d nfoot / d q_e, shape (2, 6)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -718,7 +694,6 @@ def swing_foot_jacobian_ext(q, p):
     return out
 
 
-@jitable
 def angular_momentum_about_swing_foot(q, dqe, p):
     """Angular momentum about the swing foot (kg m^2/s, counter-clockwise in x-z), extended velocities."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -760,7 +735,6 @@ def angular_momentum_about_swing_foot(q, dqe, p):
     return -dq0*p4 + p0*(-t18*(-dq0*t25 - t19 - t22) + t8*(dpx + dq0*t14 + t11)) - p1*((dpx + dq0*t13*t26)*(p2*t12*t26 - t14 - t8) - (dpz - dq0*t24*t26)*(p2*t23*t26 - t18 - t25)) - p12*t1 + p13*p14*(p15 - 1)*(t16*(-dq0*(t25 + t32) - dq1*(t21 + t32) - dq2*t32 + dq3*p14*p15*t16 - t19) - t6*(dpx + dq0*(t14 + t31) + dq1*(t10 + t31) + dq2*t31 - dq3*t30)) - p16*(-dq3 + t1) - p5*((dpx + dq0*(t10*t27 + t13) + t11*t27)*(p6*t27*t9 - t10 - t8) - (-dq0*(t21*t27 + t24) - t19 - t22*t27)*(p6*t20*t27 - t18 - t21)) - p8*t0 + p9*(-(t18 - t29)*(-dq0*(t25 + t29) - dq1*(t21 + t29) - dq2*t29 - t19) + (-t28 + t8)*(dpx + dq0*(t14 + t28) + dq1*(t10 + t28) + dq2*t28))
 
 
-@jitable
 def com_position(q, p):
     """The whole walker's centre of mass (x, z), shape (2,), m."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -786,7 +760,6 @@ def com_position(q, p):
     return out
 
 
-@jitable
 def com_jacobian_into(q, p, out):
     """d com / dq, shape (2, 4), m/rad: v_com = J dq."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -825,7 +798,6 @@ def com_jacobian_into(q, p, out):
     return None
 
 
-@jitable
 def com_jacobian(q, p):
     """d com / dq, shape (2, 4), m/rad: v_com = J dq."""
     out = np.empty((2, 4))
@@ -833,7 +805,6 @@ def com_jacobian(q, p):
     return out
 
 
-@jitable
 def com_curvature_into(q, dq, p, out):
     """d/dt(J) dq = dq^T Hess(com) dq, shape (2,), m/s^2: a_com = J ddq + this."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -884,7 +855,6 @@ def com_curvature_into(q, dq, p, out):
     return None
 
 
-@jitable
 def com_curvature(q, dq, p):
     """d/dt(J) dq = dq^T Hess(com) dq, shape (2,), m/s^2: a_com = J ddq + this."""
     out = np.empty((2,))
@@ -892,7 +862,6 @@ def com_curvature(q, dq, p):
     return out
 
 
-@jitable
 def stance_ankle(q, p):
     """The stance ankle over the ground (x, z), shape (2,), m: 0 for a point foot."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -905,7 +874,6 @@ def stance_ankle(q, p):
     return out
 
 
-@jitable
 def stance_ankle_derivatives_into(q, p, out):
     """dA/dq0 (2,) and d^2A/dq0^2 (2,) of the stance ankle, shape (4,), m/rad and m/rad^2."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -921,7 +889,6 @@ def stance_ankle_derivatives_into(q, p, out):
     return None
 
 
-@jitable
 def stance_ankle_derivatives(q, p):
     """dA/dq0 (2,) and d^2A/dq0^2 (2,) of the stance ankle, shape (4,), m/rad and m/rad^2."""
     out = np.empty((4,))
@@ -929,7 +896,6 @@ def stance_ankle_derivatives(q, p):
     return out
 
 
-@jitable
 def swing_arc_point(q, p, psi):
     """The swing arc's point at shank-frame angle psi (x, z) relative to the stance ankle, shape (2,), m."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -946,7 +912,6 @@ def swing_arc_point(q, p, psi):
     return out
 
 
-@jitable
 def stance_ankle_z(q, p):
     """The stance ankle's height over the ground (m): 0 for a point foot."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -954,7 +919,6 @@ def stance_ankle_z(q, p):
     return p19 + p20*math.sin(q0) - p21*math.cos(q0)
 
 
-@jitable
 def swing_arc_height(q, p, psi):
     """The swing arc's point at shank-frame angle psi: its height over the stance ankle (m)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -966,7 +930,6 @@ def swing_arc_height(q, p, psi):
     return p10*math.cos(t1) + p14*t3 + p2*math.cos(q0) + p25*math.cos(psi - t2) + p26*math.sin(t2) - p27*t3 + p6*math.cos(t0)
 
 
-@jitable
 def swing_arc_height_jacobian_into(q, p, psi, out):
     """d (swing arc point's height) / dq at psi held, shape (4,)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
@@ -985,7 +948,6 @@ def swing_arc_height_jacobian_into(q, p, psi, out):
     return None
 
 
-@jitable
 def swing_arc_height_jacobian(q, p, psi):
     """d (swing arc point's height) / dq at psi held, shape (4,)."""
     out = np.empty((4,))
@@ -993,7 +955,6 @@ def swing_arc_height_jacobian(q, p, psi):
     return out
 
 
-@jitable
 def swing_arc_jacobian_ext(q, p, psi):
     """d (swing arc point at psi) / d q_e (psi held), shape (2, 6): the striking contact's Jacobian."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import math
 
-from prosim._jit import jitable
 from prosim.model._generated import (
     FOOT_HEEL,
     FOOT_ON,
@@ -44,7 +43,6 @@ from prosim.model._generated import (
 )
 
 
-@jitable
 def walker_mass(p):
     """The walker's mass (kg): the hip and the four links."""
     return (
@@ -56,32 +54,27 @@ def walker_mass(p):
     )
 
 
-@jitable
 def stance_arc(p):
     """Whether the stance foot is a roll-over arc."""
     return p[P_STANCE_FOOT + FOOT_ON] != 0.0
 
 
-@jitable
 def swing_arc(p):
     """Whether the swing foot is a roll-over arc."""
     return p[P_SWING_FOOT + FOOT_ON] != 0.0
 
 
-@jitable
 def has_arc(p):
     """Whether either foot is a roll-over arc (false: the point-foot model, exactly as without feet)."""
     return p[P_STANCE_FOOT + FOOT_ON] != 0.0 or p[P_SWING_FOOT + FOOT_ON] != 0.0
 
 
-@jitable
 def swing_shank_angle(q):
     """The swing shank's angle from the vertical (its knee leaning forward positive), wrapped to [-pi, pi]."""
     a = q[0] + q[1] + q[2] + math.pi - q[3]
     return math.atan2(math.sin(a), math.cos(a))
 
 
-@jitable
 def swing_contact_angle(q, p):
     """The shank-frame angle of the swing arc's lowest point on its extent: the angle of the swing shank (the
     arc's point below its centre), clamped to the arc's heel and toe ends (rad; 0 for a point foot)."""
@@ -91,7 +84,6 @@ def swing_contact_angle(q, p):
     return min(max(a, p[P_SWING_FOOT + FOOT_HEEL]), p[P_SWING_FOOT + FOOT_TOE])
 
 
-@jitable
 def guard_height(q, p):
     """The guard h(q) (m): the height over the ground of the swing foot's lowest point (a point foot: its ankle;
     an arc: its lowest point on its extent), the stance foot rolling or pinned."""
@@ -100,7 +92,6 @@ def guard_height(q, p):
     return stance_ankle_z(q, p) + swing_arc_height(q, p, swing_contact_angle(q, p))
 
 
-@jitable
 def rolling_margin(q, p):
     """How far the stance arc's contact is from its nearer end (rad, shank frame; its downward zero is a fall,
     ``rolled_off_foot``); 1 for a point foot, which cannot roll off."""
@@ -109,7 +100,6 @@ def rolling_margin(q, p):
     return min(q[0] - p[P_STANCE_FOOT + FOOT_HEEL], p[P_STANCE_FOOT + FOOT_TOE] - q[0])
 
 
-@jitable
 def add_arc_terms(q, dq, p, T, scratch):
     """Add a rolling stance foot's terms to ``closed_loop_terms``' output ``T`` in place (M and bias); nothing
     for a point stance foot. ``scratch`` (4, 4), overwritten (J_com in its first two rows, then c and A', A''):
@@ -139,7 +129,6 @@ def add_arc_terms(q, dq, p, T, scratch):
     T[T_BIAS] += m * (ax * c[0] + az * c[1] + (ax * bx + az * bz) * w0 + p[P_GRAVITY] * az)
 
 
-@jitable
 def total_kinetic_energy(q, dq, p):
     """The walker's kinetic energy (J), its stance foot pinned or rolling (``add_arc_terms``' Lagrangian)."""
     if not stance_arc(p):
@@ -150,7 +139,6 @@ def total_kinetic_energy(q, dq, p):
     return kinetic_energy(q, dq, p) + walker_mass(p) * rolling
 
 
-@jitable
 def total_potential_energy(q, p):
     """The walker's potential energy (J), zero at the ground, its stance foot pinned or rolling."""
     if not stance_arc(p):

@@ -12,7 +12,6 @@ import math
 
 import numpy as np
 
-from prosim._jit import jitable
 from prosim.model._generated import (
     FOOT_FORWARD,
     FOOT_UP,
@@ -38,7 +37,6 @@ def new_scratch():
     return np.empty((2, 4)), np.empty(2), np.empty(4), np.empty(4)
 
 
-@jitable
 def contact_into(q, dq, ddq, p, J, c, Jh, dA, out):
     """The stance foot's ground force and the swing foot's height at one state, into ``out`` (N_CONTACT,):
     ``FX``, ``FZ`` (N, world axes, Fz > 0 pushes the walker up), ``SWING_HEIGHT`` (m, negative below the ground),

@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 
-from prosim._jit import jitable
 from prosim._linalg import dot, solve_into, spd_solve_into
 from prosim.model._generated import (
     extended_mass_matrix,
@@ -35,7 +34,6 @@ RELABEL_OFFSET = np.array([math.pi, 0.0, -2.0 * math.pi, 0.0])
 """c: q^+ = R q^- + c."""
 
 
-@jitable
 def impact_velocity(q: np.ndarray, dq_minus: np.ndarray, p: np.ndarray) -> np.ndarray:
     """Extended post-impact velocities (6,) from the pre-impact shape velocities (paper eq. 6).
 
@@ -70,20 +68,17 @@ def impact_velocity(q: np.ndarray, dq_minus: np.ndarray, p: np.ndarray) -> np.nd
     return dqe_minus - (X[0] * impulse[0] + X[1] * impulse[1])
 
 
-@jitable
 def relabel(q: np.ndarray, dq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Swap the legs' roles: the old swing foot becomes the stance foot (paper eq. 7)."""
     return RELABEL @ q + RELABEL_OFFSET, RELABEL @ dq
 
 
-@jitable
 def impact_map(q_minus: np.ndarray, dq_minus: np.ndarray, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Delta: the plastic impact then the relabeling; returns the post-impact (q+, dq+) in the new labels."""
     dqe_plus = impact_velocity(q_minus, dq_minus, p)
     return relabel(q_minus, dqe_plus[2:])
 
 
-@jitable
 def section_stance_angle(q_rest: np.ndarray, p: np.ndarray) -> float:
     """The stance-foot angle q0 that puts the swing foot on the ground (h(q) = 0), root in (-pi/2, pi/2).
 
@@ -103,7 +98,6 @@ def section_stance_angle(q_rest: np.ndarray, p: np.ndarray) -> float:
     return _arc_section_angle(q, root, p)
 
 
-@jitable
 def _arc_section_angle(q, start, p):
     """The root of the guard (``guard_height``) in q0 with roll-over feet, by the secant method from the point
     feet's root ``start``: the arcs move the root by about their height over the ankle's. NaN if it fails."""

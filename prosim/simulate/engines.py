@@ -1,15 +1,14 @@
 """The engines behind one interface: each integrates a domain to its edge and evaluates the closed loop.
 
-``compiled`` (the default) is the numba engine of prosim.simulate.compiled, imported on first use (numba loads
-or compiles it then); ``reference`` runs the same model, control law and hybrid edge under scipy's solvers
-(prosim.simulate.reference), the oracle the compiled engine is tested against.
+``compiled`` (the default) is the C engine of prosim.simulate.compiled, loaded on first use (and built then if
+this engine's build is not in the cache); ``reference`` runs the same model, control law and hybrid edge under
+scipy's solvers (prosim.simulate.reference), the oracle the compiled engine is tested against.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
-from typing import Any, Literal, Protocol, get_args
+from typing import Literal, Protocol, get_args
 
 import numpy as np
 
@@ -49,7 +48,7 @@ class ContactAlong(Protocol):
 @dataclass(frozen=True)
 class Engine:
     """An engine by name: its step function, its closed loop and its contact kernel (each engine's own, so that
-    the reference path stays an oracle that never runs numba)."""
+    the reference path stays an oracle that never runs the C engine)."""
 
     name: EngineName
     step: StepFunction
@@ -58,7 +57,7 @@ class Engine:
 
 
 def _compiled_step(domain: Domain, x0: np.ndarray, settings: SolverSettings, *, drop: float = 0.0) -> DomainSegment:
-    from prosim.simulate import compiled  # imported on first use: numba loads or compiles the engine
+    from prosim.simulate import compiled  # imported on first use: the engine is loaded (or built) then
 
     return compiled.integrate_domain(domain, x0, settings, drop=drop)
 
@@ -108,55 +107,21 @@ def get_engine(name: str) -> Engine:
         raise ValueError(f"unknown engine {name!r}; choose one of {', '.join(ENGINE_NAMES)}") from None
 
 
-CompileForecast = Literal["loads", "compiles", "unknown"]
-"""What numba will do for the compiled engine in this process: load it from its cache, compile it (about a
-minute), or ``unknown`` (numba's cache classes do not say: it may compile)."""
+CompileForecast = Literal["loads", "compiles"]
+"""What this process will do for the compiled engine: load its build from the cache (milliseconds), or build it
+with the machine's C compiler first (a few seconds, once per engine version: every checkout and install of the
+same engine shares the build, prosim.simulate.build)."""
 
 
-def compiled_functions() -> list[Any]:
-    """The compiled engine's numba functions (every ``@njit`` of prosim.simulate.compiled); importing that
-    module compiles nothing."""
-    from numba.core.registry import CPUDispatcher
+def compile_forecast() -> CompileForecast:
+    """Whether this process will build the compiled engine (its build for these sources is not in the cache)."""
+    from prosim.simulate import build
 
-    from prosim.simulate import compiled
-
-    return [
-        f
-        for f in vars(compiled).values()
-        if isinstance(f, CPUDispatcher)
-        and getattr(f, "py_func", None) is not None
-        and f.py_func.__module__ == compiled.__name__
-    ]
-
-
-def cache_shared_across_paths() -> bool:
-    """Whether numba finds the engine's cache by the files' place in the package (``prosim._jit.EngineCacheLocator``),
-    so that every checkout and install of the same sources shares it, rather than by the checkout's path."""
-    from prosim._jit import EngineCacheLocator
-
-    functions = compiled_functions()
-    return (
-        EngineCacheLocator is not None
-        and bool(functions)
-        and all(Path(f._cache._cache_path).name == "prosim_simulate" for f in functions)
-    )
-
-
-def compile_forecast(folder: Path | None = None) -> CompileForecast:
-    """Whether this process will compile the compiled engine, from numba's own cache index of each of its
-    functions (``prosim._jit.cache_entry_ready``) in ``folder`` (default: the engine's cache folder for these
-    sources, ``prosim._jit.engine_cache_dir()``): ``loads`` if every function has an entry this process can
-    load, ``compiles`` if one has none, else ``unknown``."""
-    from prosim._jit import cache_entry_ready
-
-    ready = [cache_entry_ready(f, folder) for f in compiled_functions()]
-    if not ready or any(r is None for r in ready):
-        return "unknown"
-    return "loads" if all(ready) else "compiles"
+    return "loads" if build.is_built() else "compiles"
 
 
 def warm_compiled() -> None:
-    """Load (or compile, and write to numba's cache) the compiled engine in this process."""
+    """Build (if needed) and load the compiled engine in this process."""
     from prosim.simulate import compiled
 
     compiled.warm_up()

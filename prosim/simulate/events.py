@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from prosim._jit import jitable
 from prosim.model._generated import (
     LINK_LENGTH,
     P_STANCE_CALF,
@@ -48,13 +47,11 @@ GUARD_NAMES = ("foot strike",)
 RESET_NAMES = ("plastic impact and relabeling",)
 
 
-@jitable
 def collapse_height(p):
     """The hip height below which the walker has collapsed (m): a fraction of the stance leg's length."""
     return HIP_TOO_LOW_FRACTION * (p[P_STANCE_CALF + LINK_LENGTH] + p[P_STANCE_THIGH + LINK_LENGTH])
 
 
-@jitable
 def monitor(k, x, p, collapse, drop):
     """The k-th signed monitor at the state ``x`` (8,): its downward zero ends the step.
 
@@ -86,14 +83,12 @@ def monitor(k, x, p, collapse, drop):
     return 1.0  # a point foot cannot roll off
 
 
-@jitable
 def strike_armed(x, p):
     """Whether a zero of the guard at ``x`` is a strike: the swing foot is more than ``FOOT_AHEAD`` ahead of the
     stance foot (behind, the point foot's dip just after lift-off is scuffing, ignored)."""
     return swing_foot_x(x[:4], p) > FOOT_AHEAD
 
 
-@jitable
 def reset_into(x_minus, p, x_plus):
     """The reset of a ``PLASTIC_IMPACT`` edge: the post-impact, relabeled state into ``x_plus`` (8,) from the
     state at the strike ``x_minus`` (8,) (paper eq. 6, then the relabeling R of eq. 7)."""
@@ -103,7 +98,6 @@ def reset_into(x_minus, p, x_plus):
         x_plus[4 + j] = dq_plus[j]
 
 
-@jitable
 def reset(x_minus, p):
     """``reset_into`` into a new array (8,)."""
     x_plus = np.empty(8)

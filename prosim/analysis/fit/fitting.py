@@ -30,12 +30,11 @@ from dataclasses import dataclass, replace
 from functools import partial
 
 import numpy as np
-from numba import njit
 from scipy.optimize import least_squares
 
-from prosim._jit import JIT_OPTIONS, use_engine_cache
-from prosim.control.forms import FORMS, evaluate
+from prosim.control.forms import FORMS
 from prosim.errors import DesignError
+from prosim.simulate import compiled
 
 __all__ = [
     "AT_BOUND",
@@ -83,25 +82,14 @@ EXTRAPOLATION_MARGIN: Mapping[str, tuple[float, str]] = {
 """How far beyond the data's range [min, max] a function may go over [T, EXTRAPOLATION T]: the knees 0.1 rad,
 the slope 10 % of the data's range (peak to peak); the hip position is not checked."""
 
-use_engine_cache()  # before the @njit(cache=True) below: its cache is keyed on the engine's sources (forms.py)
-
-
-@njit(cache=True, **JIT_OPTIONS)
-def _values(code: int, c: np.ndarray, t: np.ndarray) -> np.ndarray:
-    out = np.empty(t.size)
-    for k in range(t.size):
-        out[k] = evaluate(code, c, t[k])[0]
-    return out
-
 
 def form_values(form: str, coefficients: Sequence[float] | np.ndarray, t: np.ndarray) -> np.ndarray:
     """y(t) of a form, vectorised over ``t``, coefficients in the registry's order (prosim.control.forms).
 
-    Each sample is the engine's own :func:`prosim.control.forms.evaluate` (one definition of every form),
-    compiled as in the engine, so a fitted curve is the curve the walker follows.
+    Each sample is the compiled engine's own evaluation of the form (``evaluate`` of prosim/simulate/c, the port
+    of :func:`prosim.control.forms.evaluate`), so a fitted curve is the curve the walker follows.
     """
-    c, t = np.asarray(coefficients, dtype=float), np.asarray(t, dtype=float)
-    return _values(FORMS[form].code, np.ascontiguousarray(c), np.ascontiguousarray(t).ravel()).reshape(t.shape)
+    return compiled.form_values(FORMS[form].code, np.asarray(coefficients, dtype=float), np.asarray(t, dtype=float))
 
 
 def bounds(form: str, duration: float) -> tuple[np.ndarray, np.ndarray]:

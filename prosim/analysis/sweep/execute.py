@@ -249,7 +249,7 @@ def _run_processes(chunks, plan, store, session, tally, workers: int) -> None:
 
 
 def _compile_here(compiling: Callable[[str], None] | None) -> None:
-    """Compile the compiled engine in this process, announced, if numba's cache index says it would compile."""
+    """Build the compiled engine in this process, announced, if its build is not in the cache."""
     from prosim.simulate.engines import compile_forecast
 
     forecast = compile_forecast()
@@ -345,10 +345,10 @@ def run_sweep(
         Designs per chunk (default: at least 32 chunks per worker where there are enough designs, at most 4
         designs a chunk).
     compiling
-        Called with ``compiles`` or ``unknown`` (:func:`~prosim.simulate.engines.compile_forecast`) before this
-        process compiles the compiled engine, and with ``done`` after: on this machine (no Dask address) the
-        engine is loaded here first, compiled if numba's cache lacks it, so the workers load it from the cache
-        instead of each compiling it. Not called when the cache holds it.
+        Called with ``compiles`` (:func:`~prosim.simulate.engines.compile_forecast`) before this process builds
+        the compiled engine, and with ``done`` after: on this machine (no Dask address) the engine is built here
+        first if the cache lacks it, so the workers load the build instead of each building it. Not called when
+        the cache holds it.
 
     Returns
     -------
