@@ -1,6 +1,7 @@
 """The errors prosim raises, each with a message that says what is wrong and how to fix it.
 
-Exit codes (see ``docs`` and the architecture): ``DesignError`` -> 2 (bad input), ``SimulationError`` -> 1
+Exit codes (see ``docs`` and the architecture): ``DesignError`` and ``SetupError`` -> 2 (bad input, a missing
+tool), ``SimulationError`` -> 1
 (the work ran, the answer is negative), anything else escaping the CLI -> 3 (a bug).
 """
 
@@ -29,6 +30,13 @@ class DesignError(ProsimError):
     def __init__(self, message: str, problems: list[tuple[str, str]] | None = None):
         super().__init__(message)
         self.problems = list(problems or [])
+
+
+class SetupError(ProsimError):
+    """The machine lacks what prosim needs (a C compiler to build the compiled engine): the message names it and
+    how to get it."""
+
+    exit_code = 2
 
 
 class SimulationError(ProsimError):

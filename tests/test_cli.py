@@ -345,3 +345,21 @@ def test_a_sweep_compiles_the_engine_once_in_its_parent_announced(monkeypatch):
         bar.note("engine ready", None)
         assert bar.text == "starting"
     assert "building the engine with the C compiler" in console.export_text()
+
+
+def test_a_failing_c_compiler_is_a_clear_error_with_exit_code_2(tmp_path, monkeypatch):
+    """No traceback: the message names the compiler and the fixes (CC, --engine reference)."""
+    from prosim.simulate import compiled
+
+    cc = tmp_path / "cc"
+    cc.write_text("#!/bin/sh\necho 'cc: no licence' >&2\nexit 1\n")
+    cc.chmod(0o755)
+    monkeypatch.setenv("CC", str(cc))
+    monkeypatch.setenv("PROSIM_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setattr(compiled, "_LIB", None)  # as in a fresh process: the engine is not loaded yet
+    design = Path(__file__).resolve().parents[1] / "designs" / "paper" / "H1.yaml"
+    result = runner.invoke(cli.app, ["simulate", str(design), "--out", str(tmp_path / "run"), "--no-figures"])
+    assert result.exit_code == 2, result.output
+    text = " ".join(result.stderr.split())
+    assert "failed to build the engine" in text and "cc: no licence" in text and "--engine reference" in text, text
+    assert "Traceback" not in result.output

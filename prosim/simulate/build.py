@@ -26,6 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
+from prosim.errors import SetupError
+
 C_DIR = Path(__file__).resolve().parent / "c"
 """The engine's C sources."""
 
@@ -42,7 +44,7 @@ BUILD_SECONDS = 5
 """Roughly how long the build takes on 2 cores (what the compile notice says)."""
 
 
-class EngineBuildError(RuntimeError):
+class EngineBuildError(SetupError):
     """The compiled engine could not be built (no C compiler, or the compiler failed): the message says why and
     what to do."""
 
@@ -170,9 +172,10 @@ def build(folder: Path | None = None) -> Path:
         except OSError as exc:
             raise EngineBuildError(f"could not run the C compiler {cc!r} ({exc}); set CC to a working one") from None
         if run.returncode != 0 or not out.is_file():
+            said = (run.stderr or run.stdout).strip()[-2000:] or "(it printed nothing)"
             raise EngineBuildError(
-                f"the C compiler {cc!r} failed to build the engine (exit {run.returncode}):\n"
-                + (run.stderr or run.stdout).strip()[-2000:]
+                f"the C compiler {cc!r} failed to build the engine (exit {run.returncode}); set CC to a working C "
+                f"compiler, or run with --engine reference (slow). The compiler said:\n{said}"
             )
         os.replace(out, target)  # atomic: a concurrent process loads either no library or a whole one
     prune_engines(folder)
