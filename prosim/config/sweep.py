@@ -145,7 +145,7 @@ class SweepSpec(FrozenModel):
         "about a millisecond per design",
     )
     engine: Literal["compiled", "reference"] = Field(
-        default="compiled", description="compiled (numba, default) or reference (scipy, the oracle; slow)"
+        default="compiled", description="compiled (C, default) or reference (scipy, the oracle; slow)"
     )
 
     @field_validator("axes")

@@ -1,11 +1,12 @@
 """Outputs, phase variable, impact-smooth blending, feedback linearization, the prosthetic knee's PD and torque
 saturation (docs/model.md sections 7-8).
 
-One module on purpose (about 590 lines): the closed loop, one small function per construction, compiled as one
-unit into the engine; the blending's step start and the constructions all work on the same packed output rows.
+One module on purpose (about 570 lines): the closed loop, one small function per construction, ported as one
+unit into the C engine; the blending's step start and the constructions all work on the same packed output rows.
 
 Everything here takes the domain as plain arrays (the architecture's "engine is data"), so the reference
-path calls these functions with numpy and the compiled engine compiles the same code:
+path calls these functions with numpy and the compiled engine runs their C port (``prosim/simulate/c/closed_loop.c``,
+statement by statement, with the same workspace):
 
 - ``p`` (N_PARAMS,): the parameter vector of prosim.model.parameters (a roll-over stance foot adds its terms to
   M and bias, prosim.model.feet);
@@ -78,8 +79,8 @@ N_ROW = 8
 Workspace = namedtuple(
     "Workspace", ("T", "M", "R", "R_h", "Minv", "A", "Ainv", "gj", "rhs", "u", "F", "F_h", "ddq", "X", "B")
 )
-"""Scratch arrays of one closed-loop evaluation, allocated once per integration (``new_workspace``): the
-compiled engine then evaluates the closed loop without touching the heap. ``u`` and ``ddq`` hold the result."""
+"""Scratch arrays of one closed-loop evaluation (``new_workspace``; the C engine's ``Workspace`` struct has the
+same fields, on the stack). ``u`` and ``ddq`` hold the result."""
 
 
 def new_workspace():
@@ -214,8 +215,8 @@ def step_start(x0, p, codes, coeffs, ctrl):
 
 
 def step_start_into(x0, p, codes, coeffs, ctrl, ws, step):
-    """``step_start`` into ``step`` (N_STEP,), zeroed first; ``ws`` (``new_workspace``) its scratch: nothing
-    allocated (the compiled engine calls it without numba's runtime)."""
+    """``step_start`` into ``step`` (N_STEP,), zeroed first; ``ws`` (``new_workspace``) its scratch (the
+    compiled engine's port allocates nothing)."""
     for i in range(step.size):
         step[i] = 0.0
     q, dq = x0[:4], x0[4:]
@@ -261,7 +262,7 @@ def knee_pd(q, dq, p, codes, coeffs, ctrl, step, output):
 
 def _condition(R, M, outputs, inputs, ws):
     """The decoupling matrix A = (J M^-1)[outputs, inputs] and its 1-norm condition number ||A||_1 ||A^-1||_1
-    (NaN or inf for a singular A; NaN, compiled, for an M that is not numerically positive definite, which a
+    (NaN or inf for a singular A; NaN, in the C engine, for an M that is not numerically positive definite, which a
     mass matrix with positive masses never is); A is left in ``ws.A`` (leading block).
 
     M is symmetric, so row r of J M^-1 solves M a = J[outputs[r]]: one LDL^T factorization, no inverse of M.

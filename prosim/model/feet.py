@@ -7,8 +7,7 @@ arc's bottom). The generated model (``prosim.model._generated``) holds the expre
 rolling motion, the swing arc's points and Jacobians, J_com and its curvature); this module chooses between them
 and assembles the rolling foot's terms of M and bias from them (``add_arc_terms``). A domain whose feet are both
 points takes exactly the point-foot code paths: its callers test ``has_arc`` / ``stance_arc`` first, and nothing
-here adds an operation to them. Everything is ``jitable`` and allocates nothing (the compiled
-integration loop runs without numba's runtime).
+here adds an operation to them. The compiled engine's port is ``prosim/simulate/c/hybrid.c``.
 """
 
 from __future__ import annotations

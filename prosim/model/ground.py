@@ -2,8 +2,8 @@
 
 The stance foot is pinned, so the ground supplies whatever force holds it: the rate of change of the walker's
 linear momentum plus its weight, F = m (a_com + g e_z), a_com = J_com(q) q'' + d/dt(J_com) q'. In single
-support only the stance foot touches the ground, so F is the ground reaction force. ``jitable``: the reference
-path evaluates it with numpy, the compiled engine compiles it into its contact kernel.
+support only the stance foot touches the ground, so F is the ground reaction force. The reference
+path evaluates it with numpy, the compiled engine its C port (``prosim/simulate/c/hybrid.c``) in its contact kernel.
 """
 
 from __future__ import annotations

@@ -1,9 +1,10 @@
 """A run's figures drawn by helpers forked before the run is computed (``prosim simulate``'s default).
 
 Drawing the figures costs the import of matplotlib and the drawing itself, after the run. Helpers forked as the
-command starts import matplotlib and the figure code while this process loads numba and finds the orbit (on
-another core), then each draws its share of the figures from the run folder (``prosim.render.figures.draw_share``).
-This module imports neither matplotlib nor numba, so that the fork happens before both.
+command starts import matplotlib and the figure code while this process loads the engine and finds the orbit
+(on another core), then each draws its share of the figures from the run folder
+(``prosim.render.figures.draw_share``). This module imports neither matplotlib nor the analysis, so that the
+fork happens before both.
 """
 
 from __future__ import annotations

@@ -58,10 +58,10 @@ def draw_in_parallel(
 
     Each figure is drawn on its own Agg canvas from data the fork copied, so a forked helper needs nothing
     sent to it and nothing back but "done" (its files are the same bytes this process would write). A helper
-    runs only matplotlib and numpy: never numba or LLVM (the reason prosim's sweep workers are spawned, not
-    forked) and never the terminal (its stdout and stderr are /dev/null, so a lock a spinner thread of the
-    parent held at the fork cannot block it). Where fork is not available (not Linux), or a helper fails or
-    dies, this process draws that helper's share itself, so errors surface here as they would without helpers.
+    runs only matplotlib and numpy: never the engine and never the terminal (its stdout and stderr are
+    /dev/null, so a lock a spinner thread of the parent held at the fork cannot block it). Where fork is not
+    available (not Linux), or a helper fails or dies, this process draws that helper's share itself, so errors
+    surface here as they would without helpers.
     """
     groups = share_out(names, workers, cost)
     if len(groups) == 1 or not _can_fork():
@@ -90,45 +90,50 @@ def _can_fork() -> bool:
 class Prestarted:
     """Helpers forked *before* the numerical work, that import the drawing code while this process computes.
 
-    ``Prestarted(workers, target)`` forks ``workers`` processes at once (on Linux; none elsewhere). Each imports
-    ``target`` ("module:function", or a function the fork copies) meanwhile, then waits for one job:
+    ``Prestarted(workers, target)`` forks one process at once (on Linux; none elsewhere), which imports ``target``
+    ("module:function", or a function the fork copies) meanwhile and then forks the other ``workers - 1`` from
+    itself, so the drawing code is imported once, not once per helper (on a 2-core machine the second import
+    competed with the run for the CPU). Each helper then waits for one job:
     :meth:`submit` sends every helper the same arguments plus its index and the helper count, :meth:`collect`
     gathers what each ``target(*args, k, n)`` returned (a list, or None where a helper failed, died or did not
-    answer within ``HELPER_TIMEOUT_S``); :meth:`run` is both. Forking before
-    numba is imported is what makes this safe: the helpers never hold LLVM or the engine, only what a fresh
-    interpreter running the drawing code holds. Their stdout and stderr are /dev/null; :meth:`close` (or leaving a
+    answer within ``HELPER_TIMEOUT_S``); :meth:`run` is both. Forking before the run starts is what makes this
+    safe: the helpers never hold the engine or a thread's lock, only what a fresh interpreter running the drawing
+    code holds. Their stdout and stderr are /dev/null; :meth:`close` (or leaving a
     ``with`` block) stops the ones not used.
     """
 
     def __init__(self, workers: int, target: str | Callable[..., list]):
-        self._helpers: list[tuple[multiprocessing.process.BaseProcess, Connection]] = []
+        self._process: multiprocessing.process.BaseProcess | None = None
+        self._conns: list[Connection] = []
         if workers < 1 or not _can_fork():
             return
         context = multiprocessing.get_context("fork")
-        for _ in range(workers):
-            here, there = context.Pipe(duplex=True)
-            helper = context.Process(target=_serve, args=(target, there), daemon=True)
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", DeprecationWarning)
-                helper.start()
+        pipes = [context.Pipe(duplex=True) for _ in range(workers)]
+        # one process imports the drawing code, then forks the other helpers from itself: the import is paid once
+        helper = context.Process(target=_serve_all, args=(target, [there for _, there in pipes]), daemon=True)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", DeprecationWarning)
+            helper.start()
+        for _, there in pipes:
             there.close()
-            self._helpers.append((helper, here))
+        self._process = helper
+        self._conns = [here for here, _ in pipes]
 
     @property
     def workers(self) -> int:
-        return len(self._helpers)
+        return len(self._conns)
 
     def submit(self, *args: object) -> None:
         """Send every helper its job: ``target(*args, k, n)``."""
-        n = len(self._helpers)
-        for k, (_, conn) in enumerate(self._helpers):
+        n = len(self._conns)
+        for k, conn in enumerate(self._conns):
             with contextlib.suppress(BrokenPipeError, OSError):  # it died: its answer is None
                 conn.send((*args, k, n))
 
     def collect(self) -> list[list | None]:
         """Every helper's answer, in helper order (None for one that failed); ends the helpers."""
         answers: list[list | None] = []
-        for _, conn in self._helpers:
+        for conn in self._conns:
             answer = None
             try:
                 if conn.poll(HELPER_TIMEOUT_S):  # never wait on a helper that hangs
@@ -145,15 +150,17 @@ class Prestarted:
         return self.collect()
 
     def close(self) -> None:
-        for helper, conn in self._helpers:
+        for conn in self._conns:
             with contextlib.suppress(BrokenPipeError, OSError):
                 conn.send(None)
             conn.close()
+        self._conns = []
+        helper, self._process = self._process, None
+        if helper is not None:  # the first helper; the ones it forked end on their own (their pipes are closed)
             helper.join(timeout=1.0)
             if helper.is_alive():
                 helper.terminate()
                 helper.join()
-        self._helpers = []
 
     def __enter__(self) -> Prestarted:
         return self
@@ -162,23 +169,44 @@ class Prestarted:
         self.close()
 
 
-def _serve(target: str | Callable[..., list], conn: Connection) -> None:
-    """A :class:`Prestarted` helper: import ``target``, answer one job (or none), exit without exit handlers
-    (they would flush the parent's copied stdio, which a spinner's lock may hold). It never touches the
-    terminal: its stdout and stderr are /dev/null."""
+def _serve_all(target: str | Callable[..., list], conns: list[Connection]) -> None:
+    """The first :class:`Prestarted` helper: import ``target``, fork one helper from itself for each further
+    pipe (each then holds the imported code without importing it again), answer its own job, exit. None of them
+    touches the terminal: their stdout and stderr are /dev/null."""
     with open(os.devnull, "w") as null, contextlib.redirect_stdout(null), contextlib.redirect_stderr(null):
-        answer = None
+        function: Callable[..., list] | None = None
         try:
-            function = target
-            if isinstance(function, str):
-                module, name = function.split(":")
+            if isinstance(target, str):
+                module, name = target.split(":")
                 function = getattr(importlib.import_module(module), name)
-            job = conn.recv()
-            if job is not None:
-                answer = function(*job)
-        except BaseException:  # noqa: BLE001 - the parent draws this share itself and raises the error there
-            answer = None
-        with contextlib.suppress(BrokenPipeError, OSError):
-            conn.send(answer)
-        conn.close()
+            else:
+                function = target
+        except BaseException:  # noqa: BLE001 - every helper answers None: the parent draws everything itself
+            function = None
+        mine = conns[0]
+        for k in range(1, len(conns)):
+            if os.fork() == 0:  # a forked helper serves pipe k alone
+                for j, other in enumerate(conns):
+                    if j != k:
+                        other.close()
+                _answer(function, conns[k])
+                os._exit(0)
+        for other in conns[1:]:
+            other.close()
+        _answer(function, mine)
     os._exit(0)
+
+
+def _answer(function: Callable[..., list] | None, conn: Connection) -> None:
+    """Wait for one job on ``conn`` (or none), answer it: the function's list, or None if it failed (the parent
+    then draws this share itself and raises the error there)."""
+    answer = None
+    try:
+        job = conn.recv()
+        if job is not None and function is not None:
+            answer = function(*job)
+    except BaseException:  # noqa: BLE001 - the parent draws this share itself and raises the error there
+        answer = None
+    with contextlib.suppress(BrokenPipeError, OSError):
+        conn.send(answer)
+    conn.close()

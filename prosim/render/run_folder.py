@@ -13,15 +13,18 @@ from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 from types import MappingProxyType
+from typing import TYPE_CHECKING
 
 import numpy as np
 import yaml
 
 from prosim.analysis.record import RunRecord
-from prosim.analysis.run import RunResult
 from prosim.analysis.trajectory import contact_arrays, trajectory_arrays
 from prosim.config import Design, Subject, dump_yaml, parse_design, parse_subject
 from prosim.errors import DesignError, ProsimError
+
+if TYPE_CHECKING:  # the figure helpers import this module: not the analysis, and scipy.optimize with it
+    from prosim.analysis.run import RunResult
 
 
 def _parsed(text: str, parse):

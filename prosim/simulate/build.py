@@ -40,7 +40,7 @@ bit for bit on every x86-64 or ARM machine. ``-fno-math-errno`` only lets ``sqrt
 
 LIBRARY = "prosim_engine.so"
 
-BUILD_SECONDS = 5
+BUILD_SECONDS = 2
 """Roughly how long the build takes on 2 cores (what the compile notice says)."""
 
 

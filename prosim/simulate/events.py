@@ -1,9 +1,9 @@
 """The hybrid edge, written once for both engines: the guard, the fall monitors and the reset (docs/model.md
 sections 5 and 6).
 
-Every function is ``jitable``: the reference path calls them with numpy, the compiled engine compiles the same
-code into its integration loop (as it does the control law). A ``Transition`` (prosim.simulate.system) names its
-guard and its reset by the integer kinds below; both engines dispatch on them.
+The reference path calls these functions with numpy; the compiled engine runs their C port
+(``prosim/simulate/c/hybrid.c``) in its integration loop, as it does the control law's. A ``Transition``
+(prosim.simulate.system) names its guard and its reset by the integer kinds below; both engines dispatch on them.
 
 A step ends at the first downward zero of one of the ``N_MONITORS`` signed monitors (``monitor``): the
 guard's (the swing-foot height; a zero while the swing foot is not yet ahead, ``strike_armed``, is scuffing and

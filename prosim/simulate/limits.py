@@ -2,8 +2,8 @@
 
 A module of constants and nothing else, the one definition of each: the thresholds, the integer status codes
 the engines return, their names (the codes of ``result.json``) and the sentences a designer reads. The compiled
-engine reads it, and its cache is keyed on this file (``prosim._jit.ENGINE_SOURCES``), not on the system
-builder, which would recompile the engine at every edit.
+engine's constants header is written from it when the engine is built (prosim.simulate.build), and the build is
+keyed on that header.
 """
 
 from __future__ import annotations

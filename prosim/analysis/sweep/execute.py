@@ -1,8 +1,8 @@
 """Running a sweep: the designs not yet stored, on this process, on worker processes or on Dask, into the store.
 
-Workers are long-lived: a ``ProcessPoolExecutor`` on the ``spawn`` context (never ``fork``: the parent has
-numba and its LLVM loaded), each worker warming the compiled engine once (about 1 s from numba's cache; if numba's
-cache index says the engine would compile, the parent compiles it first, once, announced), then
+Workers are long-lived: a ``ProcessPoolExecutor`` on the ``spawn`` context (never ``fork``: a forked worker
+would inherit the parent's threads and their locks), each worker loading the compiled engine once (a shared
+library; if the cache lacks this engine's build, the parent builds it first, once, announced), then
 computing chunks of designs (:func:`~prosim.analysis.sweep.compute.run_chunk`). Workers only compute and
 return rows; the parent inserts each chunk's rows into the store and commits, so a killed sweep keeps every
 chunk that came back. With ``--dask`` the same chunks go to a Dask cluster through ``Client.map``. Ctrl-C or
