@@ -356,7 +356,7 @@ def test_a_failing_c_compiler_is_a_clear_error_with_exit_code_2(tmp_path, monkey
     cc.chmod(0o755)
     monkeypatch.setenv("CC", str(cc))
     monkeypatch.setenv("PROSIM_CACHE_DIR", str(tmp_path / "cache"))
-    monkeypatch.setattr(compiled, "_LIB", None)  # as in a fresh process: the engine is not loaded yet
+    monkeypatch.setattr(compiled, "_LIBS", {})  # as in a fresh process: the engine is not loaded yet
     design = Path(__file__).resolve().parents[1] / "designs" / "paper" / "H1.yaml"
     result = runner.invoke(cli.app, ["simulate", str(design), "--out", str(tmp_path / "run"), "--no-figures"])
     assert result.exit_code == 2, result.output

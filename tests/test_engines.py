@@ -194,11 +194,30 @@ def test_a_fresh_cache_is_predicted_to_build_and_a_built_one_to_load(tmp_path, m
     from prosim.simulate.engines import compile_forecast
 
     compiled.warm_up()
-    assert compile_forecast() == "loads" and build.library_path().is_file()
+    assert compile_forecast() == "loads" and all(build.library_path(v).is_file() for v in build.LIBRARIES)
     monkeypatch.setenv("PROSIM_CACHE_DIR", str(tmp_path))
     assert compile_forecast() == "compiles"
-    assert build.build() == build.library_path() == tmp_path / build.engine_dir().name / build.LIBRARY
+    built = build.build()
+    assert built == {v: build.library_path(v) for v in build.LIBRARIES}
+    assert all(path.parent == tmp_path / build.engine_dir().name for path in built.values())
     assert compile_forecast() == "loads"
+
+
+@pytest.mark.parametrize("name", ["H1", "P1"])
+def test_the_point_foot_build_computes_what_the_full_build_does(name, monkeypatch):
+    """Point-foot domains run the build without the roll-over feet's code (prosim.simulate.build.LIBRARIES):
+    the same period, bit for bit, as the full build."""
+    system, settings, x = _orbit(name)
+    assert compiled._library_for(system.domains[0].p) is compiled.library("point_feet")
+    ends = {}
+    for variant in ("point_feet", "full"):
+        monkeypatch.setattr(compiled, "_library_for", lambda p, v=variant: compiled.library(v))
+        xs, d = x, 0
+        for _ in system.domains:
+            seg = compiled.integrate_domain(system.domains[d], xs, settings)
+            xs, d = seg.x_plus, system.next_domain(d)
+        ends[variant] = xs
+    assert np.array_equal(ends["point_feet"], ends["full"])
 
 
 def test_the_build_is_keyed_on_every_source_the_constants_and_the_flags(monkeypatch):
@@ -228,7 +247,7 @@ def test_without_a_c_compiler_the_error_names_the_fix(tmp_path, monkeypatch):
     monkeypatch.setattr(build.shutil, "which", lambda name: None)
     with pytest.raises(build.EngineBuildError, match="apt install gcc.*--engine reference"):
         build.build(tmp_path / "engine")
-    assert not (tmp_path / "engine" / build.LIBRARY).exists()
+    assert not any((tmp_path / "engine" / name).exists() for name, _ in build.LIBRARIES.values())
 
 
 @pytest.mark.slow

@@ -38,7 +38,14 @@ FLAGS = ("-O2", "-std=gnu11", "-fPIC", "-shared", "-ffp-contract=off", "-fno-fas
 """Optimized, IEEE arithmetic in the order written (no fused multiply-adds, no reassociation): the same results
 bit for bit on every x86-64 or ARM machine. ``-fno-math-errno`` only lets ``sqrt`` skip setting errno."""
 
-LIBRARY = "prosim_engine.so"
+LIBRARIES = {
+    "full": ("prosim_engine.so", ()),
+    "point_feet": ("prosim_engine_point_feet.so", ("PROSIM_POINT_FEET_ONLY",)),
+}
+"""The engine's two builds, from the same sources: ``full`` and ``point_feet``, the roll-over feet's code compiled
+out (``PROSIM_POINT_FEET_ONLY`` in hybrid.c). A domain whose feet are both points runs the second
+(prosim.simulate.compiled), so that the roll-over feet cost the paper's point-foot walkers nothing
+(benchmarks/point_feet.py measures it: they compute the same states, bit for bit)."""
 
 BUILD_SECONDS = 2
 """Roughly how long the build takes on 2 cores (what the compile notice says)."""
@@ -135,24 +142,26 @@ def engine_dir() -> Path:
     return cache_root() / f"c-engine-{engine_key()}"
 
 
-def library_path() -> Path:
-    return engine_dir() / LIBRARY
+def library_path(variant: str = "full") -> Path:
+    """Where the cache holds the engine's ``variant`` (``LIBRARIES``) for these sources."""
+    return engine_dir() / LIBRARIES[variant][0]
 
 
 def is_built() -> bool:
     """Whether this process will load the engine (True) or build it first (False)."""
-    return library_path().is_file()
+    return all(library_path(v).is_file() for v in LIBRARIES)
 
 
-def build(folder: Path | None = None) -> Path:
-    """Compile the engine into ``folder`` (default ``engine_dir()``) unless it is there; returns the library.
+def build(folder: Path | None = None) -> dict[str, Path]:
+    """Compile the engine's builds (``LIBRARIES``) into ``folder`` (default ``engine_dir()``) unless they are
+    there, both at once (two compiler processes); returns each variant's library.
 
     Raises ``EngineBuildError`` naming the fix when there is no C compiler or the build fails.
     """
     folder = engine_dir() if folder is None else folder
-    target = folder / LIBRARY
-    if target.is_file():
-        return target
+    targets = {v: folder / name for v, (name, _) in LIBRARIES.items()}
+    if all(t.is_file() for t in targets.values()):
+        return targets
     cc = compiler()
     if cc is None:
         raise EngineBuildError(
@@ -165,21 +174,30 @@ def build(folder: Path | None = None) -> Path:
         for name in SOURCES:
             shutil.copyfile(C_DIR / name, work / name)
         (work / "constants.h").write_text(constants_header(), encoding="utf-8")
-        out = work / LIBRARY
-        cmd = [cc, *FLAGS, "-o", str(out), str(work / "engine.c"), "-lm"]
-        try:
-            run = subprocess.run(cmd, capture_output=True, text=True, check=False)
-        except OSError as exc:
-            raise EngineBuildError(f"could not run the C compiler {cc!r} ({exc}); set CC to a working one") from None
-        if run.returncode != 0 or not out.is_file():
-            said = (run.stderr or run.stdout).strip()[-2000:] or "(it printed nothing)"
-            raise EngineBuildError(
-                f"the C compiler {cc!r} failed to build the engine (exit {run.returncode}); set CC to a working C "
-                f"compiler, or run with --engine reference (slow). The compiler said:\n{said}"
-            )
-        os.replace(out, target)  # atomic: a concurrent process loads either no library or a whole one
+        runs = {}
+        for variant, (name, defines) in LIBRARIES.items():
+            cmd = [cc, *FLAGS, *(f"-D{d}" for d in defines), "-o", str(work / name), str(work / "engine.c"), "-lm"]
+            try:
+                runs[variant] = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+            except OSError as exc:
+                for started in runs.values():
+                    started.kill()
+                raise EngineBuildError(
+                    f"could not run the C compiler {cc!r} ({exc}); set CC to a working one"
+                ) from None
+        said = {v: run.communicate()[0] for v, run in runs.items()}
+        for variant, run in runs.items():
+            out = work / LIBRARIES[variant][0]
+            if run.returncode != 0 or not out.is_file():
+                text = said[variant].strip()[-2000:] or "(it printed nothing)"
+                raise EngineBuildError(
+                    f"the C compiler {cc!r} failed to build the engine (exit {run.returncode}); set CC to a working "
+                    f"C compiler, or run with --engine reference (slow). The compiler said:\n{text}"
+                )
+        for variant, target in targets.items():  # atomic: a concurrent process loads no library or a whole one
+            os.replace(work / LIBRARIES[variant][0], target)
     prune_engines(folder)
-    return target
+    return targets
 
 
 STALE_DAYS = 30

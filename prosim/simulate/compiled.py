@@ -21,12 +21,13 @@ computes the same numbers: on the 30 shipped designs its orbits, radii and metri
 from __future__ import annotations
 
 import ctypes
+from pathlib import Path
 
 import numpy as np
 
 from prosim.control.forms import N_COEFFS
 from prosim.control.law import EPS, KD, KP, N_CTRL, N_ROW, N_STEP, U_MAX, V_HIP, V_TARGET
-from prosim.model._generated import N_PARAMS, swing_foot_x
+from prosim.model._generated import FOOT_ON, N_PARAMS, P_STANCE_FOOT, P_SWING_FOOT, swing_foot_x
 from prosim.model.ground import N_CONTACT
 from prosim.simulate import build
 from prosim.simulate.build import DOP853, RK45
@@ -45,9 +46,9 @@ _L = ctypes.c_long
 _D = ctypes.c_double
 
 
-def _load() -> ctypes.CDLL:
-    """Build (if needed) and load the engine; declare its entry points."""
-    lib = ctypes.CDLL(str(build.build()))
+def load_library(path: Path) -> ctypes.CDLL:
+    """Load the engine library at ``path`` and declare its entry points."""
+    lib = ctypes.CDLL(str(path))
     lib.prosim_engine_version.restype = ctypes.c_int
     if lib.prosim_engine_version() != ENGINE_VERSION:  # pragma: no cover - a library from another interface
         raise build.EngineBuildError(
@@ -72,15 +73,22 @@ def _load() -> ctypes.CDLL:
     return lib
 
 
-_LIB: ctypes.CDLL | None = None
+_LIBS: dict[str, ctypes.CDLL] = {}
 
 
-def library() -> ctypes.CDLL:
-    """The loaded engine (built at the first call of a process if this engine's build is not in the cache)."""
-    global _LIB
-    if _LIB is None:
-        _LIB = _load()
-    return _LIB
+def library(variant: str = "full") -> ctypes.CDLL:
+    """The loaded engine, ``full`` or ``point_feet`` (prosim.simulate.build.LIBRARIES), built at the first call
+    of a process if this engine's builds are not in the cache."""
+    if not _LIBS:
+        _LIBS.update({v: load_library(path) for v, path in build.build().items()})
+    return _LIBS[variant]
+
+
+def _library_for(p: np.ndarray) -> ctypes.CDLL:
+    """The build that runs a domain of parameters ``p``: without the roll-over feet's code when both feet are
+    points (the same results, bit for bit, and none of that code's cost)."""
+    point = p[P_STANCE_FOOT + FOOT_ON] == 0.0 and p[P_SWING_FOOT + FOOT_ON] == 0.0
+    return library("point_feet" if point else "full")
 
 
 def _f64(a, shape: tuple[int, ...] | None = None, name: str = "array") -> np.ndarray:
@@ -111,8 +119,8 @@ def _domain(p, codes, coeffs, ctrl) -> tuple[np.ndarray, np.ndarray, np.ndarray,
 def _integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, capacity):
     """``integrate`` with the recording's first capacity: the engine's call (run again with room when the
     recording fills), then the impact."""
-    lib = library()
     x0, (p, codes, coeffs, ctrl) = _f64(x0, (8,), "x0"), _domain(p, codes, coeffs, ctrl)
+    lib = _library_for(p)
     step, x_end, info = np.empty(N_STEP), np.empty(8), np.zeros(4)
     while True:
         ts, xs = np.empty(capacity), np.empty((capacity, 8))
@@ -222,14 +230,14 @@ def reset(x_minus, p):
     """The edge's reset (prosim.simulate.events.reset): the post-impact, relabeled state (8,) from the state at
     the strike."""
     x_minus, p, x_plus = _f64(x_minus, (8,), "x_minus"), _f64(p, (N_PARAMS,), "p"), np.empty(8)
-    library().prosim_reset(*_addr(x_minus, p, x_plus))
+    _library_for(p).prosim_reset(*_addr(x_minus, p, x_plus))
     return x_plus
 
 
 def step_start(x0, p, codes, coeffs, ctrl):
     """prosim.control.law.step_start in the engine: what the post-impact state ``x0`` fixes for its step."""
     x0, (p, codes, coeffs, ctrl), step = _f64(x0, (8,), "x0"), _domain(p, codes, coeffs, ctrl), np.empty(N_STEP)
-    library().prosim_step_start(*_addr(x0, p, codes, coeffs, ctrl, step))
+    _library_for(p).prosim_step_start(*_addr(x0, p, codes, coeffs, ctrl, step))
     return step
 
 
@@ -242,7 +250,7 @@ def _contact_many(xs, p, mode, codes, coeffs, ctrl, step):
     if xs.shape != (n, 8):
         raise ValueError(f"the compiled engine needs states of shape (N, 8), got {xs.shape}")
     u, ddq, contact = np.empty((n, 4)), np.empty((n, 4)), np.empty((n, N_CONTACT))
-    library().prosim_contact_many(n, *_addr(xs, p), int(mode), *_addr(codes, coeffs, ctrl, step, u, ddq, contact))
+    _library_for(p).prosim_contact_many(n, *_addr(xs, p), int(mode), *_addr(codes, coeffs, ctrl, step, u, ddq, contact))
     return u, ddq, contact
 
 
@@ -269,7 +277,7 @@ def control_law(q, dq, p, mode, codes, coeffs, ctrl, step):
     x, step = _f64(np.concatenate((q, dq)), (8,), "(q, dq)"), _f64(step, (N_STEP,), "step")
     p, codes, coeffs, ctrl = _domain(p, codes, coeffs, ctrl)
     u, ddq = np.empty(4), np.empty(4)
-    cond = library().prosim_control_law(*_addr(x, p), int(mode), *_addr(codes, coeffs, ctrl, step, u, ddq))
+    cond = _library_for(p).prosim_control_law(*_addr(x, p), int(mode), *_addr(codes, coeffs, ctrl, step, u, ddq))
     return u, ddq, cond
 
 
@@ -286,7 +294,7 @@ def condition(R, M, outputs, inputs):
 def monitor(k, x, p, drop=0.0):
     """prosim.simulate.events.monitor in the engine (its collapse height from ``p``)."""
     x, p = _f64(x, (8,), "x"), _f64(p, (N_PARAMS,), "p")
-    return library().prosim_monitor(int(k), *_addr(x, p), float(drop))
+    return _library_for(p).prosim_monitor(int(k), *_addr(x, p), float(drop))
 
 
 def collapse_height(p):

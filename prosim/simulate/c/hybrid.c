@@ -14,11 +14,21 @@ static double walker_mass(const double *p)
            + p[P_SWING_THIGH + LINK_MASS] + p[P_SWING_CALF + LINK_MASS];
 }
 
+#ifdef PROSIM_POINT_FEET_ONLY
+/* benchmarks/point_feet.py builds the engine with this defined: the roll-over feet's code compiled out, to measure
+ * what it costs point-foot designs (their results are the same: every arc branch tests these first) */
+static int stance_arc(const double *p) { return (void)p, 0; }
+
+static int swing_arc(const double *p) { return (void)p, 0; }
+
+static int has_arc(const double *p) { return (void)p, 0; }
+#else
 static int stance_arc(const double *p) { return p[P_STANCE_FOOT + FOOT_ON] != 0.0; }
 
 static int swing_arc(const double *p) { return p[P_SWING_FOOT + FOOT_ON] != 0.0; }
 
 static int has_arc(const double *p) { return p[P_STANCE_FOOT + FOOT_ON] != 0.0 || p[P_SWING_FOOT + FOOT_ON] != 0.0; }
+#endif
 
 static double swing_shank_angle(const double *q)
 {
