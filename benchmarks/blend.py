@@ -16,8 +16,6 @@ import os
 import platform
 from pathlib import Path
 
-os.environ.setdefault("NUMBA_NUM_THREADS", "1")
-
 from run import median_time as median  # noqa: E402  (benchmarks/run.py: this script's folder is on sys.path)
 
 from prosim.analysis.run import simulate_design  # noqa: E402

@@ -8,7 +8,7 @@ point, Jacobian, eigenvalues) and in periods (ms a design / ms a period, a perio
 second over 1000 steps; then the wall time of a warm ``prosim simulate designs/paper/H1.yaml --no-figures`` in a
 fresh process, of the README's first design with and without figures, and the engine's first compile in a fresh
 process with an empty cache. Times are medians over the repeats, after a warm-up run. Writes the same as
-JSON. Single process, single thread (NUMBA_NUM_THREADS=1).
+JSON. Single process.
 """
 
 from __future__ import annotations
@@ -23,8 +23,6 @@ import sys
 import tempfile
 import time
 from pathlib import Path
-
-os.environ.setdefault("NUMBA_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 

@@ -6,9 +6,9 @@ The designs are P1 (designs/paper/P1.yaml) over a log grid of the knee gains aro
 N m/rad x kd 5-200 N m s/rad; nearly all of them walk), each starting from P1's fixed point (the sweep default), by
 default without the gait metrics (``metrics: false``; ``--metrics`` to include them). Prints the wall time of
 ``run_sweep`` into a fresh store (worker start-up, the base's solve and every commit included), the wall time
-per design, the mean compute time per design inside the workers, and the target (<= 30 s for 1000 designs on
-this machine). ``--profile K`` then profiles K of the designs in this process and prints where their time
-goes. The engine is compiled (or loaded from numba's cache) before the clock starts.
+per design, the mean compute time per design inside the workers, and issue 13's target (<= 12 s for 1000
+designs on the 2-core development machine). ``--profile K`` then profiles K of the designs in this process and
+prints where their time goes. The engine is built (or loaded from the cache) before the clock starts.
 """
 
 from __future__ import annotations
@@ -26,15 +26,14 @@ import tempfile
 import time
 from pathlib import Path
 
-os.environ.setdefault("NUMBA_NUM_THREADS", "1")
-
 import yaml  # noqa: E402
 
 from prosim.analysis.sweep import STORE_FILE, SweepStore, compute_design, load_sweep, run_sweep  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
-TARGET_S = 30.0
-"""Wall time for 1000 designs on this machine (2 cores), after the first compile."""
+TARGET_S = 12.0
+"""Issue 13's wall time for 1000 designs on the 2-core development machine, after the first build (0.1's
+target, before the faster orbit search, was 30 s)."""
 
 
 def spec_for(n: int, metrics: bool) -> dict:
@@ -81,7 +80,7 @@ def profile(plan, k: int) -> dict:
         return by_name.get(key, 0.0)
 
     stages = {
-        "compiled integrate (numba, whole steps)": cum("compiled.py:integrate"),
+        "compiled integrate (C, whole steps)": cum("compiled.py:integrate"),
         "orbit search incl. integrations": cum("orbit.py:find_periodic_orbit"),
         "  of which forward maps + Newton": cum("orbit.py:find_periodic_orbit") - cum("orbit.py:map_eigenvalues"),
         "  of which Newton's Jacobians": cum("orbit.py:map_jacobian"),

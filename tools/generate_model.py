@@ -237,7 +237,7 @@ def derive_arc_feet(ch):
     m (e0 (A' . c + A' . A'' dq0^2 + g A'_z) + dq0^2 J_com^T A'') for bias (c = J_com' dq; the terms in
     dq0 A' . (d J_com/dt - ...) cancel because J_com is a gradient). prosim.model.feet assembles them from
     ``com_jacobian``, ``com_curvature`` and ``stance_ankle_derivatives``: expanded in q they came to 720 lines,
-    which numba compiled into each of the engine's three closed-loop kernels (first compile +30 %)."""
+    which made the numba engine of 0.1 compile 30 % longer."""
     A = stance_ankle_position()
     dA, ddA = A.diff(q[0]), A.diff(q[0], 2)
     point = swing_arc_point(ch)
