@@ -146,7 +146,12 @@ def main() -> None:
             "compute_sum_s": sum(durations),
             "counts": run.counts,
             "target_s": TARGET_S * n / 1000,
-            "machine": {"python": sys.version.split()[0], "platform": platform.platform(), "cpus": os.cpu_count()},
+            "machine": {
+                "node": platform.node(),
+                "python": sys.version.split()[0],
+                "platform": platform.platform(),
+                "cpus": os.cpu_count(),
+            },
         }
         ideal = result["compute_sum_s"] / args.workers
         print(

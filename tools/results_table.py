@@ -168,6 +168,8 @@ def walking_table(data: dict) -> str:
 
 
 BENCHMARK = ROOT / "benchmarks" / "results.json"
+SWEEP_BENCHMARK = ROOT / "benchmarks" / "sweep_results.json"
+POINT_FEET_BENCHMARK = ROOT / "benchmarks" / "point_feet_results.json"
 
 
 def speed_table(data: dict) -> str:
@@ -200,8 +202,8 @@ def speed_table(data: dict) -> str:
         "",
         f"A warm `prosim simulate designs/paper/H1.yaml --no-figures` took {bench['warm_simulate_s']:.2f} s (whole "
         f"process), `prosim simulate {bench['first_design']}` {bench['warm_simulate_first_design_with_figures_s']:.2f} "
-        f"s with its figures and {bench['warm_simulate_first_design_s']:.2f} s without, and the first compile "
-        f"{bench['first_compile_s']:.1f} s.",
+        f"s with its figures and {bench['warm_simulate_first_design_s']:.2f} s without, and the engine's first build "
+        f"(a fresh process with an empty cache, both builds, imports included) {bench['first_compile_s']:.1f} s.",
     ]
     return "\n".join(lines) + "\n"
 
@@ -212,12 +214,51 @@ def passive_foot_table(data: dict) -> str:
     return designs_table(data, "designs/passive_foot/")
 
 
+def sweep_speed(data: dict) -> str:
+    """The sweep benchmark's last run (``benchmarks/sweep_results.json``, ``python benchmarks/sweep.py --out
+    benchmarks/sweep_results.json``), with the machine it ran on."""
+    run = json.loads(SWEEP_BENCHMARK.read_text())
+    m, counts = run["machine"], run["counts"]
+    verdicts = ", ".join(f"{n} `{v}`" for v, n in counts.items() if n)
+    return (
+        f"`benchmarks/sweep_results.json`: `python benchmarks/sweep.py --out benchmarks/sweep_results.json` on "
+        f"`{m['node']}` ({m['cpus']} cores, Python {m['python']}), {run['designs']} P1 designs on {run['workers']} "
+        f"workers, metrics {'on' if run['metrics'] else 'off'}: {run['wall_s']:.1f} s wall (issue 13's target "
+        f"{run['target_s']:.0f} s), {run['compute_mean_ms']:.1f} ms of compute a design on average (median "
+        f"{run['compute_median_ms']:.1f} ms); {verdicts}.\n"
+    )
+
+
+def point_feet_speed(data: dict) -> str:
+    """What the roll-over feet's code would cost point-foot designs (``benchmarks/point_feet_results.json``,
+    ``python benchmarks/point_feet.py --out benchmarks/point_feet_results.json``)."""
+    run = json.loads(POINT_FEET_BENCHMARK.read_text())
+    lines = [
+        f"`benchmarks/point_feet_results.json`: `python benchmarks/point_feet.py` on `{run['machine']}`, "
+        f"{run['rounds']} alternating rounds of {run['periods_per_round']} periods, ms a step:",
+        "",
+        "| design | full build, best | median | point-foot build, best | median | full / point-foot, best | median "
+        "| same states |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for name, r in run["designs"].items():
+        a, b = r["with arc feet"], r["point feet only"]
+        lines.append(
+            f"| {name} | {a['best_ms_per_step']:.4f} | {a['median_ms_per_step']:.4f} | {b['best_ms_per_step']:.4f} "
+            f"| {b['median_ms_per_step']:.4f} | {r['ratio_best']:.3f} | {r['ratio_median']:.3f} "
+            f"| {'yes' if r['same_states'] else 'NO'} |"
+        )
+    return "\n".join(lines) + "\n"
+
+
 BLOCKS = {
     "designs": designs_table,
     "walking": walking_table,
     "passive-foot": passive_foot_table,
     "simulate-h1": terminal_block,
     "speed": speed_table,
+    "sweep-speed": sweep_speed,
+    "point-feet-speed": point_feet_speed,
 }
 """The generated blocks by name."""
 
