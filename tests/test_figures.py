@@ -161,8 +161,9 @@ def test_prestarted_helpers_write_the_same_bytes_and_a_dead_one_leaves_all_to_th
         run_dir = Path(shutil.copytree(prosthetic_run, tmp_path / f"kill-{kill}"))
         helpers = start_figure_helpers()
         assert helpers.workers == min(2, os.cpu_count() or 1)
-        if kill:
-            victim = helpers._helpers[0][0]
+        if kill:  # the first helper, which imports the drawing code and forks the others
+            victim = helpers._process
+            assert victim is not None
             victim.kill()
             victim.join()
         paths = finish_figures(helpers, run_dir)
