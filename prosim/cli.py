@@ -127,14 +127,16 @@ def simulate(
     robustness: Annotated[bool, typer.Option("--robustness", help="Also bisect robustness margins (slower).")] = False,
 ) -> None:
     """Find the design's periodic walking orbit, judge its stability, write the run folder."""
+    from prosim.render.figure_helpers import finish_figures, start_figure_helpers
+
+    # forked first, before this process imports the analysis (about a second, scipy.optimize among it) and loads
+    # the engine: they import matplotlib and the figure code meanwhile, on the other core
+    helpers = start_figure_helpers(figures)
+
     from prosim.analysis.run import simulate_design
     from prosim.config import resolve_design
-    from prosim.render.figure_helpers import finish_figures, start_figure_helpers
     from prosim.render.run_folder import default_run_dir, write_run
     from prosim.render.tables import result_tables
-
-    # forked before the engine is loaded or compiled: they import matplotlib while this process finds the orbit
-    helpers = start_figure_helpers(figures)
 
     try:
         resolved = resolve_design(design)

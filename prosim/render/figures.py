@@ -674,9 +674,10 @@ def write_figures(
 
 #: The name of the animation among the drawing jobs (its file is ``walking.gif``).
 GIF = "walking.gif"
-#: Relative drawing time of each job (measured on S1), to give each process an even share.
+#: Relative time of each job (build, draw and write, measured on S1's run folder: tiles about 0.18 s on the
+#: 2-core development VM), to give each process an even share.
 DRAW_COST = MappingProxyType(
-    {"tiles": 1.0, "phase": 1.3, "outputs": 3.0, "torques": 1.2, "contact": 1.2, "eigenvalues": 0.8, GIF: 12.0}
+    {"tiles": 1.0, "phase": 1.9, "outputs": 2.4, "torques": 1.2, "contact": 1.2, "eigenvalues": 0.8, GIF: 12.0}
 )
 
 
