@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import platform
 import shutil
 import subprocess
 import tempfile
@@ -119,8 +120,10 @@ def compiler() -> str | None:
 
 
 def engine_key() -> str:
-    """The content hash the built engine is keyed on: the sources, the constants header and the flags."""
-    digest = hashlib.sha256()
+    """The content hash the built engine is keyed on: the sources, the constants header, the flags and the
+    machine's architecture and system (a cache folder shared by machines of another kind never loads a library
+    built for this one)."""
+    digest = hashlib.sha256(f"{platform.system()} {platform.machine()}".encode())
     for name in SOURCES:
         digest.update((C_DIR / name).read_bytes())
     digest.update(constants_header().encode())
