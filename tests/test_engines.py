@@ -95,7 +95,7 @@ def test_engines_give_the_same_eigenvalues(name):
 @pytest.mark.parametrize("name", ["H1", "P1"])
 def test_engines_give_the_same_torques_along_a_step(name):
     """The metrics' and figures' closed loop along a trajectory: each engine's own (the reference path never
-    runs numba), the same torques and accelerations."""
+    runs the C engine), the same torques and accelerations."""
     system, settings, x = _orbit(name)
     for domain in system.domains:
         seg = compiled.integrate_domain(domain, x, settings)

@@ -1,7 +1,7 @@
 """Sweeps: specs and their expansion, the store (resume, kill -9, Ctrl-C), parallel = serial, Dask, CLI, figures.
 
 The designs are P1 variants over the knee damping kd: each costs 0.1-0.5 s with the compiled engine; a fresh
-process (a worker, or `python -m prosim sweep`) needs 1-3 s to start and load the engine from numba's cache.
+process (a worker, or `python -m prosim sweep`) needs about a second to start and load the engine.
 """
 
 from __future__ import annotations
