@@ -281,3 +281,38 @@ def test_another_checkout_loads_the_same_build(tmp_path):
     warm = run(other)
     assert Path(warm["file"]).resolve().parent == (other / "prosim").resolve(), warm
     assert warm["before"] == "loads" and warm["library"] == cold["library"] and warm["built"] == cold["built"], warm
+
+
+@pytest.mark.parametrize("method", ["DOP853", "RK45"])
+def test_event_location_finds_a_bracketed_zero_and_no_event_without_a_sign_change(method):
+    """Brent's method on a step's dense output (the engine's event location): a joint speed rising linearly
+    through the 100 rad/s limit crosses it half-way; an interpolant whose monitor keeps its sign has no event
+    (NaN, as scipy's brentq raises and the reference path skips it; before 0.2 it returned t = 0, the step's
+    start)."""
+    from prosim.simulate.limits import DIVERGED
+
+    p = build_system(resolve_design(DESIGNS / "paper" / "H1.yaml")).domains[0].p
+    code = compiled.METHODS[method]
+    t_old, h = 0.3, 0.01
+    y_old = np.zeros(8)
+    y_old[4] = 99.5
+    F = np.zeros((7, 8)) if method == "DOP853" else np.zeros((8, 4))
+    if method == "DOP853":
+        F[0, 4] = 1.0  # the interpolant is y_old + F[0] x + (terms of the zero rows), x = (t - t_old) / h
+    else:
+        F[4, 0] = 1.0 / h  # y_old + h F[:, 0] x
+    t = compiled.brent(DIVERGED, t_old, t_old + h, code, t_old, h, y_old, F, p)
+    assert_allclose(t, t_old + 0.5 * h, rtol=0, atol=1e-15)
+    y_old[4] = 50.0  # 50.5 rad/s at most: the monitor stays positive over the step
+    assert np.isnan(compiled.brent(DIVERGED, t_old, t_old + h, code, t_old, h, y_old, F, p))
+
+
+def test_the_engines_small_entry_points_refuse_indices_and_coefficients_out_of_range():
+    """What the C code would read past an array's end is a ValueError here."""
+    R, M = np.zeros((4, 8)), np.eye(4)
+    with pytest.raises(ValueError, match="indices 0 to 3"):
+        compiled.condition(R, M, np.array([-1]), np.array([0]))
+    with pytest.raises(ValueError, match="takes 8 coefficients"):
+        compiled.form_values(5, np.zeros(6), np.array([0.3]))
+    with pytest.raises(ValueError, match="form code 9"):
+        compiled.form_values(9, np.zeros(8), np.array([0.3]))

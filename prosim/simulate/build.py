@@ -60,6 +60,8 @@ class EngineBuildError(SetupError):
 
 def _define(name: str, value: object) -> str:
     if isinstance(value, float):
+        if not np.isfinite(value):  # inf and nan are not C literals
+            raise ValueError(f"{name} = {value!r}: the engine's constants must be finite")
         return f"#define {name} {value!r}"
     return f"#define {name} {int(value)}"  # type: ignore[call-overload]
 
@@ -129,6 +131,7 @@ def engine_key() -> str:
         digest.update((C_DIR / name).read_bytes())
     digest.update(constants_header().encode())
     digest.update(" ".join(FLAGS).encode())
+    digest.update(repr(sorted(LIBRARIES.items())).encode())
     return digest.hexdigest()[:16]
 
 

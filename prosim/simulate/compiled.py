@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from prosim.control.forms import N_COEFFS
+from prosim.control.forms import FORMS, N_COEFFS
 from prosim.control.law import EPS, KD, KP, N_CTRL, N_ROW, N_STEP, U_MAX, V_HIP, V_TARGET
 from prosim.model._generated import FOOT_ON, N_PARAMS, P_STANCE_FOOT, P_SWING_FOOT, swing_foot_x
 from prosim.model.ground import N_CONTACT
@@ -70,6 +70,8 @@ def load_library(path: Path) -> ctypes.CDLL:
     lib.prosim_monitor.argtypes = [_L, _P, _P, _D]
     lib.prosim_form_values.restype = None
     lib.prosim_form_values.argtypes = [_L, _P, _P, _L, _P]
+    lib.prosim_brent.restype = _D
+    lib.prosim_brent.argtypes = [_L, _D, _D, _L, _D, _D, _P, _P, _P, _D]
     return lib
 
 
@@ -288,6 +290,8 @@ def condition(R, M, outputs, inputs):
     outputs, inputs = np.ascontiguousarray(outputs, dtype=np.int64), np.ascontiguousarray(inputs, dtype=np.int64)
     if not (outputs.shape == inputs.shape and 1 <= outputs.size <= 4):
         raise ValueError(f"outputs and inputs must be of one size, 1 to 4; got {outputs.shape} and {inputs.shape}")
+    if not (np.all((outputs >= 0) & (outputs < 4)) and np.all((inputs >= 0) & (inputs < 4))):
+        raise ValueError(f"outputs and inputs are indices 0 to 3; got {outputs.tolist()} and {inputs.tolist()}")
     return library().prosim_condition(*_addr(R, M, outputs, inputs), outputs.size)
 
 
@@ -307,7 +311,20 @@ def form_values(code, c, t):
     """y(t) of the human-function form ``code`` with packed coefficients ``c`` at the instants ``t`` (any shape):
     the engine's prosim.control.forms.evaluate."""
     c, t = _f64(c), _f64(t)
+    sizes = {f.code: len(f.coefficients) for f in FORMS.values()}
+    if int(code) not in sizes or c.ndim != 1 or c.size < sizes[int(code)]:
+        raise ValueError(f"form code {code} takes {sizes.get(int(code), '?')} coefficients; got shape {c.shape}")
     flat = np.ascontiguousarray(t.ravel())
     out = np.empty(flat.size)
     library().prosim_form_values(int(code), *_addr(c, flat), flat.size, out.ctypes.data)
     return out.reshape(t.shape)
+
+
+def brent(k, t_a, t_b, method, t_old, h, y_old, F, p, drop=0.0):
+    """The engine's event location (Brent's method on a step's dense output, for tests): the zero of monitor
+    ``k`` in [t_a, t_b] on the interpolant of the step (t_old, h) from ``y_old`` (8,) with the dense-output array
+    ``F`` (DOP853: (7, 8); RK45: (8, 4)), or NaN when the monitor does not change sign there."""
+    shape = (7, 8) if method == DOP853 else (8, 4)
+    y_old, F, p = _f64(y_old, (8,), "y_old"), _f64(F, shape, "F"), _f64(p, (N_PARAMS,), "p")
+    args = (int(k), float(t_a), float(t_b), int(method), float(t_old), float(h))
+    return _library_for(p).prosim_brent(*args, *_addr(y_old, F, p), float(drop))

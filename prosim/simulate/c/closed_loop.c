@@ -227,7 +227,7 @@ static void fourier(const double *c, double t, int harmonics, double *y3)
 }
 
 /* evaluate: y(t), y'(t), y''(t) of the form code into y3 */
-static void evaluate(long code, const double *c, double t, double *y3)
+static void evaluate(int64_t code, const double *c, double t, double *y3)
 {
     if (code == 0) {
         y3[0] = c[0] + c[1] * t;
@@ -319,7 +319,7 @@ static void blend_weights(double s, double *w6)
 }
 
 /* _rows_into: the packed output rows R (4, N_ROW) from the closed-loop terms T */
-static void rows_into(const double *T, const double *q, const double *dq, const long *codes, const double *coeffs,
+static void rows_into(const double *T, const double *q, const double *dq, const int64_t *codes, const double *coeffs,
                       const double *ctrl, const double *step, double R[4][N_ROW])
 {
     const double v_target = ctrl[V_TARGET];
@@ -388,7 +388,7 @@ static void rows_into(const double *T, const double *q, const double *dq, const 
 }
 
 /* step_start_into: what the post-impact state x0 fixes for the whole step, into step (N_STEP,) */
-static void step_start_into(const double *x0, const double *p, const long *codes, const double *coeffs,
+static void step_start_into(const double *x0, const double *p, const int64_t *codes, const double *coeffs,
                             const double *ctrl, Workspace *ws, double *step)
 {
     for (int i = 0; i < N_STEP; i++)
@@ -635,7 +635,7 @@ static double prosthesis_stance(const double *T, const double M[4][4], const dou
 }
 
 /* _drift_only: PASSIVE and HU_LITERAL */
-static double drift_only(const double *T, const double M[4][4], const double *q, const double *dq, const long *codes,
+static double drift_only(const double *T, const double M[4][4], const double *q, const double *dq, const int64_t *codes,
                          const double *coeffs, const double *ctrl, const double *step, long mode, Workspace *ws,
                          int check)
 {
@@ -669,7 +669,7 @@ static int stance_arc(const double *p);
 
 /* control_law_into: the model's terms, then the construction of mode (ws->u, ws->ddq); the condition number if
  * check */
-static double control_law_into(const double *q, const double *dq, const double *p, long mode, const long *codes,
+static double control_law_into(const double *q, const double *dq, const double *p, long mode, const int64_t *codes,
                                const double *coeffs, const double *ctrl, const double *step, Workspace *ws, int check)
 {
     double *T = ws->T;

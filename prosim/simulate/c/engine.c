@@ -14,6 +14,7 @@
  */
 
 #include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "constants.h"
@@ -24,7 +25,7 @@
 #define N 8
 
 /* _rhs: dx/dt into out; the decoupling matrix's condition number if check (at states of the walker) */
-static double rhs(const double *x, const double *p, long mode, const long *codes, const double *coeffs,
+static double rhs(const double *x, const double *p, long mode, const int64_t *codes, const double *coeffs,
                   const double *ctrl, const double *step, Workspace *ws, double *out, int check)
 {
     const double cond = control_law_into(x, x + 4, p, mode, codes, coeffs, ctrl, step, ws, check);
@@ -106,6 +107,10 @@ static double brent(int k, double t_a, double t_b, long method, double t_old, do
         return xpre;
     if (fcur == 0.0)
         return xcur;
+    if ((fpre < 0.0) == (fcur < 0.0))
+        return NAN; /* no sign change on the interpolant (it can differ from the step's end by a rounding): no
+                     * event in this step, as scipy's brentq raises and the reference path skips it. Before 0.2
+                     * this returned t = 0, the step's start, outside [t_a, t_b]. */
     for (int it = 0; it < 200; it++) {
         if (fpre != 0.0 && fcur != 0.0 && (fpre < 0.0) != (fcur < 0.0)) {
             xblk = xpre;
@@ -164,7 +169,7 @@ static double brent(int k, double t_a, double t_b, long method, double t_old, do
 enum { INFO_T_END, INFO_NFEV, INFO_COUNT, INFO_COND };
 
 /* The state at the step's start, the integration of one domain to its guard or a fall: prosim_integrate. */
-static int integrate_core(const double *x0, const double *p, long mode, const long *codes, const double *coeffs,
+static int integrate_core(const double *x0, const double *p, long mode, const int64_t *codes, const double *coeffs,
                           const double *ctrl, long method, double rtol, double atol, double t_bound, double max_step,
                           int record, double drop, const double *step, long cap, double *ts, double *xs,
                           double *x_end, double *info)
@@ -424,6 +429,8 @@ static int integrate_core(const double *x0, const double *p, long mode, const lo
                     have_dense = 1;
                 }
                 const double t_ev = brent(k, t_old, t, method, t_old, h, y_old, &d, p, collapse, drop, buf);
+                if (isnan(t_ev))
+                    continue;
                 if (k == STRIKE) {
                     dense_eval(method, t_ev, t_old, h, y_old, &d, buf);
                     if (!strike_armed(buf, p))
@@ -471,7 +478,7 @@ static int integrate_core(const double *x0, const double *p, long mode, const lo
 /* The step start (step_start_into), then the integration of one domain from x0 to its guard or a fall: returns
  * the status; ts (cap,), xs (cap, 8) the accepted steps (only the ends unless record), x_end (8,) the state at the
  * end, info (4,) t_end, nfev, count, cond; step (N_STEP,) what the step's start fixed. */
-int prosim_integrate(const double *x0, const double *p, long mode, const long *codes, const double *coeffs,
+int prosim_integrate(const double *x0, const double *p, long mode, const int64_t *codes, const double *coeffs,
                      const double *ctrl, long method, double rtol, double atol, double t_bound, double max_step,
                      long record, double drop, long cap, double *step, double *ts, double *xs, double *x_end,
                      double *info)
@@ -484,7 +491,7 @@ int prosim_integrate(const double *x0, const double *p, long mode, const long *c
 }
 
 /* What the post-impact state x0 fixes for its step (prosim.control.law.step_start), into step (N_STEP,). */
-void prosim_step_start(const double *x0, const double *p, const long *codes, const double *coeffs, const double *ctrl,
+void prosim_step_start(const double *x0, const double *p, const int64_t *codes, const double *coeffs, const double *ctrl,
                        double *step)
 {
     Workspace ws;
@@ -497,7 +504,7 @@ void prosim_reset(const double *x_minus, const double *p, double *x_plus) { rese
 
 /* The closed loop's torques u (n, 4) and accelerations ddq (n, 4) at the states xs (n, 8), and the contact
  * (prosim.model.ground.contact_into) into contact (n, N_CONTACT). */
-void prosim_contact_many(long n, const double *xs, const double *p, long mode, const long *codes, const double *coeffs,
+void prosim_contact_many(long n, const double *xs, const double *p, long mode, const int64_t *codes, const double *coeffs,
                          const double *ctrl, const double *step, double *u, double *ddq, double *contact)
 {
     Workspace ws;
@@ -515,7 +522,7 @@ void prosim_contact_many(long n, const double *xs, const double *p, long mode, c
 
 /* The closed loop at one state x (8,) (prosim.control.law.control_law): torques u (4,), accelerations ddq (4,);
  * returns the decoupling matrix's condition number. */
-double prosim_control_law(const double *x, const double *p, long mode, const long *codes, const double *coeffs,
+double prosim_control_law(const double *x, const double *p, long mode, const int64_t *codes, const double *coeffs,
                           const double *ctrl, const double *step, double *u, double *ddq)
 {
     Workspace ws;
@@ -530,7 +537,7 @@ double prosim_control_law(const double *x, const double *p, long mode, const lon
 
 /* The decoupling matrix's condition number (prosim.control.law._condition) for the output rows R (4, N_ROW), the
  * mass matrix M (4, 4) and n outputs by n inputs. */
-double prosim_condition(const double *R, const double *M, const long *outputs, const long *inputs, long n)
+double prosim_condition(const double *R, const double *M, const int64_t *outputs, const int64_t *inputs, long n)
 {
     Workspace ws;
     memset(&ws, 0, sizeof ws);
@@ -561,6 +568,20 @@ void prosim_form_values(long code, const double *c, const double *t, long n, dou
         evaluate(code, c, t[i], y3);
         out[i] = y3[0];
     }
+}
+
+/* Brent's method on a step's dense output (the integration's event location), for tests: the zero of monitor
+ * k in [t_a, t_b] on the interpolant of the step (t_old, h) from y_old (8,) with the dense-output array F
+ * (DOP853: (7, 8); RK45: (8, 4)); NaN when the monitor does not change sign there. */
+double prosim_brent(long k, double t_a, double t_b, long method, double t_old, double h, const double *y_old,
+                    const double *F, const double *p, double drop)
+{
+    Dense d;
+    double buf[N];
+    const long size = method == DOP853 ? DOP853_INTERPOLATOR_POWER * N : N * RK45_P_COLS;
+    for (long i = 0; i < size; i++)
+        d.F[i] = F[i];
+    return brent((int)k, t_a, t_b, method, t_old, h, y_old, &d, p, collapse_height(p), drop, buf);
 }
 
 /* The engine's interface version: the Python side checks it against what it was written for. */
