@@ -36,9 +36,9 @@ SOURCES = ("engine.c", "model.c", "closed_loop.c", "hybrid.c")
 """Every C file of the engine; ``engine.c`` includes the others (one translation unit)."""
 
 FLAGS = ("-O3", "-std=gnu11", "-fPIC", "-shared", "-ffp-contract=off", "-fno-fast-math", "-fno-math-errno")
-"""Optimized (``-O3``: 5-8 % faster steps than ``-O2`` on H1, P1 and S1, the same states bit for bit), IEEE
-arithmetic in the order written (no fused multiply-adds, no reassociation): the same results on every machine
-whose libm is the same. ``-fno-math-errno`` only lets ``sqrt`` skip setting errno."""
+"""Optimized (``-O3``: 1-8 % faster steps than ``-O2`` on H1, P1 and S1 in two alternating runs, the same states
+bit for bit), IEEE arithmetic in the order written (no fused multiply-adds, no reassociation): the same results
+on every machine whose libm is the same. ``-fno-math-errno`` only lets ``sqrt`` skip setting errno."""
 
 LIBRARIES = {
     "full": ("prosim_engine.so", ()),
