@@ -52,8 +52,7 @@ def main(argv=None) -> int:
     ap.add_argument("--rounds", type=int, default=7)
     ap.add_argument("--out", type=Path)
     args = ap.parse_args(argv)
-    libraries = {"with arc feet": compiled.library("full"), "point feet only": compiled.library("point_feet")}
-    chosen = compiled._library_for
+    libraries = {"with arc feet": "full", "point feet only": "point_feet"}
     rows = {}
     for name in DESIGNS:
         resolved = resolve_design(ROOT / "designs" / f"{name}.yaml")
@@ -62,14 +61,13 @@ def main(argv=None) -> int:
         times: dict[str, list[float]] = {k: [] for k in libraries}
         ends = {}
         for _ in range(args.rounds):
-            for label, lib in libraries.items():
-                compiled._library_for = lambda p, lib=lib: lib  # noqa: B023 - bound per label
-                ends[label] = period(system, settings, x)
-                t0 = time.perf_counter()
-                for _ in range(PERIODS):
-                    period(system, settings, x)
-                times[label].append((time.perf_counter() - t0) / (PERIODS * len(system.domains)))
-        compiled._library_for = chosen
+            for label, variant in libraries.items():
+                with compiled.forced_build(variant):
+                    ends[label] = period(system, settings, x)
+                    t0 = time.perf_counter()
+                    for _ in range(PERIODS):
+                        period(system, settings, x)
+                    times[label].append((time.perf_counter() - t0) / (PERIODS * len(system.domains)))
         rows[name] = {
             label: {"best_ms_per_step": 1e3 * min(t), "median_ms_per_step": 1e3 * statistics.median(t)}
             for label, t in times.items()

@@ -293,6 +293,7 @@ def fit(
     from prosim.render.fit_figure import fit_tables, write_fit_figure
 
     try:
+        _compile_engine()  # the fit evaluates the forms in the compiled engine: a first build is announced
         # given, or FitOptions' own (one source)
         defaults: dict[str, Any] = {
             "cutoff_hz": cutoff,

@@ -363,3 +363,16 @@ def test_a_failing_c_compiler_is_a_clear_error_with_exit_code_2(tmp_path, monkey
     text = " ".join(result.stderr.split())
     assert "failed to build the engine" in text and "cc: no licence" in text and "--engine reference" in text, text
     assert "Traceback" not in result.output
+
+
+def test_prosim_fit_announces_a_first_build_of_the_engine(monkeypatch, tmp_path):
+    """The fit evaluates the forms in the compiled engine, so a first build is announced there too."""
+    from prosim.simulate import engines
+
+    built: list[bool] = []
+    monkeypatch.setattr(engines, "compile_forecast", lambda: "compiles")
+    monkeypatch.setattr(engines, "warm_compiled", lambda: built.append(True))
+    data = Path(__file__).resolve().parents[1] / "subjects" / "fukuchi2018" / "sagittal.csv"
+    result = runner.invoke(cli.app, ["fit", str(data), "--mass", "70", "--out", str(tmp_path / "fit")])
+    assert result.exit_code == 0, result.output
+    assert built == [True] and "building the engine with the C compiler" in " ".join(result.stderr.split())

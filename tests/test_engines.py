@@ -204,18 +204,19 @@ def test_a_fresh_cache_is_predicted_to_build_and_a_built_one_to_load(tmp_path, m
 
 
 @pytest.mark.parametrize("name", ["H1", "P1"])
-def test_the_point_foot_build_computes_what_the_full_build_does(name, monkeypatch):
+def test_the_point_foot_build_computes_what_the_full_build_does(name):
     """Point-foot domains run the build without the roll-over feet's code (prosim.simulate.build.LIBRARIES):
     the same period, bit for bit, as the full build."""
     system, settings, x = _orbit(name)
     assert compiled._library_for(system.domains[0].p) is compiled.library("point_feet")
     ends = {}
     for variant in ("point_feet", "full"):
-        monkeypatch.setattr(compiled, "_library_for", lambda p, v=variant: compiled.library(v))
-        xs, d = x, 0
-        for _ in system.domains:
-            seg = compiled.integrate_domain(system.domains[d], xs, settings)
-            xs, d = seg.x_plus, system.next_domain(d)
+        with compiled.forced_build(variant):
+            assert compiled._library_for(system.domains[0].p) is compiled.library(variant)
+            xs, d = x, 0
+            for _ in system.domains:
+                seg = compiled.integrate_domain(system.domains[d], xs, settings)
+                xs, d = seg.x_plus, system.next_domain(d)
         ends[variant] = xs
     assert np.array_equal(ends["point_feet"], ends["full"])
 
@@ -287,7 +288,7 @@ def test_another_checkout_loads_the_same_build(tmp_path):
 def test_event_location_finds_a_bracketed_zero_and_no_event_without_a_sign_change(method):
     """Brent's method on a step's dense output (the engine's event location): a joint speed rising linearly
     through the 100 rad/s limit crosses it half-way; an interpolant whose monitor keeps its sign has no event
-    (NaN, as scipy's brentq raises and the reference path skips it; before 0.2 it returned t = 0, the step's
+    (NaN, as scipy's brentq raises and the reference path skips it; in 0.1 it returned t = 0, the step's
     start)."""
     from prosim.simulate.limits import DIVERGED
 

@@ -13,14 +13,16 @@ allocates the recording once per domain and grows it in the rare case that it ru
 The decoupling matrix's condition number is checked at the walker's states (the start and every accepted
 step), not at the Runge-Kutta stages, in both engines.
 
-Until 0.2 this engine was numba-compiled Python (the same code as the reference path's): 138 compilations and
+In 0.1 this engine was numba-compiled Python (the same code as the reference path's): 138 compilations and
 about a minute on 2 cores at the first run of every new checkout. The C engine builds in a few seconds and
 computes the same numbers: on the 30 shipped designs its orbits, radii and metrics equal the numba engine's.
 """
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
+from collections.abc import Iterator
 from pathlib import Path
 
 import numpy as np
@@ -46,7 +48,7 @@ _L = ctypes.c_long
 _D = ctypes.c_double
 
 
-def load_library(path: Path) -> ctypes.CDLL:
+def _load_library(path: Path) -> ctypes.CDLL:
     """Load the engine library at ``path`` and declare its entry points."""
     lib = ctypes.CDLL(str(path))
     lib.prosim_engine_version.restype = ctypes.c_int
@@ -82,15 +84,34 @@ def library(variant: str = "full") -> ctypes.CDLL:
     """The loaded engine, ``full`` or ``point_feet`` (prosim.simulate.build.LIBRARIES), built at the first call
     of a process if this engine's builds are not in the cache."""
     if not _LIBS:
-        _LIBS.update({v: load_library(path) for v, path in build.build().items()})
+        _LIBS.update({v: _load_library(path) for v, path in build.build().items()})
     return _LIBS[variant]
+
+
+_FORCED: list[str] = []
+"""The build every domain runs while ``forced_build`` is active (for benchmarks and tests); empty otherwise."""
 
 
 def _library_for(p: np.ndarray) -> ctypes.CDLL:
     """The build that runs a domain of parameters ``p``: without the roll-over feet's code when both feet are
     points (the same results, bit for bit, and none of that code's cost)."""
+    if _FORCED:
+        return library(_FORCED[-1])
     point = p[P_STANCE_FOOT + FOOT_ON] == 0.0 and p[P_SWING_FOOT + FOOT_ON] == 0.0
     return library("point_feet" if point else "full")
+
+
+@contextlib.contextmanager
+def forced_build(variant: str) -> Iterator[None]:
+    """Run every domain on the build ``variant`` (prosim.simulate.build.LIBRARIES) inside the ``with`` block:
+    how benchmarks/point_feet.py and the tests compare the two builds on the same designs. A point-foot
+    domain computes the same on both; a roll-over foot needs ``full``."""
+    library(variant)  # a KeyError for an unknown variant, before the block
+    _FORCED.append(variant)
+    try:
+        yield
+    finally:
+        _FORCED.pop()
 
 
 def _f64(a, shape: tuple[int, ...] | None = None, name: str = "array") -> np.ndarray:

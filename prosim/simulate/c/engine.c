@@ -109,7 +109,7 @@ static double brent(int k, double t_a, double t_b, long method, double t_old, do
         return xcur;
     if ((fpre < 0.0) == (fcur < 0.0))
         return NAN; /* no sign change on the interpolant (it can differ from the step's end by a rounding): no
-                     * event in this step, as scipy's brentq raises and the reference path skips it. Before 0.2
+                     * event in this step, as scipy's brentq raises and the reference path skips it. In 0.1
                      * this returned t = 0, the step's start, outside [t_a, t_b]. */
     for (int it = 0; it < 200; it++) {
         if (fpre != 0.0 && fcur != 0.0 && (fpre < 0.0) != (fcur < 0.0)) {

@@ -157,7 +157,7 @@ static void impact_velocity(const double *q, const double *dq_minus, const doubl
 }
 
 /* R x for the relabeling matrix R (4, 4), summed as (R0 x0 + R2 x2) + (R1 x1 + R3 x3): the order of the BLAS
- * kernel (OpenBLAS's dgemv on x86-64) that the engine before 0.2 used for this product, so that the shipped
+ * kernel (OpenBLAS's dgemv on x86-64) that 0.1's numba engine used for this product, so that the shipped
  * results carried over bit for bit; fixed here, it no longer depends on the machine's BLAS. */
 static double relabel_row(int i, const double *x)
 {
