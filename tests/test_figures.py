@@ -196,6 +196,61 @@ def test_a_failing_helper_process_leaves_its_share_to_this_one(tmp_path):
     assert parallel.draw_in_parallel(write, names, 2, figures.DRAW_COST) == [tmp_path / n for n in names]
 
 
+PROBE = """
+import os
+
+
+def prepare():
+    os.environ["PROSIM_PROBE"] = f"prepared in {os.getpid()}"
+
+
+def fail():
+    raise RuntimeError("prepare fails")
+
+
+def report(k, n):
+    return [os.environ.get("PROSIM_PROBE"), os.getpid()]
+"""
+
+
+@pytest.mark.skipif(not parallel._can_fork(), reason="the helpers are forked (Linux)")
+def test_prestarted_helpers_run_prepare_once_before_the_fork_and_go_on_if_it_fails(tmp_path, monkeypatch):
+    """``Prestarted``'s ``prepare`` runs once, in the first helper, before it forks the others: every helper then
+    holds what it set (here an environment variable naming the process that set it); a ``prepare`` that fails
+    leaves the helpers working without it."""
+    (tmp_path / "prosim_probe.py").write_text(PROBE)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    with parallel.Prestarted(2, "prosim_probe:report", "prosim_probe:prepare") as helpers:
+        answers = helpers.run()
+    assert all(a is not None for a in answers)
+    (first_value, first_pid), (second_value, second_pid) = answers  # type: ignore[misc]
+    assert first_pid != second_pid and os.getpid() not in (first_pid, second_pid)
+    assert first_value == second_value == f"prepared in {first_pid}", "set once, by the first helper, before the fork"
+    with parallel.Prestarted(2, "prosim_probe:report", "prosim_probe:fail") as helpers:
+        answers = helpers.run()
+    assert [a[0] if a else "no answer" for a in answers] == [None, None], "without prepare's work, still answering"
+
+
+def test_saved_pngs_hold_the_pixels_of_pillows_default_level(tmp_path):
+    """``save_figure``'s fast zlib level (``PNG_COMPRESS_LEVEL``) is lossless: its file decodes to exactly the
+    pixels of the same figure saved at Pillow's default level."""
+    from PIL import Image
+
+    from prosim.render.style import DPI, PNG_COMPRESS_LEVEL, figure_style, new_figure, save_figure
+
+    assert 0 <= PNG_COMPRESS_LEVEL <= 9
+    with figure_style():
+        fig = new_figure(2.0, 1.5, layout="fixed")
+        ax = fig.add_subplot()
+        ax.plot([0.0, 1.0, 2.0], [1.0, -1.0, 0.5], color="#d62728")
+        ax.set_xlabel("τ (s)")
+        fig.savefig(tmp_path / "default.png", dpi=DPI, format="png")
+    save_figure(fig, tmp_path / "fast.png")
+    with Image.open(tmp_path / "fast.png") as fast, Image.open(tmp_path / "default.png") as default:
+        assert fast.size == default.size
+        np.testing.assert_array_equal(np.asarray(fast), np.asarray(default))
+
+
 def test_an_error_drawing_a_figure_is_raised_in_this_process():
     def write(name: str) -> Path:
         raise DesignError(f"cannot draw {name}")

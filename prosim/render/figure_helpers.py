@@ -14,12 +14,13 @@ from pathlib import Path
 from prosim.render.parallel import Prestarted, default_draw_workers
 
 TARGET = "prosim.render.figures:draw_share"
+PREPARE = "prosim.render.figures:prepare_drawing"
 
 
 def start_figure_helpers(figures: bool = True) -> Prestarted:
     """Fork the helpers now, ``default_draw_workers()`` of them (none without ``figures``, or where fork is not
     available: then ``finish_figures`` draws here)."""
-    return Prestarted(default_draw_workers() if figures else 0, TARGET)
+    return Prestarted(default_draw_workers() if figures else 0, TARGET, PREPARE)
 
 
 def finish_figures(helpers: Prestarted, run_dir: Path, gif: bool = False) -> list[Path]:

@@ -389,7 +389,7 @@ def _outputs_row(
         ax.plot(tau, traj["y_desired"][seg.rows, j], color="black", ls="--", lw=0.9)
         if fell_here:
             ax.plot(tau[-1], traj["y_actual"][seg.rows, j][-1], marker="x", ms=6, mew=1.5, color=FALL_COLOR)
-        ax.set_xlabel(r"$\tau$ (s)")
+        ax.set_xlabel("τ (s)")
         ax.set_ylabel(f"{name} ({unit})")
         ax.grid(True)
     row_title(fig, axes[0], DOMAIN_WORDS.get(seg.domain, seg.domain))
@@ -510,8 +510,8 @@ def _unit_circle(ax: Axes) -> None:
     ax.set_aspect("equal")
     ax.set_xticks([-1, 0, 1])
     ax.set_yticks([-1, 0, 1])
-    ax.set_xlabel(r"Re $\lambda$")
-    ax.set_ylabel(r"Im $\lambda$")
+    ax.set_xlabel("Re λ")
+    ax.set_ylabel("Im λ")
 
 
 def _plot_plane(ax: Axes, eig: np.ndarray) -> None:
@@ -520,7 +520,7 @@ def _plot_plane(ax: Axes, eig: np.ndarray) -> None:
     ax.plot(eig.real, eig.imag, ls="none", marker="x", ms=4, mew=1.0, color=color)
     lead = eig[0]
     ax.annotate(
-        rf"$|\lambda|$ = {abs(lead):.3f}",
+        f"|λ| = {abs(lead):.3f}",
         xy=(lead.real, lead.imag),
         xytext=(lead.real + (0.25 if lead.real <= 0.2 else -0.25), lead.imag + 0.45),
         ha="center",
@@ -541,7 +541,7 @@ def _plot_moduli(ax: Axes, eig: np.ndarray) -> None:
     ax.set_xlim(0.4, rank[-1] + 0.6)
     ax.set_xticks(rank)
     ax.set_xlabel("eigenvalue (by modulus)")
-    ax.set_ylabel(r"$|\lambda|$")
+    ax.set_ylabel("|λ|")
     ax.grid(True, axis="y")
 
 
@@ -674,10 +674,10 @@ def write_figures(
 
 #: The name of the animation among the drawing jobs (its file is ``walking.gif``).
 GIF = "walking.gif"
-#: Relative time of each job (build, draw and write, measured on S1's run folder: tiles about 0.18 s on the
-#: 2-core development VM), to give each process an even share.
+#: Relative time of each job (build, draw and write in a pre-forked helper, after ``prepare_drawing``, measured
+#: on S1's run folder: tiles about 0.21 s on the 2-core development VM), to give each process an even share.
 DRAW_COST = MappingProxyType(
-    {"tiles": 1.0, "phase": 1.9, "outputs": 2.4, "torques": 1.2, "contact": 1.2, "eigenvalues": 0.8, GIF: 12.0}
+    {"tiles": 1.0, "phase": 1.0, "outputs": 2.3, "torques": 0.9, "contact": 0.9, "eigenvalues": 0.6, GIF: 12.0}
 )
 
 
@@ -702,6 +702,20 @@ def draw_share(run_dir: str, gif: bool, k: int, n: int) -> list[tuple[int, str]]
     mine = groups[k] if k < len(groups) else []
     folder = run.run_dir / "figures"
     return [(names.index(name), str(_write_one(run, name, folder))) for name in mine]
+
+
+def prepare_drawing() -> None:
+    """Load what every figure's first text needs (the font at the sizes used, mathtext's parser, about 50 ms on
+    the 2-core development VM) by drawing a small figure to memory: the pre-forked helpers run this once before
+    the fork (prosim.render.figure_helpers), so no helper loads it again."""
+    with figure_style():
+        fig = new_figure(1.0, 1.0, layout="fixed")
+        ax = fig.add_subplot()
+        ax.set_yscale("log")
+        ax.set_ylim(1e-3, 10.0)
+        ax.set_xlabel(r"$\dot q_1$ τ λ", fontsize=7.5)
+        ax.set_title("prosim", fontsize=8.0)
+        fig.canvas.draw()
 
 
 def _write_one(run: RunData, name: str, folder: Path) -> Path:

@@ -99,10 +99,12 @@ class Prestarted:
     answer within ``HELPER_TIMEOUT_S``); :meth:`run` is both. Forking before the run starts is what makes this
     safe: the helpers never hold the engine or a thread's lock, only what a fresh interpreter running the drawing
     code holds. Their stdout and stderr are /dev/null; :meth:`close` (or leaving a
-    ``with`` block) stops the ones not used.
+    ``with`` block) stops the ones not used. ``prepare`` ("module:function"), if given, runs once in the first
+    helper after the import and before the other forks, so that what it loads (fonts, parsers) is loaded once
+    for all of them; if it fails the helpers go on without it.
     """
 
-    def __init__(self, workers: int, target: str | Callable[..., list]):
+    def __init__(self, workers: int, target: str | Callable[..., list], prepare: str | None = None):
         self._process: multiprocessing.process.BaseProcess | None = None
         self._conns: list[Connection] = []
         if workers < 1 or not _can_fork():
@@ -110,7 +112,7 @@ class Prestarted:
         context = multiprocessing.get_context("fork")
         pipes = [context.Pipe(duplex=True) for _ in range(workers)]
         # one process imports the drawing code, then forks the other helpers from itself: the import is paid once
-        helper = context.Process(target=_serve_all, args=(target, [there for _, there in pipes]), daemon=True)
+        helper = context.Process(target=_serve_all, args=(target, [there for _, there in pipes], prepare), daemon=True)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", DeprecationWarning)
             helper.start()
@@ -169,20 +171,25 @@ class Prestarted:
         self.close()
 
 
-def _serve_all(target: str | Callable[..., list], conns: list[Connection]) -> None:
-    """The first :class:`Prestarted` helper: import ``target``, fork one helper from itself for each further
-    pipe (each then holds the imported code without importing it again), answer its own job, exit. None of them
-    touches the terminal: their stdout and stderr are /dev/null."""
+def _resolve(target: str) -> Callable:
+    """The function named by "module:function" (the module imported)."""
+    module, name = target.split(":")
+    return getattr(importlib.import_module(module), name)
+
+
+def _serve_all(target: str | Callable[..., list], conns: list[Connection], prepare: str | None = None) -> None:
+    """The first :class:`Prestarted` helper: import ``target``, run ``prepare``, fork one helper from itself for
+    each further pipe (each then holds the imported code without importing it again), answer its own job, exit.
+    None of them touches the terminal: their stdout and stderr are /dev/null."""
     with open(os.devnull, "w") as null, contextlib.redirect_stdout(null), contextlib.redirect_stderr(null):
         function: Callable[..., list] | None = None
         try:
-            if isinstance(target, str):
-                module, name = target.split(":")
-                function = getattr(importlib.import_module(module), name)
-            else:
-                function = target
+            function = _resolve(target) if isinstance(target, str) else target
         except BaseException:  # noqa: BLE001 - every helper answers None: the parent draws everything itself
             function = None
+        if prepare is not None and function is not None:
+            with contextlib.suppress(Exception):  # only a head start: the helpers draw all the same without it
+                _resolve(prepare)()
         mine = conns[0]
         for k in range(1, len(conns)):
             if os.fork() == 0:  # a forked helper serves pipe k alone

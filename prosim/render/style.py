@@ -186,9 +186,16 @@ def row_title(fig: Figure, axes_of_row: Any, text: str, pad: float = 0.06, fonts
     fig.text(0.01, top, text, fontsize=fontsize, ha="left", va="bottom")
 
 
+PNG_COMPRESS_LEVEL = 1
+"""zlib's level for the PNG files (Pillow's default is 6). PNG is lossless, so the pixels are the same at any
+level; at 1 a run's six figures were 6 % larger (585 against 550 KB for S1) and took 90-140 ms less to save on
+the 2-core development VM, about a tenth of their drawing."""
+
+
 def save_figure(fig: Figure, path: Path) -> Path:
-    """Write ``fig`` as a PNG at :data:`DPI` (inside :func:`figure_style`) and return ``path``."""
+    """Write ``fig`` as a PNG at :data:`DPI` (inside :func:`figure_style`; zlib level :data:`PNG_COMPRESS_LEVEL`)
+    and return ``path``."""
     path.parent.mkdir(parents=True, exist_ok=True)
     with figure_style():
-        fig.savefig(path, dpi=DPI, format="png")
+        fig.savefig(path, dpi=DPI, format="png", pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
     return path
