@@ -4,7 +4,9 @@
 
 Prints, for H1 and P1 (designs/paper/): ms per step of the reference path and of the compiled engine (same
 design, method and tolerances) and their ratio; RHS evaluations per step; ms per design (initial guess, fixed
-point, Jacobian, eigenvalues) and in periods (ms a design / ms a period, a period every domain once); steps per
+point, Jacobian, eigenvalues) and in periods (ms a design / ms a period, a period every domain once), split into the
+periods the design's integrations take (their RHS evaluations over a period's: a count, not a time) and the rest
+(contact on the fine grid, the search's and the record's Python); steps per
 second over 1000 steps; then the wall time of a warm ``prosim simulate designs/paper/H1.yaml --no-figures`` in a
 fresh process, of the README's first design with and without figures, and the engine's first compile in a fresh
 process with an empty cache. Times are medians over the repeats, after a warm-up run. Writes the same as
@@ -66,6 +68,25 @@ def cycle(step, system, x, settings):
     return nfev
 
 
+def integrated_periods(resolved, period_nfev):
+    """The RHS evaluations of one design's integrations (``simulate_design`` without metrics: every map of the
+    search and of the eigenvalues) over those of one period: the periods a design would take with nothing but
+    its integrations. A count: the same on every machine."""
+    real, count = compiled.integrate_domain, [0]
+
+    def counted(*args, **kwargs):
+        seg = real(*args, **kwargs)
+        count[0] += seg.rhs_evaluations
+        return seg
+
+    compiled.integrate_domain = counted
+    try:
+        simulate_design(resolved, "compiled", metrics=False)
+    finally:
+        compiled.integrate_domain = real
+    return count[0] / period_nfev
+
+
 def bench_design(name, repeats):
     resolved = resolve_design(ROOT / "designs" / "paper" / f"{name}.yaml")
     system, settings = build_system(resolved), solver_settings(resolved)
@@ -78,6 +99,7 @@ def bench_design(name, repeats):
     # a design as a sweep without metrics runs it: orbit, eigenvalues and (from result schema 2) the contact forces
     # and the limits judged; the gait metrics on top are timed apart
     t_design = median_time(lambda: simulate_design(resolved, "compiled", metrics=False), repeats)
+    map_periods = integrated_periods(resolved, nfev)
     t_metrics = median_time(lambda: simulate_design(resolved, "compiled"), max(1, repeats // 2))
 
     def thousand():
@@ -101,6 +123,8 @@ def bench_design(name, repeats):
         "ms_per_design": 1e3 * t_design,
         "ms_per_design_with_metrics": 1e3 * t_metrics,
         "periods_per_design": 1e3 * t_design / period_ms,
+        "map_periods_per_design": map_periods,
+        "other_periods_per_design": 1e3 * t_design / period_ms - map_periods,
         "steps_per_second": 1000 / t_1000,
         "verdict": run.record.verdict,
         "spectral_radius": run.orbit.spectral_radius,
@@ -163,6 +187,8 @@ def main(argv=None):
         ("ms_per_design", "{:14.1f}"),
         ("ms_per_design_with_metrics", "{:14.1f}"),
         ("periods_per_design", "{:14.1f}"),
+        ("map_periods_per_design", "{:14.1f}"),
+        ("other_periods_per_design", "{:14.1f}"),
         ("steps_per_second", "{:14.0f}"),
     ):
         print(f"{key:22.22s}" + "".join(fmt.format(r[key]) for r in rows.values()))

@@ -34,6 +34,27 @@ def test_a_changed_number_makes_a_block_stale():
     assert "README.md" in tool.stale_blocks(data)
 
 
+def test_the_stored_numbers_are_rounded_once_as_the_tables_print_them():
+    """Each stored number is the run's value rounded to the digits printed (``FORMATS``), so printing it again
+    changes nothing; a value rounded twice could print another last digit than the command does."""
+    tool = _tool()
+    assert tool.rounded(2.8498, "peak_torque") == 2.8, "once: 2.8, not 2.85 then 2.9"
+    assert tool.rounded(-0.9248, "min_fz_body_weights") == -0.92
+    data = json.loads(tool.DATA.read_text())
+
+    def check(key: str, value: float | None, where: str) -> None:
+        if value is not None:
+            assert float(format(value, tool.FORMATS[key])) == value, f"{where}: {key} = {value!r}"
+
+    for row in data["designs"]:
+        for key in tool.FORMATS:
+            if key != "peak_torque":
+                check(key, row.get(key), row["design"])
+        for peaks in ("peak_torque_Nm_per_kg", "peak_torque_outside_Nm_per_kg"):
+            for joint, value in (row.get(peaks) or {}).items():
+                check("peak_torque", value, f"{row['design']} {peaks}.{joint}")
+
+
 @pytest.mark.slow
 def test_the_stored_results_are_what_the_designs_give_now():
     """Every shipped design run again: the same verdicts and numbers (as rounded in the JSON)."""

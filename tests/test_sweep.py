@@ -265,6 +265,8 @@ def test_serial_sweep_stores_every_design_with_its_result(serial_sweep):
         meta = store.meta()
     assert json.loads(meta["spec"])["axes"]["prosthesis.knee.kd"]["values"] == [5.0, 20.0, 80.0, 200.0]
     assert json.loads(meta["base_guess"]) == run.plan.base_guess
+    # the base's own verdict, limits judged: P1 walks stably but the ground would have to pull
+    assert meta["guess_note"] == f"the fixed point of the base {P1} (infeasible: ground_pull)"
 
 
 def test_running_again_recomputes_nothing(serial_sweep):

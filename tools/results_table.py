@@ -4,9 +4,10 @@
     python tools/results_table.py --check    # exit 1 if a block in README.md or docs/ differs from the JSON
 
 Runs every design under ``designs/`` (not the sweep specs) with the compiled engine and writes
-``tests/data/shipped_results.json`` (the numbers, rounded as printed), then rewrites each block between
-``<!-- results:NAME -->`` and ``<!-- /results:NAME -->`` in README.md and docs/*.md from that JSON. A fast test
-checks that the blocks match the JSON; a slow one runs the designs again and compares them with the JSON.
+``tests/data/shipped_results.json`` (the numbers, each rounded once as printed: ``FORMATS``), then rewrites each
+block between ``<!-- results:NAME -->`` and ``<!-- /results:NAME -->`` in README.md and docs/*.md from that JSON.
+A fast test checks that the blocks match the JSON; a slow one runs the designs again and compares them with the
+JSON.
 """
 
 from __future__ import annotations
@@ -27,8 +28,24 @@ def shipped_designs() -> list[Path]:
     return sorted(p for p in (ROOT / "designs").rglob("*.yaml") if "sweeps" not in p.parts)
 
 
-def _round(value: float | None, digits: int) -> float | None:
-    return None if value is None else float(f"{value:.{digits}g}")
+FORMATS = {
+    "spectral_radius": ".4g",
+    "min_fz_body_weights": "+.2f",
+    "max_friction_outside": ".2f",
+    "max_swing_penetration_mm": ".1f",
+    "speed_m_per_s": ".2f",
+    "cost_of_transport": ".3f",
+    "absolute_work_cost_of_transport": ".3f",
+    "peak_torque": ".1f",
+}
+"""How the tables print each number: the JSON stores each rounded once, from the run's own value, to exactly
+these digits, so a table shows what the command prints (rounding a rounded value again can move the last digit:
+2.8498 N m/kg is 2.8, but 2.85 printed to one decimal is 2.9)."""
+
+
+def rounded(value: float | None, key: str) -> float | None:
+    """``value`` rounded as the tables print ``key`` (``FORMATS``)."""
+    return None if value is None else float(format(value, FORMATS[key]))
 
 
 PEAK_JOINTS = ("ankle", "knee", "hip", "prosthetic_knee", "prosthetic_ankle")
@@ -48,25 +65,28 @@ def design_row(path: Path) -> dict:
         "model": run.system.kind,
         "verdict": rec.verdict,
         "reason": rec.reason,
-        "spectral_radius": _round(rec.spectral_radius, 6),
+        "spectral_radius": rounded(rec.spectral_radius, "spectral_radius"),
         "judged": list(rec.judged),
         "violations": list(dict.fromkeys(v.code for v in rec.violations)),
     }
     if rec.contact and rec.body_weight_N:
         fz = [c.min_fz_outside_N for c in rec.contact if c.min_fz_outside_N is not None]
         mu = [c.max_friction_outside for c in rec.contact if c.max_friction_outside is not None]
-        row["min_fz_body_weights"] = _round(min(fz) / rec.body_weight_N, 3) if fz else None
-        row["max_friction_outside"] = _round(max(mu), 3) if mu else None
-        row["max_swing_penetration_mm"] = _round(1000 * max(c.max_swing_penetration_outside_m for c in rec.contact), 3)
+        row["min_fz_body_weights"] = rounded(min(fz) / rec.body_weight_N, "min_fz_body_weights") if fz else None
+        row["max_friction_outside"] = rounded(max(mu), "max_friction_outside") if mu else None
+        dip = 1000 * max(c.max_swing_penetration_outside_m for c in rec.contact)
+        row["max_swing_penetration_mm"] = rounded(dip, "max_swing_penetration_mm")
     m = rec.metrics
     if m is not None:
         joints = {j: getattr(m.joints, j) for j in PEAK_JOINTS if getattr(m.joints, j) is not None}
-        row["speed_m_per_s"] = _round(m.speed_m_per_s, 3)
-        row["cost_of_transport"] = _round(m.effort.cost_of_transport, 3)
-        row["absolute_work_cost_of_transport"] = _round(m.effort.absolute_work_cost_of_transport, 3)
-        row["peak_torque_Nm_per_kg"] = {j: _round(a.peak_torque_Nm_per_kg, 3) for j, a in joints.items()}
+        row["speed_m_per_s"] = rounded(m.speed_m_per_s, "speed_m_per_s")
+        row["cost_of_transport"] = rounded(m.effort.cost_of_transport, "cost_of_transport")
+        row["absolute_work_cost_of_transport"] = rounded(
+            m.effort.absolute_work_cost_of_transport, "absolute_work_cost_of_transport"
+        )
+        row["peak_torque_Nm_per_kg"] = {j: rounded(a.peak_torque_Nm_per_kg, "peak_torque") for j, a in joints.items()}
         row["peak_torque_outside_Nm_per_kg"] = {
-            j: _round(a.peak_torque_outside_Nm_per_kg, 3) for j, a in joints.items()
+            j: rounded(a.peak_torque_outside_Nm_per_kg, "peak_torque") for j, a in joints.items()
         }
     return row
 
@@ -106,8 +126,9 @@ def run_all() -> dict:
     return {"generated_by": "python tools/results_table.py", "designs": rows, "terminal": terminal_text()}
 
 
-def _cell(value, fmt: str) -> str:
-    return "" if value is None else format(value, fmt)
+def _cell(row: dict, key: str) -> str:
+    value = row.get(key)
+    return "" if value is None else format(value, FORMATS[key])
 
 
 FRICTION_SHOWN = 10.0
@@ -115,7 +136,9 @@ FRICTION_SHOWN = 10.0
 
 
 def _friction(value: float | None) -> str:
-    return "" if value is None else (f"> {FRICTION_SHOWN:g}" if value > FRICTION_SHOWN else f"{value:.2f}")
+    if value is None:
+        return ""
+    return f"> {FRICTION_SHOWN:g}" if value > FRICTION_SHOWN else format(value, FORMATS["max_friction_outside"])
 
 
 def _verdict(row: dict) -> str:
@@ -135,7 +158,7 @@ JUDGED_WORDS = {
 def _peaks(peaks: dict | None) -> str:
     if peaks is None:
         return ""
-    return " / ".join("-" if peaks.get(j) is None else f"{peaks[j]:.1f}" for j in PEAK_JOINTS)
+    return " / ".join("-" if peaks.get(j) is None else format(peaks[j], FORMATS["peak_torque"]) for j in PEAK_JOINTS)
 
 
 def designs_table(data: dict, under: str = "designs/") -> str:
@@ -149,10 +172,10 @@ def designs_table(data: dict, under: str = "designs/") -> str:
     for r in (r for r in data["designs"] if r["design"].startswith(under)):
         judged = ", ".join(JUDGED_WORDS.get(c, c) for c in r["judged"])
         lines.append(
-            f"| `{r['design']}` | {_verdict(r)} | {judged} | {_cell(r['spectral_radius'], '.4g')} "
-            f"| {_cell(r.get('min_fz_body_weights'), '+.2f')} | {_friction(r.get('max_friction_outside'))} "
-            f"| {_cell(r.get('max_swing_penetration_mm'), '.1f')} | {_cell(r.get('speed_m_per_s'), '.2f')} "
-            f"| {_cell(r.get('cost_of_transport'), '.3f')} | {_peaks(r.get('peak_torque_outside_Nm_per_kg'))} "
+            f"| `{r['design']}` | {_verdict(r)} | {judged} | {_cell(r, 'spectral_radius')} "
+            f"| {_cell(r, 'min_fz_body_weights')} | {_friction(r.get('max_friction_outside'))} "
+            f"| {_cell(r, 'max_swing_penetration_mm')} | {_cell(r, 'speed_m_per_s')} "
+            f"| {_cell(r, 'cost_of_transport')} | {_peaks(r.get('peak_torque_outside_Nm_per_kg'))} "
             f"| {_peaks(r.get('peak_torque_Nm_per_kg'))} |"
         )
     return "\n".join(lines) + "\n"
@@ -199,6 +222,10 @@ def speed_table(data: dict) -> str:
         f"| {d['P1']['ms_per_design_with_metrics']:.1f} |",
         f"| periods per design (ms a design / ms a period) | {d['H1']['periods_per_design']:.1f} "
         f"| {d['P1']['periods_per_design']:.1f} |",
+        f"| of which the integrations (their RHS evaluations / a period's) "
+        f"| {d['H1']['map_periods_per_design']:.1f} | {d['P1']['map_periods_per_design']:.1f} |",
+        f"| of which the rest (contact on the fine grid, Python) "
+        f"| {d['H1']['other_periods_per_design']:.1f} | {d['P1']['other_periods_per_design']:.1f} |",
         "",
         f"A warm `prosim simulate designs/paper/H1.yaml --no-figures` took {bench['warm_simulate_s']:.2f} s (whole "
         f"process), `prosim simulate {bench['first_design']}` {bench['warm_simulate_first_design_with_figures_s']:.2f} "

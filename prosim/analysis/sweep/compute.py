@@ -158,7 +158,9 @@ def solve_base_guess(plan: SweepPlan) -> tuple[dict[str, list[float]] | None, st
             f"each design's own rule: the base {base_name} has no orbit ({run.orbit.verdict}, {run.orbit.reason})"
         )
     fixed_point = run.record.fields_json(("fixed_point",))["fixed_point"]
-    return fixed_point, f"the fixed point of the base {base_name} ({run.orbit.verdict})"
+    record = run.record
+    verdict = record.verdict + (f": {record.reason}" if record.reason else "")
+    return fixed_point, f"the fixed point of the base {base_name} ({verdict})"
 
 
 def base_guess(plan: SweepPlan, store: SweepStore) -> tuple[dict[str, list[float]] | None, str]:
