@@ -257,3 +257,17 @@ def test_a_run_that_falls_has_contact_up_to_the_fall_and_no_last_strike():
     assert_allclose(contact.stance[-1].t[-1], fell.duration, rtol=tol.ALGEBRA, atol=0, err_msg="up to the fall")
     with pytest.raises(ValueError, match="not in a strike"):
         strike_impulse(run.system.domains[1], run.system.domains[0], fell)
+
+
+def test_the_pull_explanation_names_the_designs_own_push_off_and_a_share_that_is_not_nothing():
+    """Where the ground would have to pull, the explanation says the design's own hip_velocity_scale (P1: 2.5) is
+    what to lower, and at the paper's 1.0 points to what the designs that walk do instead; a share of the step
+    that would print as 0 % reads "under 1 %"."""
+    from prosim.analysis.explain import _percent, _slower_hip
+
+    p1 = simulate_design(resolve_design(DESIGNS / "paper" / "P1.yaml"))
+    assert p1.record.verdict == "infeasible" and p1.record.reason == "ground_pull"
+    assert "controller.hip_velocity_scale is 2.5; 1.0 is the paper's" in p1.record.explanation
+    printed = simulate_design(resolve_design(DESIGNS / "walking" / "S1.yaml"))  # hip_velocity_scale 1.0
+    assert "designs/walking/" in _slower_hip(printed.system)
+    assert [_percent(s) for s in (0.0, 0.003, 0.005, 0.0051, 0.46)] == ["0 %", "under 1 %", "under 1 %", "1 %", "46 %"]

@@ -418,3 +418,19 @@ def test_the_remembered_seeds_are_the_computed_ones_and_their_copies():
     remembered, _ = initial.initial_guess(p1, system, settings, step, lambda _m: None)
     assert source == "healthy gait" and stored == 2 and len(initial._memo) == 2, "the strike and the settled seed"
     assert np.array_equal(remembered, computed)
+
+
+def test_a_passive_ankle_fall_points_to_what_walks_within_the_limits(failed_run):
+    """The paper as printed falls back over its passive prosthetic foot. The explanation says what gets over the
+    foot and what of that walks within the ground's limits: a stronger push-off gets over it but needs the
+    ground to pull (the paper designs' verdict), a powered ankle with blended outputs walks (designs/walking/)."""
+    import json
+
+    text = json.loads((failed_run / "result.json").read_text())["explanation"]
+    assert "fell back" in text and "hip_velocity_scale about 2 to 2.5" in text
+    assert "need the ground to pull on the stance foot (infeasible)" in text
+    walking = resolve_design(DESIGNS / "walking" / "S1.yaml").design
+    assert walking.prosthesis is not None and walking.prosthesis.ankle.mode == "powered"
+    ankle, blend = walking.prosthesis.ankle.alpha, walking.controller.blend.fraction
+    assert f"{{mode: powered, alpha: {ankle:g}}}" in text and f"blend: {{fraction: {blend:g}}}" in text
+    assert "designs/walking/" in text

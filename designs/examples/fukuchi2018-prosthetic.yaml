@@ -1,6 +1,7 @@
 # The paper's prosthetic model (docs/model.md section 8.3) on a subject fitted from a real person's walking: `prosim fit` on one
 # overground trial of Fukuchi et al. 2018 (CC BY 4.0; subjects/fukuchi2018/, docs/fit.md). The prosthesis has
-# the fitted leg's masses and lengths. Expected: stable (spectral radius about 0.02).
+# the fitted leg's masses and lengths. It walks (a stable orbit) but, like the paper's P1-P4, the ground would
+# have to pull on the human stance foot: verdict infeasible (ground_pull), the README's results table.
 subject: fukuchi2018
 model: prosthetic
 prosthesis:

@@ -1,6 +1,8 @@
 # P3: the paper's prosthetic model for subject S3 (Sinnet, Zhao and Ames, Fig. 5a, column P3), as prosim runs it.
 # Two domains: HU (standing on the human leg, the prosthesis swinging) and PR (standing on the prosthesis), with
-# a passive prosthetic ankle and a PD-controlled prosthetic knee (docs/model.md section 8.3). Expected to walk (a stable orbit).
+# a passive prosthetic ankle and a PD-controlled prosthetic knee (docs/model.md section 8.3). It walks (a stable orbit)
+# but the ground would have to pull on the human stance foot in HU: verdict infeasible (ground_pull), as in the
+# README's results table (docs/limits.md).
 subject: S3
 model: prosthetic
 prosthesis:

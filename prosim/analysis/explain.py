@@ -8,7 +8,7 @@ from prosim.analysis.contact import PeriodContact
 from prosim.analysis.dense import DenseSegment
 from prosim.analysis.orbit import PeriodicOrbit
 from prosim.analysis.record import Violation
-from prosim.control.law import ALPHA, HU_LITERAL, PR
+from prosim.control.law import ALPHA, HU_LITERAL, PR, V_HIP, V_TARGET
 from prosim.model._generated import hip_x, hip_x_jacobian
 from prosim.model.parameters import GRAVITY
 from prosim.simulate.system import HybridSystem
@@ -32,9 +32,11 @@ def explain(system: HybridSystem, orbit: PeriodicOrbit) -> str:
             " momentum about the prosthetic foot: only gravity acts on it, so the hip must vault over the foot"
             f" on the momentum the human step left. This one left the hip moving forward at {speed:.2f} m/s"
             f" after the impact, and it stopped {behind * 100:.1f} cm short of passing over the foot. The paper"
-            " as printed (hip_velocity_scale 1.0) falls back like this for all four subjects. What walks: a"
-            " stronger push-off from the sound side (controller.hip_velocity_scale about 2 to 2.5; prosim's"
-            " paper designs use 2.5) or a powered ankle (prosthesis.ankle: {mode: powered, alpha: 0.1} or more)."
+            " as printed (hip_velocity_scale 1.0) falls back like this for all four subjects. A stronger push-off"
+            " from the sound side (controller.hip_velocity_scale about 2 to 2.5, as prosim's paper designs) gets"
+            " over the foot, but those gaits need the ground to pull on the stance foot (infeasible). What walks"
+            " within what the ground can do: a powered ankle with impact-smooth outputs (prosthesis.ankle:"
+            " {mode: powered, alpha: 0.3} and controller.blend: {fraction: 0.8} for S1: designs/walking/)."
         )
     elif fall.reason == "diverged" and domain.mode == HU_LITERAL:
         text += (
@@ -43,6 +45,24 @@ def explain(system: HybridSystem, orbit: PeriodicOrbit) -> str:
             " away within milliseconds. Use construction: override (the default)."
         )
     return text
+
+
+def _percent(share: float) -> str:
+    """A share of the step in whole per cent, "under 1 %" rather than "0 %" when it is not nothing."""
+    whole = f"{100 * share:.0f}"
+    return "under 1 %" if share > 0.0 and whole == "0" else f"{whole} %"
+
+
+def _slower_hip(system: HybridSystem) -> str:
+    """What slows the hip: a smaller hip_velocity_scale where the design raised it, else what the shipped designs
+    that walk within the limits do (designs/walking/)."""
+    scale = max(float(d.ctrl[V_TARGET] / d.ctrl[V_HIP]) for d in system.domains)
+    if scale > 1.0 + 1e-9:
+        return f"a slower hip pulls less: controller.hip_velocity_scale is {scale:g}; 1.0 is the paper's"
+    return (
+        "the shipped designs that walk within the limits, designs/walking/, keep hip_velocity_scale 1.0 and add a"
+        " powered prosthetic ankle and impact-smooth outputs (controller.blend)"
+    )
 
 
 def _where(v: Violation) -> str:
@@ -81,10 +101,10 @@ def explain_infeasible(
             share = contact.summaries[i].nonpositive_fraction_outside
             parts.append(
                 f"the ground would have to pull the stance foot down with {-v.value:.0f} N"
-                f" ({-v.value / weight:.2f} body weights) {_where(v)}, and pull for {100 * share:.0f} % of the step:"
+                f" ({-v.value / weight:.2f} body weights) {_where(v)}, and pull for {_percent(share)} of the step:"
                 f" the hip moves at {speed:.2f} m/s over the stance leg, and following that arc needs the centre of"
                 f" mass to accelerate downward at {a_down:.1f} m/s^2, more than gravity's {GRAVITY:g} m/s^2"
-                " (a slower hip, e.g. a smaller controller.hip_velocity_scale, pulls less)"
+                f" ({_slower_hip(system)})"
             )
         elif code == "slips":
             v = max((w for w in worst if w.domain not in pulling), key=lambda w: w.value)
