@@ -575,12 +575,22 @@ def test_one_axis_figure_plots_radius_against_the_parameter(tmp_path):
         {"base": str(P1), "axes": {"controller.hip_velocity_scale": {"start": 1, "stop": 3, "num": 5}}}
     )
     plan = plan_sweep(spec, tmp_path / "hip.yaml")
-    fig = radius_figure(plan, _fake_records(plan, ["falls", "no_orbit", "stable", "unstable", "stable"]))
+    records = _fake_records(plan, ["falls", "no_orbit", "stable", "unstable", "infeasible"])
+    fig = radius_figure(plan, records)
     ax = fig.axes[0]
     assert ax.get_xlabel() == "controller.hip_velocity_scale (dimensionless)"
     assert ax.get_ylabel() == "spectral radius"
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
-    assert {"stable", "unstable", "falls", "no orbit", "stability limit (radius 1)"} <= set(labels)
+    infeasible = "infeasible (stable, breaks a physical limit)"
+    assert {"stable", "unstable", infeasible, "falls", "no orbit", "stability limit (radius 1)"} <= set(labels)
+    # the infeasible design is marked at its radius, in the maps' colour for it
+    (marked,) = [line for line in ax.lines if line.get_label() == infeasible]
+    assert list(marked.get_ydata()) == [records[4]["spectral_radius"]]
+    from matplotlib.colors import to_hex
+
+    from prosim.render.sweep_figures import INFEASIBLE_COLOR
+
+    assert to_hex(marked.get_color()) == INFEASIBLE_COLOR.lower()
 
 
 #: Every verdict a map draws, cycled over the designs of the facet-map tests.
@@ -880,3 +890,29 @@ def test_an_unreachable_dask_scheduler_is_an_error_even_with_everything_stored(s
     fresh = tmp_path / "fresh"
     again = runner.invoke(cli.app, ["sweep", str(spec), "--out", str(fresh), "--dask", address])
     assert again.exit_code == 2 and not fresh.exists(), again.output
+
+
+@pytest.mark.images
+def test_a_grid_axis_with_few_values_is_ticked_at_its_values(tmp_path):
+    """Two blend fractions, 0 and 0.6: the map's cells reach halfway past them (-0.3 to 0.9), and its ticks name
+    only the values run (automatic ticks there named -0.2 and 0.8)."""
+    from prosim.render.sweep_figures import stability_figure
+
+    spec = parse_sweep_spec(
+        {
+            "base": str(P1),
+            "axes": {
+                "prosthesis.knee.kp": {"start": 300, "stop": 3000, "num": 3, "scale": "log"},
+                "controller.blend.fraction": {"values": [0.0, 0.6]},
+            },
+        }
+    )
+    plan = plan_sweep(spec, tmp_path / "blend.yaml")
+    fig = stability_figure(plan, _fake_records(plan, ["stable", "falls", "infeasible", "stable", "stable", "falls"]))
+    ax = fig.axes[0]
+    fig.canvas.draw()
+    assert list(ax.get_yticks()) == [0.0, 0.6]
+    assert [t.get_text() for t in ax.get_yticklabels()] == ["0", "0.6"]
+    assert ax.get_ylim() == pytest.approx((-0.3, 0.9))
+    assert list(ax.get_xticks()) == pytest.approx([300.0, 948.683, 3000.0], rel=1e-5)
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["300", "949", "3000"]

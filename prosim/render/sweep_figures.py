@@ -26,6 +26,7 @@ from matplotlib.figure import Figure, FigureBase
 from matplotlib.legend_handler import HandlerTuple
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
+from matplotlib.ticker import NullLocator
 from matplotlib.transforms import blended_transform_factory
 from matplotlib.tri import TriAnalyzer, Triangulation
 
@@ -169,6 +170,16 @@ def _boundary(stable: np.ndarray, x_edges: np.ndarray, y_edges: np.ndarray) -> l
     return segments
 
 
+VALUE_TICKS = 8
+"""A numeric grid axis with at most this many values is ticked at its values (a cell's edges lie halfway to the
+next value, so automatic ticks could name values no design had, even negative ones)."""
+
+
+def _tick_text(value: float) -> str:
+    """A grid value as a tick label: three significant figures, no exponent (948.683 -> 949, 0.6 -> 0.6)."""
+    return np.format_float_positional(value, precision=3, unique=False, fractional=False, trim="-")
+
+
 def _grid_map(
     ax: Axes, plan: SweepPlan, records: Sequence[dict[str, Any]], fx: AxisField, fy: AxisField
 ) -> tuple[Any, set[str], bool]:
@@ -222,15 +233,18 @@ def _grid_map(
         segments = _boundary(stable, x_edges, y_edges)
         ax.add_collection(LineCollection(segments, colors=BOUNDARY_COLOR, linewidths=1.8, capstyle="round"))
         ax.add_collection(LineCollection(segments, colors="black", linewidths=0.8, capstyle="round"))
-    for num, log, labels, set_scale, set_ticks, set_labels in (
-        (x_num, x_log, x_labels, ax.set_xscale, ax.set_xticks, ax.set_xticklabels),
-        (y_num, y_log, y_labels, ax.set_yscale, ax.set_yticks, ax.set_yticklabels),
+    for num, log, centres, labels, axis, set_scale, set_ticks, set_labels in (
+        (x_num, x_log, xs, x_labels, ax.xaxis, ax.set_xscale, ax.set_xticks, ax.set_xticklabels),
+        (y_num, y_log, ys, y_labels, ax.yaxis, ax.set_yscale, ax.set_yticks, ax.set_yticklabels),
     ):
         if log:
             set_scale("log")
         if not num:
             set_ticks(range(len(labels)))
             set_labels([str(v) for v in labels])
+        elif len(labels) <= VALUE_TICKS:  # ticks at the values run, never at values between or beyond them
+            set_ticks(centres, [_tick_text(float(v)) for v in labels])
+            axis.set_minor_locator(NullLocator())
     ax.set_xlim(x_edges[0], x_edges[-1])
     ax.set_ylim(y_edges[0], y_edges[-1])
     return mesh, present, boundary
@@ -437,8 +451,9 @@ def facet_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figure:
 
 
 def radius_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figure:
-    """A one-axis sweep: the spectral radius against the parameter, stable and unstable designs marked, falls
-    and no-orbit designs marked along the bottom, the stability limit (radius 1) drawn."""
+    """A one-axis sweep: the spectral radius against the parameter, stable, unstable and infeasible (stable but
+    breaking a physical limit) designs marked, falls and no-orbit designs marked along the bottom, the stability
+    limit (radius 1) drawn."""
     field = plan.axes[0]
     values = [r[field.path] for r in records]
     _, labels, numeric, log = _positions(plan, field.path, values)
@@ -462,11 +477,12 @@ def radius_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figure:
         top = max([1.1, *(1.05 * v for v in radii if math.isfinite(v))])
         ax.axhline(1.0, color=UNSTABLE_COLOR, linewidth=0.8, linestyle="dashed", label="stability limit (radius 1)")
         strip = blended_transform_factory(ax.transAxes, ax.transData)  # x along the axes, y in data
-        with_radius_styles: tuple[tuple[str, dict[str, Any]], ...] = (
-            ("stable", {"marker": "o", "color": STABLE_COLOR}),
-            ("unstable", {"marker": "o", "color": UNSTABLE_COLOR}),
+        with_radius_styles: tuple[tuple[str, str, dict[str, Any]], ...] = (
+            ("stable", "stable", {"marker": "o", "color": STABLE_COLOR}),
+            ("unstable", "unstable", {"marker": "o", "color": UNSTABLE_COLOR}),
+            ("infeasible", "infeasible (stable, breaks a physical limit)", {"marker": "D", "color": INFEASIBLE_COLOR}),
         )
-        for verdict, style in with_radius_styles:
+        for verdict, label, style in with_radius_styles:
             pts = [r for r in with_radius if r["verdict"] == verdict]
             if pts:
                 ax.plot(
@@ -474,7 +490,7 @@ def radius_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figure:
                     [r["spectral_radius"] for r in pts],
                     linestyle="none",
                     markersize=3.5,
-                    label=verdict,
+                    label=label,
                     **style,
                 )
         without_radius_styles: tuple[tuple[str, dict[str, Any]], ...] = (
