@@ -85,6 +85,20 @@ def _fail(exc: BaseException) -> NoReturn:
     raise typer.Exit(3)
 
 
+def _out_folder(path: Path) -> Path:
+    """``--out`` as a folder to write into: an existing file there is bad input, named with the fix."""
+    if path.exists() and not path.is_dir():
+        raise DesignError(f"--out {path}: that is a file; give a folder (it is made if it does not exist)")
+    return path
+
+
+def _out_file(path: Path) -> Path:
+    """``--out`` as a file to write: an existing folder there is bad input, named with the fix."""
+    if path.is_dir():
+        raise DesignError(f"--out {path}: that is a folder; give the file to write, e.g. {path / 'report.html'}")
+    return path
+
+
 def compile_notice() -> str:
     """The line printed before the engine is built (prosim.simulate.build)."""
     from prosim.simulate.build import BUILD_SECONDS
@@ -114,7 +128,15 @@ def _compile_engine() -> None:
     err_console.print(f"engine ready in {time.perf_counter() - started:.0f} s", highlight=False)
 
 
-@app.command(cls=_Command)
+SIMULATE_HELP = (
+    "Find the design's periodic walking orbit, judge its stability, write the run folder.\n\n"
+    "Exit 0: a stable orbit within the design's physical limits; 1: any other verdict (unstable, infeasible, "
+    "no_orbit, falls); 2: bad input."
+)
+"""``prosim simulate -h``'s text (typer keeps a docstring's line breaks after its first paragraph)."""
+
+
+@app.command(cls=_Command, help=SIMULATE_HELP)
 def simulate(
     design: DesignArg,
     out: Annotated[Path | None, typer.Option(help="Run folder (default runs/<path under designs/>).")] = None,
@@ -126,7 +148,7 @@ def simulate(
     gif: Annotated[bool, typer.Option("--gif", help="Also write an animated figures/walking.gif.")] = False,
     robustness: Annotated[bool, typer.Option("--robustness", help="Also bisect robustness margins (slower).")] = False,
 ) -> None:
-    """Find the design's periodic walking orbit, judge its stability, write the run folder."""
+    """Find the design's periodic walking orbit, judge it, write the run folder (the help: SIMULATE_HELP)."""
     from prosim.render.figure_helpers import finish_figures, start_figure_helpers
 
     # forked first, before this process imports the analysis (about a second, scipy.optimize among it) and loads
@@ -140,7 +162,7 @@ def simulate(
 
     try:
         resolved = resolve_design(design)
-        folder = out if out is not None else default_run_dir(design)
+        folder = _out_folder(out if out is not None else default_run_dir(design))
         folder.mkdir(parents=True, exist_ok=True)  # fail on an unwritable folder before the work, not after
         if engine == "compiled":
             _compile_engine()
@@ -190,7 +212,7 @@ def report(
     try:
         from prosim.render.report import write_report
 
-        path = write_report(run_dirs, out, write_run_figures=write_figures)
+        path = write_report(run_dirs, _out_file(out), write_run_figures=write_figures)
     except Exception as exc:  # noqa: BLE001
         _fail(exc)
     out_console.print(f"report: {path}", highlight=False, markup=False)
@@ -216,7 +238,7 @@ def sweep(
     try:
         plan = load_sweep(spec)
         resolve_column(best, [], plan)  # a bad column or order fails now, from the columns the plan makes known
-        folder = out if out is not None else Path("runs") / "sweeps" / spec.stem
+        folder = _out_folder(out if out is not None else Path("runs") / "sweeps" / spec.stem)
         with SweepProgress(err_console) as bar:
 
             def compiling(stage: str) -> None:  # the parent builds once; its workers then load the build
@@ -293,6 +315,7 @@ def fit(
     from prosim.render.fit_figure import fit_tables, write_fit_figure
 
     try:
+        _out_folder(out)
         _compile_engine()  # the fit evaluates the forms in the compiled engine: a first build is announced
         # given, or FitOptions' own (one source)
         defaults: dict[str, Any] = {
@@ -337,7 +360,15 @@ def fit(
     out_console.print("wrote " + ", ".join(str(p) for p in paths.values()), highlight=False, markup=False)
 
 
-@app.command(cls=_Command)
+TUNE_HELP = (
+    "Find the human functions nearest the subject's fitted ones for which DESIGN walks (stable, feasible).\n\n"
+    "Exit 0: found (DIR/subject.yaml, DIR/design.yaml); 1: none found (the best attempt written as such, also "
+    "after Ctrl-C); 2: bad input, e.g. a subject without fit.json. A rerun resumes from DIR/tune.json."
+)
+"""``prosim tune -h``'s text."""
+
+
+@app.command(cls=_Command, help=TUNE_HELP)
 def tune(
     design: DesignArg,
     out: Annotated[Path, typer.Option(help="Folder for subject.yaml, design.yaml, tune.json and tune.png.")],
@@ -355,16 +386,14 @@ def tune(
         bool, typer.Option(help="Also require partial hybrid zero dynamics (Ames 2014), within a tolerance.")
     ] = False,
 ) -> None:
-    """Find the human functions nearest the subject's fitted ones for which DESIGN walks (stable, feasible).
-
-    Exit 0: found (DIR/subject.yaml, DIR/design.yaml); 1: none found (the best attempt written as such, also
-    after Ctrl-C); 2: bad input, e.g. a subject without fit.json. A rerun resumes from DIR/tune.json."""
+    """Tune a fitted subject's human functions until DESIGN walks (the help: TUNE_HELP)."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from prosim.analysis.tune import TuneOptions, tune_design
     from prosim.render.tune_figure import tune_table, write_tune_figure
 
     try:
+        _out_folder(out)
         options = TuneOptions(
             max_radius=max_radius,
             max_evaluations=max_evaluations,

@@ -55,6 +55,35 @@ def test_a_missing_design_file_exits_2(tmp_path):
     assert result.exit_code == 2 and "no such design file" in result.output
 
 
+@pytest.mark.parametrize("command", ["simulate", "sweep", "fit", "tune"])
+def test_out_naming_a_file_exits_2_saying_to_give_a_folder(command, tmp_path):
+    """Every command that writes a folder refuses ``--out`` at an existing file before any work, naming the option
+    and the fix (it said "File exists; check the path")."""
+    taken = tmp_path / "afile.txt"
+    taken.write_text("not a folder")
+    first = {
+        "simulate": ROOT / "designs" / "paper" / "H1.yaml",
+        "sweep": ROOT / "designs" / "sweeps" / "point_foot_S1.yaml",
+        "fit": ROOT / "subjects" / "fukuchi2018" / "sagittal.csv",
+        "tune": ROOT / "designs" / "examples" / "fukuchi2018-prosthetic.yaml",
+    }[command]
+    result = invoke(command, first, "--out", taken)
+    assert result.exit_code == 2, result.output
+    assert f"--out {taken}: that is a file; give a folder" in " ".join(result.output.split())
+    assert taken.read_text() == "not a folder"
+
+
+def test_report_out_naming_a_folder_exits_2_saying_to_give_a_file(tmp_path):
+    result = invoke("report", ROOT / "designs", "--out", tmp_path)
+    assert result.exit_code == 2 and "that is a folder; give the file to write" in " ".join(result.output.split())
+
+
+def test_simulate_help_states_its_exit_codes():
+    text = " ".join(invoke("simulate", "--help").output.split())
+    assert "Exit 0: a stable orbit within the design's physical limits; 1: any other verdict" in text
+    assert "2: bad input" in text
+
+
 def test_an_unknown_engine_exits_2_on_one_line_with_the_choices(tmp_path):
     run_dir = tmp_path / "run"
     result = runner.invoke(

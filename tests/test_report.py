@@ -130,6 +130,14 @@ def test_report_embeds_every_figure(report_html, three_runs):
     assert all(p.read_bytes() in embedded for p in pngs), "each figure embedded byte for byte"
 
 
+def test_every_run_figure_has_its_own_caption():
+    """Each figure ``write_figures`` can draw is captioned in words in the report (not by its bare name)."""
+    from prosim.render.report import FIGURE_CAPTIONS
+
+    for name in FIGURE_NAMES:
+        assert name in FIGURE_CAPTIONS and len(FIGURE_CAPTIONS[name].split()) >= 8, name
+
+
 @pytest.mark.slow
 def test_report_figures_in_a_fixed_order(report_html):
     run_1 = report_html[report_html.index('id="run-1"') : report_html.index('id="run-2"')]

@@ -73,6 +73,13 @@ FIGURE_CAPTIONS = MappingProxyType(
             "law."
         ),
         "torques": ("Joint torques over one period; the prosthetic knee red and thick. Dotted lines are the impacts."),
+        "contact": (
+            "The ground's force on the stance foot over one period, against the design's limits: the vertical "
+            "force over body weight (below 0 the ground would have to pull), the friction the foot needs "
+            "(|Fx|/Fz) against the friction coefficient, and the centre of pressure an actuated ankle implies "
+            "against the foot's heel and toe. Dotted lines are the impacts; the post-impact windows, reported "
+            "but not judged, are shaded."
+        ),
         "eigenvalues": (
             "Eigenvalues of the Poincare map's Jacobian on the guard (Arnoldi's Ritz values): the complex "
             "plane with the unit circle (all inside: a stable gait) and the moduli on a log scale."

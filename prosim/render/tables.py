@@ -255,6 +255,12 @@ def _opt(value: float | None, fmt: str) -> str:
     return "-" if value is None else format(value, fmt)
 
 
+def _cm(metres: float) -> str:
+    """A centre-of-pressure position in whole cm with its sign; exactly at the ankle (rounding to 0), "0"."""
+    text = f"{100 * metres:+.0f}"
+    return "0" if text in ("+0", "-0") else text
+
+
 def contact_table(run: RunResult) -> Table:
     """Each step's contact (docs/limits.md), the broken limits, and what a point foot asks of an ankle."""
     rec = run.record
@@ -278,7 +284,7 @@ def contact_table(run: RunResult) -> Table:
             "-" if fz is None else f"{fz:.0f} ({fz / weight:+.2f})",
             "-" if c.pull_fraction_outside is None else f"{100 * c.pull_fraction_outside:.0f} %",
             _opt(c.max_friction_outside, ".3f"),
-            "-" if cop is None else f"{100 * cop[0]:+.0f} .. {100 * cop[1]:+.0f}",
+            "-" if cop is None else f"{_cm(cop[0])} .. {_cm(cop[1])}",
             f"{1000 * c.max_swing_penetration_outside_m:.1f}",
             "-" if c.strike is None else _opt(c.strike.friction_ratio, ".3f"),
         )
@@ -286,7 +292,8 @@ def contact_table(run: RunResult) -> Table:
     for v in rec.violations:
         joint = f" ({v.joint})" if v.joint else ""
         where = f"in {v.domain} at t = {v.time:.3f} s"
-        lines.append(f"broken: {v.code}{joint} {where}: {v.value:.4g} {v.units} (limit {v.limit:g})")
+        value = f"{v.value:.4g} {v.units}" if v.units else f"{v.value:.4g}"
+        lines.append(f"broken: {v.code}{joint} {where}: {value} (limit {v.limit:g})")
     note = point_foot_note(run)
     if note:
         lines.append(note)
