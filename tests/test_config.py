@@ -347,7 +347,11 @@ BROKEN_CASES = {
     "wrong_type.yaml": ['prosthesis.knee.kp = "stiff"', "must be a number (N m/rad)"],
     "prosthesis_on_healthy.yaml": ["prosthesis", "model: prosthetic"],
     "powered_without_alpha.yaml": ["prosthesis.ankle.alpha", "missing"],
-    "alpha_on_passive.yaml": ["prosthesis.ankle.alpha", "unknown key"],
+    "alpha_on_passive.yaml": [
+        "prosthesis.ankle.alpha",
+        "applies only to mode: powered; remove it, or set mode: powered",
+    ],
+    "partial_segment.yaml": ["prosthesis.shank.length", "given whole", "left out for the subject's own"],
     "scale_on_healthy.yaml": ["controller.hip_velocity_scale = 2.5", 'controller.construction = "literal"'],
     "unknown_ankle_mode.yaml": ["prosthesis.ankle.mode", "springy", "'passive', 'powered'"],
     "short_initial_guess.yaml": ["initial_guess.q", "4 items"],

@@ -36,6 +36,17 @@ class PassiveAnkle(FrozenModel):
 
     mode: Literal["passive"] = Field(description="A passive ankle (torque 0)")
 
+    @model_validator(mode="before")
+    @classmethod
+    def _powered_fields(cls, data: Any) -> Any:
+        """A powered ankle's field on a passive one is named with its fix (not as an unknown key)."""
+        fix = "applies only to mode: powered; remove it, or set mode: powered"
+        if isinstance(data, dict) and (
+            wrong := [(k, fix) for k in PoweredAnkle.model_fields if k != "mode" and k in data]
+        ):
+            raise rule_error(wrong)
+        return data
+
 
 class PoweredAnkle(FrozenModel):
     """A powered prosthetic ankle: a fraction of the healthy feedback-linearizing ankle torque (docs/model.md

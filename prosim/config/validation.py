@@ -106,6 +106,15 @@ _NUMBERS = {
 }
 
 
+_WHOLE_SEGMENT = (
+    "; a prosthesis segment is given whole (mass and length, com and inertia or their defaults 0.5 and 0), "
+    "or left out for the subject's own"
+)
+MISSING_HINTS = {"prosthesis.thigh": _WHOLE_SEGMENT, "prosthesis.shank": _WHOLE_SEGMENT}
+"""What to add to "required field is missing" under these paths: how the group is given (a partial prosthesis
+segment is not filled in from the subject's leg, as a sweep axis's is: docs/sweep.md)."""
+
+
 def _problems(error: Mapping[str, Any], root: type[BaseModel]) -> Iterator[tuple[str, str, str | None]]:
     """``(field_path, message, shown_value_or_None)`` for one pydantic error (a rule error gives several)."""
     kind, ctx, value = error["type"], error.get("ctx") or {}, error.get("input")
@@ -123,7 +132,8 @@ def _problems(error: Mapping[str, Any], root: type[BaseModel]) -> Iterator[tuple
     elif kind == "missing":
         choices = typing.get_args(where.annotation) if typing.get_origin(where.annotation) is Literal else ()
         one_of = f"; one of {', '.join(repr(choice) for choice in choices)}" if choices else ""
-        yield path, f"required field is missing{with_units}{one_of}", None
+        hint = MISSING_HINTS.get(path.rpartition(".")[0], "")
+        yield path, f"required field is missing{with_units}{one_of}{hint}", None
     elif kind == "extra_forbidden":
         key = str(error["loc"][-1])
         allowed = list(where.model.model_fields) if where.model is not None else []
