@@ -317,3 +317,12 @@ def test_the_engines_small_entry_points_refuse_indices_and_coefficients_out_of_r
         compiled.form_values(5, np.zeros(6), np.array([0.3]))
     with pytest.raises(ValueError, match="form code 9"):
         compiled.form_values(9, np.zeros(8), np.array([0.3]))
+
+
+@pytest.mark.parametrize("name, kind", [("H1", "healthy"), ("P1", "prosthetic")])
+def test_each_system_has_the_domains_its_kind_names_in_order(name, kind):
+    """prosim.simulate.system.DOMAINS (what a sweep's step columns come from) is what build_system builds."""
+    from prosim.simulate.system import DOMAINS
+
+    system = build_system(resolve_design(DESIGNS / "paper" / f"{name}.yaml"))
+    assert system.kind == kind and tuple(d.name for d in system.domains) == DOMAINS[kind]

@@ -838,6 +838,22 @@ def test_cli_refuses_a_misspelt_best_column_before_running(serial_sweep, tmp_pat
     assert "Traceback" not in result.output and not fresh.exists()
 
 
+def test_best_names_only_the_plans_domains_and_says_when_the_metrics_are_off(tmp_path):
+    """A prosthetic sweep offers steps.HU/PR columns, never the healthy walker's steps.H; ranking by a metric in a
+    spec with metrics: false says so (and how to turn them on) instead of "no such column"."""
+    plan = load_sweep(write_spec(tmp_path, KD4, metrics=False))
+    columns = plan_columns(plan)
+    assert "steps.HU.duration" in columns and "steps.PR.length" in columns
+    assert not any(c.startswith("steps.H.") for c in columns)
+    with pytest.raises(DesignError, match="speed_m_per_s is a gait metric and this sweep spec has metrics: false"):
+        resolve_column("speed", [], plan)
+    with pytest.raises(DesignError, match="no such numeric column"):
+        resolve_column("wobble", [], plan)
+    h1 = ROOT / "designs" / "paper" / "H1.yaml"
+    healthy = load_sweep(write_spec(tmp_path, {"controller.eps": {"values": [0.02, 0.03]}}, "h.yaml", base=str(h1)))
+    assert [c for c in plan_columns(healthy) if c.startswith("steps.")] == ["steps.H.duration", "steps.H.length"]
+
+
 def test_progress_counts_each_class_and_shows_the_eta_late_enough():
     from io import StringIO
 

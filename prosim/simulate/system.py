@@ -58,6 +58,8 @@ DomainName = Literal["H", "HU", "PR"]
 Leg = Literal["human", "prosthesis"]
 """A physical leg."""
 SystemKind = Literal["healthy", "prosthetic"]
+DOMAINS: dict[SystemKind, tuple[DomainName, ...]] = {"healthy": ("H",), "prosthetic": ("HU", "PR")}
+"""Each system's domains in their cycle's order (``build_system`` builds them so; a test checks)."""
 
 
 @dataclass(frozen=True, eq=False)

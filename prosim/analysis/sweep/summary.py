@@ -17,7 +17,7 @@ from prosim.analysis.sweep.compute import VERDICTS
 from prosim.analysis.sweep.plan import SweepPlan
 from prosim.analysis.sweep.store import STORE_FILE, SweepStore, last_sweep
 from prosim.errors import DesignError
-from prosim.simulate.system import DomainName
+from prosim.simulate.system import DOMAINS, DomainName
 
 __all__ = [
     "StableRange",
@@ -225,10 +225,16 @@ def plan_columns(plan: SweepPlan) -> list[str]:
     metrics (when the spec computes them; never the robustness margins) and ``duration_s``. A superset: a run
     may leave some of them empty."""
     axes = [f.path for f in plan.axes if f.kind == "number"]
-    steps = [f"steps.{d}.{n}" for d in get_args(DomainName) for n in ("duration", "length")]
-    metrics = _numeric_fields("metrics", GaitMetrics) if plan.spec.metrics else []
-    metrics = [m for m in metrics if not m.startswith("metrics.robustness.")]  # a sweep never bisects margins
+    models = {planned.resolved.design.model for planned in plan.designs} or {plan.base.design.model}
+    domains = [d for d in get_args(DomainName) if any(d in DOMAINS[m] for m in models)]
+    steps = [f"steps.{d}.{n}" for d in domains for n in ("duration", "length")]
+    metrics = _metric_columns() if plan.spec.metrics else []
     return [*NUMERIC_LEADING, *axes, *steps, *metrics, *TRAILING]
+
+
+def _metric_columns() -> list[str]:
+    """The metrics' numeric columns a sweep can fill (never the robustness margins: a sweep does not bisect)."""
+    return [m for m in _numeric_fields("metrics", GaitMetrics) if not m.startswith("metrics.robustness.")]
 
 
 def _numeric_fields(prefix: str, cls: type) -> list[str]:
@@ -319,7 +325,20 @@ def resolve_column(name: str, records: Sequence[dict[str, Any]], plan: SweepPlan
         ]
     else:
         numeric = plan_columns(plan)
-    return match_column(text, numeric), descending
+    try:
+        return match_column(text, numeric), descending
+    except DesignError as unknown:
+        if plan.spec.metrics:
+            raise
+        try:  # a metric, but this spec does not compute them: say so, not "no such column"
+            metric = match_column(text, _metric_columns())
+        except DesignError:
+            raise unknown from None
+        raise DesignError(
+            f"--best {text}: {metric} is a gait metric and this sweep spec has metrics: false; set metrics: true "
+            "in the spec to rank by it",
+            [("--best", "metrics off")],
+        ) from None
 
 
 def _range(plan: SweepPlan, position: int, records: Sequence[dict[str, Any]]) -> StableRange:
