@@ -932,3 +932,12 @@ def test_a_grid_axis_with_few_values_is_ticked_at_its_values(tmp_path):
     assert ax.get_ylim() == pytest.approx((-0.3, 0.9))
     assert list(ax.get_xticks()) == pytest.approx([300.0, 948.683, 3000.0], rel=1e-5)
     assert [t.get_text() for t in ax.get_xticklabels()] == ["300", "949", "3000"]
+
+
+def test_the_csv_columns_are_documented():
+    """docs/sweep.md's Outputs names every leading column of results.csv."""
+    text = (ROOT / "docs" / "sweep.md").read_text()
+    outputs = text[text.index("## Outputs") :]
+    entry = outputs[outputs.index("- `results.csv`") : outputs.index("- `stability_map.png`")]
+    for column in (*LEADING, "duration_s"):
+        assert f"`{column}`" in entry, column
