@@ -184,6 +184,11 @@ def test_the_figure_has_the_four_behaviours_with_units():
     assert labels == ["hip forward of stance ankle (m)", "slope dx/dz (-)", "stance knee (rad)", "swing knee (rad)"]
     assert all("COR" in ax.get_title(loc="left") for ax in axes)
     assert all(len(ax.get_lines()) == 3 + 1 + 2 + 1 for ax in axes), "3 steps, the average, the fit (2), T"
+    fig.canvas.draw()  # every panel's title inside the figure (constrained layout does not fit left titles)
+    renderer = fig.canvas.get_renderer()
+    for ax in axes:
+        box = ax._left_title.get_window_extent(renderer)  # the loc="left" title's Text (matplotlib has no getter)
+        assert 0.0 <= box.x0 and box.x1 <= fig.bbox.width, ax.get_title(loc="left")
 
 
 @pytest.mark.parametrize("design", ["fukuchi2018-healthy", "fukuchi2018-prosthetic"])

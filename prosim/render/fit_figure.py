@@ -134,8 +134,8 @@ def fit_figure(result: FitResult) -> Figure:
             ax.plot(t_fit[inside], best.values(t_fit[inside]), color=FIT_COLOR, lw=1.1, ls="--")
             ax.plot(t_fit[~inside], best.values(t_fit[~inside]), color=FIT_COLOR, lw=0.9, ls=":")
             ax.axvline(T, color="0.6", lw=0.5)
-            ax.set_title(
-                f"{title}: {best.form}, COR {best.cor:.4f}, NRMSE {finite_text(best.nrmse)}\nCMC of the steps "
+            ax.set_title(  # two short lines: a left-aligned title is not fitted by constrained layout
+                f"{title}: {best.form}\nCOR {best.cor:.4f}, NRMSE {finite_text(best.nrmse)}, CMC of the steps "
                 f"{finite_text(av.cmc[name])}",
                 loc="left",
             )
