@@ -321,6 +321,11 @@ def test_tiles_one_row_per_domain_prosthesis_red_only_with_a_prosthesis(healthy_
                 if np.allclose(line.get_ydata(), 0.0) and line.get_marker() in ("None", "", None)
             ]
             assert ground, "the ground is drawn"
+    # every colour a prosthetic walker's legs are drawn in has its legend entry
+    legend = {to_hex(h.get_color()): h.get_label() for h in fig_p.legends[0].legend_handles}
+    drawn = {to_hex(line.get_color()) for ax in fig_p.axes for line in ax.lines if line.get_linewidth() >= 1.5}
+    assert drawn <= set(legend), (drawn, legend)
+    assert set(legend.values()) == {"prosthesis", "human leg, standing", "human leg, swinging"}
 
 
 def test_tiles_red_leg_is_the_swing_leg_in_hu_and_the_stance_leg_in_pr(prosthetic_run):

@@ -230,10 +230,11 @@ def tiles_figure(run: RunData) -> Figure:
             fig.legend(
                 handles=[
                     Line2D([], [], color=PROSTHESIS_COLOR, lw=1.6, label="prosthesis"),
-                    Line2D([], [], color=HUMAN_STANCE_COLOR, lw=1.6, label="human leg"),
+                    Line2D([], [], color=HUMAN_STANCE_COLOR, lw=1.6, label="human leg, standing"),
+                    Line2D([], [], color=HUMAN_SWING_COLOR, lw=1.6, label="human leg, swinging"),
                 ],
                 loc="lower center",
-                ncols=2,
+                ncols=3,
             )
     return fig
 

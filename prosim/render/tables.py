@@ -11,7 +11,7 @@ from prosim.analysis.record import GaitMetrics, JointMetrics, Margin, Robustness
 from prosim.analysis.run import RunResult
 from prosim.model.parameters import GRAVITY
 
-COORDS = ("q0 stance foot", "q1 stance knee", "q2 hip", "q3 swing knee")
+COORDS = ("q0 stance ankle", "q1 stance knee", "q2 hip", "q3 swing knee")
 VERDICT_STYLE = {
     "stable": "bold green",
     "unstable": "bold yellow",
