@@ -136,14 +136,17 @@ def block(data: dict) -> str:
                     f"{_c(cell['smallest_stable'])} | {_c(cell['smallest_stable_feasible'])} | {verdicts} |"
                 )
     lines.append("")
-    lines.append("| subject | best passive-foot design (stable, feasible, smallest c) | or the closest |")
+    lines.append(
+        "| subject | best passive-foot design (stable, feasible, smallest c; radius and Fz as in its sweep) "
+        "| or the closest |"
+    )
     lines.append("| --- | --- | --- |")
     for subject, entry in data["subjects"].items():
         best, closest = entry["best"], entry["closest"]
         if best is not None:
             text = (
                 f"`designs/passive_foot/{subject}.yaml`: c {best['c']:.1f}, R {best['radius_m']:.3f} m, offset "
-                f"{100 * best['offset_forward_m']:.0f} cm, blending {best['blend']:g}, spectral radius "
+                f"{100 * best['offset_forward_m']:.0f} cm, blending {best['blend']:g}, spectral radius in the sweep "
                 f"{best['spectral_radius']:.4g}, least Fz {best['min_fz_N']:.0f} N"
             )
             lines.append(f"| {subject} | {text} | |")
