@@ -941,3 +941,29 @@ def test_the_csv_columns_are_documented():
     entry = outputs[outputs.index("- `results.csv`") : outputs.index("- `stability_map.png`")]
     for column in (*LEADING, "duration_s"):
         assert f"`{column}`" in entry, column
+
+
+@pytest.mark.images
+def test_a_map_without_a_stable_design_has_no_radius_legend_entry(tmp_path):
+    from prosim.render.sweep_figures import stability_figure
+
+    spec = parse_sweep_spec(
+        {
+            "base": str(P1),
+            "axes": {
+                "prosthesis.knee.kp": {"start": 300, "stop": 3000, "num": 3, "scale": "log"},
+                "controller.blend.fraction": {"values": [0.0, 0.6]},
+            },
+        }
+    )
+    plan = plan_sweep(spec, tmp_path / "none.yaml")
+    none = stability_figure(
+        plan, _fake_records(plan, ["falls", "infeasible", "infeasible", "falls", "falls", "no_orbit"])
+    )
+    labels = [t.get_text() for t in none.legends[0].get_texts()]
+    assert not any(label.startswith("stable (colour") for label in labels), labels
+    assert "infeasible (stable, breaks a physical limit)" in labels and "falls" in labels
+    some = stability_figure(
+        plan, _fake_records(plan, ["stable", "infeasible", "infeasible", "falls", "falls", "no_orbit"])
+    )
+    assert "stable (colour: spectral radius)" in [t.get_text() for t in some.legends[0].get_texts()]

@@ -105,7 +105,9 @@ def _colormap():
 
 
 def _legend_handles(present: set[str]) -> list[Any]:
-    handles: list[Any] = [Patch(facecolor=colormaps["viridis"](0.55), label="stable (colour: spectral radius)")]
+    handles: list[Any] = []
+    if "stable" in present:  # the radius colours: only where some design has one to show
+        handles.append(Patch(facecolor=colormaps["viridis"](0.55), label="stable (colour: spectral radius)"))
     if "infeasible" in present:
         handles.append(Patch(facecolor=INFEASIBLE_COLOR, label="infeasible (stable, breaks a physical limit)"))
     if "unstable" in present:
@@ -198,6 +200,7 @@ def _grid_map(
         if kind is None:
             radius[j, i] = record["spectral_radius"]
             stable[j, i] = 1.0
+            present.add("stable")
         else:
             category[j, i] = _CATEGORY[kind]
             present.add(kind)
@@ -268,7 +271,7 @@ def _scatter_map(ax: Axes, plan: SweepPlan, records: Sequence[dict[str, Any]]) -
     mesh = ax.scatter(
         x[good], y[good], c=radius[good], cmap=_colormap(), norm=Normalize(0.0, 1.0), s=10, edgecolors="none"
     )
-    present = {k for k in kinds if k is not None}
+    present = {"stable" if k is None else k for k in kinds}
     styles: dict[str, dict[str, Any]] = {
         "unstable": {"marker": "o", "color": UNSTABLE_COLOR},
         "infeasible": {"marker": "D", "color": INFEASIBLE_COLOR},
