@@ -434,9 +434,10 @@ def validate(design: DesignArg) -> None:
 
     try:
         resolved = resolve_design(design)
+        from prosim.analysis.initial import design_guess
         from prosim.simulate.system import build_system
 
-        build_system(resolved)
+        design_guess(resolved, build_system(resolved))  # its initial_guess on the section, as simulate checks
     except Exception as exc:  # noqa: BLE001
         _fail(exc)
     out_console.print(

@@ -78,6 +78,26 @@ def test_report_out_naming_a_folder_exits_2_saying_to_give_a_file(tmp_path):
     assert result.exit_code == 2 and "that is a folder; give the file to write" in " ".join(result.output.split())
 
 
+@pytest.mark.parametrize(
+    "q, words",
+    [
+        ([-0.30, -0.149, -2.3155, -0.25], "needs q0 = -0.373352 rad for these q1..q3"),
+        ([100.0, 0.0, 0.0, 0.0], "no stance angle q0 in (-pi/2, pi/2) puts the swing foot on the ground"),
+    ],
+)
+def test_validate_refuses_an_initial_guess_off_the_section_as_simulate_does(q, words, tmp_path):
+    """``prosim validate`` runs simulate's check of the design's initial_guess (it passed designs that simulate
+    then refused), and a guess with no q0 on the section says so (it said "needs q0 = nan")."""
+    design = tmp_path / "guess.yaml"
+    design.write_text(
+        f"subject: S1\nmodel: healthy\ninitial_guess: {{q: {q}, dq: [6.0, -11.0, 3.8, -4.4]}}\n", encoding="utf-8"
+    )
+    for args in (("validate", design), ("simulate", design, "--out", tmp_path / "run", "--no-figures")):
+        result = invoke(*args)
+        assert result.exit_code == 2, (args[0], result.output)
+        assert words in " ".join(result.output.split()) and "nan" not in result.output, args[0]
+
+
 def test_simulate_help_states_its_exit_codes():
     text = " ".join(invoke("simulate", "--help").output.split())
     assert "Exit 0: a stable orbit within the design's physical limits; 1: any other verdict" in text

@@ -637,6 +637,10 @@ def test_missing_mass_and_bad_options_are_errors(tmp_path):
         fit_data(CSV, FitOptions())
     with pytest.raises(DesignError, match="--markers"):
         parse_marker_map("hip:LFEP")
+    # one marker for both legs would fit the right leg's steps to the left leg's marker: refused, with the fix
+    with pytest.raises(DesignError, match=r"hip=LGTR has no \{side\}.*e\.g\. hip=\{side\}GTR"):
+        parse_marker_map("hip=LGTR,knee={side}KNE")
+    assert parse_marker_map("hip={side}GTR") == {"hip": "{side}GTR"}
     with pytest.raises(DesignError, match="--forms"):
         parse_forms("stance_knee=cubic")
     assert parse_forms("stance_knee=cwf|fourier3") == {"stance_knee": ("cwf", "fourier3")}

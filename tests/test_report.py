@@ -362,6 +362,14 @@ def test_report_shows_a_sweep_folder(tmp_path):
     assert "Sweep: sweep" in text and "Designs per verdict" in text and "prosthesis.knee.kp" in text
     assert text.count("data:image/png;base64,") == len(list((tmp_path / "sweep").glob("*.png"))) >= 1
     assert "http://" not in text and "https://" not in text
+    nav = text[text.index("<nav>") : text.index("</nav>")]
+    anchor = re.search(r'<section class="run" id="([^"]+)"><h2>Sweep: sweep</h2>', text)
+    assert anchor is not None and f'href="#{anchor.group(1)}">Sweep: sweep</a>' in nav, "the sweep in the contents"
+    # P1 over these gains: every design infeasible, so no best designs; the report says so
+    assert "No design of this sweep is stable" in text
+    from prosim.render.report import _axis_heading
+
+    assert _axis_heading("prosthesis.knee.kp") == "prosthesis.knee.kp (N m/rad)"
 
 
 @pytest.mark.slow  # two sweeps and a report: about 2 s

@@ -148,6 +148,39 @@ def _healthy_counterpart(resolved: ResolvedDesign) -> ResolvedDesign:
     return replace(resolved, design=design)
 
 
+def design_guess(resolved: ResolvedDesign, system: HybridSystem) -> np.ndarray | None:
+    """z0 (7,) of the design's own ``initial_guess`` (None without one), checked to lie on the section: q0 must
+    put the swing foot on the ground (``prosim validate`` checks it as ``prosim simulate`` does).
+
+    Raises
+    ------
+    DesignError
+        When q0 is off the section (naming the q0 that is on it), or no q0 puts the swing foot on the ground.
+    """
+    guess = resolved.design.initial_guess
+    if guess is None:
+        return None
+    x = np.concatenate((np.asarray(guess.q, float), np.asarray(guess.dq, float)))
+    z = reduce_state(x)
+    q0 = expand_state(z, system)[0]
+    where = resolved.design_path or "the design"
+    if not np.isfinite(q0):
+        raise DesignError(
+            f"{where}: initial_guess.q = {list(guess.q)}: no stance angle q0 in (-pi/2, pi/2) puts the swing foot "
+            "on the ground with these q1..q3 (rad); give a post-impact state on the section (docs/model.md "
+            "section 9), e.g. a run's fixed_point from result.json",
+            [("initial_guess.q", "no q0 on the section")],
+        )
+    if not abs(q0 - x[0]) < GUESS_Q0_TOL:
+        raise DesignError(
+            f"{where}: initial_guess.q[0] = {x[0]:.6f} rad does not put the swing foot on the ground: the "
+            f"section (docs/model.md section 9) needs q0 = {q0:.6f} rad for these q1..q3; give that value "
+            "(q0 follows from h(q) = 0)",
+            [("initial_guess.q", "q0 off the section")],
+        )
+    return z
+
+
 def initial_guess(
     resolved: ResolvedDesign,
     system: HybridSystem,
@@ -158,19 +191,8 @@ def initial_guess(
     """z0 (7,) and where it came from: the design's guess; for a prosthetic design the same subject's
     healthy gait (forward-iterated to ``SETTLE_TOL`` from the human strike); else the human-strike state
     (``human_strike_guess``)."""
-    guess = resolved.design.initial_guess
-    if guess is not None:
-        x = np.concatenate((np.asarray(guess.q, float), np.asarray(guess.dq, float)))
-        z = reduce_state(x)
-        q0 = expand_state(z, system)[0]
-        if not abs(q0 - x[0]) < GUESS_Q0_TOL:
-            where = resolved.design_path or "the design"
-            raise DesignError(
-                f"{where}: initial_guess.q[0] = {x[0]:.6f} rad does not put the swing foot on the ground: the "
-                f"section (docs/model.md section 9) needs q0 = {q0:.6f} rad for these q1..q3; give that value "
-                "(q0 follows from h(q) = 0)",
-                [("initial_guess.q", "q0 off the section")],
-            )
+    z = design_guess(resolved, system)
+    if z is not None:
         return z, "design"
     if system.kind == "prosthetic":
         healthy = build_system(_healthy_counterpart(resolved))

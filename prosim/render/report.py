@@ -35,6 +35,7 @@ import prosim
 from prosim.analysis.record import GaitMetrics, Margin
 from prosim.analysis.sweep.summary import count_verdicts, load_last_sweep, rank_records
 from prosim.config import load_subject, parse_design
+from prosim.config.sweep import axis_field
 from prosim.errors import DesignError, ProsimError
 from prosim.render.figures import FIGURE_NAMES, JOINTS, write_figures
 from prosim.render.run_folder import RunData, load_run
@@ -441,6 +442,7 @@ class _Sweep:
     folder: Path
     anchor: str
     axes: list[str]
+    headings: list[str]  # each axis with its units, as the best designs' table heads its columns
     designs: int
     counts: dict[str, int]  # by verdict and reason
     best: tuple[dict[str, Any], ...]  # the ten stable designs with the smallest spectral radius
@@ -453,7 +455,17 @@ def _sweep(folder: Path, anchor: str) -> _Sweep:
     stable = [r for r in records if r["verdict"] == "stable"]
     best = rank_records(stable, "spectral_radius", n_best=10)
     figures = tuple(_Figure(png.stem, _data_uri(png)) for png in sweep_figure_paths(folder))
-    return _Sweep(folder, anchor, axes, len(records), count_verdicts(records, reasons=True), best, figures)
+    headings = [_axis_heading(path) for path in axes]
+    return _Sweep(folder, anchor, axes, headings, len(records), count_verdicts(records, reasons=True), best, figures)
+
+
+def _axis_heading(path: str) -> str:
+    """A sweep axis as a column heading: its dotted path and its units (``prosthesis.knee.kp (N m/rad)``)."""
+    try:
+        units = axis_field(path).units
+    except KeyError:  # a store from another prosim version may hold an axis this one does not know
+        units = None
+    return f"{path} ({units})" if units else path
 
 
 # ----------------------------------------------------------------------------------------------------

@@ -182,7 +182,8 @@ def parse_marker_map(text: str | None) -> dict[str, str]:
     Raises
     ------
     DesignError
-        For an entry that is not ``landmark=label`` or names an unknown landmark.
+        For an entry that is not ``landmark=label``, names an unknown landmark, or has no ``{side}`` (one marker
+        for both legs).
     """
     if not text:
         return {}
@@ -193,6 +194,13 @@ def parse_marker_map(text: str | None) -> dict[str, str]:
             message = (
                 f"--markers: {entry.strip()!r} is not landmark=label with a landmark among "
                 f"{', '.join(LANDMARKS)}; e.g. --markers hip={{side}}FEP,knee={{side}}FEO"
+            )
+            raise DesignError(message, [("markers", message)])
+        if "{side}" not in label:  # one marker for both legs: every step of the other leg would be wrong
+            message = (
+                f"--markers: {name}={label} has no {{side}}, so it would name the same marker for the left and the "
+                f"right leg; write the side as {{side}} (L or R in the label), e.g. {name}={{side}}"
+                f"{label[1:] if label[:1] in 'LR' else label}"
             )
             raise DesignError(message, [("markers", message)])
         out[name] = label
