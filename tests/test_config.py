@@ -418,6 +418,21 @@ def test_json_schema_carries_units_and_bounds() -> None:
     assert kp["units"] == "N m/rad" and kp["exclusiveMinimum"] == 0
     assert schema["$defs"]["Segment"]["properties"]["mass"]["units"] == "kg"
     assert schema["additionalProperties"] is False
+    # an optional number's bounds in JSON Schema's words too (pydantic writes them as gt/le inside anyOf)
+    heel = schema["$defs"]["ProsthesisFoot"]["properties"]["heel"]
+    number = next(alt for alt in heel["anyOf"] if alt.get("type") == "number")
+    assert number == {"type": "number", "exclusiveMinimum": 0, "maximum": 0.5}
+
+    def keys(node):
+        if isinstance(node, dict):
+            yield from node
+            for value in node.values():
+                yield from keys(value)
+        elif isinstance(node, list):
+            for value in node:
+                yield from keys(value)
+
+    assert not {"gt", "ge", "lt", "le"} & set(keys(schema)), "every bound under a JSON Schema keyword"
 
 
 @pytest.mark.parametrize("model", [Design, Subject])

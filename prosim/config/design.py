@@ -10,6 +10,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, field_validator, model_validator
 
+from prosim.config.introspect import standard_bounds
 from prosim.config.subject import Foot, FrozenModel, Real, Segment, rule_error
 
 __all__ = [
@@ -445,4 +446,4 @@ def design_json_schema() -> dict[str, Any]:
     dict
         The schema, as ``Design.model_json_schema()`` gives it (for editors and ``prosim schema``).
     """
-    return Design.model_json_schema()
+    return standard_bounds(Design.model_json_schema())

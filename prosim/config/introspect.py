@@ -45,3 +45,19 @@ def discriminator_tag(model: type[BaseModel], discriminator: str = "mode") -> st
         return None
     (value, *_) = typing.get_args(field.annotation)
     return str(value)
+
+
+#: pydantic's own names of a number's bounds where it cannot put them in JSON Schema's words (a bound on an
+#: optional number, ``Real | None = Field(gt=0)``, comes out as ``{"gt": 0, ...}`` inside ``anyOf``).
+_BOUND_KEYWORDS = {"gt": "exclusiveMinimum", "ge": "minimum", "lt": "exclusiveMaximum", "le": "maximum"}
+
+
+def standard_bounds(node: Any) -> Any:
+    """A JSON Schema (or part of one) with every number's bounds under JSON Schema's keywords
+    (``exclusiveMinimum``, ``minimum``, ``exclusiveMaximum``, ``maximum``), so that an editor sees them."""
+    if isinstance(node, list):
+        return [standard_bounds(item) for item in node]
+    if not isinstance(node, dict):
+        return node
+    number = node.get("type") in ("number", "integer")
+    return {(_BOUND_KEYWORDS[k] if number and k in _BOUND_KEYWORDS else k): standard_bounds(v) for k, v in node.items()}
