@@ -421,9 +421,17 @@ def tune(
         _fail(exc)
     out_console.print(tune_table(result))
     out_console.print("wrote " + ", ".join(str(p) for p in result.paths.values()), highlight=False, markup=False)
+    if result.outcome.interrupted:
+        err_console.print(
+            "interrupted: the best point so far is written as best_attempt_*.yaml; run the same command again to "
+            "finish (tune.json keeps every evaluation)",
+            highlight=False,
+        )
+        raise typer.Exit(1)
     if not result.found:
-        why = "interrupted" if result.outcome.interrupted else "no stable, contact-feasible walker found"
-        err_console.print(f"{why}: the best attempt is written as best_attempt_*.yaml", highlight=False)
+        err_console.print(
+            "no stable, contact-feasible walker found: the best attempt is written as best_attempt_*.yaml"
+        )
         raise typer.Exit(1)
 
 

@@ -256,3 +256,25 @@ def test_options_are_checked_and_the_cli_defaults_are_the_options() -> None:
     defaults = TuneOptions()
     assert signature.parameters["max_radius"].default == defaults.max_radius
     assert signature.parameters["max_evaluations"].default == defaults.max_evaluations
+
+
+def test_an_interrupted_tuning_writes_its_best_point_as_a_best_attempt(tmp_path: Path) -> None:
+    """Ctrl-C ends the search with what it has: that is not the nearest walker, so nothing is written as the
+    tuned subject; the best point so far is a best attempt that says it was interrupted (the CLI exits 1)."""
+    work = tmp_path / "w"
+    shutil.copytree(TUNE, work)
+    count = []
+
+    def stop(e, outcome) -> None:
+        count.append(e)
+        if len(count) == 3:
+            raise KeyboardInterrupt
+
+    result = tune_design(work / "healthy.yaml", work / "out", TuneOptions(), stop)
+    assert result.outcome.interrupted and not result.found and len(result.outcome.evaluations) == 3
+    assert not (work / "out" / "subject.yaml").exists() and not (work / "out" / "design.yaml").exists()
+    attempt = (work / "out" / "best_attempt_subject.yaml").read_text()
+    assert "The search was interrupted: its best point so far" in attempt
+    notes = " ".join(yaml.safe_load(attempt)["notes"])
+    assert "the interrupted search's best point so far" in notes
+    assert (work / "out" / "best_attempt_design.yaml").exists()

@@ -24,6 +24,15 @@ TUNED_COLOR = "#d62728"
 STEP_COLOR = "0.55"
 
 
+def _column(result: TuneResult) -> str:
+    """What the written subject is: tuned, the best point of an interrupted search, or the best attempt."""
+    if result.found:
+        return "tuned"
+    if result.outcome.interrupted:
+        return "best so far (interrupted)"
+    return "best attempt (not walking)"
+
+
 def _verdict(e) -> str:
     if e is None:
         return "-"
@@ -46,7 +55,7 @@ def tune_table(result: TuneResult) -> Table:
                   title_justify="left")  # fmt: skip
     table.add_column("", justify="left")
     table.add_column("start (the subject's functions)", justify="left")
-    table.add_column("tuned" if result.found else "best attempt (not walking)", justify="left")
+    table.add_column(_column(result), justify="left")
     table.add_row("verdict", _verdict(result.start), _verdict(best))
     tuned = result.curves("tuned")
     for name in problem.functions:
@@ -106,7 +115,7 @@ def tune_figure(result: TuneResult) -> Figure:
                 [],
                 color=TUNED_COLOR,
                 lw=1.3,
-                label="tuned" if result.found else "best attempt (no stable, feasible walk)",
+                label=_column(result) if not result.found else "tuned",
             ),
         ]
         fig.legend(handles=handles, loc="outside lower center", ncols=3)

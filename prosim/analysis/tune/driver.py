@@ -166,13 +166,22 @@ def _document(problem: TuneProblem, settings: dict[str, Any], outcome: TuneOutco
     }
 
 
-def _tuned_subject(problem: TuneProblem, best: Evaluation, subject_sha: str, count: int, found: bool) -> Subject:
+def _status(found: bool, interrupted: bool) -> str:
+    """The tuned subject's note on what it is."""
+    if found:
+        return "a stable, contact-feasible orbit"
+    return "the interrupted search's best point so far" if interrupted else "NOT walking: the best attempt"
+
+
+def _tuned_subject(
+    problem: TuneProblem, best: Evaluation, subject_sha: str, count: int, found: bool, interrupted: bool = False
+) -> Subject:
     base = problem.resolved.subject
     design_name = Path(str(problem.resolved.design_path)).name
     distances = ", ".join(f"{k} {v:.3f}" for k, v in best.distances.items())
     note = (
         f"Tuned by prosim {prosim.__version__} `prosim tune` from subject {base.id} to walk in {design_name}: "
-        f"{'a stable, contact-feasible orbit' if found else 'NOT walking: the best attempt'} (verdict "
+        f"{_status(found, interrupted)} (verdict "
         f"{best.verdict}, spectral radius {_text(best.spectral_radius)}) after {count} evaluations; the tuned "
         f"functions moved from the fit by RMS distances of {distances} (in the distance's weights, about the "
         f"between-step spreads of the data; fit.json {problem.data.sha256[:12]}...). Their COR fields are "
@@ -228,18 +237,20 @@ def tune_design(
     outcome = run_search(problem, options.max_evaluations, remembered, options.engine, on_evaluation)
     _write_json(json_path, _document(problem, settings, outcome))
     paths = {"tune": json_path}
-    best, found = outcome.best_attempt, outcome.best is not None
+    # an interrupted search has not found the nearest walker: its best point is written as a best attempt
+    best, found = outcome.best_attempt, outcome.best is not None and not outcome.interrupted
     if best is not None:
-        tuned = _tuned_subject(problem, best, subject_sha, len(outcome.evaluations), found)
+        tuned = _tuned_subject(problem, best, subject_sha, len(outcome.evaluations), found, outcome.interrupted)
         stem = "subject.yaml" if found else "best_attempt_subject.yaml"
+        if found:
+            caveat = ""
+        elif outcome.interrupted:
+            caveat = "# The search was interrupted: its best point so far; rerun the command to finish (tune.json).\n"
+        else:
+            caveat = "# NOT a walking subject: the search's best attempt (tune.json has every evaluation).\n"
         header = (
             f"# Subject {tuned.id}, written by `prosim tune` (prosim {prosim.__version__}) on "
-            f"{datetime.now(UTC).strftime('%Y-%m-%dT%H:%M:%SZ')}. SI units and radians.\n"
-            + (
-                ""
-                if found
-                else "# NOT a walking subject: the search's best attempt (tune.json has every evaluation).\n"
-            )
+            f"{datetime.now(UTC).strftime('%Y-%m-%dT%H:%M:%SZ')}. SI units and radians.\n" + caveat
         )
         paths["subject"] = out / stem
         paths["subject"].write_text(header + dump_yaml(tuned), encoding="utf-8")
