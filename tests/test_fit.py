@@ -630,6 +630,9 @@ def test_a_wrong_unit_is_an_error_that_says_which(tmp_path, coefficients_of_the_
     with pytest.raises(DesignError, match=r"wrong unit: with m .* pass --units mm"):
         fit_data(path, FitOptions(mass=70.0))
     _same_fit(fit_data(path, FitOptions(mass=70.0, units="mm")), coefficients_of_the_csv, atol=1e-3)
+    # a thigh no unit makes plausible is not called a wrong unit: the axes or the markers are named
+    with pytest.raises(DesignError, match=r"implausible thigh: .* no unit brings it inside.*--vertical.*--markers"):
+        fit_data(CSV, FitOptions(mass=70.0, markers={"hip": "{side}_knee"}))
 
 
 def test_missing_mass_and_bad_options_are_errors(tmp_path):
@@ -743,3 +746,25 @@ def test_the_default_initial_guess_of_the_fitted_subject_uses_the_first_minimum_
 
     domain = build_system(resolve_design(ROOT / "designs" / "examples" / "fukuchi2018-healthy.yaml")).domains[0]
     assert human_strike_time(domain) < 1.0, "the guess would start a period late: give the designs an initial_guess"
+
+
+def test_a_cut_or_broken_csv_names_the_line(tmp_path):
+    """A CSV cut mid-line, a cell that is not a number, and a header without samples: each named by its line
+    (and column) with the fix, not numpy's shape message."""
+    text = CSV.read_text()
+    cut = tmp_path / "cut.csv"
+    cut.write_text(text[:30000])
+    lines = text[:30000].count("\n") + 1
+    with pytest.raises(DesignError, match=rf"line {lines} has \d+ cells where the header has 21 \(the last line: the "):
+        fit_data(cut, FitOptions(mass=70.0))
+    rows = text.splitlines()
+    cells = rows[3].split(",")
+    cells[2] = "x1"
+    broken = tmp_path / "broken.csv"
+    broken.write_text("\n".join([*rows[:3], ",".join(cells), *rows[4:]]) + "\n")
+    with pytest.raises(DesignError, match=r"line 4, column 'L_hip_y': 'x1' is not a number"):
+        fit_data(broken, FitOptions(mass=70.0))
+    header = tmp_path / "header.csv"
+    header.write_text(rows[0] + "\n")
+    with pytest.raises(DesignError, match="a header but no samples"):
+        fit_data(header, FitOptions(mass=70.0))

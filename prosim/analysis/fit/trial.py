@@ -450,14 +450,19 @@ def _check_units(recording: Recording, pts, declared: str | None, given: str | N
         )
     if unit not in plausible:
         source = "given with --units" if given else "declared by the file"
-        hint = (
-            f"; the numbers look like {plausible[0]}: pass --units {plausible[0]}" if plausible else "; check the data"
-        )
+        length = f"the thigh (hip to knee, in the sagittal plane) is {thigh * UNIT_SCALE[unit]:.4g} m"
+        range_m = f"{PLAUSIBLE_THIGH[0]}-{PLAUSIBLE_THIGH[1]} m"
+        others = "the axes (--forward, --vertical: the plane must hold the walking direction and up) and the hip and "
+        others += "knee markers (--markers hip=...,knee=...)"
+        if plausible:
+            fix = f"the numbers look like {plausible[0]}: pass --units {plausible[0]}"
+            fix += "" if given else " (or convert the file to the unit it says)"
+            raise bad_file(recording.path, f"wrong unit: with {unit} ({source}) {length}, outside {range_m}",
+                           f"{fix}; if the unit is right, check {others}")  # fmt: skip
         raise bad_file(
             recording.path,
-            f"wrong unit: with {unit} ({source}) the thigh (hip to knee) is "
-            f"{thigh * UNIT_SCALE[unit]:.4g} m, outside {PLAUSIBLE_THIGH[0]}-{PLAUSIBLE_THIGH[1]} m",
-            "convert the file to the unit it says" + hint,
+            f"implausible thigh: with {unit} ({source}) {length}, outside {range_m}, and no unit brings it inside",
+            f"check {others}" + ("" if given else ", and the file's unit"),
         )
     return unit
 

@@ -18,8 +18,9 @@ from prosim.analysis.fit.readers.base import Recording, bad_file, check_time
 def read_sagittal_csv(path: Path, *, events: bool = True) -> Recording:
     """Read a sagittal CSV file (see the module docstring); ``events`` is ignored (the layout has none)."""
     with path.open(newline="", encoding="utf-8-sig") as handle:
-        rows = list(csv.reader(handle))
-    rows = [row for row in rows if row and any(cell.strip() for cell in row)]
+        reader = csv.reader(handle)
+        numbered = [(reader.line_num, row) for row in reader if row and any(cell.strip() for cell in row)]
+    rows = [row for _, row in numbered]
     if not rows:
         raise bad_file(path, "the file is empty", "give a header line and one line per sample")
     header = [cell.strip() for cell in rows[0]]
@@ -29,12 +30,26 @@ def read_sagittal_csv(path: Path, *, events: bool = True) -> Recording:
             f"the first column is {header[0]!r}, not 'time_s'",
             "use prosim's sagittal CSV layout: time_s, then <label>_x, <label>_y columns in metres",
         )
-    try:
-        data = np.array([[float(cell) if cell.strip() else np.nan for cell in row] for row in rows[1:]])
-    except ValueError as exc:
-        raise bad_file(path, f"a cell is not a number ({exc})", "keep only numbers (or empty cells for gaps)") from exc
-    if data.ndim != 2 or data.shape[1] != len(header):
-        raise bad_file(path, "the lines do not all have one cell per header column", "fix the ragged lines")
+    if len(rows) < 2:
+        raise bad_file(path, "the file has a header but no samples", "give one line per sample after the header")
+    for k, (number, row) in enumerate(numbered[1:], start=2):  # number: the file's line, as an editor shows it
+        if len(row) != len(header):
+            last = " (the last line: the file may have been cut short)" if k == len(rows) else ""
+            raise bad_file(
+                path,
+                f"line {number} has {len(row)} cells where the header has {len(header)}{last}",
+                "give every line one cell per header column (an empty cell is a gap)",
+            )
+        for cell, name in zip(row, header, strict=True):
+            try:
+                float(cell) if cell.strip() else None
+            except ValueError:
+                raise bad_file(
+                    path,
+                    f"line {number}, column {name!r}: {cell.strip()!r} is not a number",
+                    "keep only numbers (or empty cells for gaps)",
+                ) from None
+    data = np.array([[float(cell) if cell.strip() else np.nan for cell in row] for row in rows[1:]])
     columns = {name: data[:, i] for i, name in enumerate(header)}
     labels = []
     for name in header[1:]:
