@@ -663,24 +663,24 @@ def test_missing_mass_and_bad_options_are_errors(tmp_path):
 @pytest.mark.parametrize(
     "given, line",
     [
-        ({"events": "guess"}, "fit options: events = \"guess\": must be 'auto', 'file', 'zeni' or 'heel-height'"),
-        ({"hip_point": "pelvis"}, "fit options: hip_point = \"pelvis\": must be 'leg' or 'midpoint'"),
-        ({"mass": 5.0}, "fit options: mass = 5.0: must be >= 20 (kg)"),
-        ({"mass": 301.0}, "fit options: mass = 301.0: must be <= 300 (kg)"),
-        ({"height": 170.0}, "fit options: height = 170.0: must be <= 2.5 (m)"),
-        ({"cutoff_hz": -1.0}, "fit options: cutoff_hz = -1.0: must be >= 0 (Hz)"),
-        ({"max_gap": -0.1}, "fit options: max_gap = -0.1: must be >= 0 (s)"),
-        ({"treadmill_speed": float("nan")}, "fit options: treadmill_speed = .nan: must be a finite number"),
-        ({"segment_masses": {"hip": 47.5}}, 'fit options: segment_masses = {"hip": 47.5}: give all of hip'),
+        ({"events": "guess"}, "prosim fit: --events = \"guess\": must be 'auto', 'file', 'zeni' or 'heel-height'"),
+        ({"hip_point": "pelvis"}, "prosim fit: --hip-point = \"pelvis\": must be 'leg' or 'midpoint'"),
+        ({"mass": 5.0}, "prosim fit: --mass = 5.0: must be >= 20 (kg)"),
+        ({"mass": 301.0}, "prosim fit: --mass = 301.0: must be <= 300 (kg)"),
+        ({"height": 170.0}, "prosim fit: --height = 170.0: must be <= 2.5 (m); in cm? give --height 1.7"),
+        ({"cutoff_hz": -1.0}, "prosim fit: --cutoff = -1.0: must be >= 0 (Hz)"),
+        ({"max_gap": -0.1}, "prosim fit: --max-gap = -0.1: must be >= 0 (s)"),
+        ({"treadmill_speed": float("nan")}, "prosim fit: --treadmill-speed = .nan: must be a finite number"),
+        ({"segment_masses": {"hip": 47.5}}, 'prosim fit: --segment-masses = {"hip": 47.5}: give all of hip'),
         (
             {"segment_masses": {"hip": 47.5, "thigh": 0.0, "shank": 4.3}},
-            "fit options: segment_masses.thigh = 0.0: must be > 0",
+            "prosim fit: --segment-masses (thigh) = 0.0: must be > 0",
         ),
         (
             {"segment_masses": {"hip": 1.0, "thigh": 1.0, "shank": 1.0, "foot": 1.0}},
-            'fit options: segment_masses = {"hip": 1.0, "thigh": 1.0, "shank": 1.0, "foot": 1.0}: give all',
+            'prosim fit: --segment-masses = {"hip": 1.0, "thigh": 1.0, "shank": 1.0, "foot": 1.0}: give all',
         ),
-        ({"cutof_hz": 8.0}, "fit options: cutof_hz = 8.0: unknown key; did you mean 'cutoff_hz'?"),
+        ({"cutof_hz": 8.0}, "prosim fit: cutof_hz = 8.0: unknown key; did you mean 'cutoff_hz'?"),
     ],
 )
 def test_a_bad_option_is_a_one_line_design_error_naming_it(given, line):
@@ -688,8 +688,10 @@ def test_a_bad_option_is_a_one_line_design_error_naming_it(given, line):
         FitOptions(**given)
     message = str(info.value)
     assert "\n" not in message and message.startswith(line), message
-    field = line.removeprefix("fit options: ").split(" = ")[0]
-    assert info.value.exit_code == 2 and [name for name, _ in info.value.problems] == [field], info.value.problems
+    from prosim.analysis.fit.options import flag
+
+    field = line.removeprefix("prosim fit: ").split(" = ")[0]  # the option as the command line names it
+    assert info.value.exit_code == 2 and [flag(name) for name, _ in info.value.problems] == [field], info.value.problems
 
 
 def test_fit_options_are_frozen_and_defaults_are_the_modules_own():

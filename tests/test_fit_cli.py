@@ -152,9 +152,9 @@ def test_a_bad_choice_exits_2_on_one_line_before_fitting(monkeypatch, option, va
 @pytest.mark.parametrize(
     "option, value, line",
     [
-        ("--mass", "5", "error: fit options: mass = 5.0: must be >= 20 (kg)"),
-        ("--height", "170", "error: fit options: height = 170.0: must be <= 2.5 (m)"),
-        ("--cutoff", "-1", "error: fit options: cutoff_hz = -1.0: must be >= 0 (Hz)"),
+        ("--mass", "5", "error: prosim fit: --mass = 5.0: must be >= 20 (kg)"),
+        ("--height", "170", "error: prosim fit: --height = 170.0: must be <= 2.5 (m); in cm? give --height 1.7"),
+        ("--cutoff", "-1", "error: prosim fit: --cutoff = -1.0: must be >= 0 (Hz)"),
     ],
 )
 def test_an_option_out_of_bounds_exits_2_on_one_line(monkeypatch, option, value, line):

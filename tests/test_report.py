@@ -440,8 +440,9 @@ def test_runs_with_the_same_folder_name_are_labelled_apart(drawn_runs, tmp_path)
     assert report_module._distinct_labels([Path("a/x/P1"), Path("b/x/P1"), Path("a/x/P1")]) == [
         "a/x/P1",
         "b/x/P1",
-        "a/x/P1",
-    ]
+        "a/x/P1 #2",
+    ], "a folder given again is numbered, so that every label names one section"
+    assert report_module._distinct_labels([Path("runs/S1"), Path("runs/S1")]) == ["S1", "S1 #2"]
 
 
 def test_sweep_tables_round_their_numbers(tmp_path, monkeypatch):

@@ -12,7 +12,7 @@ import difflib
 import json
 import math
 import typing
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Literal, TypeVar
 
@@ -178,7 +178,9 @@ def _number(bound: Any) -> str:
     return str(bound)
 
 
-def design_error(exc: ValidationError, root: type[BaseModel], source: str) -> DesignError:
+def design_error(
+    exc: ValidationError, root: type[BaseModel], source: str, name: Callable[[str], str] | None = None
+) -> DesignError:
     """One ``DesignError`` listing every problem of a pydantic ``ValidationError``, one line each.
 
     Parameters
@@ -189,6 +191,9 @@ def design_error(exc: ValidationError, root: type[BaseModel], source: str) -> De
         The model the input was validated as (its fields give the paths' units and the allowed keys).
     source
         What to call the input in the messages (a file name).
+    name
+        What to call a field in the messages, from its path (the command-line option it came from, say);
+        None: its path.
 
     Returns
     -------
@@ -204,7 +209,7 @@ def design_error(exc: ValidationError, root: type[BaseModel], source: str) -> De
         if error["type"] == "too_short" and error["loc"] in item_failed:
             continue  # pydantic counts only the items that validated; the bad item is reported on its own
         for path, message, shown in _problems(error, root):
-            field = path or "(top level)"
+            field = (name(path) if name is not None and path else path) or "(top level)"
             lines.append(f"{source}: {field} = {shown}: {message}" if shown else f"{source}: {field}: {message}")
             problems.append((path, f"{message}; got {shown}" if shown else message))
     return DesignError("\n".join(lines), problems)

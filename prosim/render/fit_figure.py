@@ -47,7 +47,8 @@ def fit_tables(result: FitResult) -> list[Table]:
     """The Table I-like table (form, every coefficient, COR per function), the forms tried, the segments."""
     title = (
         f"prosim fit: {result.subject_id} from {result.source.name} - "
-        f"{len(result.averaged.steps)} steps averaged, mean step {result.averaged.duration:.3f} s"
+        f"{len(result.averaged.steps)} step{'s' * (len(result.averaged.steps) != 1)} averaged, mean step "
+        f"{result.averaged.duration:.3f} s"
     )
     # file names and marker labels are the user's: never rich markup ("walk[left].csv" must print as it is)
     main = Table(title=escape(title), title_justify="left", caption=escape(result.step_summary), caption_justify="left")

@@ -303,7 +303,7 @@ def _subject_of(run_dir: Path) -> dict:
 
 def _distinct_labels(folders: Sequence[Path]) -> list[str]:
     """Each folder's shortest path suffix that no other folder's path ends with (``paper/P1`` and
-    ``paper-as-printed/P1``); a folder given twice keeps its name."""
+    ``paper-as-printed/P1``); a folder given again is numbered (``P1``, ``P1 #2``)."""
     parts = [Path(f).absolute().parts for f in folders]
     labels = []
     for i, mine in enumerate(parts):
@@ -311,7 +311,8 @@ def _distinct_labels(folders: Sequence[Path]) -> list[str]:
         k = 1
         while k < len(mine) and any(p[-k:] == mine[-k:] for p in others):
             k += 1
-        labels.append("/".join(mine[-k:]))
+        again = parts[:i].count(mine)
+        labels.append("/".join(mine[-k:]) + (f" #{again + 1}" if again else ""))
     return labels
 
 

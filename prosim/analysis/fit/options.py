@@ -26,8 +26,19 @@ HEIGHT_RANGE = (0.5, 2.5)
 SEGMENTS = ("hip", "thigh", "shank")
 """The masses of ``segment_masses``: the hip point mass, and the thigh and the shank of each leg."""
 
-_SOURCE = "fit options"
+_SOURCE = "prosim fit"
 """What the options are called in their error messages."""
+_FLAGS = {"cutoff_hz": "--cutoff"}
+"""The options whose ``prosim fit`` flag is not the field's name with dashes."""
+
+
+def flag(path: str) -> str:
+    """The ``prosim fit`` option a field of :class:`FitOptions` comes from (``mass`` -> ``--mass``); a name that is
+    no field (an unknown keyword from Python) as it is."""
+    head, dot, rest = path.partition(".")
+    if head not in FitOptions.model_fields:
+        return path
+    return _FLAGS.get(head, "--" + head.replace("_", "-")) + (f" ({rest})" if dot else "")
 
 
 class FitOptions(FrozenModel):
@@ -150,7 +161,16 @@ class FitOptions(FrozenModel):
         try:
             return handler(data)
         except ValidationError as exc:
-            raise design_error(exc, cls, _SOURCE) from exc
+            raise design_error(exc, cls, _SOURCE, flag) from exc
+
+    @field_validator("height", mode="before")
+    @classmethod
+    def _height_in_metres(cls, value: Any) -> Any:
+        """A height given in cm (175) is named so, with the value in metres."""
+        if isinstance(value, int | float) and not isinstance(value, bool) and value > HEIGHT_RANGE[1]:
+            if HEIGHT_RANGE[0] <= value / 100.0 <= HEIGHT_RANGE[1]:
+                raise ValueError(f"must be <= {HEIGHT_RANGE[1]:g} (m); in cm? give --height {value / 100.0:g}")
+        return value
 
     @field_validator("segment_masses")
     @classmethod

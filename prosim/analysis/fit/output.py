@@ -56,7 +56,8 @@ def _function(result: FitResult, name: str) -> dict:
     formula = forms.FORMS[best.form].formula
     note = (
         f"Fitted by prosim fit (least squares, the paper's eq. 8) to the average of {len(result.averaged.steps)} "
-        f"steps over tau in [0, {result.averaged.duration:.3f}] s: form {best.form} ({formula}),"
+        f"step{'s' * (len(result.averaged.steps) != 1)} over tau in [0, {result.averaged.duration:.3f}] s: "
+        f"form {best.form} ({formula}),"
         f" COR {best.cor:.4f}, rms residual {best.rms:.3g}{' ' + unit if unit else ''}, "
         f"NRMSE {finite_text(best.nrmse)}; CMC between the steps {finite_text(result.averaged.cmc[name])}; "
         f"{chosen}.{frame}"
@@ -104,7 +105,8 @@ def subject_document(result: FitResult) -> dict:
     inertias = result.segments
     doc = {
         "id": result.subject_id,
-        "description": f"Fitted by prosim fit from {src.name} ({len(result.averaged.steps)} steps)",
+        "description": f"Fitted by prosim fit from {src.name} ({len(result.averaged.steps)} "
+        f"step{'s' * (len(result.averaged.steps) != 1)})",
         "source": opts.source or f"{src.name} ({src.bytes} bytes, sha256 {src.sha256})",
         "sex": None,
         "age": None,
