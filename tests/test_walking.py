@@ -434,3 +434,22 @@ def test_a_passive_ankle_fall_points_to_what_walks_within_the_limits(failed_run)
     ankle, blend = walking.prosthesis.ankle.alpha, walking.controller.blend.fraction
     assert f"{{mode: powered, alpha: {ankle:g}}}" in text and f"blend: {{fraction: {blend:g}}}" in text
     assert "designs/walking/" in text
+
+
+@pytest.mark.parametrize("name", ["walking/S1", "paper/H1"])
+def test_the_dominant_eigenvalue_does_not_move_with_the_fixed_point_by_1e_11(name):
+    """Two search paths leave fixed points about 1e-11 apart. Arnoldi's dominant eigenvalue there must not move by
+    more than 1e-7: at a finite-difference step of 1e-6 it moved by up to 3.7e-6 on S1 (the integrator's step
+    sequence changes between nearby points); at FD_STEP = 1e-4 by 9e-10."""
+    from prosim.analysis.orbit import map_eigenvalues
+    from prosim.simulate.engines import get_engine
+
+    run = simulate_design(resolve_design(DESIGNS / f"{name}.yaml"), metrics=False)
+    z, step = reduce_state(run.orbit.x_star), get_engine("compiled").step
+    rng = np.random.default_rng(11)
+    moduli = [
+        abs(map_eigenvalues(run.system, z + 1e-11 * rng.standard_normal(7) * k, run.settings, step).eigenvalues[0])
+        for k in range(4)
+    ]
+    assert moduli[0] == abs(run.orbit.eigenvalues[0]), "the reported one is Arnoldi's at the fixed point"
+    assert max(moduli) - min(moduli) < tol.REPORTED_EIGENVALUE, moduli

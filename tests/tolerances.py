@@ -65,11 +65,12 @@ WORK_DENSE = 2e-4
 64 trapezoid points a step), relative to the period's total absolute work: the Hermite sub-steps' quadrature
 error. Measured: P1 2.0e-5; H1 1.35e-4 (its total absolute work), hence 2e-4, not 1e-4."""
 REPORTED_EIGENVALUE = 1e-7
-"""The reported dominant eigenvalue (Arnoldi: two central-difference products, then forward ones) against a
-fresh full central-difference Jacobian's at the run's own fixed point with the same engine, where the eigenvalue
-is well-conditioned: measured 1.5e-9 (H4) to 2.4e-7 (P1, whose full Jacobian itself moves by 2e-7 when its step
-goes from 1e-6 to 3e-7). For an ill-conditioned eigenvalue the fresh Jacobian's own spread over its step sets the
-bar (tests/test_walking.py)."""
+"""The reported dominant eigenvalue (Arnoldi, central-difference products of step 1e-4) against a fresh full
+central-difference Jacobian's at the run's own fixed point with the same engine, where the eigenvalue is
+well-conditioned: measured 6e-10 (P1) to 1.2e-7 (S1, whose fresh Jacobian itself moves by 1.5e-7 when its step is
+halved or doubled). For an ill-conditioned eigenvalue the fresh Jacobian's own spread over its step sets the bar
+(tests/test_walking.py). Also the bar for moving the fixed point by 1e-11 (two search paths): at step 1e-4 the
+dominant eigenvalue moved by at most 9e-10 on S1, 4e-11 on H1 (at step 1e-6 by up to 3.7e-6)."""
 ILL_CONDITIONED_EIGENVALUE = 5e-5
 """P2's dominant eigenvalue (modulus 0.0032) between fixed points 1e-12 apart (two engines, or two paths to the
 orbit). Not 1e-7: its eigenvalue condition number is about 8.5e3, so the Jacobian's rounding noise (the maps agree

@@ -9,13 +9,14 @@ z = (q1, q2, q3, dq0, dq1, dq2, dq3) (7,).
 The search is the walker's own forward iteration, accelerated (Anderson, depth ``ANDERSON_DEPTH``) once it
 contracts below ``ACCEL_START``; Newton with a central-difference Jacobian is the fallback.
 
-The eigenvalues are Arnoldi's Ritz values of dP/dz at the converged fixed point, the first two Jacobian-vector
-products central differences along unit vectors and the later ones forward differences (``map_eigenvalues``),
-from a fixed start vector and stopped by the Ritz residuals: the same computation at the same point whatever the
-path there. dP/dz is numerically of low rank (with feedback linearization the fast modes decay like
-exp(-T/eps): on the shipped designs the second singular value is 1e-7..7e-4 of the first, the rest at the
-finite-difference noise), so three or four products (5-6 maps) resolve the dominant eigenvalue where the full
-7 x 7 central-difference Jacobian (``map_jacobian``) takes 14.
+The eigenvalues are Arnoldi's Ritz values of dP/dz at the converged fixed point, the Jacobian-vector products
+central differences of step ``FD_STEP`` along unit vectors (``map_eigenvalues``), from a fixed start vector and
+stopped by the Ritz residuals: the same computation at the same point whatever the path there, with a step large
+enough that the integrator's step-size changes between nearby points do not move the result. dP/dz is
+numerically of low rank (with feedback linearization the fast modes decay like exp(-T/eps): on the shipped
+designs the second singular value is 1e-7..7e-4 of the first, the rest at the finite-difference noise), so two to
+four products (4-8 maps) resolve the dominant eigenvalue where the full 7 x 7 central-difference Jacobian
+(``map_jacobian``) takes 14.
 """
 
 from __future__ import annotations
@@ -43,13 +44,10 @@ eigenvalue each map from about 1e-1 down). Above it the iteration stays the walk
 falls on its way falls as before."""
 ANDERSON_DEPTH = 2
 """Past residuals (differences) Anderson's extrapolation uses; dP/dz has one or two modes above noise."""
-CENTRAL_PRODUCTS = 2
-"""Arnoldi's products taken by central differences; the later ones by forward differences (one map, not two).
-The dominant eigenvector lies almost wholly in the span of the first two Krylov vectors (the start and J's
-dominant direction), so only their products need central differences' accuracy: on the paper's designs, S1,
-S4 and the passive-foot S1, a forward third product left the dominant eigenvalue unchanged to the digits
-printed against the full Jacobian (1.5e-9..9.2e-7 off either way), where a forward second one moved it by up to
-3.3e-5 (H2)."""
+CENTRAL_PRODUCTS = 7
+"""Arnoldi's products taken by central differences (here all of them, ``ARNOLDI_MAX``); later ones would be
+forward differences from ``z_next`` (one map, not two). At ``FD_STEP`` 1e-4 a forward product is off by about
+h |P''| / 2, up to 6e-4 on the shipped designs (|P''[v, v]| 0.4-12), so every product is central."""
 ARNOLDI_START = np.array(
     [
         -0.6374073417045639,
@@ -76,8 +74,13 @@ FORWARD_FINISH = 8
 FORWARD_RATE = 0.8
 """Past FORWARD_TOL, forward maps go on only while each shrinks the residual at least this much."""
 NEWTON_ITERATIONS = 20
-FD_STEP = 1e-6
-"""Central-difference step on z (rad, rad/s): truncation ~ step^2 * z''' ~ 1e-12, noise ~ rtol / step."""
+FD_STEP = 1e-4
+"""Central-difference step on z (rad, rad/s). The map is integrated with adaptive steps, so a change of z of any
+size can change the step sequence, and P jumps by about the integrator's local error (1e-10..1e-9 at the
+shipped rtol 1e-8); a difference quotient carries that jump divided by the step. At 1e-6 the dominant eigenvalue
+moved by up to 3.7e-6 (S1) and 7.2e-6 (P2) when z moved by 1e-11 (what two search paths leave between their
+fixed points); at 1e-4 by at most 9e-10 (S1), 7e-8 (P2) and 4e-11 (H1), while the truncation, h^2 |P'''| / 6,
+stays near 1e-8 (the eigenvalue at 1e-4 and at 3e-4 differs by 1e-8 (H1) to 7e-8 (S1))."""
 SAFEGUARD = 1.0
 """An accelerated point is kept only if its residual is below ``SAFEGUARD`` x that of the point it came from;
 otherwise (or if its map falls) the walker's own map from that point is taken and the history dropped."""
