@@ -263,11 +263,33 @@ def test_the_pull_explanation_names_the_designs_own_push_off_and_a_share_that_is
     """Where the ground would have to pull, the explanation says the design's own hip_velocity_scale (P1: 2.5) is
     what to lower, and at the paper's 1.0 points to what the designs that walk do instead; a share of the step
     that would print as 0 % reads "under 1 %"."""
-    from prosim.analysis.explain import _percent, _slower_hip
+    from prosim.analysis.explain import _slower_hip, percent_text
 
     p1 = simulate_design(resolve_design(DESIGNS / "paper" / "P1.yaml"))
     assert p1.record.verdict == "infeasible" and p1.record.reason == "ground_pull"
     assert "controller.hip_velocity_scale is 2.5; 1.0 is the paper's" in p1.record.explanation
     printed = simulate_design(resolve_design(DESIGNS / "walking" / "S1.yaml"))  # hip_velocity_scale 1.0
     assert "designs/walking/" in _slower_hip(printed.system)
-    assert [_percent(s) for s in (0.0, 0.003, 0.005, 0.0051, 0.46)] == ["0 %", "under 1 %", "under 1 %", "1 %", "46 %"]
+    assert [percent_text(s) for s in (0.0, 0.003, 0.005, 0.0051, 0.46)] == [
+        "0 %",
+        "under 1 %",
+        "under 1 %",
+        "1 %",
+        "46 %",
+    ]
+
+
+def test_the_contact_table_says_under_1_percent_for_a_pull_that_rounds_to_0():
+    """P4's prosthetic stance needs a pull for 0.06 % of its step (its least Fz about -6 N): the table says "under
+    1 %", as the explanation does, not "0 %" beside a broken ground_pull."""
+    from rich.console import Console
+
+    from prosim.render.tables import contact_table
+
+    run = simulate_design(resolve_design(DESIGNS / "paper" / "P4.yaml"))
+    pr = next(c for c in run.record.contact if c.domain == "PR")
+    assert 0.0 < pr.pull_fraction_outside < 0.005, pr.pull_fraction_outside
+    console = Console(width=200, record=True, color_system=None)
+    console.print(contact_table(run))
+    row = next(line for line in console.export_text().splitlines() if line.lstrip("│ ").startswith("PR"))
+    assert "under 1 %" in row, row

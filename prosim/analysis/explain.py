@@ -47,7 +47,7 @@ def explain(system: HybridSystem, orbit: PeriodicOrbit) -> str:
     return text
 
 
-def _percent(share: float) -> str:
+def percent_text(share: float) -> str:
     """A share of the step in whole per cent, "under 1 %" rather than "0 %" when it is not nothing."""
     whole = f"{100 * share:.0f}"
     return "under 1 %" if share > 0.0 and whole == "0" else f"{whole} %"
@@ -101,7 +101,7 @@ def explain_infeasible(
             share = contact.summaries[i].nonpositive_fraction_outside
             parts.append(
                 f"the ground would have to pull the stance foot down with {-v.value:.0f} N"
-                f" ({-v.value / weight:.2f} body weights) {_where(v)}, and pull for {_percent(share)} of the step:"
+                f" ({-v.value / weight:.2f} body weights) {_where(v)}, and pull for {percent_text(share)} of the step:"
                 f" the hip moves at {speed:.2f} m/s over the stance leg, and following that arc needs the centre of"
                 f" mass to accelerate downward at {a_down:.1f} m/s^2, more than gravity's {GRAVITY:g} m/s^2"
                 f" ({_slower_hip(system)})"

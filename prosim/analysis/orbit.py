@@ -81,6 +81,12 @@ shipped rtol 1e-8); a difference quotient carries that jump divided by the step.
 moved by up to 3.7e-6 (S1) and 7.2e-6 (P2) when z moved by 1e-11 (what two search paths leave between their
 fixed points); at 1e-4 by at most 9e-10 (S1), 7e-8 (P2) and 4e-11 (H1), while the truncation, h^2 |P'''| / 6,
 stays near 1e-8 (the eigenvalue at 1e-4 and at 3e-4 differs by 1e-8 (H1) to 7e-8 (S1))."""
+NEWTON_FD_STEP = 1e-6
+"""The step of Newton's central-difference Jacobian. It only steers the search, whose stopping test is the
+residual, so it stays what it was before ``FD_STEP`` became 1e-4, and with it the search and its fixed points:
+on a design whose residual sits at the map's noise floor the Jacobian's step decides where Newton stalls (the
+walking S2 sweep's design 284 stalled at 1.6e-9 against NEWTON_TOL 1e-9 with a step of 1e-4 and converged
+with 1e-6)."""
 SAFEGUARD = 1.0
 """An accelerated point is kept only if its residual is below ``SAFEGUARD`` x that of the point it came from;
 otherwise (or if its map falls) the walker's own map from that point is taken and the history dropped."""
@@ -353,7 +359,7 @@ def find_periodic_orbit(
     while res >= NEWTON_TOL and its < NEWTON_ITERATIONS:
         its += 1
         try:
-            Jac = map_jacobian(system, z, settings, step)
+            Jac = map_jacobian(system, z, settings, step, h=NEWTON_FD_STEP)
         except _Fell as exc:
             message = f"a perturbed map fell ({_reason(exc.result)}) near z; Newton stopped"
             break

@@ -7,6 +7,7 @@ import dataclasses
 from rich.markup import escape
 from rich.table import Table
 
+from prosim.analysis.explain import percent_text
 from prosim.analysis.record import GaitMetrics, JointMetrics, Margin, Robustness
 from prosim.analysis.run import RunResult
 from prosim.model.parameters import GRAVITY
@@ -282,7 +283,7 @@ def contact_table(run: RunResult) -> Table:
         t.add_row(
             c.domain,
             "-" if fz is None else f"{fz:.0f} ({fz / weight:+.2f})",
-            "-" if c.pull_fraction_outside is None else f"{100 * c.pull_fraction_outside:.0f} %",
+            "-" if c.pull_fraction_outside is None else percent_text(c.pull_fraction_outside),
             _opt(c.max_friction_outside, ".3f"),
             "-" if cop is None else f"{_cm(cop[0])} .. {_cm(cop[1])}",
             f"{1000 * c.max_swing_penetration_outside_m:.1f}",
@@ -317,8 +318,8 @@ def point_foot_note(run: RunResult) -> str:
         low, high = min(r[0] for r in ranges), max(r[1] for r in ranges)
         if low < -foot.heel or high > foot.toe:
             parts.append(
-                f"the centre of pressure the ankle torque implies runs {100 * low:+.0f} to {100 * high:+.0f} cm from "
-                f"the ankle, where a foot reaches {-100 * foot.heel:+.0f} to {100 * foot.toe:+.0f} cm"
+                f"the centre of pressure the ankle torque implies runs {_cm(low)} to {_cm(high)} cm from "
+                f"the ankle, where a foot reaches {_cm(-foot.heel)} to {_cm(foot.toe)} cm"
             )
     if rec.metrics is not None and mass > 0:
         joints = rec.metrics.joints
