@@ -286,6 +286,7 @@ def test_robustness_margins_are_printed(tmp_path):
     doc = json.loads((tmp_path / "result.json").read_text())
     smallest = doc["metrics"]["robustness"]["smallest_velocity_margin_rad_per_s"]
     assert "robustness margins" in result.output and "a step down" in result.output
+    assert "the margins are of its dynamics alone" in " ".join(result.output.split())  # H1 breaks a limit itself
     assert f"{smallest:.3g} rad/s" in result.output
     robustness = doc["metrics"]["robustness"]
     assert "a push at the hip" in result.output and f"{robustness['hip_speed_m_per_s']:.2f} m/s" in result.output

@@ -352,3 +352,26 @@ def test_robustness_margins_shrink_towards_the_fall_boundary():
     assert values[0] > values[1] > values[2], values
     steps_down = [m["step_down_m"]["value"] for m in margins]
     assert steps_down[0] >= steps_down[1] >= steps_down[2] > 0.05, steps_down
+
+
+def test_a_recovery_the_ground_could_not_give_is_not_survived():
+    """walking/S1 keeps its limits, so its margins judge every step of a recovery against them: +5 rad/s on dq0
+    comes back to the orbit only if the ground pulls on the stance foot (a review measured -2017 N), so the
+    judged dq0+ margin is below the dynamics-only one, which survives the whole range. H1 breaks a limit itself:
+    its margins are its dynamics' alone, and say so."""
+    from prosim.analysis.robustness import robustness_margins
+    from prosim.analysis.run import simulate_design
+    from prosim.config import resolve_design
+    from prosim.simulate.engines import get_engine
+
+    root = Path(__file__).resolve().parents[1] / "designs"
+    run = simulate_design(resolve_design(root / "walking" / "S1.yaml"), robustness=True)
+    judged = run.record.metrics.robustness
+    assert judged.limits_judged and run.record.verdict == "stable"
+    dynamics = robustness_margins(run.system, run.orbit, run.settings, get_engine("compiled").step)
+    assert not dynamics.limits_judged and dynamics.dq0_plus_rad_per_s.at_least
+    assert not judged.dq0_plus_rad_per_s.at_least and judged.dq0_plus_rad_per_s.value < 1.0
+    for name in ("dq0_minus_rad_per_s", "dq1_plus_rad_per_s", "step_down_m", "hip_push_plus_m_per_s"):
+        assert getattr(judged, name).value <= getattr(dynamics, name).value, name  # the limits only shrink them
+    h1 = simulate_design(resolve_design(root / "paper" / "H1.yaml"), robustness=True)
+    assert h1.record.verdict == "infeasible" and not h1.record.metrics.robustness.limits_judged

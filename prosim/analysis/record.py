@@ -336,6 +336,9 @@ class Robustness:
     hip_speed_m_per_s: float = unit("m/s")
     hip_push_plus_m_per_s: Margin = unit("m/s")
     hip_push_minus_m_per_s: Margin = unit("m/s")
+    limits_judged: bool = False
+    """Whether a recovery counted only within the design's judged limits (docs/limits.md) on every step: so for an
+    orbit that keeps them; an orbit that breaks one itself gets the margins of its dynamics alone."""
 
 
 @dataclass(frozen=True, kw_only=True)

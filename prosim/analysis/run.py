@@ -37,6 +37,7 @@ from prosim.config import ResolvedDesign, design_hash
 from prosim.config.subject import Foot
 from prosim.model.parameters import GRAVITY, total_mass
 from prosim.simulate.engines import EngineName, get_engine
+from prosim.simulate.results import HybridTrajectory
 from prosim.simulate.system import HybridSystem, Leg, SolverSettings, arc_foot, build_system, solver_settings
 
 
@@ -239,18 +240,25 @@ def simulate_design(
     settings = solver_settings(resolved)
     z0, source = initial_guess(resolved, system, settings, chosen.step, say)
     orbit = find_periodic_orbit(system, z0, settings, chosen.step, say)
-    margins = None
-    if robustness and orbit.jacobian is not None:
-        say("robustness margins (bisecting perturbations and a step down)")
-        margins = robustness_margins(system, orbit, settings, chosen.step)
     dense = contact = None
     found: tuple[Violation, ...] = ()
+    limits = resolved.design.limits
     if orbit_steps(system, orbit) and orbit.trajectory is not None:  # judged on the converged orbit only
-        limits = resolved.design.limits
         dense = period_dense(system, orbit.trajectory, chosen.contact_along)
         contact = period_contact(system, orbit.trajectory, dense, limits.post_impact_window)
         found = violations(system, contact, dense, limits, feet(resolved), body_mass(system))
-    window = resolved.design.limits.post_impact_window
+    margins = None
+    if robustness and orbit.jacobian is not None:
+        say("robustness margins (bisecting perturbations and a step down)")
+
+        def within(steps: HybridTrajectory) -> bool:  # the recovery's steps judged as the orbit's are
+            fine = period_dense(system, steps, chosen.contact_along)
+            along = period_contact(system, steps, fine, limits.post_impact_window)
+            return not violations(system, along, fine, limits, feet(resolved), body_mass(system))
+
+        judged = within if dense is not None and not found else None  # an orbit that breaks a limit: dynamics only
+        margins = robustness_margins(system, orbit, settings, chosen.step, judged)
+    window = limits.post_impact_window
     measured = run_metrics(system, orbit, dense, window, margins) if metrics and dense is not None else None
     record = run_record(resolved, system, orbit, chosen.name, settings, source, measured, contact, found, dense)
     return RunResult(resolved, system, orbit, chosen.name, settings, record, dense, contact)

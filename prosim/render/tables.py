@@ -215,8 +215,13 @@ def _margin(margin: Margin, unit: str) -> str:
 
 def _robustness_table(r: Robustness) -> Table:
     """The ``--robustness`` margins (docs/metrics.md): the largest perturbations the walker survives."""
+    within = (
+        ", every step within the judged limits"
+        if r.limits_judged
+        else "; the orbit itself breaks a judged limit, so the margins are of its dynamics alone"
+    )
     t = Table(
-        title=f"robustness margins (survived: back within {r.return_tol:g} of the orbit in {r.steps} maps)",
+        title=f"robustness margins (survived: back within {r.return_tol:g} of the orbit in {r.steps} maps{within})",
         title_justify="left",
         show_header=False,
     )
