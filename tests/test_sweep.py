@@ -581,6 +581,8 @@ def test_one_axis_figure_plots_radius_against_the_parameter(tmp_path):
     assert ax.get_xlabel() == "controller.hip_velocity_scale (dimensionless)"
     assert ax.get_ylabel() == "spectral radius"
     labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    # the title counts as the legend names: stable and feasible, and stable but infeasible
+    assert ax.get_title().endswith(": 1 of 5 designs stable and feasible, 1 stable but infeasible"), ax.get_title()
     infeasible = "infeasible (stable, breaks a physical limit)"
     assert {"stable", "unstable", infeasible, "falls", "no orbit", "stability limit (radius 1)"} <= set(labels)
     # the infeasible design is marked at its radius, in the maps' colour for it
@@ -849,6 +851,11 @@ def test_best_names_only_the_plans_domains_and_says_when_the_metrics_are_off(tmp
         resolve_column("speed", [], plan)
     with pytest.raises(DesignError, match="no such numeric column"):
         resolve_column("wobble", [], plan)
+    with_metrics = load_sweep(write_spec(tmp_path, KD4, "m.yaml"))
+    with pytest.raises(DesignError) as info:  # the metrics named as a group, not one by one
+        resolve_column("wobble", [], with_metrics)
+    assert "or one of the" in str(info.value) and "metrics.* columns" in str(info.value)
+    assert len(str(info.value)) < 600 and "metrics.speed_m_per_s" not in str(info.value)
     h1 = ROOT / "designs" / "paper" / "H1.yaml"
     healthy = load_sweep(write_spec(tmp_path, {"controller.eps": {"values": [0.02, 0.03]}}, "h.yaml", base=str(h1)))
     assert [c for c in plan_columns(healthy) if c.startswith("steps.")] == ["steps.H.duration", "steps.H.length"]

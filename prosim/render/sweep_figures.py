@@ -60,9 +60,17 @@ def _sweep_name(plan: SweepPlan) -> str:
     return f"{name} (base {Path(plan.spec.base).stem})"
 
 
-def _title(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> str:
+def _counts(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> str:
+    """The maps' header: how many designs are stable and feasible, and how many stable but infeasible (the legend's
+    words: an ``infeasible`` design has a stable orbit that breaks a limit)."""
     n_stable = sum(r["verdict"] == "stable" for r in records)
-    return f"{_sweep_name(plan)}: {n_stable} of {len(records)} designs stable"
+    n_infeasible = sum(r["verdict"] == "infeasible" for r in records)
+    header = f"{_sweep_name(plan)}: {n_stable} of {len(records)} designs stable and feasible"
+    return header + (f", {n_infeasible} stable but infeasible" if n_infeasible else "")
+
+
+def _title(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> str:
+    return _counts(plan, records)
 
 
 def _label(field: AxisField) -> str:
@@ -412,11 +420,7 @@ def facet_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figure:
     by_panel: dict[tuple[Any, ...], list[dict[str, Any]]] = {}
     for record in records:
         by_panel.setdefault(tuple(record[f.path] for f in fixed), []).append(record)
-    n_stable = sum(r["verdict"] == "stable" for r in records)
-    n_infeasible = sum(r["verdict"] == "infeasible" for r in records)
-    header = f"{_sweep_name(plan)}: {n_stable} of {len(records)} designs stable and feasible"
-    if n_infeasible:
-        header += f", {n_infeasible} stable but infeasible"
+    header = _counts(plan, records)
     if len(fixed) == 2:
         header += f"\npanel rows: {_label(fixed[0])}\npanel columns: {_label(fixed[1])}"
     else:

@@ -295,7 +295,13 @@ def match_column(text: str, numeric: Sequence[str]) -> str:
             )
     score = {c: max(difflib.SequenceMatcher(None, text, w).ratio() for w in _words(c)) for c in numeric}
     close = sorted((c for c in numeric if score[c] >= 0.6), key=lambda c: -score[c])[:5]  # best first
-    hint = f"close matches: {', '.join(close)}" if close else f"choose one of: {', '.join(numeric)}"
+    if close:
+        hint = f"close matches: {', '.join(close)}"
+    else:  # the metrics are many (about 150): named as a group, the rest listed
+        metrics = [c for c in numeric if c.startswith("metrics.")]
+        listed = ", ".join(c for c in numeric if not c.startswith("metrics."))
+        more = f", or one of the {len(metrics)} metrics.* columns (docs/metrics.md)" if metrics else ""
+        hint = f"choose one of: {listed}{more}"
     raise DesignError(f"--best {text}: no such numeric column; {hint}", [("--best", "unknown column")])
 
 
