@@ -1,4 +1,8 @@
-"""The ``prosim`` command: parse, load, call, render, exit code. Only this module prints or exits."""
+"""The ``prosim`` command: parse, load, call, render, exit code. Only this module prints or exits.
+
+One module on purpose (about 475 lines): the seven commands and what they share (the help's labels, ``--out``'s
+checks, the failure path that turns every error into a message and an exit code); each command only parses,
+calls the analysis and renders."""
 
 from __future__ import annotations
 

@@ -915,22 +915,22 @@ def test_an_unreachable_dask_scheduler_is_an_error_even_with_everything_stored(s
     assert again.exit_code == 2 and not fresh.exists(), again.output
 
 
+def _kp_by_blend(tmp_path):
+    """A 3 x 2 plan of P1 designs: kp 300-3000 N m/rad (log) by blend fraction 0 and 0.6."""
+    axes = {
+        "prosthesis.knee.kp": {"start": 300, "stop": 3000, "num": 3, "scale": "log"},
+        "controller.blend.fraction": {"values": [0.0, 0.6]},
+    }
+    return plan_sweep(parse_sweep_spec({"base": str(P1), "axes": axes}), tmp_path / "kp_blend.yaml")
+
+
 @pytest.mark.images
 def test_a_grid_axis_with_few_values_is_ticked_at_its_values(tmp_path):
     """Two blend fractions, 0 and 0.6: the map's cells reach halfway past them (-0.3 to 0.9), and its ticks name
     only the values run (automatic ticks there named -0.2 and 0.8)."""
     from prosim.render.sweep_figures import stability_figure
 
-    spec = parse_sweep_spec(
-        {
-            "base": str(P1),
-            "axes": {
-                "prosthesis.knee.kp": {"start": 300, "stop": 3000, "num": 3, "scale": "log"},
-                "controller.blend.fraction": {"values": [0.0, 0.6]},
-            },
-        }
-    )
-    plan = plan_sweep(spec, tmp_path / "blend.yaml")
+    plan = _kp_by_blend(tmp_path)
     fig = stability_figure(plan, _fake_records(plan, ["stable", "falls", "infeasible", "stable", "stable", "falls"]))
     ax = fig.axes[0]
     fig.canvas.draw()
@@ -954,16 +954,7 @@ def test_the_csv_columns_are_documented():
 def test_a_map_without_a_stable_design_has_no_radius_legend_entry(tmp_path):
     from prosim.render.sweep_figures import stability_figure
 
-    spec = parse_sweep_spec(
-        {
-            "base": str(P1),
-            "axes": {
-                "prosthesis.knee.kp": {"start": 300, "stop": 3000, "num": 3, "scale": "log"},
-                "controller.blend.fraction": {"values": [0.0, 0.6]},
-            },
-        }
-    )
-    plan = plan_sweep(spec, tmp_path / "none.yaml")
+    plan = _kp_by_blend(tmp_path)
     none = stability_figure(
         plan, _fake_records(plan, ["falls", "infeasible", "infeasible", "falls", "falls", "no_orbit"])
     )

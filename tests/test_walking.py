@@ -439,8 +439,8 @@ def test_a_passive_ankle_fall_points_to_what_walks_within_the_limits(failed_run)
 @pytest.mark.parametrize("name", ["walking/S1", "paper/H1"])
 def test_the_dominant_eigenvalue_does_not_move_with_the_fixed_point_by_1e_11(name):
     """Two search paths leave fixed points about 1e-11 apart. Arnoldi's dominant eigenvalue there must not move by
-    more than 1e-7: at a finite-difference step of 1e-6 it moved by up to 3.7e-6 on S1 (the integrator's step
-    sequence changes between nearby points); at FD_STEP = 1e-4 by 9e-10."""
+    more than 1e-7: at a finite-difference step of 1e-6 it moved by 2.1e-6 on S1 (the integrator's step
+    sequence changes between nearby points); at FD_STEP = 1e-4 by 1.0e-9 (python tools/eigen_step.py)."""
     from prosim.analysis.orbit import map_eigenvalues
     from prosim.simulate.engines import get_engine
 

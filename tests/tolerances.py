@@ -70,7 +70,8 @@ central-difference Jacobian's at the run's own fixed point with the same engine,
 well-conditioned: measured 6e-10 (P1) to 1.2e-7 (S1, whose fresh Jacobian itself moves by 1.5e-7 when its step is
 halved or doubled). For an ill-conditioned eigenvalue the fresh Jacobian's own spread over its step sets the bar
 (tests/test_walking.py). Also the bar for moving the fixed point by 1e-11 (two search paths): at step 1e-4 the
-dominant eigenvalue moved by at most 9e-10 on S1, 4e-11 on H1 (at step 1e-6 by up to 3.7e-6)."""
+dominant eigenvalue moved by 1.0e-9 on S1, 3.1e-10 on H1 (at step 1e-6 by 2.1e-6 on S1; python
+tools/eigen_step.py)."""
 ILL_CONDITIONED_EIGENVALUE = 5e-5
 """P2's dominant eigenvalue (modulus 0.0032) between fixed points 1e-12 apart (two engines, or two paths to the
 orbit). Not 1e-7: its eigenvalue condition number is about 8.5e3, so the Jacobian's rounding noise (the maps agree

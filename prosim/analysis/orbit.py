@@ -44,10 +44,6 @@ eigenvalue each map from about 1e-1 down). Above it the iteration stays the walk
 falls on its way falls as before."""
 ANDERSON_DEPTH = 2
 """Past residuals (differences) Anderson's extrapolation uses; dP/dz has one or two modes above noise."""
-CENTRAL_PRODUCTS = 7
-"""Arnoldi's products taken by central differences (here all of them, ``ARNOLDI_MAX``); later ones would be
-forward differences from ``z_next`` (one map, not two). At ``FD_STEP`` 1e-4 a forward product is off by about
-h |P''| / 2, up to 6e-4 on the shipped designs (|P''[v, v]| 0.4-12), so every product is central."""
 ARNOLDI_START = np.array(
     [
         -0.6374073417045639,
@@ -77,10 +73,13 @@ NEWTON_ITERATIONS = 20
 FD_STEP = 1e-4
 """Central-difference step on z (rad, rad/s). The map is integrated with adaptive steps, so a change of z of any
 size can change the step sequence, and P jumps by about the integrator's local error (1e-10..1e-9 at the
-shipped rtol 1e-8); a difference quotient carries that jump divided by the step. At 1e-6 the dominant eigenvalue
-moved by up to 3.7e-6 (S1) and 7.2e-6 (P2) when z moved by 1e-11 (what two search paths leave between their
-fixed points); at 1e-4 by at most 9e-10 (S1), 7e-8 (P2) and 4e-11 (H1), while the truncation, h^2 |P'''| / 6,
-stays near 1e-8 (the eigenvalue at 1e-4 and at 3e-4 differs by 1e-8 (H1) to 7e-8 (S1))."""
+shipped rtol 1e-8); a difference quotient carries that jump divided by the step. ``python tools/eigen_step.py``:
+when z moved by 1e-11 (what two search paths leave between their fixed points) the dominant eigenvalue moved by
+2.1e-6 (S1), 1.1e-5 (P2) and 3.8e-8 (H1) at a step of 1e-6, by 1.0e-9, 1.2e-7 and 3.1e-10 at 1e-4, while the
+truncation, h^2 |P'''| / 6, stays near 1e-8 (the eigenvalue at 1e-4 and at 3e-4 differs by 1.1e-8 (H1) to
+7.3e-8 (S1)). Every product is a
+central difference: a forward one at this step is off by about h |P''| / 2, up to 6e-4 on the shipped designs
+(|P''[v, v]| 0.4-12)."""
 NEWTON_FD_STEP = 1e-6
 """The step of Newton's central-difference Jacobian. It only steers the search, whose stopping test is the
 residual, so it stays what it was before ``FD_STEP`` became 1e-4, and with it the search and its fixed points:
@@ -219,26 +218,16 @@ class Eigen:
     maps: int
 
 
-def map_eigenvalues(system, z, settings, step, z_next=None, h=FD_STEP, start=ARNOLDI_START) -> Eigen:
-    """The dominant eigenvalues of dP/dz at ``z`` by Arnoldi (prosim.analysis.krylov.arnoldi): the first
-    ``CENTRAL_PRODUCTS`` products J v central differences of step ``h`` along the unit vector v, the later ones
-    forward differences from ``z_next`` = P(z) (computed here if not given) (raises _Fell if a perturbed map
-    falls)."""
+def map_eigenvalues(system, z, settings, step, h=FD_STEP, start=ARNOLDI_START) -> Eigen:
+    """The dominant eigenvalues of dP/dz at ``z`` by Arnoldi (prosim.analysis.krylov.arnoldi), each product J v a
+    central difference of step ``h`` along the unit vector v (two maps; raises _Fell if a perturbed map falls)."""
     maps = 0
-    base = z_next
 
-    def product(k: int, v: np.ndarray) -> np.ndarray:
-        nonlocal maps, base
-        if k < CENTRAL_PRODUCTS:
-            plus, minus = _maps_or_fell(system, [z + h * v, z - h * v], settings, step)
-            maps += 2
-            return (plus - minus) / (2 * h)
-        if base is None:
-            (base,) = _maps_or_fell(system, [z], settings, step)
-            maps += 1
-        (plus,) = _maps_or_fell(system, [z + h * v], settings, step)
-        maps += 1
-        return (plus - base) / h
+    def product(_k: int, v: np.ndarray) -> np.ndarray:
+        nonlocal maps
+        plus, minus = _maps_or_fell(system, [z + h * v, z - h * v], settings, step)
+        maps += 2
+        return (plus - minus) / (2 * h)
 
     eigenvalues, residuals, projection = arnoldi(product, start)
     return Eigen(eigenvalues, residuals, projection, maps)
@@ -406,7 +395,7 @@ def find_periodic_orbit(
     # the same scheme at the same point whatever the path there, so the reported eigenvalues depend on the orbit
     # only (with Newton's, P2's radius differed in the 4th digit by path)
     try:
-        eigen = map_eigenvalues(system, z, settings, step, current.z_next)
+        eigen = map_eigenvalues(system, z, settings, step)
     except _Fell as exc:
         f = exc.result.fall
         assert f is not None  # _Fell carries a map that fell

@@ -9,6 +9,9 @@ Schema policy (``RESULT_SCHEMA``): a field is never renamed or given another mea
 ``from_json`` reads the current version and every older one it lists in ``READABLE_SCHEMAS``, filling what an
 older version lacks with ``None``. A newer schema than this prosim knows is refused with a message naming the
 file and the fix (a newer prosim).
+
+One module on purpose (about 515 lines): the record's dataclasses and their one JSON mapping, kept together so
+that a field and its reading back cannot drift apart.
 """
 
 from __future__ import annotations

@@ -7,7 +7,8 @@
   ``stability_map.png`` as small multiples (:func:`facet_figure`: one 2-axis map of the last two axes per value of
   the first, or of the first two).
 
-Figures use the object API on the Agg canvas (:mod:`prosim.render.style`), never pyplot.
+Figures use the object API on the Agg canvas (:mod:`prosim.render.style`), never pyplot. One module on purpose
+(about 570 lines): the three map kinds share their cells, colours, verdict categories and legend.
 """
 
 from __future__ import annotations
@@ -67,10 +68,6 @@ def _counts(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> str:
     n_infeasible = sum(r["verdict"] == "infeasible" for r in records)
     header = f"{_sweep_name(plan)}: {n_stable} of {len(records)} designs stable and feasible"
     return header + (f", {n_infeasible} stable but infeasible" if n_infeasible else "")
-
-
-def _title(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> str:
-    return _counts(plan, records)
 
 
 def _label(field: AxisField) -> str:
@@ -333,7 +330,7 @@ def stability_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figu
         ax.set_xlabel(_label(plan.axes[0]))
         ax.set_ylabel(_label(plan.axes[1]))
         n_stable = sum(r["verdict"] == "stable" for r in records)
-        ax.set_title(_title(plan, records))
+        ax.set_title(_counts(plan, records))
         bar = fig.colorbar(mesh, ax=ax, extend="max", shrink=0.9)
         bar.set_label("spectral radius (stable < 1)")
         boundary: Literal["solid", "dashed"] | None = None
@@ -537,7 +534,7 @@ def radius_figure(plan: SweepPlan, records: Sequence[dict[str, Any]]) -> Figure:
             ax.set_xticks(range(len(labels)), [str(v) for v in labels])
         ax.set_xlabel(_label(field))
         ax.set_ylabel("spectral radius")
-        ax.set_title(_title(plan, records))
+        ax.set_title(_counts(plan, records))
         ax.grid(True, axis="y")
         fig.legend(loc="outside lower center", ncols=3, frameon=False)
     return fig

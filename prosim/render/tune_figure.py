@@ -115,7 +115,7 @@ def tune_figure(result: TuneResult) -> Figure:
                 [],
                 color=TUNED_COLOR,
                 lw=1.3,
-                label=_column(result) if not result.found else "tuned",
+                label=_column(result),
             ),
         ]
         fig.legend(handles=handles, loc="outside lower center", ncols=3)

@@ -18,6 +18,9 @@
   ``max_gap`` seconds are filled by a cubic spline through the samples around them and reported; longer gaps
   are errors.
 - **Treadmill.** ``treadmill_speed`` (m/s) adds the belt's motion, ``x += v t``, so the hip moves forward.
+
+One module on purpose (about 590 lines): these steps run in this order on the same arrays, and each one's error
+message names what the one before it decided (the labels, the axes, the unit).
 """
 
 from __future__ import annotations
