@@ -238,11 +238,11 @@ def test_settle_seeds_only_with_a_settled_gait(monkeypatch):
             self.z_next = z_next
 
     monkeypatch.setattr(orbit, "poincare_map", lambda system, z, settings, step: Flip(-z))
-    assert orbit.settle(None, np.ones(7), None, None) is None
+    assert orbit.settle(None, np.ones(7), SolverSettings(), None) is None
     monkeypatch.setattr(orbit, "poincare_map", lambda system, z, settings, step: Flip(None))
-    assert orbit.settle(None, np.ones(7), None, None) is None
+    assert orbit.settle(None, np.ones(7), SolverSettings(), None) is None
     monkeypatch.setattr(orbit, "poincare_map", lambda system, z, settings, step: Flip(0.5 * z))
-    z = orbit.settle(None, np.ones(7), None, None)
+    z = orbit.settle(None, np.ones(7), SolverSettings(), None)
     assert z is not None and np.max(np.abs(z)) < 2 * orbit.SETTLE_TOL
 
 
@@ -372,7 +372,7 @@ def test_anderson_reaches_the_fixed_point_in_a_few_maps_where_forward_iteration_
     monkeypatch.setattr(orbit, "poincare_map", _Linear(A, z_star))
     monkeypatch.setattr(orbit, "expand_state", lambda z, system: np.concatenate(([0.0], z)))
     monkeypatch.setattr(orbit, "map_eigenvalues", lambda *a: orbit.Eigen(np.array([0.9]), np.zeros(1), A, 2))
-    found = orbit.find_periodic_orbit(None, z_star + 1e-3, None, None)
+    found = orbit.find_periodic_orbit(None, z_star + 1e-3, SolverSettings(), None)
     assert found.newton.converged and found.newton.iterations == 0
     assert found.newton.forward_maps <= 6 and found.newton.accelerated >= 1
     assert_allclose(found.x_star[1:], z_star, rtol=0, atol=1e-8)
@@ -391,9 +391,98 @@ def test_an_extrapolated_point_that_falls_is_dropped_for_the_walkers_own_map(mon
     monkeypatch.setattr(orbit, "expand_state", lambda z, system: np.concatenate(([0.0], z)))
     monkeypatch.setattr(orbit, "_anderson", lambda history: history[-1][1] + 1.0)  # always out of the box
     monkeypatch.setattr(orbit, "map_eigenvalues", lambda *a: orbit.Eigen(np.array([0.5]), np.zeros(1), A, 2))
-    found = orbit.find_periodic_orbit(None, np.full(7, 1e-3), None, None)
+    found = orbit.find_periodic_orbit(None, np.full(7, 1e-3), SolverSettings(), None)
     assert found.verdict != "falls" and found.newton.accelerated >= 1
     assert found.newton.residual < orbit.NEWTON_TOL
+
+
+def test_rough_maps_are_looser_only_far_from_the_fixed_point():
+    """``rough_settings``: the loosest tolerance while the residual is unknown or large, tied to the residual below
+    that, the design's own from ACCEL_START on, never tighter than the design's; atol scales with rtol."""
+    from prosim.analysis import orbit
+
+    design = SolverSettings()
+    first = orbit.rough_settings(design, float("inf"))
+    assert first.rtol == orbit.ROUGH_RTOL and first.atol == design.atol * orbit.ROUGH_RTOL / design.rtol
+    assert (first.method, first.max_step, first.max_step_time) == (design.method, design.max_step, design.max_step_time)
+    assert orbit.rough_settings(design, 0.3).rtol == orbit.ROUGH_FACTOR * 0.3
+    assert orbit.rough_settings(design, 0.999 * orbit.ACCEL_START) is design
+    assert orbit.rough_settings(design, 1e-4 * orbit.ACCEL_START) is design
+    loose = SolverSettings(rtol=1e-4, atol=1e-6)  # a design looser than any rough map keeps its own
+    assert orbit.rough_settings(loose, float("inf")) is loose
+
+
+def test_a_rough_map_that_falls_is_integrated_again_at_the_designs_tolerance(monkeypatch):
+    """Whether the walker falls is decided at the design's tolerance: a stand-in map that falls at every looser
+    tolerance is integrated again and goes on; one that falls at the design's too is the walker's fall."""
+    from prosim.analysis import orbit
+
+    A = _low_rank((0.5,), 0.0)
+    z_star = np.zeros(7)
+    design = SolverSettings()
+    linear = _Linear(A, z_star)
+    tolerances = []
+
+    def falls_when_rough(system, z, settings, step):
+        tolerances.append(settings.rtol)
+        out = linear(system, z, settings, step)
+        if settings.rtol > design.rtol:
+            out.z_next = None
+        return out
+
+    monkeypatch.setattr(orbit, "poincare_map", falls_when_rough)
+    monkeypatch.setattr(orbit, "expand_state", lambda z, system: np.concatenate(([0.0], z)))
+    monkeypatch.setattr(orbit, "map_eigenvalues", lambda *a: orbit.Eigen(np.array([0.5]), np.zeros(1), A, 2))
+    found = orbit.find_periodic_orbit(None, np.full(7, 0.4), design, None)
+    assert found.verdict == "stable" and found.newton.rough == 0
+    assert tolerances[:2] == [orbit.ROUGH_RTOL, design.rtol], "the first map rough, then again exact"
+    assert sum(t > design.rtol for t in tolerances) >= 2, "every map far from the fixed point is tried rough"
+
+    class Fell:
+        reason = "fell_back"
+        explanation = "fell back"
+
+    def always_falls(system, z, settings, step):
+        out = linear(system, z, settings, step)
+        out.z_next, out.fall = None, Fell()
+        tolerances.append(settings.rtol)
+        return out
+
+    tolerances.clear()
+    monkeypatch.setattr(orbit, "poincare_map", always_falls)
+    fell = orbit.find_periodic_orbit(None, np.full(7, 0.4), design, None)
+    assert fell.verdict == "falls" and fell.reason == "fell_back"
+    assert tolerances == [orbit.ROUGH_RTOL, design.rtol], "a fall is reported from the map at the design's"
+
+
+def test_rough_maps_reach_the_exact_searchs_orbit_with_fewer_rhs_evaluations(monkeypatch):
+    """H1 (its guess 3.6 off its fixed point: seven maps are rough) searched with rough maps and with every map at
+    the design's tolerance: the same fixed point to 1e-8 and dominant eigenvalue to 1e-7 (both stop at a residual
+    below NEWTON_TOL = 1e-9 with a contraction of 0.38), fewer RHS evaluations (a count, not a time); the orbit
+    reported is a map at the design's tolerance from the fixed point, bit for bit."""
+    from prosim.analysis import orbit
+    from prosim.simulate import compiled
+
+    real, count = compiled.integrate_domain, [0]
+
+    def counted(*args, **kwargs):
+        seg = real(*args, **kwargs)
+        count[0] += seg.rhs_evaluations
+        return seg
+
+    resolved = resolve_design(DESIGNS / "paper" / "H1.yaml")
+    monkeypatch.setattr(compiled, "integrate_domain", counted)
+    rough = simulate_design(resolved, metrics=False)
+    rough_count, count[0] = count[0], 0
+    monkeypatch.setattr(orbit, "ROUGH_RTOL", 0.0)  # every map at the design's tolerance
+    exact = simulate_design(resolved, metrics=False)
+    assert exact.orbit.newton.rough == 0 and rough.orbit.newton.rough >= 5
+    assert rough_count < 0.8 * count[0], (rough_count, count[0])
+    assert_allclose(rough.orbit.x_star, exact.orbit.x_star, rtol=0, atol=1e-8)
+    assert_allclose(rough.orbit.eigenvalues[0], exact.orbit.eigenvalues[0], rtol=0, atol=tol.REPORTED_EIGENVALUE)
+    again = poincare_map(rough.system, reduce_state(rough.orbit.x_star), rough.settings, real)
+    (step,), (fresh,) = rough.orbit.trajectory.segments, again.trajectory.segments
+    assert_allclose(step.x, fresh.x, rtol=0, atol=0)
 
 
 def test_the_remembered_seeds_are_the_computed_ones_and_their_copies():

@@ -7,7 +7,9 @@ On it q0 follows from h(q) = 0, so the map acts on the reduced coordinates
 z = (q1, q2, q3, dq0, dq1, dq2, dq3) (7,).
 
 The search is the walker's own forward iteration, accelerated (Anderson, depth ``ANDERSON_DEPTH``) once it
-contracts below ``ACCEL_START``; Newton with a central-difference Jacobian is the fallback.
+contracts below ``ACCEL_START``; Newton with a central-difference Jacobian is the fallback. Above ``ACCEL_START``
+a forward map is integrated at a looser tolerance, tied to the residual (``rough_settings``); every map near the
+fixed point, of the eigenvalues and of Newton is at the design's own.
 
 The eigenvalues are Arnoldi's Ritz values of dP/dz at the converged fixed point, the Jacobian-vector products
 central differences of step ``FD_STEP`` along unit vectors (``map_eigenvalues``), from a fixed start vector and
@@ -21,6 +23,7 @@ four products (4-8 maps) resolve the dominant eigenvalue where the full 7 x 7 ce
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -86,6 +89,16 @@ residual, so it stays what it was before ``FD_STEP`` became 1e-4, and with it th
 on a design whose residual sits at the map's noise floor the Jacobian's step decides where Newton stalls (the
 walking S2 sweep's design 284 stalled at 1.6e-9 against NEWTON_TOL 1e-9 with a step of 1e-4 and converged
 with 1e-6)."""
+ROUGH_RTOL = 1e-5
+"""The loosest relative tolerance a plain forward map far from the fixed point is integrated with (see
+``rough_settings``)."""
+ROUGH_FACTOR = 1e-5
+"""A rough map's relative tolerance is at most this times the residual of the point it starts from. A map's global
+error at relative tolerance rtol is 0.02-0.07 rtol on the shipped designs (H1 7.0e-7 at 1e-5, 2.6e-9 at 1e-7; P1
+2.0e-7 at 1e-5, 3.0e-9 at 1e-7), so a rough map's error stays below 1e-6 of the residual it is to shrink: the
+iteration goes as the walker's own, and the Anderson extrapolation that follows is not led astray by it (with
+1e-3 its first point's residual was 7e-7 where the exact maps' was 1e-8 on H1, and H1 took two maps more). What
+it saves: ``benchmarks/run.py``'s ``map_periods_per_design``."""
 SAFEGUARD = 1.0
 """An accelerated point is kept only if its residual is below ``SAFEGUARD`` x that of the point it came from;
 otherwise (or if its map falls) the walker's own map from that point is taken and the history dropped."""
@@ -151,6 +164,8 @@ class NewtonReport:
     message: str = ""
     accelerated: int = 0
     """Of ``forward_maps``, the maps from Anderson-extrapolated points."""
+    rough: int = 0
+    """Of ``forward_maps``, the maps at a looser tolerance than the design's (``rough_settings``)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -183,6 +198,36 @@ class PeriodicOrbit:
         if self.trajectory is None or self.verdict not in ("stable", "unstable"):
             return None
         return float(sum(s.duration for s in self.trajectory.segments))
+
+
+def rough_settings(settings: SolverSettings, residual: float) -> SolverSettings:
+    """The settings of a plain forward map from a point whose residual max|P(z) - z| is ``residual`` (inf: not
+    known yet): relative tolerance ``min(ROUGH_RTOL, ROUGH_FACTOR * residual)``, never tighter than the design's,
+    the absolute tolerance scaled with it; ``settings`` itself once the residual is below ``ACCEL_START``.
+
+    An inexact fixed-point iteration: far from the fixed point a map need not be accurate to 1e-8 to show the
+    walker where it goes (at rtol 1e-5 a period takes 0.38 (H1) and 0.33 (P1) of the RHS evaluations at 1e-8), while
+    every point the search accepts as converged, and every map of the eigenvalues and of Newton, is at the
+    design's own tolerance."""
+    if residual < ACCEL_START:
+        return settings
+    rtol = max(settings.rtol, min(ROUGH_RTOL, ROUGH_FACTOR * residual))
+    if rtol <= settings.rtol:
+        return settings
+    return dataclasses.replace(settings, rtol=rtol, atol=settings.atol * rtol / settings.rtol)
+
+
+def _forward_map(
+    system: HybridSystem, z: np.ndarray, settings: SolverSettings, step: StepFunction, residual: float
+) -> tuple[MapResult, bool]:
+    """P(z) at ``rough_settings(settings, residual)``, and whether it was at ``settings``. A rough map that falls is
+    integrated again at ``settings``: whether the walker falls is decided at the design's tolerance only."""
+    rough = rough_settings(settings, residual)
+    if rough is not settings:
+        result = poincare_map(system, z, rough, step)
+        if result.z_next is not None:
+            return result, False
+    return poincare_map(system, z, settings, step), True
 
 
 def _reason(result: MapResult) -> str:
@@ -254,15 +299,17 @@ def settle(
 ) -> np.ndarray | None:
     """Forward-iterate P from ``z0`` until max|P(z) - z| < ``tol`` (at most ``FORWARD_MAPS`` maps): that section
     point, or None if the walker falls or does not settle (an unstable or non-periodic gait is no seed). No
-    Jacobian: a cheap starting point for another search."""
+    Jacobian: a cheap starting point for another search, its maps rough as the search's are far from the fixed
+    point (``rough_settings``)."""
     z = np.asarray(z0, dtype=float)
+    res = float("inf")
     for _ in range(FORWARD_MAPS):
-        z_next = poincare_map(system, z, settings, step).z_next
+        z_next = _forward_map(system, z, settings, step, res)[0].z_next
         if z_next is None:
             return None
-        settled = float(np.max(np.abs(z_next - z))) < tol
+        res = float(np.max(np.abs(z_next - z)))
         z = z_next
-        if settled:
+        if res < tol:
             return z
     return None
 
@@ -312,22 +359,28 @@ def find_periodic_orbit(
     # ACCEL_START, Anderson-accelerated (safeguarded: an extrapolated point that falls or does not lower the
     # residual is dropped for the walker's own map). A plain iteration past FORWARD_TOL goes on to NEWTON_TOL only
     # while the observed contraction gets there in at most FORWARD_FINISH more maps, else Newton takes over
-    current = poincare_map(system, z, settings, step)
-    maps, accelerated = 1, 0
+    # Far from the fixed point (residual >= ACCEL_START) a plain forward map is integrated at a looser tolerance
+    # (``rough_settings``); ``exact`` says whether the current point's map was at the design's own
+    current, exact = _forward_map(system, z, settings, step, float("inf"))
+    maps, accelerated, rough = 1, 0, int(not exact)
     if current.z_next is None:
         return fell(current, maps, 0, float("inf"))
     F = current.z_next - z
     res, previous = float(np.max(np.abs(F))), float("inf")
     say(f"forward map {maps}: |P(z) - z| = {res:.2e}")
     history = [(F, current.z_next)]
-    while res >= NEWTON_TOL and maps < FORWARD_MAPS:
+    while (res >= NEWTON_TOL or not exact) and maps < FORWARD_MAPS:
         accelerate = res < ACCEL_START and res < previous and len(history) >= 2
         if not accelerate and res < FORWARD_TOL and not _forward_finishes(res, previous):
             break
         candidate = _anderson(history) if accelerate else current.z_next
-        trial = poincare_map(system, candidate, settings, step)
+        if accelerate:
+            trial, trial_exact = poincare_map(system, candidate, settings, step), True
+        else:
+            trial, trial_exact = _forward_map(system, candidate, settings, step, res)
         maps += 1
         accelerated += accelerate
+        rough += not trial_exact
         if trial.z_next is None:
             if not accelerate:
                 return fell(trial, maps, 0, res)
@@ -338,9 +391,16 @@ def find_periodic_orbit(
         if accelerate and not r_trial < SAFEGUARD * res:
             history = history[-1:]
             continue
-        z, current, F, res, previous = candidate, trial, F_trial, r_trial, res
+        z, current, F, res, previous, exact = candidate, trial, F_trial, r_trial, res, trial_exact
         history = [*history, (F, trial.z_next)][-(ANDERSON_DEPTH + 1) :]
         say(f"{'accelerated' if accelerate else 'forward'} map {maps}: |P(z) - z| = {res:.2e}")
+    if not exact:  # the forward maps ran out far from the fixed point: Newton starts from an exact map
+        current = poincare_map(system, z, settings, step)
+        maps += 1
+        if current.z_next is None:
+            return fell(current, maps, 0, res)
+        F = current.z_next - z
+        res = float(np.max(np.abs(F)))
     # 2. Newton on F(z) = P(z) - z with a central-difference Jacobian and backtracking
     assert current.z_next is not None  # every accepted point's map struck
     its = 0
@@ -373,7 +433,7 @@ def find_periodic_orbit(
             message = "no Newton step reduced the residual (backtracked to 1/64)"
             break
     converged = res < NEWTON_TOL
-    report = NewtonReport(maps, its, res, converged, message, accelerated)
+    report = NewtonReport(maps, its, res, converged, message, accelerated, rough)
     x_last = expand_state(z, system)
     if not converged:
         text = (
