@@ -3,19 +3,16 @@ tests/data/passive_foot_study.json, and each subject's best design exists exactl
 
 from __future__ import annotations
 
-import importlib.util
 import json
 from pathlib import Path
+
+from tests.tools import load_tool
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def _tool():
-    spec = importlib.util.spec_from_file_location("passive_foot_study", ROOT / "tools" / "passive_foot_study.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return load_tool("passive_foot_study")
 
 
 def test_the_docs_block_is_the_json() -> None:
