@@ -398,7 +398,8 @@ def test_an_extrapolated_point_that_falls_is_dropped_for_the_walkers_own_map(mon
 
 def test_rough_maps_are_looser_only_far_from_the_fixed_point():
     """``rough_settings``: the loosest tolerance while the residual is unknown or large, tied to the residual below
-    that, the design's own from ACCEL_START on, never tighter than the design's; atol scales with rtol."""
+    that, the design's own from ACCEL_START on, never tighter than the design's; atol scales with rtol, capped at
+    ROUGH_ATOL_RATIO x the rough rtol unless the design's own is larger."""
     from prosim.analysis import orbit
 
     design = SolverSettings()
@@ -410,6 +411,69 @@ def test_rough_maps_are_looser_only_far_from_the_fixed_point():
     assert orbit.rough_settings(design, 1e-4 * orbit.ACCEL_START) is design
     loose = SolverSettings(rtol=1e-4, atol=1e-6)  # a design looser than any rough map keeps its own
     assert orbit.rough_settings(loose, float("inf")) is loose
+    # a large atol against rtol is not scaled up into one that switches the error control off
+    wide = orbit.rough_settings(SolverSettings(rtol=1e-8, atol=1e-4), float("inf"))
+    assert wide.rtol == orbit.ROUGH_RTOL and wide.atol == 1e-4
+    tight = orbit.rough_settings(SolverSettings(rtol=1e-12, atol=1e-3), float("inf"))
+    assert tight.atol == 1e-3, "never looser than the design's own, never scaled past it"
+    scaled = orbit.rough_settings(SolverSettings(rtol=1e-10, atol=1e-13), float("inf"))
+    assert scaled.atol == pytest.approx(1e-13 * orbit.ROUGH_RTOL / 1e-10, rel=1e-12), "a smaller ratio: scaled"
+    capped = orbit.rough_settings(SolverSettings(rtol=1e-10, atol=1e-11), float("inf"))
+    assert capped.atol == pytest.approx(orbit.ROUGH_ATOL_RATIO * orbit.ROUGH_RTOL, rel=1e-12), "a larger: capped"
+
+
+class _Tagged:
+    """A stand-in linear Poincare map that tags each result's trajectory with the rtol it was integrated at."""
+
+    def __init__(self, value, z_star):
+        v = np.ones(7) / np.sqrt(7)
+        self.A, self.z_star, self.tolerances = value * np.outer(v, v), z_star, []
+
+    def __call__(self, system, z, settings, step):
+        self.tolerances.append(settings.rtol)
+
+        class Result:
+            fall = None
+
+        out = Result()
+        out.trajectory = ("rtol", settings.rtol)
+        out.z_next = self.A @ (z - self.z_star) + self.z_star
+        return out
+
+
+def _with_stand_in(monkeypatch, fake):
+    from prosim.analysis import orbit
+
+    monkeypatch.setattr(orbit, "poincare_map", fake)
+    monkeypatch.setattr(orbit, "expand_state", lambda z, system: np.concatenate(([0.0], z)))
+    monkeypatch.setattr(orbit, "map_eigenvalues", lambda *a: orbit.Eigen(np.array([0.5]), np.zeros(1), np.eye(7), 2))
+    return orbit
+
+
+def test_a_rough_map_that_lands_below_newton_tol_does_not_end_the_search(monkeypatch):
+    """A contraction of 1e-12: the second map, rough after a step of 0.4, lands below NEWTON_TOL; the search goes
+    on to a map at the design's tolerance, and that one's trajectory is the orbit's (review of the rough maps)."""
+    fake = _Tagged(1e-12, np.zeros(7))
+    orbit = _with_stand_in(monkeypatch, fake)
+    design = SolverSettings()
+    found = orbit.find_periodic_orbit(None, np.full(7, 0.4), design, None)
+    assert found.newton.converged and fake.tolerances[1] > design.rtol
+    assert found.trajectory == ("rtol", design.rtol), fake.tolerances
+
+
+def test_forward_maps_run_out_far_from_the_fixed_point_and_newton_starts_from_an_exact_map(monkeypatch):
+    """An eigenvalue of 0.99 from 100 away: all FORWARD_MAPS forward maps are rough (the residual stays above
+    ACCEL_START); the point Newton starts from is mapped again at the design's tolerance, and so is every Newton
+    map (review of the rough maps)."""
+    fake = _Tagged(0.99, np.zeros(7))
+    orbit = _with_stand_in(monkeypatch, fake)
+    design = SolverSettings()
+    found = orbit.find_periodic_orbit(None, np.full(7, 100.0), design, None)
+    assert found.newton.converged and found.newton.iterations >= 1
+    assert found.newton.rough == orbit.FORWARD_MAPS
+    first_exact = fake.tolerances.index(design.rtol)
+    assert first_exact == orbit.FORWARD_MAPS and set(fake.tolerances[first_exact:]) == {design.rtol}
+    assert found.trajectory == ("rtol", design.rtol)
 
 
 def test_a_rough_map_that_falls_is_integrated_again_at_the_designs_tolerance(monkeypatch):

@@ -43,8 +43,8 @@ FORWARD_TOL = 1e-6
 ACCEL_START = 1e-2
 """Forward maps are accelerated once the residual max|P(z) - z| is below this and shrinking: the walker is then
 converging by its own dynamics, in the linear regime (on the shipped designs the residual falls by the dominant
-eigenvalue each map from about 1e-1 down). Above it the iteration stays the walker's own, so a walker that
-falls on its way falls as before."""
+eigenvalue each map from about 1e-1 down). Above it the iteration is the walker's own, with maps integrated at a
+looser tolerance (``rough_settings``); a fall is reported only from a map at the design's tolerance."""
 ANDERSON_DEPTH = 2
 """Past residuals (differences) Anderson's extrapolation uses; dP/dz has one or two modes above noise."""
 ARNOLDI_START = np.array(
@@ -93,12 +93,18 @@ ROUGH_RTOL = 1e-5
 """The loosest relative tolerance a plain forward map far from the fixed point is integrated with (see
 ``rough_settings``)."""
 ROUGH_FACTOR = 1e-5
-"""A rough map's relative tolerance is at most this times the residual of the point it starts from. A map's global
-error at relative tolerance rtol is 0.02-0.07 rtol on the shipped designs (H1 7.0e-7 at 1e-5, 2.6e-9 at 1e-7; P1
-2.0e-7 at 1e-5, 3.0e-9 at 1e-7), so a rough map's error stays below 1e-6 of the residual it is to shrink: the
-iteration goes as the walker's own, and the Anderson extrapolation that follows is not led astray by it (with
-1e-3 its first point's residual was 7e-7 where the exact maps' was 1e-8 on H1, and H1 took two maps more). What
-it saves: ``benchmarks/run.py``'s ``map_periods_per_design``."""
+"""A rough map's relative tolerance is at most this times the residual of the last accepted point (the length of
+the step that led to the map's start). A map's error is a fraction of its rtol to a few rtol on the shipped
+designs, so a rough map is off by about 1e-5 of that step or less: enough to follow the walker's own iteration
+far from the fixed point. Near it the start's own residual can be far smaller than the step that led there, so
+the last rough map can be off by more than that residual, and Anderson's first extrapolations then take a map
+or two more than with exact maps; the RHS evaluations saved far from the fixed point outweigh them on every
+shipped design (``benchmarks/run.py``'s ``map_periods_per_design``; with 1e-3 instead of 1e-5, H1 took two maps
+more than with 1e-5)."""
+ROUGH_ATOL_RATIO = 1e-2
+"""A rough map's absolute tolerance: the design's scaled as its rtol is, but no larger than this times the rough
+rtol unless the design's own is (so a design with a large atol against its rtol keeps its own: scaled, its
+atol would switch the error control off)."""
 SAFEGUARD = 1.0
 """An accelerated point is kept only if its residual is below ``SAFEGUARD`` x that of the point it came from;
 otherwise (or if its map falls) the walker's own map from that point is taken and the history dropped."""
@@ -201,27 +207,31 @@ class PeriodicOrbit:
 
 
 def rough_settings(settings: SolverSettings, residual: float) -> SolverSettings:
-    """The settings of a plain forward map from a point whose residual max|P(z) - z| is ``residual`` (inf: not
-    known yet): relative tolerance ``min(ROUGH_RTOL, ROUGH_FACTOR * residual)``, never tighter than the design's,
-    the absolute tolerance scaled with it; ``settings`` itself once the residual is below ``ACCEL_START``.
+    """The settings of a plain forward map after a step of length ``residual`` (the last accepted point's
+    max|P(z) - z|; inf: none yet): relative tolerance ``min(ROUGH_RTOL, ROUGH_FACTOR * residual)``, never tighter
+    than the design's; the absolute tolerance scaled with it, at most ``ROUGH_ATOL_RATIO`` times that rtol unless
+    the design's own is larger; ``settings`` itself once ``residual`` is below ``ACCEL_START``.
 
     An inexact fixed-point iteration: far from the fixed point a map need not be accurate to 1e-8 to show the
-    walker where it goes (at rtol 1e-5 a period takes 0.38 (H1) and 0.33 (P1) of the RHS evaluations at 1e-8), while
-    every point the search accepts as converged, and every map of the eigenvalues and of Newton, is at the
+    walker where it goes (at rtol 1e-5 a period takes 0.38 (H1) and 0.33 (P1) of the RHS evaluations at 1e-8),
+    while the map whose residual ends the search, and every map of the eigenvalues and of Newton, is at the
     design's own tolerance."""
     if residual < ACCEL_START:
         return settings
     rtol = max(settings.rtol, min(ROUGH_RTOL, ROUGH_FACTOR * residual))
     if rtol <= settings.rtol:
         return settings
-    return dataclasses.replace(settings, rtol=rtol, atol=settings.atol * rtol / settings.rtol)
+    atol = min(settings.atol * rtol / settings.rtol, max(settings.atol, ROUGH_ATOL_RATIO * rtol))
+    return dataclasses.replace(settings, rtol=rtol, atol=atol)
 
 
 def _forward_map(
     system: HybridSystem, z: np.ndarray, settings: SolverSettings, step: StepFunction, residual: float
 ) -> tuple[MapResult, bool]:
     """P(z) at ``rough_settings(settings, residual)``, and whether it was at ``settings``. A rough map that falls is
-    integrated again at ``settings``: whether the walker falls is decided at the design's tolerance only."""
+    integrated again at ``settings``, so a fall is only ever reported from a map at the design's tolerance; a rough
+    map that walks is not checked again (a start within the rough map's error of a fall can walk where the
+    design's tolerance would fall, or the other way round, since the rough error moves the search's path)."""
     rough = rough_settings(settings, residual)
     if rough is not settings:
         result = poincare_map(system, z, rough, step)
@@ -333,8 +343,10 @@ def find_periodic_orbit(
     """Fixed point of P by forward iteration (Anderson-accelerated once it converges; Newton with backtracking
     where it stalls), its eigenvalues (``map_eigenvalues``) and verdict.
 
-    Every run is bounded: at most ``FORWARD_MAPS`` forward maps and ``NEWTON_ITERATIONS`` Newton steps, each
-    domain integration at most ``settings.max_step_time`` of simulated time.
+    Every run is bounded: at most ``FORWARD_MAPS`` forward maps (and one more at the design's tolerance when the
+    last was rough) and ``NEWTON_ITERATIONS`` Newton steps, each domain integration at most
+    ``settings.max_step_time`` of simulated time. ``rough`` counts the rough maps the search kept (a rough map
+    that fell and was integrated again counts as the exact one).
     """
     say = progress or (lambda _msg: None)
     z = np.asarray(z0, dtype=float)
