@@ -15,7 +15,9 @@ converged fixed point, central differences of step FD_STEP, the design's toleran
 The shipped designs (designs/paper, designs/paper-as-printed, designs/walking, designs/examples,
 designs/passive_foot) each get a row; a sweep folder ``runs/sweeps/<name>`` with a ``results.csv`` gets one row
 summarizing ``SAMPLE`` of its designs with an orbit (drawn with a fixed seed; the sweep spec is
-``designs/sweeps/<name>.yaml``, each design starting from the store's base guess as in the sweep). Folders and
+``designs/sweeps/<name>.yaml``, each design starting from the store's base guess as in the sweep). The sweep
+folders are not in the repository (``runs/`` is ignored): run the sweeps first (``prosim sweep
+designs/sweeps/<name>.yaml --out runs/sweeps/<name>``), or the JSON gets the shipped rows only. Folders and
 designs are read in sorted order, so the same files give the same JSON.
 
 The numbers go to ``tests/data/eigen_accuracy.json``; docs/model.md's block between ``<!-- study:eigen-accuracy -->``

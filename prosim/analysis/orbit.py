@@ -7,9 +7,10 @@ On it q0 follows from h(q) = 0, so the map acts on the reduced coordinates
 z = (q1, q2, q3, dq0, dq1, dq2, dq3) (7,).
 
 The search is the walker's own forward iteration, accelerated (Anderson, depth ``ANDERSON_DEPTH``) once it
-contracts below ``ACCEL_START``; Newton with a central-difference Jacobian is the fallback. Above ``ACCEL_START``
-a forward map is integrated at a looser tolerance, tied to the residual (``rough_settings``); every map near the
-fixed point, of the eigenvalues and of Newton is at the design's own.
+contracts below ``ACCEL_START``; Newton with a central-difference Jacobian is the fallback. A plain forward map
+after a step of ``ACCEL_START`` or more (and the first map) is integrated at a looser tolerance, tied to that
+step (``rough_settings``); every accelerated map, every map of the eigenvalues and of Newton, and the map that
+ends the search are at the design's own.
 
 The eigenvalues are Arnoldi's Ritz values of dP/dz at the converged fixed point, the Jacobian-vector products
 central differences of step ``FD_STEP`` along unit vectors (``map_eigenvalues``), from a fixed start vector and
@@ -78,9 +79,9 @@ FD_STEP = 1e-4
 size can change the step sequence, and P jumps by about the integrator's local error (1e-10..1e-9 at the
 shipped rtol 1e-8); a difference quotient carries that jump divided by the step. ``python tools/eigen_step.py``:
 when z moved by 1e-11 (what two search paths leave between their fixed points) the dominant eigenvalue moved by
-2.1e-6 (S1), 1.1e-5 (P2) and 3.8e-8 (H1) at a step of 1e-6, by 1.0e-9, 1.2e-7 and 3.1e-10 at 1e-4, while the
-truncation, h^2 |P'''| / 6, stays near 1e-8 (the eigenvalue at 1e-4 and at 3e-4 differs by 1.1e-8 (H1) to
-7.3e-8 (S1)). Every product is a
+4.0e-6 (S1), 9.2e-6 (P2) and 2.0e-8 (H1) at a step of 1e-6, by 1.0e-9, 3.6e-8 and 6.1e-9 at 1e-4, while the
+truncation, h^2 |P'''| / 6, stays near 1e-8..1e-7 (the eigenvalue at 1e-4 and at 3e-4 differs by 1.7e-8 (H1),
+6.0e-8 (P2) and 1.8e-7 (S1)). Every product is a
 central difference: a forward one at this step is off by about h |P''| / 2, up to 6e-4 on the shipped designs
 (|P''[v, v]| 0.4-12)."""
 NEWTON_FD_STEP = 1e-6
@@ -94,13 +95,14 @@ ROUGH_RTOL = 1e-5
 ``rough_settings``)."""
 ROUGH_FACTOR = 1e-5
 """A rough map's relative tolerance is at most this times the residual of the last accepted point (the length of
-the step that led to the map's start). A map's error is a fraction of its rtol to a few rtol on the shipped
-designs, so a rough map is off by about 1e-5 of that step or less: enough to follow the walker's own iteration
-far from the fixed point. Near it the start's own residual can be far smaller than the step that led there, so
-the last rough map can be off by more than that residual, and Anderson's first extrapolations then take a map
-or two more than with exact maps; the RHS evaluations saved far from the fixed point outweigh them on every
-shipped design (``benchmarks/run.py``'s ``map_periods_per_design``; with 1e-3 instead of 1e-5, H1 took two maps
-more than with 1e-5)."""
+the step that led to the map's start). A map's error is about a fraction of its rtol at the fixed points of H1
+and P1 (7.0e-7 and 2.0e-7 at rtol 1e-5, ``python tools/rough_maps.py``), so a rough map is off by about 1e-5 of
+that step or a few times that: enough to follow the walker's own iteration far from the fixed point. Near it
+the start's own residual can be far smaller than the step that led there, so the last rough map can be off by
+more than that residual, and Anderson's first extrapolations then take a map or two more than with exact maps.
+On 24 of the 32 shipped designs the search takes fewer RHS evaluations, on three about as many, and a design
+that falls at its first map pays that map twice (``python tools/rough_maps.py``; with 1e-3 instead of 1e-5, H1
+took two maps more than with 1e-5)."""
 ROUGH_ATOL_RATIO = 1e-2
 """A rough map's absolute tolerance: the design's scaled as its rtol is, but no larger than this times the rough
 rtol unless the design's own is (so a design with a large atol against its rtol keeps its own: scaled, its
@@ -361,7 +363,7 @@ def find_periodic_orbit(
             x_star=None,
             eigenvalues=empty,
             jacobian=None,
-            newton=NewtonReport(maps, its, res, False, "the walker fell"),
+            newton=NewtonReport(maps, its, res, False, "the walker fell", accelerated, rough),
             trajectory=result.trajectory,
             fall=f,
             explanation=f.explanation,
