@@ -187,6 +187,33 @@ def test_a_recording_that_outgrows_its_buffers_is_run_again_with_the_same_result
         assert np.array_equal(a, b)
 
 
+def test_a_domains_arrays_are_laid_out_once_and_forgotten_with_it():
+    """integrate_domain lays a domain's arrays out for the engine once (their addresses reused by every later
+    call) and forgets them with the domain; its segment is the one ``integrate`` gives from the same arrays, bit
+    for bit, on the prosthetic walker's two domains (HU with the prosthesis swinging, PR standing on it)."""
+    import gc
+
+    _, settings, x = _orbit("P1")
+    system = build_system(resolve_design(DESIGNS / "paper" / "P1.yaml"))  # its own, not the cached one's
+    for d in system.domains:
+        seg = compiled.integrate_domain(d, x, settings)
+        arrays, addresses = compiled._prepared(d)
+        assert addresses == tuple(a.ctypes.data for a in arrays) and arrays[0] is d.p
+        assert compiled._prepared(d)[1] is addresses, "laid out once"
+        out = compiled.integrate(
+            x, d.p, d.mode, d.codes, d.coeffs, d.ctrl, compiled.DOP853, settings.rtol, settings.atol,
+            settings.max_step_time, settings.max_step, True, 0.0,
+        )  # fmt: skip
+        assert np.array_equal(seg.t, out[5]) and np.array_equal(seg.x, out[6]) and np.array_equal(seg.step, out[7])
+        assert np.array_equal(seg.x_plus, out[3]) and seg.rhs_evaluations == out[4]
+        x = seg.x_plus
+    keys = [id(d) for d in system.domains]
+    assert all(k in compiled._PREPARED for k in keys)
+    del system, d
+    gc.collect()
+    assert not any(k in compiled._PREPARED for k in keys), "forgotten with the domains"
+
+
 def test_a_fresh_cache_is_predicted_to_build_and_a_built_one_to_load(tmp_path, monkeypatch):
     """The forecast is the build's presence in the cache folder keyed on the engine's sources: an empty cache
     builds (and then holds the library), the current one loads."""

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import weakref
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -139,18 +140,29 @@ def _domain(p, codes, coeffs, ctrl) -> tuple[np.ndarray, np.ndarray, np.ndarray,
     return _f64(p, (N_PARAMS,), "p"), codes, _f64(coeffs, (4, N_COEFFS), "coeffs"), _f64(ctrl, (N_CTRL,), "ctrl")
 
 
-def _integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, capacity):
-    """``integrate`` with the recording's first capacity: the engine's call (run again with room when the
-    recording fills), then the impact."""
-    x0, (p, codes, coeffs, ctrl) = _f64(x0, (8,), "x0"), _domain(p, codes, coeffs, ctrl)
-    lib = _library_for(p)
-    step, x_end, info = np.empty(N_STEP), np.empty(8), np.zeros(4)
+_HEAD = N_STEP + 8 + 4
+"""The head of a call's one buffer: what the step's start fixes (N_STEP,), the end state (8,), the info (4,);
+the recorded times (capacity,) and states (capacity, 8) follow. One allocation and one address a call, not five:
+an array's ctypes address costs about 1.4 us in Python, a map's own Python was 40-90 us."""
+
+
+def _run(x0, lib, addresses, mode, method, rtol, atol, t_bound, max_step, record, drop, capacity):
+    """The engine's call on a domain whose arrays' ``addresses`` (p, codes, coeffs, ctrl) are prepared (run again
+    with room when the recording fills), then the impact: ``integrate``'s outcome."""
+    x0 = _f64(x0, (8,), "x0")
+    p_at, codes_at, coeffs_at, ctrl_at = addresses
     while True:
-        ts, xs = np.empty(capacity), np.empty((capacity, 8))
+        buf = np.empty(_HEAD + 9 * capacity)
+        info = buf[N_STEP + 8 : _HEAD]
+        info[:] = 0.0
+        at = buf.ctypes.data
         status = lib.prosim_integrate(
-            *_addr(x0, p),
+            x0.ctypes.data,
+            p_at,
             int(mode),
-            *_addr(codes, coeffs, ctrl),
+            codes_at,
+            coeffs_at,
+            ctrl_at,
             int(method),
             float(rtol),
             float(atol),
@@ -159,18 +171,52 @@ def _integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, ma
             int(bool(record)),
             float(drop),
             capacity,
-            *_addr(step, ts, xs, x_end, info),
+            at,
+            at + 8 * _HEAD,
+            at + 8 * (_HEAD + capacity),
+            at + 8 * N_STEP,
+            at + 8 * (N_STEP + 8),
         )
         if status != _FULL:
             break
         capacity *= 2  # rare: more accepted steps than expected; run again with room (same result)
+    step, x_end = buf[:N_STEP], buf[N_STEP : N_STEP + 8]
+    ts, xs = buf[_HEAD : _HEAD + capacity], buf[_HEAD + capacity :].reshape(capacity, 8)
     count = int(info[2])
     if status == STRIKE:
         x_plus = np.empty(8)
-        lib.prosim_reset(*_addr(x_end, p, x_plus))
+        lib.prosim_reset(at + 8 * N_STEP, p_at, x_plus.ctypes.data)
     else:
         x_plus = np.full(8, np.nan)
     return status, info[0], x_end, x_plus, int(info[1]), ts[:count], xs[:count], step, info[3]
+
+
+def _integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, capacity):
+    """``integrate`` with the recording's first capacity."""
+    arrays = _domain(p, codes, coeffs, ctrl)
+    lib = _library_for(arrays[0])
+    return _run(x0, lib, _addr(*arrays), mode, method, rtol, atol, t_bound, max_step, record, drop, capacity)
+
+
+_PREPARED: dict[int, tuple[weakref.ref, tuple[np.ndarray, ...], tuple[int, ...]]] = {}
+"""Each live ``Domain``'s arrays laid out for the engine and their addresses, by ``id`` (the entry leaves with the
+domain). A domain is frozen and its arrays are never written after it is built, so they are laid out once."""
+
+
+def _prepared(domain) -> tuple[tuple[np.ndarray, ...], tuple[int, ...]]:
+    """``domain``'s arrays (p, codes, coeffs, ctrl) as ``_domain`` lays them out, and their addresses."""
+    key = id(domain)
+    hit = _PREPARED.get(key)
+    if hit is not None and hit[0]() is domain:
+        return hit[1], hit[2]
+    arrays = _domain(domain.p, domain.codes, domain.coeffs, domain.ctrl)
+
+    def forget(ref: weakref.ref) -> None:
+        if _PREPARED.get(key, (None,))[0] is ref:
+            del _PREPARED[key]
+
+    _PREPARED[key] = (weakref.ref(domain, forget), arrays, _addr(*arrays))
+    return arrays, _PREPARED[key][2]
 
 
 def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop):
@@ -199,14 +245,13 @@ def integrate_domain(domain, x0, settings, record: bool = True, drop: float = 0.
     """The compiled engine behind the reference path's interface: a ``DomainSegment`` for one domain."""
     from prosim.simulate.results import engine_segment, fall_detail
 
-    x0 = np.ascontiguousarray(x0, dtype=np.float64)
-    status, t_end, x_end, x_plus, nfev, ts, xs, step, info = integrate(
+    arrays, addresses = _prepared(domain)
+    capacity = int(4 * settings.max_step_time / settings.max_step) + 64 if record else 2
+    status, t_end, x_end, x_plus, nfev, ts, xs, step, info = _run(
         x0,
-        domain.p,
+        _library_for(arrays[0]),
+        addresses,
         domain.mode,
-        domain.codes,
-        domain.coeffs,
-        domain.ctrl,
         METHODS[settings.method],
         settings.rtol,
         settings.atol,
@@ -214,6 +259,7 @@ def integrate_domain(domain, x0, settings, record: bool = True, drop: float = 0.
         settings.max_step,
         record,
         drop,
+        capacity,
     )
     struck = status == STRIKE
     return engine_segment(
