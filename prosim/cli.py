@@ -89,33 +89,9 @@ def _fail(exc: BaseException) -> NoReturn:
     raise typer.Exit(3)
 
 
-def _out_folder(path: Path) -> Path:
-    """``--out`` as a folder to write into: an existing file there is bad input, named with the fix."""
-    if path.exists() and not path.is_dir():
-        raise DesignError(f"--out {path}: that is a file; give a folder (it is made if it does not exist)")
-    return path
-
-
-def _run_folder_out(path: Path) -> Path:
-    """``--out`` of ``simulate``: a new or empty folder, or a run folder (it holds ``result.json``), whose files
-    the run replaces; any other folder is refused, since the run would overwrite its ``design.yaml`` and
-    ``subject.yaml`` and remove its ``figures/``."""
-    folder = _out_folder(path)
-    if folder.is_dir() and not (folder / "result.json").is_file() and any(folder.iterdir()):
-        raise DesignError(
-            f"--out {path}: that folder holds files and is not a run folder (no result.json): a run writes "
-            "result.json, design.yaml, subject.yaml and trajectory.npz there and replaces its figures/; give a "
-            "new or empty folder, or an earlier run folder"
-        )
-    return folder
-
-
-def _earlier_design(folder: Path) -> str | None:
-    """The design hash of the run already in ``folder`` (None if there is none, or it cannot be read)."""
-    try:
-        return str(json.loads((folder / "result.json").read_text(encoding="utf-8"))["design_hash"])
-    except (OSError, ValueError, KeyError, TypeError):
-        return None
+def _note(text: str) -> None:
+    """A line for the user on stderr, printed as it is (never read as markup)."""
+    err_console.print(text, highlight=False, markup=False, soft_wrap=True)
 
 
 def _out_file(path: Path) -> Path:
@@ -146,7 +122,7 @@ def _compile_engine() -> None:
 
     if compile_forecast() == "loads":
         return
-    err_console.print(compile_notice(), highlight=False, markup=False, soft_wrap=True)
+    _note(compile_notice())
     started = time.perf_counter()
     columns = (SpinnerColumn(), TextColumn("building the engine"), TimeElapsedColumn())
     with Progress(*columns, console=err_console, transient=True):
@@ -183,45 +159,27 @@ def simulate(
 
     from prosim.analysis.run import simulate_design
     from prosim.config import resolve_design
-    from prosim.render.run_folder import default_run_dir, write_run
+    from prosim.render.run_folder import default_run_dir, replaced_notes, run_folder_out, write_run
     from prosim.render.tables import result_tables
 
     try:
         resolved = resolve_design(design)
-        folder = _run_folder_out(out if out is not None else default_run_dir(design))
-        earlier = _earlier_design(folder)
+        folder, earlier = run_folder_out(out if out is not None else default_run_dir(design))
         folder.mkdir(parents=True, exist_ok=True)  # fail on an unwritable folder before the work, not after
         if engine == "compiled":
             _compile_engine()
         with err_console.status("finding the periodic orbit") as status:
             run = simulate_design(resolved, engine, lambda msg: status.update(msg), robustness=robustness)
-        earlier_figures = (folder / "figures").is_dir()  # write_run removes them: they belong to another run
         written = write_run(run, folder)
-        if earlier is not None and earlier != run.record.design_hash:
-            err_console.print(
-                f"replaced the run of another design in {folder} (its result.json had design hash {earlier[:12]}; "
-                "give --out to keep both)",
-                highlight=False,
-                markup=False,
-                soft_wrap=True,
-            )
-        if earlier_figures and not figures:
-            err_console.print(
-                f"removed the earlier figures of {folder}: they belonged to another run",
-                highlight=False,
-                markup=False,
-                soft_wrap=True,
-            )
+        for note in replaced_notes(earlier, folder, run.record.design_hash, figures):
+            _note(note)
         if figures:
             with err_console.status("drawing the figures"):
                 finish_figures(helpers, written.run_dir, gif=gif)
     except KeyboardInterrupt:
-        err_console.print(
+        _note(
             "interrupted: nothing more is written (a run folder written before the figures keeps its result); run "
-            "the same command again",
-            highlight=False,
-            markup=False,
-            soft_wrap=True,
+            "the same command again"
         )
         raise typer.Exit(130) from None
     except Exception as exc:  # noqa: BLE001 - every failure becomes a message and an exit code
@@ -275,6 +233,7 @@ def sweep(
     """Run a design sweep in parallel into a resumable store; write results.csv, a stability map, a summary."""
     from prosim.analysis.sweep import export_csv, load_records, load_sweep, run_sweep, summarize
     from prosim.analysis.sweep.summary import resolve_column
+    from prosim.render.run_folder import out_folder
     from prosim.render.sweep_figures import write_sweep_figure
     from prosim.render.sweep_terminal import SweepProgress, summary_tables
 
@@ -282,7 +241,7 @@ def sweep(
     try:
         plan = load_sweep(spec)
         resolve_column(best, [], plan)  # a bad column or order fails now, from the columns the plan makes known
-        folder = _out_folder(out if out is not None else Path("runs") / "sweeps" / spec.stem)
+        folder = out_folder(out if out is not None else Path("runs") / "sweeps" / spec.stem)
         with SweepProgress(err_console) as bar:
 
             def compiling(stage: str) -> None:  # the parent builds once; its workers then load the build
@@ -367,9 +326,10 @@ def fit(
     """Fit the human functions to walking data and write a subject (the paper's eq. 8, Table I, Fig. 3)."""
     from prosim.analysis import fit as fitting
     from prosim.render.fit_figure import fit_tables, write_fit_figure
+    from prosim.render.run_folder import out_folder
 
     try:
-        _out_folder(out)
+        out_folder(out)
         _compile_engine()  # the fit evaluates the forms in the compiled engine: a first build is announced
         # given, or FitOptions' own (one source)
         defaults: dict[str, Any] = {
@@ -445,10 +405,11 @@ def tune(
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from prosim.analysis.tune import TuneOptions, tune_design
+    from prosim.render.run_folder import out_folder
     from prosim.render.tune_figure import tune_table, write_tune_figure
 
     try:
-        _out_folder(out)
+        out_folder(out)
         options = TuneOptions(
             max_radius=max_radius,
             max_evaluations=max_evaluations,

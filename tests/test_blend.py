@@ -13,7 +13,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
-from prosim.analysis.orbit import poincare_map, reduce_state
+from prosim.analysis.poincare import poincare_map, reduce_state
 from prosim.analysis.run import simulate_design
 from prosim.config import parse_design, resolve, resolve_design
 from prosim.control.law import (

@@ -13,7 +13,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
-from prosim.analysis.orbit import map_jacobian, reduce_state
+from prosim.analysis.orbit import map_jacobian
+from prosim.analysis.poincare import reduce_state
 from prosim.analysis.run import simulate_design
 from prosim.config import resolve_design
 from prosim.control.law import PASSIVE

@@ -432,8 +432,22 @@ def test_contact_figure_draws_the_swing_foot_and_marks_where_it_goes_too_deep(he
     assert marker.get_marker() == "x"
     np.testing.assert_allclose([marker.get_xdata()[0], marker.get_ydata()[0]], [through.time, -100 * through.value])
     assert min(curve.get_ydata()) == pytest.approx(-100 * through.value)  # the deepest point is on the curve
-    p1 = contact_figure(load_run(prosthetic_run))
+    p1_run = load_run(prosthetic_run)
+    p1 = contact_figure(p1_run)
     assert not [line for line in p1.axes[3].lines if line.get_marker() == "x"]
+    # a violation in P1's second step (PR) is marked at that step's start on the period's time axis plus its time
+    from dataclasses import replace
+
+    from prosim.analysis.record import Violation
+
+    assert p1_run.trajectory is not None and [s.domain for s in p1_run.result.steps] == ["HU", "PR"]
+    deep = Violation(code="foot_through_ground", domain="PR", time=0.05, value=0.02, limit=0.01, units="m")
+    marked = contact_figure(replace(p1_run, result=replace(p1_run.result, violations=(deep,))))
+    (x_mark,) = [line for line in marked.axes[3].lines if line.get_marker() == "x"]
+    t, k = p1_run.trajectory["contact_time"], p1_run.trajectory["contact_segment"]
+    pr_start = float(t[k == 1][0])
+    assert pr_start > 0.1, "PR starts after HU's step"
+    np.testing.assert_allclose([x_mark.get_xdata()[0], x_mark.get_ydata()[0]], [pr_start + 0.05, -2.0])
 
 
 def test_torques_red_curves_are_the_prosthetic_joints_torques(prosthetic_run):

@@ -9,11 +9,12 @@ import numpy as np
 import pytest
 from rich.console import Console
 
-from prosim.analysis.people import BEYOND, REFERENCES, beyond_people, settle_time
+from prosim.analysis.people import BEYOND, REFERENCES, settle_time
 from prosim.analysis.record import RunRecord
 from prosim.analysis.run import simulate_design
 from prosim.config import resolve_design
 from prosim.render.tables import people_table
+from prosim.simulate.system import joint_name
 
 ROOT = Path(__file__).resolve().parents[1]
 S1 = ROOT / "designs" / "walking" / "S1.yaml"  # powered prosthetic ankle: stable and feasible
@@ -36,19 +37,34 @@ def _load(run, quantity, joint):
     return load
 
 
+_BY_HAND = {  # each joint's quantities from its torque u and power p = u dq per kg, written out apart
+    "ankle": (
+        ("plantarflexor_moment", lambda u, p: -u),
+        ("dorsiflexor_moment", lambda u, p: u),
+        ("positive_power", lambda u, p: p),
+    ),
+    "knee": (("extensor_moment", lambda u, p: u), ("flexor_moment", lambda u, p: -u), ("power", lambda u, p: abs(p))),
+    "hip": (("moment", lambda u, p: abs(u)), ("hip_power", lambda u, p: abs(p))),
+}
+
+
 def test_each_joint_peak_is_the_signed_torque_outside_the_window_computed_apart(s1):
-    """The comparison's peaks against the fine grid's torques read independently: per kg, signed (u0 > 0 a
-    dorsiflexor moment, u > 0 at a knee an extensor one), outside the window, and from the settled time on."""
+    """The comparison's peaks against the fine grid's torques and powers read independently, for every joint of
+    the powered walker S1 (sound and prosthetic ankle and knee, the hips): per kg, signed (u0 > 0 a dorsiflexor
+    moment, u > 0 at a knee an extensor one), the power u dq, outside the window and from the settled time on."""
     m = s1.record.metrics
     window, mass = m.window_s, m.body_mass_kg
     expected = {}
     for _seg, d, dom in zip(s1.orbit.trajectory.segments, s1.dense, s1.system.domains, strict=True):
         out, late = d.t >= window, d.t >= settle_time(dom, window)
-        ankle = "prosthetic_ankle" if dom.stance_leg == "prosthesis" else "ankle"
-        u0 = d.u[:, 0] / mass
-        for quantity, series in (("plantarflexor_moment", -u0), ("dorsiflexor_moment", u0)):
-            best = expected.get((quantity, ankle), (-np.inf, -np.inf))
-            expected[quantity, ankle] = (max(best[0], series[out].max()), max(best[1], series[late].max()))
+        for j in range(4):
+            joint = joint_name(s1.system.kind, dom.stance_leg, dom.swing_leg, j)
+            u, p = d.u[:, j] / mass, d.u[:, j] * d.dq[:, j] / mass
+            for quantity, series in _BY_HAND[joint.removeprefix("prosthetic_")]:
+                values = series(u, p)
+                best = expected.get((quantity, joint), (-np.inf, -np.inf))
+                expected[quantity, joint] = (max(best[0], values[out].max()), max(best[1], values[late].max()))
+    assert len(expected) == 2 * 3 + 2 * 3 + 2, "two ankles and two knees of three quantities, the hips' two"
     for (quantity, joint), (value, settled) in expected.items():
         load = _load(s1, quantity, joint)
         assert load.model == pytest.approx(value, rel=1e-12) and load.settled == pytest.approx(settled, rel=1e-12)
@@ -73,9 +89,15 @@ def test_a_stable_feasible_gait_with_loads_beyond_peoples_says_so(h3, s1):
     for run in (h3, s1):
         assert run.record.verdict == "stable"
         over = sorted((x for x in run.record.people if x.beyond), key=lambda x: -x.ratio)
-        assert over and "Its loads are beyond what people do (at least 2x)" in run.record.explanation
-        assert beyond_people(run.record.people, run.system.kind == "prosthetic") in run.record.explanation
+        assert over and f"Its loads are beyond what people do (at least {BEYOND:g}x)" in run.record.explanation
         assert f"{over[0].model:.3g}" in run.record.explanation
+    # the largest first, as a designer reads them (python -c printing the explanations, 2026-12-18)
+    assert "sound ankle dorsiflexor moment 6.73 N m/kg (34x people's 0.2, settled 2.89); prosthetic ankle" in (
+        s1.record.explanation
+    )
+    assert (
+        "ankle dorsiflexor moment 25.8 N m/kg (129x people's 0.2, settled 1.57); knee |power|" in h3.record.explanation
+    )
     assert _load(h3, "extensor_moment", "knee").ratio > 10  # 15.6 N m/kg against people's 1
     assert _load(h3, "extensor_moment", "knee").settled < 0.1 * _load(h3, "extensor_moment", "knee").model
     cot = _load(h3, "cost_of_transport", "walker")

@@ -8,14 +8,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from prosim.analysis.orbit import (
-    FD_STEP,
-    _sorted_eigenvalues,
-    map_jacobian,
-    poincare_map,
-    reduce_state,
-    run_cycle,
-)
+from prosim.analysis.orbit import FD_STEP, _sorted_eigenvalues, map_jacobian
+from prosim.analysis.poincare import poincare_map, reduce_state, run_cycle
 from prosim.analysis.run import simulate_design
 from prosim.config import resolve_design
 from prosim.control.law import PASSIVE

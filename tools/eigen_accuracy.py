@@ -50,7 +50,8 @@ BLOCK = re.compile(r"(<!-- study:eigen-accuracy -->\n)(?P<body>.*?)(<!-- /study:
 
 def measure(run) -> dict:
     """The three numbers of one run with an orbit (compiled engine)."""
-    from prosim.analysis.orbit import map_eigenvalues, reduce_state
+    from prosim.analysis.orbit import map_eigenvalues
+    from prosim.analysis.poincare import reduce_state
     from prosim.simulate.engines import get_engine
 
     step = get_engine("compiled").step

@@ -16,7 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
-from prosim.analysis.orbit import FD_STEP, _sorted_eigenvalues, map_eigenvalues, map_jacobian, reduce_state
+from prosim.analysis.orbit import FD_STEP, _sorted_eigenvalues, map_eigenvalues, map_jacobian
+from prosim.analysis.poincare import reduce_state
 from prosim.analysis.run import simulate_design
 from prosim.config import resolve_design
 from prosim.simulate.engines import get_engine

@@ -321,8 +321,13 @@ def write_designs(data: dict) -> list[Path]:
 
 
 def render(text: str, data: dict) -> str:
-    text = BLOCK.sub(lambda m: m.group(1) + block(data) + m.group(3), text)
-    return UNDER_BLOCK.sub(lambda m: m.group(1) + under_block(data) + m.group(3), text)
+    """``text`` with both study blocks rendered from ``data``; a missing block is an error, not a silent no-op
+    (``--check`` would then pass whatever the JSON)."""
+    for pattern, body in ((BLOCK, block(data)), (UNDER_BLOCK, under_block(data))):
+        text, found = pattern.subn(lambda m, body=body: m.group(1) + body + m.group(3), text)
+        if found != 1:
+            raise SystemExit(f"{DOC}: expected one {pattern.pattern[:30]}... block, found {found}")
+    return text
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -177,6 +177,8 @@ def _peaks(peaks: dict | None) -> str:
 def _people(row: dict) -> str:
     """The largest of the loads beside people's (docs/limits.md, Against people): which, how many times people's
     outside the window and from the settled time on, and how many loads are at 2x people's or more."""
+    from prosim.analysis.people import BEYOND
+
     worst = row.get("people_worst")
     if worst is None:
         return ""
@@ -186,7 +188,7 @@ def _people(row: dict) -> str:
         if worst["settled_ratio"] is None
         else f", settled {format(worst['settled_ratio'], FORMATS['people_ratio'])}x"
     )
-    return f"{worst['load']}: {ratio}x{settled}; {row['people_beyond']} loads at 2x or more"
+    return f"{worst['load']}: {ratio}x{settled}; {row['people_beyond']} loads at {BEYOND:g}x or more"
 
 
 def designs_table(data: dict, under: str = "designs/") -> str:

@@ -17,17 +17,28 @@ from prosim.analysis.contact import PeriodContact, StanceContact
 from prosim.analysis.dense import DenseSegment
 from prosim.analysis.joints import joint_name
 from prosim.analysis.record import VIOLATION_CODES, Violation, ViolationCode
-from prosim.config.design import Limits
+from prosim.config.design import Joint, Limits
 from prosim.config.subject import Foot
-from prosim.model.parameters import FOOT_FORWARD, FOOT_ON, FOOT_RADIUS, FOOT_UP, P_STANCE_FOOT, P_SWING_FOOT
-from prosim.simulate.system import Domain, HybridSystem, Leg
+from prosim.model.feet import stance_arc, swing_arc
+from prosim.model.parameters import (
+    FOOT_FORWARD,
+    FOOT_RADIUS,
+    FOOT_UP,
+    LINK_LENGTH,
+    P_STANCE_CALF,
+    P_STANCE_FOOT,
+    P_STANCE_THIGH,
+    P_SWING_CALF,
+    P_SWING_THIGH,
+)
+from prosim.simulate.system import Domain, DomainName, HybridSystem, Leg
 
 CHECKS_VERSION = 2
 """The version of the judged checks (2: ``ankle_through_ground``): part of a sweep store's key
 (prosim.analysis.sweep.plan.store_key), so a stored design is not reused with an earlier set of checks."""
-CHECKS_ALWAYS: tuple[ViolationCode, ...] = ("ground_pull", "slips", "foot_through_ground", "ankle_through_ground")
-"""The checks judged with every design's limits (``ankle_through_ground`` where a foot is a roll-over arc); the
-others only when the design switches them on."""
+CHECKS_ALWAYS: tuple[ViolationCode, ...] = ("ground_pull", "slips", "foot_through_ground")
+"""The checks judged with every design's limits (and ``ankle_through_ground`` where a foot is a roll-over arc);
+the others only when the design switches them on."""
 
 
 ANKLE_TOLERANCE = 1e-9
@@ -36,11 +47,11 @@ only (the default arc, its centre R straight above the ankle, puts the ankle exa
 shank vertical)."""
 
 
-def judged_checks(limits: Limits, rolling: bool = True) -> tuple[ViolationCode, ...]:
+def judged_checks(limits: Limits, *, rolling: bool) -> tuple[ViolationCode, ...]:
     """The checks these limits judge (the rest are reported only); ``rolling``: whether some foot of the walker
     is a roll-over arc (with point feet only, the ankles are the feet and ``ankle_through_ground`` has nothing to
     judge)."""
-    always = CHECKS_ALWAYS if rolling else tuple(c for c in CHECKS_ALWAYS if c != "ankle_through_ground")
+    always: tuple[ViolationCode, ...] = (*CHECKS_ALWAYS, "ankle_through_ground") if rolling else CHECKS_ALWAYS
     extra: list[ViolationCode] = []
     if limits.cop == "on":
         extra.append("cop_outside_foot")
@@ -57,43 +68,52 @@ def _worst(values: np.ndarray, where: np.ndarray, t: np.ndarray, pick) -> tuple[
     return float(values[index]), float(t[index])
 
 
+def _broken(
+    code: ViolationCode,
+    domain: DomainName,
+    worst: tuple[float, float] | None,
+    limit: float,
+    units: str,
+    joint: Joint | None = None,
+) -> list[Violation]:
+    """The violation of ``code`` at ``worst`` (``_worst``'s (value, time)), or none where ``worst`` is None."""
+    if worst is None:
+        return []
+    return [Violation(code=code, domain=domain, time=worst[1], value=worst[0], limit=limit, units=units, joint=joint)]
+
+
+def _contact_broken(c: StanceContact, limits: Limits) -> dict[ViolationCode, np.ndarray]:
+    """Where in the step each always-judged contact limit breaks (M,), whatever the post-impact window: the ground
+    pulls, the foot needs more friction than ``limits.friction``, the swing foot is deeper than
+    ``swing_penetration``. The one statement of these rules (``_stance_violations``, ``limits_broken_until``)."""
+    return {
+        "ground_pull": c.fz <= 0.0,
+        "slips": (c.fz > 0.0) & (c.friction > limits.friction),
+        "foot_through_ground": -c.swing_height > limits.swing_penetration,
+    }
+
+
 def _stance_violations(c: StanceContact, limits: Limits, foot: Foot | None) -> list[Violation]:
-    window = limits.post_impact_window
-    outside = c.t >= window
-    name = c.domain
-    found = []
-    pulled = _worst(c.fz, outside & (c.fz <= 0.0), c.t, np.argmin)
-    if pulled is not None:
-        found.append(Violation(code="ground_pull", domain=name, time=pulled[1], value=pulled[0], limit=0.0, units="N"))
-    slipping = _worst(c.friction, outside & (c.fz > 0.0) & (c.friction > limits.friction), c.t, np.argmax)
-    if slipping is not None:
-        found.append(
-            Violation(code="slips", domain=name, time=slipping[1], value=slipping[0], limit=limits.friction, units="")
-        )
+    outside = c.t >= limits.post_impact_window
+    broken = _contact_broken(c, limits)
     depth = -c.swing_height
-    through = _worst(depth, outside & (depth > limits.swing_penetration), c.t, np.argmax)
-    if through is not None:
-        found.append(
-            Violation(
-                code="foot_through_ground",
-                domain=name,
-                time=through[1],
-                value=through[0],
-                limit=limits.swing_penetration,
-                units="m",
-            )
-        )
+    found = [
+        *_broken("ground_pull", c.domain, _worst(c.fz, outside & broken["ground_pull"], c.t, np.argmin), 0.0, "N"),
+        *_broken("slips", c.domain, _worst(c.friction, outside & broken["slips"], c.t, np.argmax), limits.friction, ""),
+        *_broken(
+            "foot_through_ground",
+            c.domain,
+            _worst(depth, outside & broken["foot_through_ground"], c.t, np.argmax),
+            limits.swing_penetration,
+            "m",
+        ),
+    ]
     if limits.cop == "on" and foot is not None:
         pushed = outside & (c.fz > 0.0)
         ahead = _worst(c.cop, pushed & (c.cop > foot.toe), c.t, np.argmax)
         behind = _worst(c.cop, pushed & (c.cop < -foot.heel), c.t, np.argmin)
         for worst, limit in ((ahead, foot.toe), (behind, -foot.heel)):
-            if worst is not None:
-                found.append(
-                    Violation(
-                        code="cop_outside_foot", domain=name, time=worst[1], value=worst[0], limit=limit, units="m"
-                    )
-                )
+            found += _broken("cop_outside_foot", c.domain, worst, limit, "m")
     return found
 
 
@@ -106,7 +126,9 @@ def ankle_heights(domain: Domain, dense: DenseSegment) -> tuple[np.ndarray, np.n
     radius, forward, up = (p[P_STANCE_FOOT + k] for k in (FOOT_RADIUS, FOOT_FORWARD, FOOT_UP))
     stance = radius + forward * np.sin(q[:, 0]) - up * np.cos(q[:, 0])
     a1, a2 = q[:, 0] + q[:, 1], q[:, 0] + q[:, 1] + q[:, 2]
-    chain = p[2] * np.cos(q[:, 0]) + p[6] * np.cos(a1) + p[10] * np.cos(a2) + p[14] * np.cos(a2 - q[:, 3])
+    calf, thigh = p[P_STANCE_CALF + LINK_LENGTH], p[P_STANCE_THIGH + LINK_LENGTH]
+    swing_thigh, swing_calf = p[P_SWING_THIGH + LINK_LENGTH], p[P_SWING_CALF + LINK_LENGTH]
+    chain = calf * np.cos(q[:, 0]) + thigh * np.cos(a1) + swing_thigh * np.cos(a2) + swing_calf * np.cos(a2 - q[:, 3])
     return stance, stance + chain
 
 
@@ -114,22 +136,12 @@ def _ankle_violations(domain: Domain, dense: DenseSegment) -> list[Violation]:
     """An ankle above a roll-over arc below the ground (judged over the whole step: geometry, not dynamics)."""
     found = []
     stance, swing = ankle_heights(domain, dense)
-    for at, height in ((P_STANCE_FOOT, stance), (P_SWING_FOOT, swing)):
-        if domain.p[at + FOOT_ON] == 0.0:  # a point foot: its ankle is the foot, judged as the foot
+    for arc, height in ((stance_arc(domain.p), stance), (swing_arc(domain.p), swing)):
+        if not arc:  # a point foot: its ankle is the foot, judged as the foot
             continue
         worst = _worst(-height, height < -ANKLE_TOLERANCE, dense.t, np.argmax)
-        if worst is not None:
-            found.append(
-                Violation(
-                    code="ankle_through_ground",
-                    domain=domain.name,
-                    time=worst[1],
-                    value=worst[0],
-                    limit=0.0,
-                    units="m",
-                    joint="prosthetic_ankle",  # only the prosthesis has a roll-over foot
-                )
-            )
+        # only the prosthesis has a roll-over foot
+        found += _broken("ankle_through_ground", domain.name, worst, 0.0, "m", joint="prosthetic_ankle")
     return found
 
 
@@ -141,8 +153,7 @@ def limits_broken_until(contact: PeriodContact, limits: Limits) -> float:
     near it the verdict hangs on the window's length (docs/limits.md)."""
     latest = 0.0
     for c in contact.stance:
-        broken = (c.fz <= 0.0) | ((c.fz > 0.0) & (c.friction > limits.friction))
-        broken |= -c.swing_height > limits.swing_penetration
+        broken = np.logical_or.reduce(list(_contact_broken(c, limits).values()))
         if broken.any():
             latest = max(latest, float(c.t[np.flatnonzero(broken)[-1]]))
     return latest
@@ -160,19 +171,14 @@ def _torque_violations(
             continue
         cap = limit.newton_metres(body_mass)
         torque = np.abs(dense.u[:, coordinate])
-        worst = _worst(torque, outside & (torque > cap), dense.t, np.argmax)
-        if worst is not None:
-            found.append(
-                Violation(
-                    code="torque_limit",
-                    domain=domain.name,
-                    time=worst[1],
-                    value=worst[0],
-                    limit=cap,
-                    units="N m",
-                    joint=joint,
-                )
-            )
+        found += _broken(
+            "torque_limit",
+            domain.name,
+            _worst(torque, outside & (torque > cap), dense.t, np.argmax),
+            cap,
+            "N m",
+            joint=joint,
+        )
     return found
 
 
@@ -197,16 +203,7 @@ def violations(
         domain = system.domains[names.index(stance.domain)]
         found.extend(_stance_violations(stance, limits, feet.get(domain.stance_leg)))
         if strike is not None and not strike.ratio <= limits.friction:
-            found.append(
-                Violation(
-                    code="slips",
-                    domain=domain.name,
-                    time=float(stance.t[-1]),
-                    value=float(strike.ratio),
-                    limit=limits.friction,
-                    units="",
-                )
-            )
+            found += _broken("slips", domain.name, (float(strike.ratio), float(stance.t[-1])), limits.friction, "")
         found.extend(_ankle_violations(domain, steps))
         if limits.torque:
             found.extend(_torque_violations(system, domain, steps, limits, body_mass))

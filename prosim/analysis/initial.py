@@ -18,7 +18,8 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import fsolve, minimize_scalar
 
-from prosim.analysis.orbit import expand_state, reduce_state, settle
+from prosim.analysis.orbit import settle
+from prosim.analysis.poincare import expand_state, reduce_state
 from prosim.analysis.record import GuessSource
 from prosim.config import ResolvedDesign
 from prosim.control.forms import evaluate

@@ -1,10 +1,6 @@
-"""The Poincare map on the post-impact section, its fixed point, its eigenvalues and the verdict.
+"""The fixed point of the Poincare map (prosim.analysis.poincare), its eigenvalues and the verdict.
 
 The model: docs/model.md section 9.
-
-The section is the set of post-impact states at the start of the first domain (HU for a prosthetic walker).
-On it q0 follows from h(q) = 0, so the map acts on the reduced coordinates
-z = (q1, q2, q3, dq0, dq1, dq2, dq3) (7,).
 
 The search is the walker's own forward iteration, accelerated (Anderson, depth ``ANDERSON_DEPTH``) once it
 contracts below ``ACCEL_START``; Newton with a central-difference Jacobian is the fallback. A plain forward map
@@ -33,8 +29,8 @@ import numpy as np
 
 from prosim.analysis.krylov import anderson as _anderson
 from prosim.analysis.krylov import arnoldi, by_modulus
+from prosim.analysis.poincare import MapResult, expand_state, poincare_map
 from prosim.analysis.record import Reason, Verdict
-from prosim.model.impact import section_stance_angle
 from prosim.simulate.engines import StepFunction
 from prosim.simulate.results import Fall, HybridTrajectory
 from prosim.simulate.system import HybridSystem, SolverSettings
@@ -94,15 +90,10 @@ ROUGH_RTOL = 1e-5
 """The loosest relative tolerance a plain forward map far from the fixed point is integrated with (see
 ``rough_settings``)."""
 ROUGH_FACTOR = 1e-5
-"""A rough map's relative tolerance is at most this times the residual of the last accepted point (the length of
-the step that led to the map's start). A map's error is about a fraction of its rtol at the fixed points of H1
-and P1 (7.0e-7 and 2.0e-7 at rtol 1e-5, ``python tools/rough_maps.py``), so a rough map is off by about 1e-5 of
-that step or a few times that: enough to follow the walker's own iteration far from the fixed point. Near it
-the start's own residual can be far smaller than the step that led there, so the last rough map can be off by
-more than that residual, and Anderson's first extrapolations then take a map or two more than with exact maps.
-On 24 of the 32 shipped designs the search takes fewer RHS evaluations, on three about as many, and a design
-that falls at its first map pays that map twice (``python tools/rough_maps.py``; with 1e-3 instead of 1e-5, H1
-took two maps more than with 1e-5)."""
+"""A rough map's relative tolerance is at most this times the residual of the last accepted point (the step that
+led to the map's start), so a rough map is off by about 1e-5 of that step or a few times that (a map's error at
+rtol 1e-5: 0.07 rtol at H1's fixed point, 0.02 at P1's). What it saves and changes, design by design: ``python
+tools/rough_maps.py`` (docs/model.md section 9; with 1e-3, H1 took two maps more than with 1e-5)."""
 ROUGH_ATOL_RATIO = 1e-2
 """A rough map's absolute tolerance: the design's scaled as its rtol is, but no larger than this times the rough
 rtol unless the design's own is (so a design with a large atol against its rtol keeps its own: scaled, its
@@ -110,55 +101,6 @@ atol would switch the error control off)."""
 SAFEGUARD = 1.0
 """An accelerated point is kept only if its residual is below ``SAFEGUARD`` x that of the point it came from;
 otherwise (or if its map falls) the walker's own map from that point is taken and the history dropped."""
-
-
-def reduce_state(x: np.ndarray) -> np.ndarray:
-    """z (7,) from a post-impact state x (8,): drop q0."""
-    return np.concatenate((x[1:4], x[4:8]))
-
-
-def expand_state(z: np.ndarray, system: HybridSystem) -> np.ndarray:
-    """The post-impact state x (8,) on the section from z (7,): q0 solves h(q) = 0 in (-pi/2, pi/2)."""
-    q0 = section_stance_angle(z[:3], system.domains[0].p)
-    return np.concatenate(([q0], z[:3], z[3:]))
-
-
-@dataclass(frozen=True)
-class MapResult:
-    """One application of the Poincare map: the next section point, or the fall that stopped it."""
-
-    z_next: np.ndarray | None
-    trajectory: HybridTrajectory
-
-    @property
-    def fall(self) -> Fall | None:
-        return self.trajectory.fall
-
-
-def run_cycle(
-    system: HybridSystem, x0: np.ndarray, settings: SolverSettings, step: StepFunction, start: int = 0
-) -> HybridTrajectory:
-    """Integrate once around the domain cycle from ``x0`` at the start of domain ``start``."""
-    segments = []
-    x, d = x0, start
-    for _ in system.domains:
-        seg = step(system.domains[d], x, settings)
-        segments.append(seg)
-        if not seg.struck:
-            break
-        assert seg.x_plus is not None  # a strike has its post-impact state
-        x, d = seg.x_plus, system.next_domain(d)
-    return HybridTrajectory(tuple(segments))
-
-
-def poincare_map(system: HybridSystem, z: np.ndarray, settings: SolverSettings, step: StepFunction) -> MapResult:
-    """P(z): from the section around the whole cycle back to the section."""
-    traj = run_cycle(system, expand_state(z, system), settings, step)
-    last = traj.segments[-1]
-    if not last.struck:
-        return MapResult(None, traj)
-    assert last.x_plus is not None  # a strike has its post-impact state
-    return MapResult(reduce_state(last.x_plus), traj)
 
 
 @dataclass(frozen=True)

@@ -35,6 +35,7 @@ from prosim.analysis.contact import PeriodContact
 from prosim.analysis.dense import DenseSegment
 from prosim.analysis.joints import joint_name
 from prosim.analysis.record import GaitMetrics, PeopleLoad, PeopleSummary
+from prosim.config.design import JOINT_NAMES
 from prosim.control.law import ALPHA, EPS
 from prosim.model.parameters import GRAVITY
 from prosim.simulate.results import HybridTrajectory
@@ -122,7 +123,9 @@ _JOINT_QUANTITIES: Mapping[str, tuple[tuple[str, _Series], ...]] = MappingProxyT
         "hip": (("moment", lambda u, p: np.abs(u)), ("hip_power", lambda u, p: np.abs(p))),
     }
 )
-_KIND = {"ankle": "ankle", "prosthetic_ankle": "ankle", "knee": "knee", "prosthetic_knee": "knee", "hip": "hip"}
+_RANK = {name: k for k, name in enumerate((*JOINT_NAMES, "ground"))}
+"""The order of the loads' joints: the design's joint order, then the ground."""
+_QUANTITY_RANK = {quantity: k for k, quantity in enumerate(REFERENCES)}
 
 
 @dataclass
@@ -182,16 +185,13 @@ def compare_with_people(
             if joint == "prosthetic_ankle" and not powered:
                 continue
             u, p = d.u[:, j] / mass, d.u[:, j] * d.dq[:, j] / mass
-            for quantity, series in _JOINT_QUANTITIES[_KIND[joint]]:
+            for quantity, series in _JOINT_QUANTITIES[joint.removeprefix("prosthetic_")]:
                 add(quantity, joint, series(u, p), d.t)
         loaded = c.fz > FRICTION_LOAD * weight
         add("vertical_force", "ground", c.fz / weight, c.t)
         add("horizontal_force", "ground", np.abs(c.fx) / weight, c.t)
         add("friction", "ground", np.where(loaded, c.friction, -np.inf), c.t)
-    order = {name: k for k, name in enumerate(("ankle", "knee", "hip", "prosthetic_knee", "prosthetic_ankle"))}
-    rows = sorted(
-        peaks.items(), key=lambda kv: (kv[0][1] == "ground", order.get(kv[0][1], 0), list(REFERENCES).index(kv[0][0]))
-    )
+    rows = sorted(peaks.items(), key=lambda kv: (_RANK[kv[0][1]], _QUANTITY_RANK[kv[0][0]]))
     loads = [_load(quantity, joint, peak) for (quantity, joint), peak in rows if np.isfinite(peak.value)]
     loads.append(_whole_period("cost_of_transport", metrics.effort.cost_of_transport))
     if system.kind == "prosthetic":  # a healthy walker's two steps are one: symmetric by construction

@@ -25,7 +25,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from prosim.analysis.orbit import PeriodicOrbit, expand_state, reduce_state
+from prosim.analysis.orbit import PeriodicOrbit
+from prosim.analysis.poincare import expand_state, reduce_state
 from prosim.analysis.record import Margin, Robustness
 from prosim.model._generated import hip_x_jacobian, mass_matrix
 from prosim.simulate.engines import StepFunction

@@ -38,7 +38,8 @@ from prosim.analysis.record import (
 from prosim.analysis.robustness import robustness_margins
 from prosim.config import ResolvedDesign, design_hash
 from prosim.config.subject import Foot
-from prosim.model.parameters import FOOT_ON, GRAVITY, P_STANCE_FOOT, P_SWING_FOOT, total_mass
+from prosim.model.feet import has_arc
+from prosim.model.parameters import GRAVITY, total_mass
 from prosim.simulate.engines import EngineName, get_engine
 from prosim.simulate.results import HybridTrajectory
 from prosim.simulate.system import HybridSystem, Leg, SolverSettings, arc_foot, build_system, solver_settings
@@ -159,7 +160,7 @@ def foot_record(resolved: ResolvedDesign, system: HybridSystem, orbit: PeriodicO
 
 def _rolls(system: HybridSystem) -> bool:
     """Whether some foot of the walker is a roll-over arc (in some domain, standing or swinging)."""
-    return any(d.p[at + FOOT_ON] != 0.0 for d in system.domains for at in (P_STANCE_FOOT, P_SWING_FOOT))
+    return any(has_arc(d.p) for d in system.domains)
 
 
 def run_record(
@@ -226,7 +227,7 @@ def run_record(
         initial_guess=guess_source,
         steps=orbit_steps(system, orbit),
         feasible=(not found) if has_orbit else None,
-        judged=judged_checks(limits, _rolls(system)) if has_orbit else (),
+        judged=judged_checks(limits, rolling=_rolls(system)) if has_orbit else (),
         violations=found,
         contact=records,
         body_weight_N=weight if has_orbit else None,

@@ -32,7 +32,7 @@ import yaml
 from markupsafe import Markup
 
 import prosim
-from prosim.analysis.people import joint_words
+from prosim.analysis.people import BEYOND, SETTLED_EPS, joint_words
 from prosim.analysis.record import GaitMetrics, Margin
 from prosim.analysis.sweep.summary import count_verdicts, load_last_sweep, rank_records
 from prosim.config import load_subject, parse_design
@@ -177,7 +177,7 @@ def _templates() -> tuple[jinja2.Environment, Markup]:
     )
     env.filters["num"] = _num
     env.filters["joint_words"] = joint_words
-    env.globals.update(sections=SECTIONS, joints=JOINTS)
+    env.globals.update(sections=SECTIONS, joints=JOINTS, beyond=BEYOND, settled_eps=SETTLED_EPS)
     css, _, _ = loader.get_source(env, "report.css")
     return env, Markup(css)
 

@@ -96,6 +96,58 @@ def default_run_dir(design_path: Path) -> Path:
     return Path("runs", design_path.stem)
 
 
+RUN_FILES = ("result.json", "design.yaml", "subject.yaml", "trajectory.npz")
+"""The files ``write_run`` writes (and ``figures/`` beside them, drawn after)."""
+
+
+def out_folder(path: Path) -> Path:
+    """``--out`` as a folder to write into: an existing file there is bad input, named with the fix."""
+    if path.exists() and not path.is_dir():
+        raise DesignError(f"--out {path}: that is a file; give a folder (it is made if it does not exist)")
+    return path
+
+
+@dataclass(frozen=True)
+class Earlier:
+    """What a folder held before a run is written into it: the design hash of the run there (None if none, or
+    it cannot be read) and whether it had figures (``write_run`` removes them: they belong to that run)."""
+
+    design_hash: str | None
+    figures: bool
+
+
+def run_folder_out(path: Path) -> tuple[Path, Earlier]:
+    """``--out`` of ``simulate``: a new or empty folder, or a run folder (it holds ``result.json``), whose files
+    the run replaces, with what it held; any other folder is refused, since the run would overwrite its
+    ``design.yaml`` and ``subject.yaml`` and remove its ``figures/``."""
+    folder = out_folder(path)
+    if folder.is_dir() and not (folder / "result.json").is_file() and any(folder.iterdir()):
+        raise DesignError(
+            f"--out {path}: that folder holds files and is not a run folder (no result.json): a run writes "
+            f"{', '.join(RUN_FILES)} there and replaces its figures/; give a new or empty folder, or an earlier "
+            "run folder"
+        )
+    try:
+        design_hash = str(json.loads((folder / "result.json").read_text(encoding="utf-8"))["design_hash"])
+    except (OSError, ValueError, KeyError, TypeError):
+        design_hash = None
+    return folder, Earlier(design_hash, (folder / "figures").is_dir())
+
+
+def replaced_notes(earlier: Earlier, folder: Path, design_hash: str, figures: bool) -> list[str]:
+    """What writing a run of ``design_hash`` into ``folder`` replaced that the user may want to know: another
+    design's run, or (when no figures are drawn now) the earlier run's figures."""
+    notes = []
+    if earlier.design_hash is not None and earlier.design_hash != design_hash:
+        notes.append(
+            f"replaced the run of another design in {folder} (its result.json had design hash "
+            f"{earlier.design_hash[:12]}; give --out to keep both)"
+        )
+    if earlier.figures and not figures:
+        notes.append(f"removed the earlier figures of {folder}: they belonged to another run")
+    return notes
+
+
 def write_run(run: RunResult, out: Path) -> RunData:
     """Write the run folder ``out`` and return the run as the renderers read it.
 
@@ -144,7 +196,7 @@ def load_run(run_dir: Path) -> RunData:
     if not result_path.is_file():
         raise DesignError(
             f"{run_dir}: not a run folder: result.json is missing; give a folder written by "
-            "`prosim simulate` (it holds result.json, design.yaml, subject.yaml, trajectory.npz)"
+            f"`prosim simulate` (it holds {', '.join(RUN_FILES)})"
         )
     try:
         doc = json.loads(result_path.read_text(encoding="utf-8"))

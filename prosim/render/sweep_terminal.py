@@ -180,8 +180,10 @@ def summary_tables(summary: SweepSummary, run: SweepRun | None = None) -> list[A
         if extra:
             cells.append(_fmt(record.get(summary.best_column)))
         best.add_row(*cells)
-    if not summary.best:  # every design fell or found no orbit: nothing to rank, said instead of an empty table
-        ranked: Any = f"no design has a value of {summary.best_column} to rank by (none has a periodic orbit)"
+    if not summary.best:  # nothing to rank (no orbit, or no value in the column): said instead of an empty table
+        orbits = sum(summary.counts.get(v, 0) for v in ("stable", "unstable", "infeasible"))
+        why = " (none has a periodic orbit)" if orbits == 0 else ""
+        ranked: Any = f"no design has a value of {summary.best_column} to rank by{why}"
     else:
         ranked = best
     return [head, counts, ranges, ranked, f"initial guess of every orbit search: {summary.guess_note}"]

@@ -191,6 +191,11 @@ def _run(x0, lib, addresses, mode, method, rtol, atol, t_bound, max_step, record
     return status, info[0], x_end, x_plus, int(info[1]), ts[:count], xs[:count], step, info[3]
 
 
+def _capacity(t_bound: float, max_step: float, record: bool) -> int:
+    """The recording's first capacity: room for every step at a quarter of ``max_step``, or for the ends only."""
+    return int(4 * t_bound / max_step) + 64 if record else 2
+
+
 def _integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, capacity):
     """``integrate`` with the recording's first capacity."""
     arrays = _domain(p, codes, coeffs, ctrl)
@@ -236,8 +241,7 @@ def integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max
     step : (N_STEP,) what the step's start fixes (prosim.control.law.step_start)
     info : float (the condition number for ``singular_control``, else 0)
     """
-    x0 = np.ascontiguousarray(x0, dtype=np.float64)
-    capacity = int(4 * t_bound / max_step) + 64 if record else 2
+    capacity = _capacity(t_bound, max_step, record)
     return _integrate(x0, p, mode, codes, coeffs, ctrl, method, rtol, atol, t_bound, max_step, record, drop, capacity)
 
 
@@ -246,7 +250,7 @@ def integrate_domain(domain, x0, settings, record: bool = True, drop: float = 0.
     from prosim.simulate.results import engine_segment, fall_detail
 
     arrays, addresses = _prepared(domain)
-    capacity = int(4 * settings.max_step_time / settings.max_step) + 64 if record else 2
+    capacity = _capacity(settings.max_step_time, settings.max_step, record)
     status, t_end, x_end, x_plus, nfev, ts, xs, step, info = _run(
         x0,
         _library_for(arrays[0]),

@@ -10,7 +10,7 @@ from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, get_args, get_type_hints
+from typing import Any, TypeGuard, get_args, get_type_hints
 
 from prosim.analysis.record import GaitMetrics
 from prosim.analysis.sweep.compute import VERDICTS
@@ -330,8 +330,7 @@ def resolve_column(name: str, records: Sequence[dict[str, Any]], plan: SweepPlan
         numeric += [
             c
             for c in _columns(plan, records)
-            if c not in ("design_hash", "verdict", "reason", *numeric)
-            and any(isinstance(r.get(c), int | float) and not isinstance(r.get(c), bool) for r in records)
+            if c not in ("design_hash", "verdict", "reason", *numeric) and any(_is_number(r.get(c)) for r in records)
         ]
     try:
         return match_column(text, numeric), descending
@@ -403,8 +402,13 @@ def count_verdicts(records: Sequence[dict[str, Any]], reasons: bool = False) -> 
     return dict(counts)
 
 
-def _finite_number(value: Any) -> bool:
-    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
+def _is_number(value: Any) -> bool:
+    """A number (int or float, not a bool)."""
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def _finite_number(value: Any) -> TypeGuard[float]:
+    return _is_number(value) and math.isfinite(value)
 
 
 def rank_records(
@@ -415,8 +419,8 @@ def rank_records(
 
     def rank(record: dict[str, Any]) -> tuple[int, float, int]:
         value = record.get(column)
-        if not isinstance(value, int | float) or isinstance(value, bool) or not math.isfinite(value):
-            return (1, 0.0, record["index"])
-        return (0, -value if descending else value, record["index"])
+        if _finite_number(value):
+            return (0, -value if descending else value, record["index"])
+        return (1, 0.0, record["index"])
 
     return tuple(sorted(records, key=rank)[:n_best])
