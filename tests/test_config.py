@@ -32,6 +32,7 @@ from prosim.config import (
     resolve_subject_path,
 )
 from prosim.errors import DesignError
+from tests.tools import readme_design_block
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 # every design file; designs/sweeps/ holds sweep specs (tests/test_sweep.py loads those)
@@ -588,10 +589,7 @@ def test_config_modules_are_short(module: Path) -> None:
 
 def test_the_readme_design_file_is_a_valid_design() -> None:
     """The README's "A design file" block, as a user would copy it (unquoted `cop: off` included)."""
-    text = (REPO_ROOT / "README.md").read_text(encoding="utf-8")
-    section = text[text.index("## A design file") :]
-    start = section.index("```yaml\n") + len("```yaml\n")
-    design = parse_design(yaml.safe_load(section[start : section.index("```", start)]))
+    design = parse_design(yaml.safe_load(readme_design_block()))
     assert design.limits.cop == "off" and design.controller.blend.fraction == 0.8
 
 

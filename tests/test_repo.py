@@ -6,6 +6,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from tests.tools import readme_design_block
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -93,10 +95,7 @@ def test_the_readmes_design_file_is_walking_s1_written_out_and_walks(tmp_path):
     from prosim.analysis.run import simulate_design
     from prosim.config import resolve_design
 
-    text = (ROOT / "README.md").read_text()
-    section = text[text.index("## A design file") :]
-    start = section.index("```yaml\n") + len("```yaml\n")
-    block = section[start : section.index("```", start)]
+    block = readme_design_block()
     path = tmp_path / "readme_design.yaml"
     path.write_text(block)
     assert yaml.safe_load(block)["subject"] == "S1"

@@ -90,12 +90,11 @@ def design_row(path: Path) -> dict:
             j: rounded(a.peak_torque_outside_Nm_per_kg, "peak_torque") for j, a in joints.items()
         }
     if rec.people:
-        from prosim.analysis.people import joint_words
+        from prosim.analysis.people import load_label
 
         worst = max(rec.people, key=lambda load: load.ratio)
-        who = joint_words(worst.joint, rec.prosthetic)
         row["people_worst"] = {
-            "load": f"{who} {worst.words}" if who else worst.words,
+            "load": load_label(worst.joint, worst.words, rec.prosthetic),
             "ratio": rounded(worst.ratio, "people_ratio"),
             "settled_ratio": None if worst.settled is None else rounded(worst.settled / worst.people, "people_ratio"),
         }

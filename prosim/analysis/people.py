@@ -259,6 +259,12 @@ def joint_words(joint: str, prosthetic: bool) -> str:
     return ("sound " if prosthetic and joint in ("ankle", "knee") else "") + joint.replace("_", " ")
 
 
+def load_label(joint: str, words: str, prosthetic: bool) -> str:
+    """A load's name in words: its joint's (``joint_words``) before the quantity's ``words``."""
+    who = joint_words(joint, prosthetic)
+    return f"{who} {words}" if who else words
+
+
 def beyond_people(loads: tuple[PeopleLoad, ...], prosthetic: bool = False, most: int = 3) -> str:
     """The loads at least ``BEYOND`` times people's, the largest ratios first (at most ``most``), with their
     settled values, in words; "" when none is."""
@@ -267,11 +273,10 @@ def beyond_people(loads: tuple[PeopleLoad, ...], prosthetic: bool = False, most:
         return ""
     parts = []
     for load in over[:most]:
-        who = joint_words(load.joint, prosthetic)
         units = f" {load.units}" if load.units else ""
         times = f"{load.ratio:.0f}x" if load.ratio >= 10 else f"{load.ratio:.1f}x"
         settled = "" if load.settled is None else f", settled {load.settled:.3g}"
-        name = f"{who} {load.words}" if who else load.words
+        name = load_label(load.joint, load.words, prosthetic)
         parts.append(f"{name} {load.model:.3g}{units} ({times} people's {load.people:g}{settled})")
     more = f" and {len(over) - most} more" if len(over) > most else ""
     return (

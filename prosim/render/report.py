@@ -32,7 +32,7 @@ import yaml
 from markupsafe import Markup
 
 import prosim
-from prosim.analysis.people import BEYOND, SETTLED_EPS, joint_words
+from prosim.analysis.people import BEYOND, SETTLED_EPS, load_label
 from prosim.analysis.record import GaitMetrics, Margin
 from prosim.analysis.sweep.summary import count_verdicts, load_last_sweep, rank_records
 from prosim.config import load_subject, parse_design
@@ -176,7 +176,7 @@ def _templates() -> tuple[jinja2.Environment, Markup]:
         lstrip_blocks=True,
     )
     env.filters["num"] = _num
-    env.filters["joint_words"] = joint_words
+    env.filters["load_label"] = load_label
     env.globals.update(sections=SECTIONS, joints=JOINTS, beyond=BEYOND, settled_eps=SETTLED_EPS)
     css, _, _ = loader.get_source(env, "report.css")
     return env, Markup(css)

@@ -8,9 +8,10 @@ from rich.markup import escape
 from rich.table import Table
 
 from prosim.analysis.explain import percent_text
-from prosim.analysis.people import BEYOND, SETTLED_EPS, joint_words, settle_time
+from prosim.analysis.people import BEYOND, SETTLED_EPS, joint_words, load_label, settle_time
 from prosim.analysis.record import GaitMetrics, JointMetrics, Margin, Robustness
 from prosim.analysis.run import RunResult
+from prosim.config.design import JOINT_NAMES
 
 COORDS = ("q0 stance ankle", "q1 stance knee", "q2 hip", "q3 swing knee")
 VERDICT_STYLE = {
@@ -102,13 +103,7 @@ def result_tables(run: RunResult) -> list[Table]:
 
 JOINT_WORDS = {
     "healthy": {"ankle": "ankle (stance)", "knee": "knees (stance, swing)", "hip": "hip"},
-    "prosthetic": {
-        "ankle": "sound ankle",
-        "knee": "sound knee",
-        "hip": "hip",
-        "prosthetic_knee": "prosthetic knee",
-        "prosthetic_ankle": "prosthetic ankle",
-    },
+    "prosthetic": {joint: joint_words(joint, True) for joint in JOINT_NAMES},
 }
 """The physical joints (prosim.analysis.joints) in words, for a healthy and a prosthetic walker."""
 
@@ -391,12 +386,10 @@ def people_table(run: RunResult) -> Table:
     for name in ("model", f"from {settle_ms:.0f} ms", "people", "x people", "where"):
         t.add_column(name, justify="right", no_wrap=True)
     for load in rec.people:
-        who = joint_words(load.joint, rec.prosthetic)
-        who = who + " " if who else ""
         units = f" ({load.units.replace('x body weight', 'x weight')})" if load.units else ""
         ratio = f"{load.ratio:.1f}"
         t.add_row(
-            f"{who}{load.words}{units}",
+            f"{load_label(load.joint, load.words, rec.prosthetic)}{units}",
             f"{load.model:.3g}",
             "-" if load.settled is None else f"{load.settled:.3g}",
             f"{load.people:g}",
